@@ -2,7 +2,9 @@ add_executable(lt3b
   main.cc
   approx_command.cc
   guess_command.cc
+  scan_command.cc
   shoot_command.cc
   options.cc
+  stages.cc
 )
 target_link_libraries(lt3b PRIVATE lt3b_all lt3b_warnings CLI11::CLI11)

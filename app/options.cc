@@ -32,6 +32,29 @@ std::pair<int, int> ParseOrder(const std::string& text) {
   return {ParseOrderValue(text.substr(0, comma)), ParseOrderValue(text.substr(comma + 1))};
 }
 
+std::pair<int, int> ParseNrevRange(const std::string& text) {
+  constexpr int kMaxNrev = 200;
+  const auto parse = [&](const std::string& part) {
+    char* end = nullptr;
+    const long value = std::strtol(part.c_str(), &end, 10);
+    if (part.empty() || *end != '\0' || value < 0 || value > kMaxNrev) {
+      throw InputError("--nrev must be A..B or A with integers in [0, 200], got '" + text + "'");
+    }
+    return static_cast<int>(value);
+  };
+  const auto dots = text.find("..");
+  if (dots == std::string::npos) {
+    const int n = parse(text);
+    return {n, n};
+  }
+  const int first = parse(text.substr(0, dots));
+  const int last = parse(text.substr(dots + 2));
+  if (first > last) {
+    throw InputError("--nrev A..B needs A <= B, got '" + text + "'");
+  }
+  return {first, last};
+}
+
 std::optional<double> ParseMinAltitude(const std::string& text) {
   if (text == "off") return std::nullopt;
   char* end = nullptr;
@@ -40,6 +63,17 @@ std::optional<double> ParseMinAltitude(const std::string& text) {
     throw InputError("--min-altitude-km must be a finite number >= 0 or 'off', got '" + text + "'");
   }
   return value;
+}
+
+void AddCaseOptions(CLI::App* cmd, CaseOptions* options) {
+  cmd->add_option("--case", options->case_name, "built-in case (10N, 5N, 2N) or TOML file")
+      ->required();
+  cmd->add_option("--seed", options->seed, "swarm seed (default: the case's)");
+  cmd->add_option("--nrev", options->nrev, "fix the number of revolutions");
+  cmd->add_option("--order", options->order, "Fourier orders ND,NP (default: the case's)");
+  cmd->add_option("--min-altitude-km",
+                  options->min_altitude,
+                  "minimum altitude over the Earth in km, or 'off'");
 }
 
 cr3bp::Case ResolveCase(const CaseOptions& options) {

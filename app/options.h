@@ -7,6 +7,8 @@
 #include <optional>
 #include <string>
 
+#include <CLI/CLI.hpp>
+
 #include "approx/approx_solver.h"
 #include "approx/solution_io.h"
 #include "cr3bp/case.h"
@@ -15,6 +17,8 @@ namespace lt3b::app {
 
 // "ND,NP" with each order in [0, 30].
 std::pair<int, int> ParseOrder(const std::string& text);
+// "A..B" (0 <= A <= B <= 200) or a single count "A".
+std::pair<int, int> ParseNrevRange(const std::string& text);
 // A non-negative number of km, or "off".
 std::optional<double> ParseMinAltitude(const std::string& text);
 
@@ -26,6 +30,8 @@ struct CaseOptions {
   std::string order;         // "" = the case's
   std::string min_altitude;  // "" = the case's
 };
+// --case (required), --seed, --nrev, --order, --min-altitude-km.
+void AddCaseOptions(CLI::App* cmd, CaseOptions* options);
 // The case with the command line's overrides applied.
 cr3bp::Case ResolveCase(const CaseOptions& options);
 

@@ -1,5 +1,7 @@
 add_library(lt3b_shooting STATIC
+  shoot_pipeline.cc
   shooting_solver.cc
+  solution_io.cc
   target_continuation.cc
 )
 target_link_libraries(lt3b_shooting

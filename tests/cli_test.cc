@@ -63,6 +63,14 @@ TEST(CliTest, NegativeNrevIsBadInput) {
   ExpectBadInput("approx --case 10N --nrev -1", "--nrev must be >= 0, got -1");
 }
 
+TEST(CliTest, MalformedNrevRangeIsBadInput) {
+  ExpectBadInput("scan --case 10N --nrev 3-8",
+                 "--nrev must be A..B or A with integers in [0, 200], got '3-8'");
+  ExpectBadInput("scan --case 10N --nrev 3..",
+                 "--nrev must be A..B or A with integers in [0, 200], got '3..'");
+  ExpectBadInput("scan --case 10N --nrev 8..3", "--nrev A..B needs A <= B, got '8..3'");
+}
+
 TEST(CliTest, UnreadableSolutionFileIsBadInputAndWritesNothing) {
   const std::string out = testing::TempDir() + "lt3b_cli_never_written.json";
   std::filesystem::remove(out);

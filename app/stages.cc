@@ -1,0 +1,124 @@
+#include "app/stages.h"
+
+#include <cstdio>
+
+#include "app/options.h"
+#include "approx/solution_io.h"
+#include "cr3bp/input_error.h"
+#include "shooting/solution_io.h"
+
+namespace lt3b::app {
+
+void AddApproxOptions(CLI::App* cmd, ApproxOptions* options) {
+  cmd->add_option("--from", options->from, "skip the swarm: polish this approx solution file");
+  cmd->add_flag("--no-polish", options->no_polish, "swarm only, the paper's method");
+  cmd->add_option("--threads", options->threads, "swarm threads (0 = all cores)")
+      ->check(CLI::Range(0, 256));
+  cmd->add_flag("--quiet", options->quiet, "no progress on stderr");
+}
+
+ApproxRun RunApprox(const cr3bp::Case& c, std::optional<int> nrev, const ApproxOptions& flags) {
+  ApproxRun run;
+  run.options = approx::ApproxSolver::Options::FromCase(c);
+  approx::ApproxSolver::Options& options = run.options;
+  options.fixed_nrev = nrev;
+  options.polish = !flags.no_polish;
+  options.dpso.num_threads = flags.threads;
+  const approx::ApproxSolver solver(c, options);
+  approx::ApproxSolver::Progress progress;
+  if (!flags.quiet) {
+    progress = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
+  }
+  if (flags.from.empty()) {
+    run.solution = solver.Solve(&run.summary, progress);
+  } else {
+    const approx::ApproxSolutionFile file = ReadApproxSolution(flags.from, c);
+    if (file.law.delta.order() != options.order_delta ||
+        file.law.phi.order() != options.order_phi) {
+      throw InputError(flags.from + ": fourier orders (" +
+                       std::to_string(file.law.delta.order()) + ", " +
+                       std::to_string(file.law.phi.order()) +
+                       ") differ from the case's or --order's");
+    }
+    if (nrev && *nrev != file.n_rev) {
+      throw InputError(flags.from + ": n_rev is " + std::to_string(file.n_rev) +
+                       ", but --nrev asks for " + std::to_string(*nrev));
+    }
+    run.solution = options.polish
+                       ? solver.Polish(file.n_rev, file.tf, file.law, &run.summary, progress)
+                       : solver.Evaluate(file.n_rev, file.tf, file.law);
+    run.summary.feasible = solver.IsFeasible(run.solution);
+    run.summary.message = run.summary.feasible ? "feasible" : "infeasible";
+  }
+  const approx::ApproxSolution& s = run.solution;
+  std::printf("%s\n", run.summary.BriefReport().c_str());
+  std::printf("case %s: N_rev %d, tf %.6f TU (%.4f days), m_p %.6f, max terminal error %.3e\n",
+              c.name.c_str(),
+              s.n_rev,
+              s.tf,
+              s.tf * c.units.TimeUnitDays(),
+              s.m_p,
+              s.MaxTerminalError());
+  std::printf("minimum altitude: Earth %.1f km, Moon %.1f km; %lld evaluations, %.1f s\n",
+              s.min_altitude.earth_km,
+              s.min_altitude.moon_km,
+              static_cast<long long>(s.evaluations),
+              s.wall_s);
+  run.json = approx::ToJson(s, c, options.polish_propagation);
+  return run;
+}
+
+void AddShootOptions(CLI::App* cmd, ShootOptions* options) {
+  cmd->add_option("--max-iterations", options->max_iterations, "Ceres iteration cap")
+      ->check(CLI::PositiveNumber);
+  cmd->add_flag("--dogleg", options->dogleg, "Powell's dogleg instead of Levenberg-Marquardt");
+  cmd->add_flag("--no-continuation",
+                options->no_continuation,
+                "stop after the direct solve, without the target-state continuation");
+}
+
+ShotExtremal Shoot(const cr3bp::Case& c,
+                   const approx::ApproxSolution& approx,
+                   const ShootOptions& flags,
+                   const std::string& source) {
+  shooting::PipelineOptions options;
+  options.solver.max_iterations = flags.max_iterations;
+  if (flags.dogleg) options.solver.trust_region_strategy = ceres::DOGLEG;
+  options.continuation = !flags.no_continuation;
+  options.progress = [](const std::string& line) { std::printf("%s\n", line.c_str()); };
+
+  ShotExtremal shot;
+  shot.solution = shooting::ShootFromThrustHistory(
+      shooting::ShootingProblem::FromCase(c), approx.trajectory, approx.n_rev, options,
+      &shot.summary);
+  shot.summary.record.source = source;
+  const shooting::IndirectSolution& s = shot.solution;
+  if (shot.summary.has_solution) {
+    const shooting::Reintegration& r = s.reintegration;
+    std::printf(
+        "%s: tf %.8f TU, m_p %.6f, N_rev %d; re-integration: pos_err %.3e LU, vel_err %.3e VU, "
+        "lm(tf) %.3e, H(0) %.3e, H drift %.3e; min altitude Earth %.1f km, Moon %.1f km\n",
+        s.converged ? "converged" : "not converged",
+        s.tf,
+        s.m_p,
+        r.n_rev,
+        r.pos_err,
+        r.vel_err,
+        r.lm_tf,
+        r.h0,
+        r.h_drift,
+        r.min_altitude.earth_km,
+        r.min_altitude.moon_km);
+    if (c.approx.min_altitude_km && r.min_altitude.earth_km < *c.approx.min_altitude_km) {
+      std::printf("flag: the extremal's minimum altitude over the Earth, %.1f km, is below the "
+                  "case's %.1f km%s\n",
+                  r.min_altitude.earth_km,
+                  *c.approx.min_altitude_km,
+                  r.min_altitude.earth_km < 0.0 ? " (it passes below the surface)" : "");
+    }
+  }
+  shot.json = shooting::ToJson(s, shot.summary.record, c);
+  return shot;
+}
+
+}  // namespace lt3b::app

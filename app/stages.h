@@ -1,0 +1,58 @@
+#ifndef LT3B_APP_STAGES_H_
+#define LT3B_APP_STAGES_H_
+
+// The stages that several subcommands run (approx, shoot, scan, verify), each with its command-line
+// options and its lines of output, so that every command prints a stage the same way.
+
+#include <optional>
+#include <string>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "approx/approx_solver.h"
+#include "cr3bp/case.h"
+#include "shooting/shoot_pipeline.h"
+
+namespace lt3b::app {
+
+struct ApproxOptions {
+  std::string from;  // polish this solution file instead of running the swarm
+  bool no_polish = false;
+  bool quiet = false;
+  int threads = 0;
+};
+void AddApproxOptions(CLI::App* cmd, ApproxOptions* options);
+
+struct ApproxRun {
+  approx::ApproxSolver::Options options;
+  approx::ApproxSolver::Summary summary;
+  approx::ApproxSolution solution;
+  nlohmann::json json;  // the solution file
+};
+// The swarm and polish (or the polish of options.from) with N_rev fixed to nrev if set; prints
+// the summary on stdout and the progress on stderr unless quiet.
+ApproxRun RunApprox(const cr3bp::Case& c, std::optional<int> nrev, const ApproxOptions& options);
+
+struct ShootOptions {
+  int max_iterations = shooting::ShootingSolver::Options{}.max_iterations;
+  bool dogleg = false;
+  bool no_continuation = false;
+};
+void AddShootOptions(CLI::App* cmd, ShootOptions* options);
+
+struct ShotExtremal {
+  shooting::PipelineSummary summary;
+  shooting::IndirectSolution solution;
+  nlohmann::json json;  // the solution file
+};
+// The costate estimate, the solve and the continuation from approx's thrust history; prints each
+// stage and the re-integrated result, and flags an extremal below the case's minimum altitude.
+ShotExtremal Shoot(const cr3bp::Case& c,
+                   const approx::ApproxSolution& approx,
+                   const ShootOptions& options,
+                   const std::string& source);
+
+}  // namespace lt3b::app
+
+#endif  // LT3B_APP_STAGES_H_

@@ -1,0 +1,83 @@
+#include "shooting/shoot_pipeline.h"
+
+#include <cstdio>
+
+namespace lt3b::shooting {
+namespace {
+
+void Report(const PipelineOptions& options, const std::string& line) {
+  if (options.progress) options.progress(line);
+}
+
+std::string Format(const char* format, auto... args) {
+  char buffer[512];
+  std::snprintf(buffer, sizeof buffer, format, args...);
+  return buffer;
+}
+
+}  // namespace
+
+IndirectSolution ShootFromThrustHistory(const ShootingProblem& problem,
+                                        const cr3bp::Trajectory& guide,
+                                        int n_rev,
+                                        const PipelineOptions& options,
+                                        PipelineSummary* summary) {
+  *summary = PipelineSummary{};
+  summary->guess = indirect::EstimateCostates(guide, problem.engine, problem.mu, options.estimate);
+  const indirect::CostateGuess& guess = summary->guess;
+  if (guess.status != indirect::EstimateStatus::kSuccess) {
+    summary->record.status = ShootingStatus::kInvalidGuess;
+    summary->record.message = "costate estimate failed (" +
+                              std::string(indirect::ToString(guess.status)) +
+                              "): " + guess.message;
+    Report(options, summary->record.message);
+    return {};
+  }
+  Report(options,
+         Format("costate estimate: tf %.6f TU, extremal thrust vs the guide %.3f deg RMS, %.3f "
+                "deg max, within %.3f deg over %.0f %% of the arc",
+                guess.tf,
+                guess.extremal_fit.rms_deg,
+                guess.extremal_fit.max_deg,
+                guess.extremal_fit.most_deg,
+                100.0 * indirect::kMostOfArc));
+
+  const ShootingSolver solver(problem, options.solver);
+  IndirectSolution solution = solver.Solve(guess.lambda0, guess.tf, &summary->direct);
+  Report(options, "direct solve: " + summary->direct.BriefReport());
+  SolveRecord& record = summary->record;
+  record.method = "direct";
+  record.status = summary->direct.status;
+  record.message = summary->direct.message;
+  record.iterations = summary->direct.iterations;
+  record.wall_s = summary->direct.wall_s;
+
+  const bool can_continue = summary->direct.status != ShootingStatus::kInvalidGuess &&
+                            summary->direct.status != ShootingStatus::kInvalidOptions;
+  if (!solution.converged && can_continue && options.continuation) {
+    Report(options,
+           Format("continuation on the target state from the guess's end point (N_rev %d)", n_rev));
+    summary->continuation.emplace();
+    IndirectSolution continued = SolveByTargetContinuation(problem,
+                                                           options.solver,
+                                                           options.continuation_options,
+                                                           guess.lambda0,
+                                                           guess.tf,
+                                                           n_rev,
+                                                           &*summary->continuation);
+    const ContinuationSummary& c = *summary->continuation;
+    Report(options, "continuation: " + c.BriefReport());
+    record.iterations += c.iterations;
+    record.wall_s += c.wall_s;
+    if (c.reached_target) {
+      solution = std::move(continued);
+      record.method = "target continuation";
+      record.status = c.last.status;
+      record.message = c.last.message;
+    }
+  }
+  summary->has_solution = can_continue && record.status != ShootingStatus::kBadMultiplier;
+  return solution;
+}
+
+}  // namespace lt3b::shooting

@@ -1,0 +1,49 @@
+#ifndef LT3B_SHOOTING_SHOOT_PIPELINE_H_
+#define LT3B_SHOOTING_SHOOT_PIPELINE_H_
+
+// From a thrust history to a checked extremal: the costate estimate (indirect/), the direct
+// solve, and the target continuation when the direct solve fails. `lt3b shoot`, `scan` and
+// `verify` all run this one sequence.
+
+#include <functional>
+#include <optional>
+#include <string>
+
+#include "cr3bp/trajectory.h"
+#include "indirect/costate_estimate.h"
+#include "shooting/shooting_solver.h"
+#include "shooting/solution_io.h"
+#include "shooting/target_continuation.h"
+
+namespace lt3b::shooting {
+
+struct PipelineOptions {
+  indirect::EstimateOptions estimate;
+  ShootingSolver::Options solver;
+  bool continuation = true;
+  ContinuationOptions continuation_options;
+  // Called with one line of text as each stage ends: the progress of a long run.
+  std::function<void(const std::string&)> progress;
+};
+
+struct PipelineSummary {
+  indirect::CostateGuess guess;
+  ShootingSolver::Summary direct;
+  std::optional<ContinuationSummary> continuation;  // set when it was tried
+  SolveRecord record;  // the method that produced the returned solution, totals over all solves
+  // The estimate succeeded and some solve produced an extremal to report (converged or not).
+  bool has_solution = false;
+};
+
+// The extremal from guide.front() to problem.target that follows guide's thrust history; guide
+// must be dense and accurate (the accepted steps of an RKF78 propagation) with n_rev
+// revolutions. Failure is a status in summary.
+IndirectSolution ShootFromThrustHistory(const ShootingProblem& problem,
+                                        const cr3bp::Trajectory& guide,
+                                        int n_rev,
+                                        const PipelineOptions& options,
+                                        PipelineSummary* summary);
+
+}  // namespace lt3b::shooting
+
+#endif  // LT3B_SHOOTING_SHOOT_PIPELINE_H_

@@ -1,0 +1,46 @@
+#ifndef LT3B_SHOOTING_SOLUTION_IO_H_
+#define LT3B_SHOOTING_SOLUTION_IO_H_
+
+// The indirect solution file (shooting/README.md, "The solution file") and the extremal's CSV.
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "cr3bp/case.h"
+#include "cr3bp/trajectory.h"
+#include "shooting/shooting_solver.h"
+
+namespace lt3b::shooting {
+
+// How a solution was reached, for the file: "direct" or "target continuation", the Ceres
+// iterations and wall time over every solve tried, and the file the guess came from.
+struct SolveRecord {
+  std::string method = "direct";
+  ShootingStatus status = ShootingStatus::kNotConverged;
+  std::string message;
+  int iterations = 0;
+  double wall_s = 0.0;
+  std::string source;
+};
+
+nlohmann::json ToJson(const IndirectSolution& solution, const SolveRecord& record,
+                      const cr3bp::Case& c);
+
+// What an indirect file says, read back strictly; InputError names the file and the field of
+// anything missing, malformed or belonging to another case.
+struct IndirectSolutionFile {
+  indirect::Costate lambda0 = indirect::Costate::Zero();  // cost multiplier 1
+  double tf = 0.0;
+  int n_rev = 0;
+  bool converged = false;
+};
+IndirectSolutionFile IndirectSolutionFromJson(const nlohmann::json& j, const cr3bp::Case& c,
+                                              const std::string& source);
+
+// t, synodic state, m and the unit thrust vector (synodic), one row per sample.
+std::string TrajectoryCsv(const cr3bp::Trajectory& trajectory);
+
+}  // namespace lt3b::shooting
+
+#endif  // LT3B_SHOOTING_SOLUTION_IO_H_

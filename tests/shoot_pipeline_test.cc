@@ -1,0 +1,141 @@
+// The shoot pipeline (estimate, solve, continuation) and the indirect solution file.
+
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include "cr3bp/case.h"
+#include "cr3bp/input_error.h"
+#include "cr3bp/json_io.h"
+#include "shooting/shoot_pipeline.h"
+#include "shooting/solution_io.h"
+#include "tests/random_extremal.h"
+#include "tests/test_util.h"
+
+namespace lt3b::shooting {
+namespace {
+
+using indirect::MinTimePropagator;
+using indirect::MinTimeSystem;
+using lt3b::testing::NearRelative;
+
+// A synthetic extremal (random costate direction, fixed seed, H(0) = 0, lm(tf) = 0) whose end
+// point is the problem's target, with its sampled path: the pipeline sees only the path.
+struct Extremal {
+  cr3bp::Case c = cr3bp::BuiltinCase("10N");
+  ShootingProblem problem;
+  indirect::Costate lambda = indirect::Costate::Zero();
+  double tf = 1.0;
+  cr3bp::Trajectory samples;
+};
+
+Extremal MakeExtremal() {
+  Extremal e;
+  const MinTimeSystem system(e.c.engine(), e.c.mu);
+  const MinTimePropagator propagator(system, ShootingSolver::Options::WithTolerance(1e-13));
+  const auto start = lt3b::testing::DrawExtremalStart(
+      /*seed=*/2024, e.tf, /*want_positive=*/true, e.c.initial, system, propagator);
+  const indirect::Propagation run = propagator.Propagate(start.y0, 0.0, e.tf, &e.samples);
+  e.problem = ShootingProblem::FromCase(e.c);
+  e.problem.target = run.final_state.head<6>();
+  e.c.target = e.problem.target;
+  e.lambda = start.y0.tail<7>();
+  return e;
+}
+
+TEST(ShootPipelineTest, RecoversTheExtremalFromItsThrustHistory) {
+  const Extremal e = MakeExtremal();
+  std::vector<std::string> lines;
+  PipelineOptions options;
+  options.progress = [&](const std::string& line) { lines.push_back(line); };
+  PipelineSummary summary;
+  const IndirectSolution s = ShootFromThrustHistory(e.problem, e.samples, 0, options, &summary);
+  ASSERT_TRUE(summary.has_solution) << summary.record.message;
+  EXPECT_TRUE(s.converged);
+  EXPECT_EQ(summary.record.method, "direct");
+  EXPECT_FALSE(summary.continuation.has_value());
+  // The estimate recovers lambda to 1e-6 relative (costate_estimate_test) and the solve from
+  // there to the solver's 1e-10 residual: 1e-6 is the estimate's bound, not the solve's.
+  EXPECT_TRUE(NearRelative(s.tf, e.tf, 1e-6));
+  for (int i = 0; i < 7; ++i) {
+    EXPECT_TRUE(NearRelative(s.lambda0[i], e.lambda[i], 1e-6, e.lambda.norm())) << i;
+  }
+  ASSERT_EQ(lines.size(), 2u);  // the estimate and the direct solve
+  EXPECT_EQ(lines[0].rfind("costate estimate:", 0), 0u) << lines[0];
+  EXPECT_EQ(lines[1].rfind("direct solve: converged", 0), 0u) << lines[1];
+}
+
+TEST(ShootPipelineTest, AnUnusableThrustHistoryIsAStatus) {
+  const Extremal e = MakeExtremal();
+  cr3bp::Trajectory two;
+  two.samples.assign(e.samples.samples.begin(), e.samples.samples.begin() + 2);
+  PipelineSummary summary;
+  const IndirectSolution s = ShootFromThrustHistory(e.problem, two, 0, {}, &summary);
+  EXPECT_FALSE(summary.has_solution);
+  EXPECT_FALSE(s.converged);
+  EXPECT_EQ(summary.record.status, ShootingStatus::kInvalidGuess);
+  EXPECT_EQ(summary.record.message,
+            "costate estimate failed (invalid trajectory): the trajectory has 2 samples, at "
+            "least 3 needed");
+}
+
+TEST(IndirectSolutionIoTest, TheFileRoundTripsAndSaysWhatItMeans) {
+  const Extremal e = MakeExtremal();
+  IndirectSolution s;
+  s.lambda0 = e.lambda;
+  s.tf = e.tf;
+  s.m_p = e.problem.engine.MassFlow() * e.tf;
+  s.converged = true;
+  s.reintegration.n_rev = 3;
+  SolveRecord record;
+  record.source = "approx.json";
+  const json_io::Json j = ToJson(s, record, e.c);
+  EXPECT_EQ(j.at("kind"), "indirect");
+  EXPECT_EQ(j.at("lambda0").size(), 7u);
+  EXPECT_EQ(j.at("residual").size(), 8u);
+  for (const char* key : {"pos_err", "vel_err", "lm_tf", "H0", "H_drift"}) {
+    EXPECT_TRUE(j.at("reintegration").contains(key)) << key;
+  }
+  // Through text, as a file is read: every double survives the 17-digit dump.
+  const IndirectSolutionFile back =
+      IndirectSolutionFromJson(json_io::Parse(json_io::Dump(j), "f.json"), e.c, "f.json");
+  EXPECT_EQ(back.lambda0, s.lambda0);
+  EXPECT_EQ(back.tf, s.tf);
+  EXPECT_EQ(back.n_rev, 3);
+  EXPECT_TRUE(back.converged);
+}
+
+TEST(IndirectSolutionIoTest, MalformedFilesNameTheField) {
+  const Extremal e = MakeExtremal();
+  IndirectSolution s;
+  s.lambda0 = e.lambda;
+  s.tf = e.tf;
+  const json_io::Json good = ToJson(s, SolveRecord{}, e.c);
+  const auto message = [&](const json_io::Json& j) {
+    try {
+      IndirectSolutionFromJson(j, e.c, "f.json");
+    } catch (const InputError& error) {
+      return std::string(error.what());
+    }
+    return std::string("no error");
+  };
+  json_io::Json short_lambda = good;
+  short_lambda["lambda0"].erase(6);
+  EXPECT_NE(message(short_lambda).find("f.json: lambda0"), std::string::npos)
+      << message(short_lambda);
+  json_io::Json no_lv = good;
+  for (int i = 3; i < 6; ++i) no_lv["lambda0"][i] = 0.0;
+  EXPECT_EQ(message(no_lv),
+            "f.json: lambda0 lv = lambda0[3:6] must not be zero: it sets the thrust direction");
+  json_io::Json negative_tf = good;
+  negative_tf["tf"] = -1.0;
+  EXPECT_NE(message(negative_tf).find("f.json: tf"), std::string::npos) << message(negative_tf);
+  EXPECT_EQ(message(good), "no error");
+  // A file of another case is refused by its header.
+  const cr3bp::Case other = cr3bp::BuiltinCase("5N");
+  EXPECT_THROW(IndirectSolutionFromJson(good, other, "f.json"), InputError);
+}
+
+}  // namespace
+}  // namespace lt3b::shooting
