@@ -4,6 +4,7 @@ add_library(lt3b_cr3bp STATIC
   dynamics.cc
   file_io.cc
   json_io.cc
+  lagrange.cc
   propagation_status.cc
   state.cc
   trajectory.cc
