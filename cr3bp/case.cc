@@ -41,6 +41,7 @@ Case BuiltinCase(std::string_view name) {
     c.approx.order_phi = 8;
     c.published_approx = PublishedResult{1.8265, 0.1554, 5, "paper, Table 5"};
     c.published_indirect = PublishedResult{1.8065, 0.1538, 5, "Zhang et al. 2015 (paper's ref. [36])"};
+    c.published_errors = PublishedErrors{1.1016, 1.1097, 0};
     return c;
   }
   if (name == "5N") {

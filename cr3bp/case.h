@@ -46,6 +46,17 @@ struct PublishedResult {
   std::string source;
 };
 
+// The error column a paper printed beside its approximate and indirect results (Table 5):
+// 100 (a - b) / b for m_p and tf and a - b for N_rev, a the approximate and b the indirect value.
+// Kept as printed, to set beside the column recomputed from the printed values: for Table 5 the
+// two differ, and the printed m_p and tf errors differ where always-on thrust makes them equal
+// (METHOD.md §2).
+struct PublishedErrors {
+  double m_p_pct = 0.0;
+  double tf_pct = 0.0;
+  int n_rev = 0;
+};
+
 struct Case {
   std::string name;
   double mu = 0.0;
@@ -56,6 +67,8 @@ struct Case {
   ApproxSettings approx;
   std::optional<PublishedResult> published_approx;
   std::optional<PublishedResult> published_indirect;
+  // Only with both published results, and m_p in both.
+  std::optional<PublishedErrors> published_errors;
 
   Engine engine() const { return MakeEngine(spacecraft, units); }
 };

@@ -372,6 +372,24 @@ std::optional<PublishedResult> ReadPublished(const TableReader& published, std::
       result->String("source")};
 }
 
+// The paper's error column is between its two published results, so it needs both, with m_p.
+std::optional<PublishedErrors> ReadPublishedErrors(const TableReader& published, const Case& c) {
+  const std::optional<TableReader> errors =
+      published.OptionalTable("errors", {"m_p_pct", "tf_pct", "n_rev"});
+  if (!errors) return std::nullopt;
+  if (!c.published_approx || !c.published_indirect) {
+    published.Fail(
+        "errors",
+        "needs [published.approx] and [published.indirect]: it is the error between them");
+  }
+  if (!c.published_approx->m_p || !c.published_indirect->m_p) {
+    errors->Fail("m_p_pct", "needs published.approx.m_p and published.indirect.m_p");
+  }
+  return PublishedErrors{errors->Number("m_p_pct", kAnyNumber),
+                         errors->Number("tf_pct", kAnyNumber),
+                         errors->Integer<int>("n_rev", std::numeric_limits<int>::min())};
+}
+
 toml::table ParseToml(std::string_view text, const std::string& source) {
   try {
     return toml::parse(text, std::string_view(source));
@@ -406,6 +424,14 @@ void WritePublished(std::ostringstream& out,
   if (result->m_p) out << "m_p = " << TomlFloat(*result->m_p) << "\n";
   out << "n_rev = " << result->n_rev << "\n";
   out << "source = " << TomlString(result->source) << "\n";
+}
+
+void WritePublishedErrors(std::ostringstream& out, const std::optional<PublishedErrors>& errors) {
+  if (!errors) return;
+  out << "\n[published.errors]\n";
+  out << "m_p_pct = " << TomlFloat(errors->m_p_pct) << "\n";
+  out << "tf_pct = " << TomlFloat(errors->tf_pct) << "\n";
+  out << "n_rev = " << errors->n_rev << "\n";
 }
 
 }  // namespace
@@ -456,9 +482,10 @@ Case ParseCaseToml(std::string_view text, const std::string& source) {
                                     "seed"}));
 
   if (const std::optional<TableReader> published =
-          root.OptionalTable("published", {"approx", "indirect"})) {
+          root.OptionalTable("published", {"approx", "indirect", "errors"})) {
     c.published_approx = ReadPublished(*published, "approx");
     c.published_indirect = ReadPublished(*published, "indirect");
+    c.published_errors = ReadPublishedErrors(*published, c);
   }
   return c;
 }
@@ -506,6 +533,7 @@ std::string CaseToToml(const Case& c) {
 
   WritePublished(out, "published.approx", c.published_approx);
   WritePublished(out, "published.indirect", c.published_indirect);
+  WritePublishedErrors(out, c.published_errors);
   return out.str();
 }
 

@@ -45,6 +45,11 @@ namespace lt3b::cr3bp {
 //   n_rev = 5                          integer >= 0
 //   source = "paper, Table 5"          non-empty string
 //   [published.indirect]               optional, the same keys as [published.approx]
+//   [published.errors]                 optional PublishedErrors, the paper's printed error column;
+//                                      needs both tables above, each with m_p
+//   m_p_pct = 1.1016                   finite number, percent
+//   tf_pct = 1.1097                    finite number, percent
+//   n_rev = 0                          integer (approximate minus indirect)
 //
 // Every failure is an InputError with one line that names the source, the dotted key, what is
 // allowed and the bad value, e.g. "cases/bad.toml: spacecraft.thrust_n must be a finite number

@@ -27,6 +27,16 @@ void ExpectSamePublished(const std::optional<PublishedResult>& a,
   EXPECT_EQ(a->source, b->source);
 }
 
+void ExpectSamePublishedErrors(const std::optional<PublishedErrors>& a,
+                               const std::optional<PublishedErrors>& b) {
+  SCOPED_TRACE("published_errors");
+  ASSERT_EQ(a.has_value(), b.has_value());
+  if (!a) return;
+  EXPECT_EQ(a->m_p_pct, b->m_p_pct);
+  EXPECT_EQ(a->tf_pct, b->tf_pct);
+  EXPECT_EQ(a->n_rev, b->n_rev);
+}
+
 void ExpectSameCase(const Case& a, const Case& b) {
   EXPECT_EQ(a.name, b.name);
   EXPECT_EQ(a.mu, b.mu);
@@ -53,6 +63,7 @@ void ExpectSameCase(const Case& a, const Case& b) {
   EXPECT_EQ(a.approx.seed, b.approx.seed);
   ExpectSamePublished(a.published_approx, b.published_approx, "published_approx");
   ExpectSamePublished(a.published_indirect, b.published_indirect, "published_indirect");
+  ExpectSamePublishedErrors(a.published_errors, b.published_errors);
 }
 
 std::string CaseFile(std::string_view name) {
@@ -104,6 +115,23 @@ TEST(CaseTomlTest, UnusualCaseSurvivesARoundTrip) {
   c.approx.seed = std::numeric_limits<std::int64_t>::max();
   c.published_approx = std::nullopt;
   c.published_indirect = PublishedResult{2.0, std::nullopt, 0, "ünïcode"};
+  ExpectSameCase(ParseCaseToml(CaseToToml(c), "round trip"), c);
+}
+
+// Table 5's column as printed (METHOD.md §4), not as its rounded values would give it.
+TEST(CaseTomlTest, BuiltinTenNewtonCaseHoldsThePrintedErrors) {
+  const Case c = BuiltinCase("10N");
+  ASSERT_TRUE(c.published_errors.has_value());
+  EXPECT_EQ(c.published_errors->m_p_pct, 1.1016);
+  EXPECT_EQ(c.published_errors->tf_pct, 1.1097);
+  EXPECT_EQ(c.published_errors->n_rev, 0);
+  EXPECT_FALSE(BuiltinCase("5N").published_errors.has_value());
+}
+
+// Signed errors, doubles that need all 17 digits, and an N_rev difference below zero.
+TEST(CaseTomlTest, PublishedErrorsSurviveARoundTrip) {
+  Case c = BuiltinCase("10N");
+  c.published_errors = PublishedErrors{-(0.1 + 0.2), 1e-300, -3};
   ExpectSameCase(ParseCaseToml(CaseToToml(c), "round trip"), c);
 }
 
@@ -264,7 +292,62 @@ TEST(CaseTomlTest, UnknownKeyInInlineTableIsRejected) {
 
 TEST(CaseTomlTest, UnknownPublishedTableIsRejected) {
   ExpectRejected(Edited("[published.approx]", "[published.direct]"),
-                 "bad.toml: unknown key 'published.direct' (known keys: approx, indirect)");
+                 "bad.toml: unknown key 'published.direct' (known keys: approx, indirect, "
+                 "errors)");
+}
+
+// kValid with m_p in [published.approx], a [published.indirect] with m_p, and a
+// [published.errors] table holding `errors`.
+std::string WithPublishedErrors(std::string_view errors) {
+  return std::string(kValid) +
+         "m_p = 0.3\n[published.indirect]\ntf = 3\nm_p = 0.29\nn_rev = 10\nsource = \"x\"\n"
+         "[published.errors]\n" +
+         std::string(errors);
+}
+
+TEST(CaseTomlTest, PublishedErrorsAreRead) {
+  const Case c =
+      ParseCaseToml(WithPublishedErrors("m_p_pct = -1.5\ntf_pct = 2\nn_rev = -1\n"), "ok.toml");
+  ASSERT_TRUE(c.published_errors.has_value());
+  EXPECT_EQ(c.published_errors->m_p_pct, -1.5);
+  EXPECT_EQ(c.published_errors->tf_pct, 2.0);
+  EXPECT_EQ(c.published_errors->n_rev, -1);
+}
+
+TEST(CaseTomlTest, PublishedErrorsWithoutTheIndirectResultAreRejected) {
+  ExpectRejected(std::string(kValid) + "[published.errors]\nm_p_pct = 1\ntf_pct = 1\nn_rev = 0\n",
+                 "bad.toml: published.errors needs [published.approx] and [published.indirect]: "
+                 "it is the error between them");
+}
+
+TEST(CaseTomlTest, PublishedErrorsWithoutMassFractionsAreRejected) {
+  ExpectRejected(std::string(kValid) +
+                     "[published.indirect]\ntf = 3\nn_rev = 10\nsource = \"x\"\n"
+                     "[published.errors]\nm_p_pct = 1\ntf_pct = 1\nn_rev = 0\n",
+                 "bad.toml: published.errors.m_p_pct needs published.approx.m_p and "
+                 "published.indirect.m_p");
+}
+
+TEST(CaseTomlTest, MissingKeyInPublishedErrorsIsRejected) {
+  ExpectRejected(WithPublishedErrors("m_p_pct = 1\nn_rev = 0\n"),
+                 "bad.toml: missing key 'published.errors.tf_pct' (must be a finite number)");
+}
+
+TEST(CaseTomlTest, FractionalNrevDifferenceIsRejected) {
+  ExpectRejected(WithPublishedErrors("m_p_pct = 1\ntf_pct = 1\nn_rev = 0.5\n"),
+                 "bad.toml: published.errors.n_rev must be an integer in [-2147483648, "
+                 "2147483647], got 0.5");
+}
+
+TEST(CaseTomlTest, UnknownKeyInPublishedErrorsIsRejected) {
+  ExpectRejected(WithPublishedErrors("m_p_pct = 1\ntf_pct = 1\nn_rev = 0\ntf = 1\n"),
+                 "bad.toml: unknown key 'published.errors.tf' (known keys: m_p_pct, tf_pct, "
+                 "n_rev)");
+}
+
+TEST(CaseTomlTest, NanPublishedErrorIsRejected) {
+  ExpectRejected(WithPublishedErrors("m_p_pct = nan\ntf_pct = 1\nn_rev = 0\n"),
+                 "bad.toml: published.errors.m_p_pct must be a finite number, got nan");
 }
 
 TEST(CaseTomlTest, WrongVectorLengthIsRejected) {
