@@ -33,10 +33,12 @@ add_subdirectory(cr3bp)
 add_subdirectory(approx)
 add_subdirectory(indirect)
 add_subdirectory(shooting)
+add_subdirectory(validation)
 
 # Everything the executable, the tests and the benchmarks link against.
 add_library(lt3b_all INTERFACE)
-target_link_libraries(lt3b_all INTERFACE lt3b_cr3bp lt3b_approx lt3b_indirect lt3b_shooting)
+target_link_libraries(lt3b_all INTERFACE lt3b_cr3bp lt3b_approx lt3b_indirect lt3b_shooting
+                                          lt3b_validation)
 
 add_subdirectory(app)
 

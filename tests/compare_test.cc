@@ -1,0 +1,268 @@
+#include "validation/compare.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <optional>
+#include <string>
+
+#include "cr3bp/case.h"
+
+namespace lt3b::validation {
+namespace {
+
+using ::testing::AllOf;
+using ::testing::Contains;
+using ::testing::HasSubstr;
+using ::testing::IsEmpty;
+
+// The check figures of METHOD.md §2 are printed to 3 decimals: half a unit of the last one.
+constexpr double kThreeDecimals = 5e-4;
+// Arithmetic on a handful of doubles: a few ulps of numbers of order 1 to 100.
+constexpr double kRoundoff = 1e-12;
+
+// Table 5's indirect figures (METHOD.md §4), converged, with clean residuals.
+IndirectFigures PublishedLikeIndirect() {
+  IndirectFigures f;
+  f.tf = 1.8065;
+  f.m_p = 0.1538;
+  f.n_rev = 5;
+  f.converged = true;
+  f.status = "converged";
+  f.message = "the re-integration meets the target";
+  f.min_altitude = {400.0, 50000.0};
+  return f;
+}
+
+// Table 5's approximate figures.
+ApproxFigures PublishedLikeApprox() {
+  ApproxFigures f;
+  f.tf = 1.8265;
+  f.m_p = 0.1554;
+  f.n_rev = 5;
+  f.min_altitude = {300.0, 60000.0};
+  return f;
+}
+
+TEST(CompareTest, PercentErrorOfThePapersPrintedValues) {
+  // METHOD.md §2: from Table 5's rounded values the errors are 1.107 % (tf) and 1.040 % (m_p).
+  EXPECT_NEAR(PercentError(1.8265, 1.8065), 1.107, kThreeDecimals);
+  EXPECT_NEAR(PercentError(0.1554, 0.1538), 1.040, kThreeDecimals);
+}
+
+TEST(CompareTest, PercentErrorIsSignedAgainstTheReference) {
+  EXPECT_DOUBLE_EQ(PercentError(3.0, 2.0), 50.0);
+  EXPECT_DOUBLE_EQ(PercentError(1.0, 2.0), -50.0);
+  EXPECT_DOUBLE_EQ(PercentError(2.0, 2.0), 0.0);
+}
+
+TEST(CompareTest, PublishedColumnIsRecomputedBesideThePrintedOne) {
+  const Report r = Compare(cr3bp::BuiltinCase("10N"), std::nullopt, std::nullopt);
+  ASSERT_TRUE(r.errors.published_approx_vs_published_indirect.has_value());
+  const Difference& d = *r.errors.published_approx_vs_published_indirect;
+  ASSERT_TRUE(d.m_p_pct.has_value());
+  EXPECT_NEAR(*d.m_p_pct, 1.040, kThreeDecimals);
+  EXPECT_NEAR(d.tf_pct, 1.107, kThreeDecimals);
+  EXPECT_EQ(d.n_rev, 0);
+  EXPECT_TRUE(d.same_family);
+  ASSERT_TRUE(r.errors.printed.has_value());
+  EXPECT_EQ(r.errors.printed->m_p_pct, 1.1016);
+  EXPECT_EQ(r.errors.printed->tf_pct, 1.1097);
+  EXPECT_EQ(r.errors.printed->n_rev, 0);
+  EXPECT_FALSE(r.errors.approx_vs_indirect.has_value());
+  EXPECT_FALSE(r.errors.approx_vs_published_approx.has_value());
+  EXPECT_FALSE(r.errors.indirect_vs_published_indirect.has_value());
+}
+
+TEST(CompareTest, DaysFollowTheCasesTimeUnit) {
+  const Report r = Compare(cr3bp::BuiltinCase("10N"), std::nullopt, std::nullopt);
+  // By hand: 1.8065 TU x 375676.967 s/TU / 86400 s/day = 7.854866 days.
+  EXPECT_NEAR(r.Days(1.8065), 7.854866, 1e-6);
+  EXPECT_EQ(r.tu_s, 375676.967);
+}
+
+TEST(CompareTest, ApproxAgainstIndirectOfOneFamily) {
+  ApproxFigures a = PublishedLikeApprox();
+  const Report r = Compare(cr3bp::BuiltinCase("10N"), a, PublishedLikeIndirect());
+  ASSERT_TRUE(r.errors.approx_vs_indirect.has_value());
+  const Difference& d = *r.errors.approx_vs_indirect;
+  ASSERT_TRUE(d.m_p_pct.has_value());
+  EXPECT_NEAR(*d.m_p_pct, 100.0 * 0.0016 / 0.1538, kRoundoff);
+  EXPECT_NEAR(d.tf_pct, 100.0 * 0.02 / 1.8065, kRoundoff);
+  EXPECT_EQ(d.n_rev, 0);
+  EXPECT_TRUE(d.same_family);
+  // Our indirect is the published one: the same family, no error against it.
+  ASSERT_TRUE(r.errors.indirect_vs_published_indirect.has_value());
+  EXPECT_TRUE(r.errors.indirect_vs_published_indirect->same_family);
+  EXPECT_NEAR(r.errors.indirect_vs_published_indirect->tf_pct, 0.0, kRoundoff);
+  ASSERT_TRUE(r.errors.approx_vs_published_approx.has_value());
+  EXPECT_NEAR(r.errors.approx_vs_published_approx->tf_pct, 0.0, kRoundoff);
+  EXPECT_THAT(r.notes, IsEmpty());
+}
+
+TEST(CompareTest, NrevDifferenceIsApproxMinusIndirectAndNoted) {
+  ApproxFigures a = PublishedLikeApprox();
+  a.n_rev = 6;
+  const Report r = Compare(cr3bp::BuiltinCase("10N"), a, PublishedLikeIndirect());
+  ASSERT_TRUE(r.errors.approx_vs_indirect.has_value());
+  EXPECT_EQ(r.errors.approx_vs_indirect->n_rev, 1);
+  EXPECT_FALSE(r.errors.approx_vs_indirect->same_family);
+  EXPECT_EQ(r.errors.approx_vs_published_approx->n_rev, 1);
+  EXPECT_FALSE(r.errors.approx_vs_published_approx->same_family);
+  EXPECT_THAT(r.notes,
+              Contains(AllOf(HasSubstr("the shooting moved to another revolution family"),
+                             HasSubstr("N_rev = 6, tf = 1.826500 TU"),
+                             HasSubstr("N_rev = 5, tf = 1.806500 TU"))));
+}
+
+TEST(CompareTest, FamilyRuleNeedsEqualNrevAndTfWithinTolerance) {
+  const double tf = 1.8065;
+  EXPECT_TRUE(SameIndirectFamily(5, tf * (1.0 + 0.9 * kSameFamilyTfTolerance), 5, tf));
+  EXPECT_TRUE(SameIndirectFamily(5, tf * (1.0 - 0.9 * kSameFamilyTfTolerance), 5, tf));
+  EXPECT_FALSE(SameIndirectFamily(5, tf * (1.0 + 1.1 * kSameFamilyTfTolerance), 5, tf));
+  EXPECT_FALSE(SameIndirectFamily(5, tf * (1.0 - 1.1 * kSameFamilyTfTolerance), 5, tf));
+  EXPECT_FALSE(SameIndirectFamily(6, tf, 5, tf));
+}
+
+// shooting/README.md: from seed 1 the shooting finds the N_rev 6 extremal at 1.72469222 TU.
+TEST(CompareTest, IndirectOfAnotherNrevIsADifferentFamily) {
+  IndirectFigures i = PublishedLikeIndirect();
+  i.tf = 1.72469222;
+  i.n_rev = 6;
+  const Report r = Compare(cr3bp::BuiltinCase("10N"), std::nullopt, i);
+  ASSERT_TRUE(r.errors.indirect_vs_published_indirect.has_value());
+  const Difference& d = *r.errors.indirect_vs_published_indirect;
+  EXPECT_FALSE(d.same_family);
+  EXPECT_EQ(d.n_rev, 1);
+  EXPECT_NEAR(d.tf_pct, 100.0 * (1.72469222 - 1.8065) / 1.8065, kRoundoff);
+  EXPECT_THAT(r.notes,
+              Contains("our indirect extremal (N_rev = 6, tf = 1.724692 TU) and the published "
+                       "indirect one (Zhang et al. 2015 (paper's ref. [36]); N_rev = 5, tf = "
+                       "1.806500 TU) belong to different revolution families: the figures between "
+                       "them measure the distance between two families, not an error"));
+}
+
+// The same count of revolutions but 9 % faster (shooting/README.md, seed 3): the paper may count
+// revolutions differently, so equal N_rev alone does not make one family.
+TEST(CompareTest, IndirectOfEqualNrevButOtherTfIsADifferentFamily) {
+  IndirectFigures i = PublishedLikeIndirect();
+  i.tf = 1.63737321;
+  const Report r = Compare(cr3bp::BuiltinCase("10N"), std::nullopt, i);
+  ASSERT_TRUE(r.errors.indirect_vs_published_indirect.has_value());
+  EXPECT_FALSE(r.errors.indirect_vs_published_indirect->same_family);
+  EXPECT_EQ(r.errors.indirect_vs_published_indirect->n_rev, 0);
+  EXPECT_THAT(r.notes,
+              Contains(AllOf(HasSubstr("the same N_rev count, but tf differs by -9.362 %"),
+                             HasSubstr("more than the 0.1 % of one extremal"))));
+}
+
+TEST(CompareTest, UnconvergedIndirectClaimsNoError) {
+  IndirectFigures i = PublishedLikeIndirect();
+  i.converged = false;
+  i.status = "not converged";
+  i.message = "Ceres stopped after 50 iterations";
+  const Report r = Compare(cr3bp::BuiltinCase("10N"), PublishedLikeApprox(), i);
+  EXPECT_FALSE(r.errors.approx_vs_indirect.has_value());
+  EXPECT_FALSE(r.errors.indirect_vs_published_indirect.has_value());
+  ASSERT_TRUE(r.indirect.has_value());  // still shown, as what the solve reached
+  EXPECT_TRUE(r.errors.approx_vs_published_approx.has_value());
+  EXPECT_THAT(r.notes,
+              Contains(AllOf(HasSubstr("our indirect solve did not converge"),
+                             HasSubstr("not converged: Ceres stopped after 50 iterations"),
+                             HasSubstr("no approximate-vs-indirect error is claimed"))));
+}
+
+// 5N has a published approximate solution without m_p and no indirect one (METHOD.md §4).
+TEST(CompareTest, MissingPublishedFiguresLeaveTheirBlocksOut) {
+  ApproxFigures a;
+  a.tf = 3.0;
+  a.m_p = 0.25;
+  a.n_rev = 10;
+  a.min_altitude = {300.0, 60000.0};
+  const Report r = Compare(cr3bp::BuiltinCase("5N"), a, std::nullopt);
+  EXPECT_FALSE(r.published_indirect.has_value());
+  EXPECT_FALSE(r.errors.published_approx_vs_published_indirect.has_value());
+  EXPECT_FALSE(r.errors.printed.has_value());
+  ASSERT_TRUE(r.errors.approx_vs_published_approx.has_value());
+  EXPECT_FALSE(r.errors.approx_vs_published_approx->m_p_pct.has_value());
+  EXPECT_NEAR(
+      r.errors.approx_vs_published_approx->tf_pct, 100.0 * (3.0 - 3.02396) / 3.02396, kRoundoff);
+
+  cr3bp::Case bare = cr3bp::BuiltinCase("5N");
+  bare.published_approx = std::nullopt;
+  const Report none = Compare(bare, a, std::nullopt);
+  EXPECT_FALSE(none.errors.approx_vs_published_approx.has_value());
+  EXPECT_FALSE(none.published_approx.has_value());
+  EXPECT_THAT(none.notes, IsEmpty());
+}
+
+TEST(CompareTest, AltitudesAreCheckedAgainstTheLimitAndTheSurfaces) {
+  EXPECT_EQ(CheckAltitudes({250.0, 1000.0}, 200.0), AltitudeStatus::kHeld);
+  EXPECT_EQ(CheckAltitudes({150.0, 1000.0}, 200.0), AltitudeStatus::kBelowRequired);
+  EXPECT_EQ(CheckAltitudes({150.0, 1000.0}, std::nullopt), AltitudeStatus::kHeld);
+  EXPECT_EQ(CheckAltitudes({-30.1, 1000.0}, std::nullopt), AltitudeStatus::kBelowSurface);
+  EXPECT_EQ(CheckAltitudes({250.0, -1.0}, 200.0), AltitudeStatus::kBelowSurface);
+}
+
+TEST(CompareTest, AltitudesBelowTheLimitOrTheSurfaceAreNoted) {
+  ApproxFigures a = PublishedLikeApprox();
+  a.min_altitude.earth_km = 150.0;
+  IndirectFigures i = PublishedLikeIndirect();
+  i.min_altitude.earth_km = -721.6;
+  const Report r = Compare(cr3bp::BuiltinCase("10N"), a, i);
+  EXPECT_EQ(r.required_min_altitude_km, 200.0);
+  EXPECT_THAT(r.notes,
+              Contains("approximate (ours): minimum altitude over the Earth 150.0 km, below the "
+                       "case's 200 km"));
+  EXPECT_THAT(r.notes,
+              Contains("indirect (ours): minimum altitude -721.6 km over the Earth: the path "
+                       "passes through the Earth"));
+}
+
+TEST(CompareTest, FiguresComeFromTheSolutions) {
+  approx::ApproxSolution s;
+  s.tf = 1.75;
+  s.m_p = 0.149;
+  s.n_rev = 5;
+  s.terminal_error = {1e-12, -3e-11, 2e-12, 0.0, 1e-13, -1e-12};
+  s.min_altitude = {210.0, 40000.0};
+  s.polished = true;
+  s.seed = 4;
+  s.wall_s = 12.5;
+  const ApproxFigures a = ApproxFiguresOf(s);
+  EXPECT_EQ(a.tf, 1.75);
+  EXPECT_EQ(a.m_p, 0.149);
+  EXPECT_EQ(a.n_rev, 5);
+  EXPECT_EQ(a.max_terminal_error, 3e-11);  // the largest magnitude, of theta
+  EXPECT_EQ(a.min_altitude.earth_km, 210.0);
+  EXPECT_TRUE(a.polished);
+  EXPECT_EQ(a.seed, 4u);
+  EXPECT_EQ(a.wall_s, 12.5);
+
+  shooting::IndirectSolution x;
+  x.tf = 1.63737321;
+  x.m_p = 0.139389;
+  x.converged = true;
+  x.reintegration.n_rev = 5;
+  x.reintegration.pos_err = 5.9e-12;
+  x.reintegration.vel_err = 1.1e-11;
+  x.reintegration.lm_tf = 1e-13;
+  x.reintegration.h0 = -2e-13;
+  x.reintegration.h_drift = 2.1e-12;
+  x.reintegration.min_altitude = {-30.1, 45000.0};
+  const IndirectFigures i = IndirectFiguresOf(x);
+  EXPECT_EQ(i.tf, 1.63737321);
+  EXPECT_EQ(i.m_p, 0.139389);
+  EXPECT_EQ(i.n_rev, 5);
+  EXPECT_TRUE(i.converged);
+  EXPECT_EQ(i.pos_err, 5.9e-12);
+  EXPECT_EQ(i.vel_err, 1.1e-11);
+  EXPECT_EQ(i.lm_tf, 1e-13);
+  EXPECT_EQ(i.h0, -2e-13);
+  EXPECT_EQ(i.h_drift, 2.1e-12);
+  EXPECT_EQ(i.min_altitude.earth_km, -30.1);
+  EXPECT_EQ(i.min_altitude.moon_km, 45000.0);
+}
+
+}  // namespace
+}  // namespace lt3b::validation

@@ -1,0 +1,8 @@
+add_library(lt3b_validation STATIC
+  compare.cc
+  plot.cc
+  report_io.cc
+)
+target_link_libraries(lt3b_validation
+  PUBLIC lt3b_shooting lt3b_approx nlohmann_json::nlohmann_json
+  PRIVATE lt3b_warnings)

@@ -1,0 +1,224 @@
+#include "validation/compare.h"
+
+#include <cmath>
+#include <cstdio>
+
+namespace lt3b::validation {
+namespace {
+
+std::string Format(const char* format, auto... args) {
+  char buffer[512];
+  std::snprintf(buffer, sizeof buffer, format, args...);
+  return buffer;
+}
+
+// The rows of one column that the errors are computed from.
+struct Row {
+  double tf = 0.0;
+  std::optional<double> m_p;
+  int n_rev = 0;
+};
+
+Row RowOf(const ApproxFigures& f) { return {f.tf, f.m_p, f.n_rev}; }
+Row RowOf(const IndirectFigures& f) { return {f.tf, f.m_p, f.n_rev}; }
+Row RowOf(const cr3bp::PublishedResult& p) { return {p.tf, p.m_p, p.n_rev}; }
+
+Difference Differ(const Row& a, const Row& b, bool same_family) {
+  Difference d;
+  if (a.m_p && b.m_p) d.m_p_pct = PercentError(*a.m_p, *b.m_p);
+  d.tf_pct = PercentError(a.tf, b.tf);
+  d.n_rev = a.n_rev - b.n_rev;
+  d.same_family = same_family;
+  return d;
+}
+
+// "N_rev = 5, tf = 1.806500 TU"
+std::string Describe(const Row& r) { return Format("N_rev = %d, tf = %.6f TU", r.n_rev, r.tf); }
+
+// A side of a comparison in words: "our indirect extremal (N_rev = 6, tf = 1.724692 TU)"; source
+// names where a published figure comes from.
+std::string Side(const std::string& name, const Row& r, const std::string& source = "") {
+  return name + " (" + (source.empty() ? "" : source + "; ") + Describe(r) + ")";
+}
+
+// Notes that a and b are different extremals, or approximate solutions of different N_rev.
+std::string DifferentFamilies(const std::string& a,
+                              const std::string& b,
+                              const Row& ra,
+                              const Row& rb) {
+  std::string why;
+  if (ra.n_rev == rb.n_rev) {
+    why = Format(
+        " (the same N_rev count, but tf differs by %+.3f %%, more than the %g %% of one "
+        "extremal: the two may count revolutions differently)",
+        PercentError(ra.tf, rb.tf),
+        100.0 * kSameFamilyTfTolerance);
+  }
+  return a + " and " + b + " belong to different revolution families" + why +
+         ": the figures between them measure the distance between two families, not an error";
+}
+
+void NoteAltitudes(const std::string& name,
+                   const cr3bp::Altitudes& a,
+                   const std::optional<double>& required_km,
+                   std::vector<std::string>* notes) {
+  switch (CheckAltitudes(a, required_km)) {
+    case AltitudeStatus::kHeld:
+      return;
+    case AltitudeStatus::kBelowRequired:
+      notes->push_back(
+          Format("%s: minimum altitude over the Earth %.1f km, below the case's "
+                 "%g km",
+                 name.c_str(),
+                 a.earth_km,
+                 *required_km));
+      return;
+    case AltitudeStatus::kBelowSurface: {
+      const bool earth = a.earth_km < 0.0;
+      notes->push_back(
+          Format("%s: minimum altitude %.1f km over the %s: the path passes "
+                 "through the %s",
+                 name.c_str(),
+                 earth ? a.earth_km : a.moon_km,
+                 earth ? "Earth" : "Moon",
+                 earth ? "Earth" : "Moon"));
+      return;
+    }
+  }
+}
+
+}  // namespace
+
+ApproxFigures ApproxFiguresOf(const approx::ApproxSolution& solution) {
+  return ApproxFigures{solution.tf,
+                       solution.m_p,
+                       solution.n_rev,
+                       solution.MaxTerminalError(),
+                       solution.min_altitude,
+                       solution.polished,
+                       solution.seed,
+                       solution.wall_s};
+}
+
+IndirectFigures IndirectFiguresOf(const shooting::IndirectSolution& solution) {
+  const shooting::Reintegration& r = solution.reintegration;
+  IndirectFigures f;
+  f.tf = solution.tf;
+  f.m_p = solution.m_p;
+  f.n_rev = r.n_rev;
+  f.converged = solution.converged;
+  f.pos_err = r.pos_err;
+  f.vel_err = r.vel_err;
+  f.lm_tf = r.lm_tf;
+  f.h0 = r.h0;
+  f.h_drift = r.h_drift;
+  f.min_altitude = r.min_altitude;
+  return f;
+}
+
+double PercentError(double a, double b) { return 100.0 * (a - b) / b; }
+
+bool SameIndirectFamily(int n_rev_a, double tf_a, int n_rev_b, double tf_b) {
+  return n_rev_a == n_rev_b && std::abs(tf_a - tf_b) <= kSameFamilyTfTolerance * std::abs(tf_b);
+}
+
+std::string_view ToString(AltitudeStatus status) {
+  switch (status) {
+    case AltitudeStatus::kHeld:
+      return "held";
+    case AltitudeStatus::kBelowRequired:
+      return "below the required altitude";
+    case AltitudeStatus::kBelowSurface:
+      return "below the surface";
+  }
+  return "unknown";
+}
+
+AltitudeStatus CheckAltitudes(const cr3bp::Altitudes& altitudes,
+                              const std::optional<double>& required_km) {
+  if (altitudes.earth_km < 0.0 || altitudes.moon_km < 0.0) return AltitudeStatus::kBelowSurface;
+  if (required_km && altitudes.earth_km < *required_km) return AltitudeStatus::kBelowRequired;
+  return AltitudeStatus::kHeld;
+}
+
+Report Compare(const cr3bp::Case& c,
+               const std::optional<ApproxFigures>& approx,
+               const std::optional<IndirectFigures>& indirect) {
+  Report report;
+  report.case_name = c.name;
+  report.tu_s = c.units.tu_s;
+  report.required_min_altitude_km = c.approx.min_altitude_km;
+  report.approx = approx;
+  report.indirect = indirect;
+  report.published_approx = c.published_approx;
+  report.published_indirect = c.published_indirect;
+  Errors& errors = report.errors;
+  std::vector<std::string>& notes = report.notes;
+
+  const bool indirect_usable = indirect && indirect->converged;
+  if (indirect && !indirect->converged) {
+    notes.push_back("our indirect solve did not converge (" + indirect->status + ": " +
+                    indirect->message +
+                    "): no approximate-vs-indirect error is claimed, and it is not compared with "
+                    "the published indirect solution");
+  }
+
+  if (approx && indirect_usable) {
+    const Row a = RowOf(*approx);
+    const Row b = RowOf(*indirect);
+    errors.approx_vs_indirect = Differ(a, b, a.n_rev == b.n_rev);
+    if (a.n_rev != b.n_rev) {
+      notes.push_back(
+          "the shooting moved to another revolution family: " +
+          DifferentFamilies(
+              Side("the approximate solution", a), Side("our indirect extremal", b), a, b));
+    }
+  }
+  if (approx && c.published_approx) {
+    const Row a = RowOf(*approx);
+    const Row b = RowOf(*c.published_approx);
+    errors.approx_vs_published_approx = Differ(a, b, a.n_rev == b.n_rev);
+    if (a.n_rev != b.n_rev) {
+      notes.push_back(
+          DifferentFamilies(Side("our approximate solution", a),
+                            Side("the published approximate one", b, c.published_approx->source),
+                            a,
+                            b));
+    }
+  }
+  if (indirect_usable && c.published_indirect) {
+    const Row a = RowOf(*indirect);
+    const Row b = RowOf(*c.published_indirect);
+    const bool same = SameIndirectFamily(a.n_rev, a.tf, b.n_rev, b.tf);
+    errors.indirect_vs_published_indirect = Differ(a, b, same);
+    if (!same) {
+      notes.push_back(
+          DifferentFamilies(Side("our indirect extremal", a),
+                            Side("the published indirect one", b, c.published_indirect->source),
+                            a,
+                            b));
+    }
+  }
+  if (c.published_approx && c.published_indirect) {
+    const Row a = RowOf(*c.published_approx);
+    const Row b = RowOf(*c.published_indirect);
+    errors.published_approx_vs_published_indirect = Differ(a, b, a.n_rev == b.n_rev);
+    if (a.n_rev != b.n_rev) {
+      notes.push_back(DifferentFamilies(Side("the published approximate solution", a),
+                                        Side("the published indirect one", b),
+                                        a,
+                                        b));
+    }
+  }
+  errors.printed = c.published_errors;
+
+  if (approx) {
+    NoteAltitudes("approximate (ours)", approx->min_altitude, c.approx.min_altitude_km, &notes);
+  }
+  if (indirect) {
+    NoteAltitudes("indirect (ours)", indirect->min_altitude, c.approx.min_altitude_km, &notes);
+  }
+  return report;
+}
+
+}  // namespace lt3b::validation

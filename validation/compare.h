@@ -1,0 +1,124 @@
+#ifndef LT3B_VALIDATION_COMPARE_H_
+#define LT3B_VALIDATION_COMPARE_H_
+
+// The paper's Table 5, recomputed: our approximate and indirect solutions beside the published
+// ones, with the errors between them (validation/README.md defines every figure).
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "approx/approx_solver.h"
+#include "cr3bp/case.h"
+#include "cr3bp/trajectory.h"
+#include "shooting/shooting_solver.h"
+
+namespace lt3b::validation {
+
+// What the report says of our approximate solution.
+struct ApproxFigures {
+  double tf = 0.0;  // TU
+  double m_p = 0.0;
+  int n_rev = 0;
+  double max_terminal_error = 0.0;  // largest |final - target| of the six ECRF quantities
+  cr3bp::Altitudes min_altitude;
+  bool polished = false;
+  std::uint64_t seed = 0;
+  double wall_s = 0.0;
+};
+ApproxFigures ApproxFiguresOf(const approx::ApproxSolution& solution);
+
+// What the report says of our indirect solution. status is shooting::ToString of the solve's
+// ShootingStatus; message says why it stopped.
+struct IndirectFigures {
+  double tf = 0.0;  // TU
+  double m_p = 0.0;
+  int n_rev = 0;
+  bool converged = false;
+  std::string status;
+  std::string message;
+  // The re-integration residuals (shooting::Reintegration), cost multiplier 1.
+  double pos_err = 0.0;  // LU
+  double vel_err = 0.0;  // VU
+  double lm_tf = 0.0;
+  double h0 = 0.0;
+  double h_drift = 0.0;
+  cr3bp::Altitudes min_altitude;
+  int iterations = 0;
+  double wall_s = 0.0;
+};
+// Everything the solution holds. status, message, iterations and wall_s belong to the solve that
+// produced it (a direct solve or a continuation), so the caller sets them from its record.
+IndirectFigures IndirectFiguresOf(const shooting::IndirectSolution& solution);
+
+// 100 (a - b) / b: the signed relative error of a against the reference b, in percent.
+double PercentError(double a, double b);
+
+// Two indirect extremals are one solution only when they turn the same number of times and
+// their tf agree to this relative tolerance: the 10 N extremals of N_rev 4, 5 and 6 differ by 5 %
+// and more in tf (shooting/README.md), two converged solves of one extremal by ~1e-8.
+inline constexpr double kSameFamilyTfTolerance = 1e-3;
+bool SameIndirectFamily(int n_rev_a, double tf_a, int n_rev_b, double tf_b);
+
+// a against the reference b, as Table 5 prints its error column.
+struct Difference {
+  std::optional<double> m_p_pct;  // PercentError of m_p; absent when either m_p is
+  double tf_pct = 0.0;            // PercentError of tf
+  int n_rev = 0;                  // a - b
+  // False when a and b are different extremals: the figures then measure the distance between
+  // two families, not the error of one solution, and the report says so in words.
+  bool same_family = true;
+};
+
+// The error blocks of the report, each absent when a side is missing (or, for ours, when our
+// indirect solve did not converge: an unconverged point is no extremal to measure against).
+struct Errors {
+  std::optional<Difference> approx_vs_indirect;
+  std::optional<Difference> approx_vs_published_approx;
+  std::optional<Difference> indirect_vs_published_indirect;
+  // The paper's column recomputed from its printed values, beside the column as printed.
+  std::optional<Difference> published_approx_vs_published_indirect;
+  std::optional<cr3bp::PublishedErrors> printed;
+};
+
+// Where a solution's minimum altitudes stand against the case's limit (over the Earth) and the
+// surfaces of both primaries.
+enum class AltitudeStatus {
+  kHeld,           // above the required altitude, or no requirement, and outside both primaries
+  kBelowRequired,  // outside the Earth but below the case's min_altitude_km
+  kBelowSurface,   // inside the Earth or the Moon: the path goes through a primary
+};
+std::string_view ToString(AltitudeStatus status);
+AltitudeStatus CheckAltitudes(const cr3bp::Altitudes& altitudes,
+                              const std::optional<double>& required_km);
+
+struct Report {
+  std::string case_name;
+  double tu_s = 0.0;  // the case's time unit, s: tf in days is tf tu_s / 86400
+  std::optional<double> required_min_altitude_km;  // over the Earth; nullopt when off
+  // The four columns of the table. Published m_p is absent where the paper printed none.
+  std::optional<ApproxFigures> approx;
+  std::optional<IndirectFigures> indirect;
+  std::optional<cr3bp::PublishedResult> published_approx;
+  std::optional<cr3bp::PublishedResult> published_indirect;
+  Errors errors;
+  // Plain-words statements a reader must see beside the numbers: different families, an
+  // unconverged solve, an altitude below the limit or the surface.
+  std::vector<std::string> notes;
+
+  double Days(double tf) const { return tf * tu_s / 86400.0; }
+};
+
+// The report of case c for whichever of our solutions exist. Our indirect solution is measured
+// against the approximate one only when it converged. Approximate solutions are of one family
+// when their N_rev agree (the swarm's tf is not an extremal's); indirect ones by
+// SameIndirectFamily.
+Report Compare(const cr3bp::Case& c,
+               const std::optional<ApproxFigures>& approx,
+               const std::optional<IndirectFigures>& indirect);
+
+}  // namespace lt3b::validation
+
+#endif  // LT3B_VALIDATION_COMPARE_H_

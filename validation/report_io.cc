@@ -1,0 +1,454 @@
+#include "validation/report_io.h"
+
+#include <algorithm>
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <optional>
+#include <vector>
+
+#include "cr3bp/json_io.h"
+
+namespace lt3b::validation {
+namespace {
+
+using Json = nlohmann::json;
+using json_io::Reader;
+
+std::string Format(const char* format, auto... args) {
+  char buffer[512];
+  std::snprintf(buffer, sizeof buffer, format, args...);
+  return buffer;
+}
+
+// A published figure as the paper printed it: the shortest decimal that reads back exactly.
+std::string Printed(double x) {
+  std::array<char, 32> buffer;
+  const std::to_chars_result result =
+      std::to_chars(buffer.data(), buffer.data() + buffer.size(), x);
+  return std::string(buffer.data(), result.ptr);
+}
+
+template <typename T, typename Write>
+Json OrNull(const std::optional<T>& value, Write write) {
+  return value ? write(*value) : Json(nullptr);
+}
+
+Json Number(double x) { return Json(x); }
+
+Json AltitudesJson(const cr3bp::Altitudes& a) {
+  return {{"earth", a.earth_km}, {"moon", a.moon_km}};
+}
+
+Json ApproxJson(const ApproxFigures& f, const Report& r) {
+  return {{"tf", f.tf},
+          {"tf_days", r.Days(f.tf)},
+          {"m_p", f.m_p},
+          {"n_rev", f.n_rev},
+          {"max_terminal_error", f.max_terminal_error},
+          {"min_altitude_km", AltitudesJson(f.min_altitude)},
+          {"polished", f.polished},
+          {"seed", f.seed},
+          {"wall_s", f.wall_s}};
+}
+
+Json IndirectJson(const IndirectFigures& f, const Report& r) {
+  return {{"tf", f.tf},
+          {"tf_days", r.Days(f.tf)},
+          {"m_p", f.m_p},
+          {"n_rev", f.n_rev},
+          {"converged", f.converged},
+          {"status", f.status},
+          {"message", f.message},
+          {"pos_err", f.pos_err},
+          {"vel_err", f.vel_err},
+          {"lm_tf", f.lm_tf},
+          {"h0", f.h0},
+          {"h_drift", f.h_drift},
+          {"min_altitude_km", AltitudesJson(f.min_altitude)},
+          {"iterations", f.iterations},
+          {"wall_s", f.wall_s}};
+}
+
+Json PublishedJson(const cr3bp::PublishedResult& p, const Report& r) {
+  return {{"tf", p.tf},
+          {"tf_days", r.Days(p.tf)},
+          {"m_p", OrNull(p.m_p, Number)},
+          {"n_rev", p.n_rev},
+          {"source", p.source}};
+}
+
+Json DifferenceJson(const Difference& d) {
+  return {{"m_p_pct", OrNull(d.m_p_pct, Number)},
+          {"tf_pct", d.tf_pct},
+          {"n_rev", d.n_rev},
+          {"same_family", d.same_family}};
+}
+
+Json PrintedJson(const cr3bp::PublishedErrors& e) {
+  return {{"m_p_pct", e.m_p_pct}, {"tf_pct", e.tf_pct}, {"n_rev", e.n_rev}};
+}
+
+// The key must be there; null is absent, anything else is read by read.
+template <typename T>
+std::optional<T> Optional(const Reader& parent,
+                          const std::string& key,
+                          const std::function<T(const Reader&)>& read) {
+  if (parent.Field(key).is_null()) return std::nullopt;
+  return read(parent.Object(key));
+}
+
+std::optional<double> OptionalNumber(const Reader& parent, const std::string& key) {
+  if (parent.Field(key).is_null()) return std::nullopt;
+  return parent.Number(key);
+}
+
+double PositiveNumber(const Reader& r, const std::string& key) {
+  const double x = r.Number(key);
+  if (!(x > 0.0)) r.Fail(key, "must be > 0, got " + Printed(x));
+  return x;
+}
+
+int NonNegativeInteger(const Reader& r, const std::string& key) {
+  const int i = r.Integer(key);
+  if (i < 0) r.Fail(key, "must be >= 0, got " + std::to_string(i));
+  return i;
+}
+
+// tf > 0 and the tf_days written beside it.
+double Tf(const Reader& r, const Report& report) {
+  const double tf = PositiveNumber(r, "tf");
+  const double days = r.Number("tf_days");
+  // Relative 1e-12: both were written with 17 digits from the same tf and tu_s.
+  if (std::abs(days - report.Days(tf)) > 1e-12 * report.Days(tf)) {
+    r.Fail("tf_days",
+           "must be tf tu_s / 86400 = " + Printed(report.Days(tf)) + ", got " + Printed(days));
+  }
+  return tf;
+}
+
+cr3bp::Altitudes ReadAltitudes(const Reader& parent) {
+  const Reader r = parent.Object("min_altitude_km");
+  return {r.Number("earth"), r.Number("moon")};
+}
+
+ApproxFigures ReadApprox(const Reader& r, const Report& report) {
+  ApproxFigures f;
+  f.tf = Tf(r, report);
+  f.m_p = r.Number("m_p");
+  f.n_rev = NonNegativeInteger(r, "n_rev");
+  f.max_terminal_error = r.Number("max_terminal_error");
+  f.min_altitude = ReadAltitudes(r);
+  f.polished = r.Boolean("polished");
+  if (!r.Field("seed").is_number_unsigned()) r.Fail("seed", "must be an integer >= 0");
+  f.seed = r.Field("seed").get<std::uint64_t>();
+  f.wall_s = r.Number("wall_s");
+  return f;
+}
+
+IndirectFigures ReadIndirect(const Reader& r, const Report& report) {
+  IndirectFigures f;
+  f.tf = Tf(r, report);
+  f.m_p = r.Number("m_p");
+  f.n_rev = NonNegativeInteger(r, "n_rev");
+  f.converged = r.Boolean("converged");
+  f.status = r.String("status");
+  f.message = r.String("message");
+  f.pos_err = r.Number("pos_err");
+  f.vel_err = r.Number("vel_err");
+  f.lm_tf = r.Number("lm_tf");
+  f.h0 = r.Number("h0");
+  f.h_drift = r.Number("h_drift");
+  f.min_altitude = ReadAltitudes(r);
+  f.iterations = NonNegativeInteger(r, "iterations");
+  f.wall_s = r.Number("wall_s");
+  return f;
+}
+
+cr3bp::PublishedResult ReadPublished(const Reader& r, const Report& report) {
+  cr3bp::PublishedResult p;
+  p.tf = Tf(r, report);
+  p.m_p = OptionalNumber(r, "m_p");
+  p.n_rev = NonNegativeInteger(r, "n_rev");
+  p.source = r.String("source");
+  return p;
+}
+
+Difference ReadDifference(const Reader& r) {
+  Difference d;
+  d.m_p_pct = OptionalNumber(r, "m_p_pct");
+  d.tf_pct = r.Number("tf_pct");
+  d.n_rev = r.Integer("n_rev");
+  d.same_family = r.Boolean("same_family");
+  return d;
+}
+
+cr3bp::PublishedErrors ReadPrinted(const Reader& r) {
+  return {r.Number("m_p_pct"), r.Number("tf_pct"), r.Integer("n_rev")};
+}
+
+// ---- The tables, built once and drawn as Markdown or as fixed-width text.
+
+struct Table {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+};
+
+std::string Percent(double x) { return Format("%+.4f %%", x); }
+
+std::string Signed(int i) { return i == 0 ? "0" : Format("%+d", i); }
+
+std::string Ours(double x) { return Format("%.6f", x); }
+
+Table FiguresTable(const Report& r) {
+  Table t;
+  t.header = {
+      "", "approximate (ours)", "indirect (ours)", "published approximate", "published indirect"};
+  const auto& a = r.approx;
+  const auto& i = r.indirect;
+  const auto& pa = r.published_approx;
+  const auto& pi = r.published_indirect;
+  auto published = [](const std::optional<cr3bp::PublishedResult>& p,
+                      const std::function<std::string(const cr3bp::PublishedResult&)>& cell) {
+    return p ? cell(*p) : std::string("-");
+  };
+  auto published_m_p = [](const cr3bp::PublishedResult& p) {
+    return p.m_p ? Printed(*p.m_p) : std::string("-");
+  };
+  auto published_tf = [](const cr3bp::PublishedResult& p) { return Printed(p.tf); };
+  auto published_days = [&r](const cr3bp::PublishedResult& p) {
+    return Format("%.3f", r.Days(p.tf));
+  };
+  auto published_n_rev = [](const cr3bp::PublishedResult& p) { return std::to_string(p.n_rev); };
+  t.rows.push_back({"m_p",
+                    a ? Ours(a->m_p) : "-",
+                    i ? Ours(i->m_p) : "-",
+                    published(pa, published_m_p),
+                    published(pi, published_m_p)});
+  t.rows.push_back({"tf (TU)",
+                    a ? Ours(a->tf) : "-",
+                    i ? Ours(i->tf) : "-",
+                    published(pa, published_tf),
+                    published(pi, published_tf)});
+  t.rows.push_back({"tf (days)",
+                    a ? Format("%.3f", r.Days(a->tf)) : "-",
+                    i ? Format("%.3f", r.Days(i->tf)) : "-",
+                    published(pa, published_days),
+                    published(pi, published_days)});
+  t.rows.push_back({"N_rev",
+                    a ? std::to_string(a->n_rev) : "-",
+                    i ? std::to_string(i->n_rev) : "-",
+                    published(pa, published_n_rev),
+                    published(pi, published_n_rev)});
+  return t;
+}
+
+std::vector<std::string> DifferenceRow(const std::string& name, const Difference& d) {
+  // A distance between two families is shown, but never as if it were an error.
+  auto cell = [&d](const std::optional<double>& pct) {
+    if (!pct) return std::string("-");
+    return d.same_family ? Percent(*pct) : "different family (" + Percent(*pct) + ")";
+  };
+  return {name, cell(d.m_p_pct), cell(d.tf_pct), Signed(d.n_rev)};
+}
+
+Table ErrorsTable(const Report& r) {
+  Table t;
+  t.header = {"error, 100 (a - b) / b", "m_p", "tf", "N_rev"};
+  const Errors& e = r.errors;
+  if (e.approx_vs_indirect) {
+    t.rows.push_back(DifferenceRow("approximate vs indirect (ours)", *e.approx_vs_indirect));
+  }
+  if (e.approx_vs_published_approx) {
+    t.rows.push_back(DifferenceRow("approximate (ours) vs published approximate",
+                                   *e.approx_vs_published_approx));
+  }
+  if (e.indirect_vs_published_indirect) {
+    t.rows.push_back(
+        DifferenceRow("indirect (ours) vs published indirect", *e.indirect_vs_published_indirect));
+  }
+  if (e.published_approx_vs_published_indirect) {
+    t.rows.push_back(DifferenceRow("published approximate vs indirect, recomputed",
+                                   *e.published_approx_vs_published_indirect));
+  }
+  if (e.printed) {
+    t.rows.push_back({"published approximate vs indirect, as printed",
+                      Percent(e.printed->m_p_pct),
+                      Percent(e.printed->tf_pct),
+                      Signed(e.printed->n_rev)});
+  }
+  return t;
+}
+
+std::string AltitudeText(const cr3bp::Altitudes& a, const std::optional<double>& required_km) {
+  return Format("minimum altitude %.1f km over the Earth, %.1f km over the Moon (%s)",
+                a.earth_km,
+                a.moon_km,
+                std::string(ToString(CheckAltitudes(a, required_km))).c_str());
+}
+
+// The lines below the tables: what each of our solutions is worth, then the notes.
+std::vector<std::string> Details(const Report& r) {
+  std::vector<std::string> lines;
+  lines.push_back(
+      r.required_min_altitude_km
+          ? Format("required minimum altitude over the Earth: %g km", *r.required_min_altitude_km)
+          : std::string("required minimum altitude over the Earth: off"));
+  if (const auto& a = r.approx) {
+    lines.push_back(
+        Format("approximate (ours): max terminal error %.3g (normalised), %s, %s, "
+               "seed %llu, wall %.2f s",
+               a->max_terminal_error,
+               AltitudeText(a->min_altitude, r.required_min_altitude_km).c_str(),
+               a->polished ? "polished" : "not polished",
+               static_cast<unsigned long long>(a->seed),
+               a->wall_s));
+  }
+  if (const auto& i = r.indirect) {
+    const std::string outcome = i->converged ? "converged" : "NOT converged, " + i->status;
+    lines.push_back(Format("indirect (ours): %s (%s), %d iterations, wall %.2f s",
+                           outcome.c_str(),
+                           i->message.c_str(),
+                           i->iterations,
+                           i->wall_s));
+    lines.push_back(
+        Format("indirect (ours) re-integrated: |r - rf| %.2e LU, |v - vf| %.2e VU, "
+               "lm(tf) %.2e, H(0) %.2e, H drift %.2e, %s",
+               i->pos_err,
+               i->vel_err,
+               i->lm_tf,
+               i->h0,
+               i->h_drift,
+               AltitudeText(i->min_altitude, r.required_min_altitude_km).c_str()));
+  }
+  if (r.published_approx) lines.push_back("published approximate: " + r.published_approx->source);
+  if (r.published_indirect) lines.push_back("published indirect: " + r.published_indirect->source);
+  return lines;
+}
+
+std::string MarkdownTable(const Table& t) {
+  auto line = [](const std::vector<std::string>& cells) {
+    std::string out = "|";
+    for (const std::string& cell : cells) out += " " + cell + " |";
+    return out + "\n";
+  };
+  std::string out = line(t.header) + "|---|";
+  for (std::size_t c = 1; c < t.header.size(); ++c) out += "---:|";
+  out += "\n";
+  for (const auto& row : t.rows) out += line(row);
+  return out;
+}
+
+// Columns padded to their widest cell: the first left-aligned, the numbers right-aligned.
+std::string TextTable(const Table& t) {
+  std::vector<std::size_t> width(t.header.size(), 0);
+  auto measure = [&width](const std::vector<std::string>& cells) {
+    for (std::size_t c = 0; c < cells.size(); ++c) width[c] = std::max(width[c], cells[c].size());
+  };
+  measure(t.header);
+  for (const auto& row : t.rows) measure(row);
+  auto line = [&width](const std::vector<std::string>& cells) {
+    std::string out;
+    for (std::size_t c = 0; c < cells.size(); ++c) {
+      const std::string pad(width[c] - cells[c].size(), ' ');
+      out += c == 0 ? cells[c] + pad : "  " + pad + cells[c];
+    }
+    return out + "\n";
+  };
+  std::size_t total = 0;
+  for (const std::size_t w : width) total += w + 2;
+  std::string out = line(t.header) + std::string(total - 2, '-') + "\n";
+  for (const auto& row : t.rows) out += line(row);
+  return out;
+}
+
+}  // namespace
+
+Json ToJson(const Report& r) {
+  Json j;
+  j["kind"] = "report";
+  j["case"] = r.case_name;
+  j["tu_s"] = r.tu_s;
+  j["required_min_altitude_km"] = OrNull(r.required_min_altitude_km, Number);
+  j["approx"] = OrNull(r.approx, [&r](const ApproxFigures& f) { return ApproxJson(f, r); });
+  j["indirect"] = OrNull(r.indirect, [&r](const IndirectFigures& f) { return IndirectJson(f, r); });
+  auto published = [&r](const cr3bp::PublishedResult& p) { return PublishedJson(p, r); };
+  j["published"] = {{"approx", OrNull(r.published_approx, published)},
+                    {"indirect", OrNull(r.published_indirect, published)}};
+  const Errors& e = r.errors;
+  j["errors"] = {
+      {"approx_vs_indirect", OrNull(e.approx_vs_indirect, DifferenceJson)},
+      {"approx_vs_published_approx", OrNull(e.approx_vs_published_approx, DifferenceJson)},
+      {"indirect_vs_published_indirect", OrNull(e.indirect_vs_published_indirect, DifferenceJson)},
+      {"published_approx_vs_published_indirect",
+       OrNull(e.published_approx_vs_published_indirect, DifferenceJson)},
+      {"printed", OrNull(e.printed, PrintedJson)}};
+  j["notes"] = r.notes;
+  return j;
+}
+
+Report ReportFromJson(const Json& j, const std::string& source) {
+  const Reader file(j, source);
+  const std::string kind = file.String("kind");
+  if (kind != "report") file.Fail("kind", "must be \"report\", got \"" + kind + "\"");
+  Report r;
+  r.case_name = file.String("case");
+  r.tu_s = PositiveNumber(file, "tu_s");
+  r.required_min_altitude_km = OptionalNumber(file, "required_min_altitude_km");
+  r.approx =
+      Optional<ApproxFigures>(file, "approx", [&r](const Reader& o) { return ReadApprox(o, r); });
+  r.indirect = Optional<IndirectFigures>(
+      file, "indirect", [&r](const Reader& o) { return ReadIndirect(o, r); });
+  const Reader published = file.Object("published");
+  const std::function<cr3bp::PublishedResult(const Reader&)> read_published =
+      [&r](const Reader& o) { return ReadPublished(o, r); };
+  r.published_approx = Optional(published, "approx", read_published);
+  r.published_indirect = Optional(published, "indirect", read_published);
+  const Reader errors = file.Object("errors");
+  Errors& e = r.errors;
+  const std::function<Difference(const Reader&)> read_difference = ReadDifference;
+  e.approx_vs_indirect = Optional(errors, "approx_vs_indirect", read_difference);
+  e.approx_vs_published_approx = Optional(errors, "approx_vs_published_approx", read_difference);
+  e.indirect_vs_published_indirect =
+      Optional(errors, "indirect_vs_published_indirect", read_difference);
+  e.published_approx_vs_published_indirect =
+      Optional(errors, "published_approx_vs_published_indirect", read_difference);
+  e.printed = Optional<cr3bp::PublishedErrors>(errors, "printed", ReadPrinted);
+  const Json& notes = file.Field("notes");
+  if (!notes.is_array()) file.Fail("notes", "must be an array of strings");
+  for (const Json& note : notes) {
+    if (!note.is_string()) file.Fail("notes", "must be an array of strings");
+    r.notes.push_back(note.get<std::string>());
+  }
+  return r;
+}
+
+std::string ToMarkdown(const Report& r) {
+  std::string out = "## Case " + r.case_name + ": Table 5, recomputed\n\n";
+  out += MarkdownTable(FiguresTable(r)) + "\n";
+  const Table errors = ErrorsTable(r);
+  if (!errors.rows.empty()) out += MarkdownTable(errors) + "\n";
+  for (const std::string& line : Details(r)) out += "- " + line + "\n";
+  if (!r.notes.empty()) {
+    out += "\n**Notes**\n\n";
+    for (const std::string& note : r.notes) out += "- " + note + "\n";
+  }
+  return out;
+}
+
+std::string ToText(const Report& r) {
+  std::string out = "Case " + r.case_name + ": Table 5, recomputed\n\n";
+  out += TextTable(FiguresTable(r)) + "\n";
+  const Table errors = ErrorsTable(r);
+  if (!errors.rows.empty()) out += TextTable(errors) + "\n";
+  for (const std::string& line : Details(r)) out += line + "\n";
+  if (!r.notes.empty()) {
+    out += "\nNotes:\n";
+    for (const std::string& note : r.notes) out += "- " + note + "\n";
+  }
+  return out;
+}
+
+}  // namespace lt3b::validation
