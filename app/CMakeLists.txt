@@ -6,5 +6,6 @@ add_executable(lt3b
   shoot_command.cc
   options.cc
   stages.cc
+  verify_command.cc
 )
 target_link_libraries(lt3b PRIVATE lt3b_all lt3b_warnings CLI11::CLI11)

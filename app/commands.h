@@ -14,6 +14,7 @@ Action AddApproxCommand(CLI::App& app);
 Action AddGuessCommand(CLI::App& app);
 Action AddShootCommand(CLI::App& app);
 Action AddScanCommand(CLI::App& app);
+Action AddVerifyCommand(CLI::App& app);
 
 }  // namespace lt3b::app
 

@@ -14,6 +14,8 @@ constexpr int kBadInput = 2;
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Line-buffered even into a file or a pipe: long runs report their progress as it happens.
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);
   CLI::App app{"lt3b: minimum-time low-thrust GTO to L1-halo transfers in the Earth-Moon CR3BP"};
   app.require_subcommand(1);
   std::vector<std::pair<CLI::App*, lt3b::app::Action>> actions;
@@ -24,6 +26,7 @@ int main(int argc, char** argv) {
   add(lt3b::app::AddGuessCommand(app));
   add(lt3b::app::AddShootCommand(app));
   add(lt3b::app::AddScanCommand(app));
+  add(lt3b::app::AddVerifyCommand(app));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,96 @@
+// lt3b verify: the paper's claim tested end to end. The approximate solution, the extremal shot
+// from it, and the report that sets both beside the published values (validation/README.md).
+
+#include <cstdio>
+#include <filesystem>
+
+#include "app/commands.h"
+#include "app/options.h"
+#include "app/stages.h"
+#include "approx/solution_io.h"
+#include "cr3bp/file_io.h"
+#include "cr3bp/input_error.h"
+#include "cr3bp/json_io.h"
+#include "shooting/solution_io.h"
+#include "validation/compare.h"
+#include "validation/plot.h"
+#include "validation/report_io.h"
+
+namespace lt3b::app {
+namespace {
+
+validation::IndirectFigures IndirectFiguresOf(const ShotExtremal& shot) {
+  validation::IndirectFigures figures;
+  if (shot.summary.has_solution) figures = validation::IndirectFiguresOf(shot.solution);
+  const shooting::SolveRecord& record = shot.summary.record;
+  figures.converged = shot.solution.converged;
+  figures.status = std::string(shooting::ToString(record.status));
+  figures.message = record.message;
+  figures.iterations = record.iterations;
+  figures.wall_s = record.wall_s;
+  return figures;
+}
+
+}  // namespace
+
+Action AddVerifyCommand(CLI::App& app) {
+  struct Flags {
+    CaseOptions case_options;
+    ApproxOptions approx;
+    ShootOptions shoot;
+    std::string out;
+    bool no_plots = false;
+  };
+  auto flags = std::make_shared<Flags>();
+  CLI::App* cmd = app.add_subcommand(
+      "verify", "approx, costate estimate, shoot and the comparison with the published values");
+  AddCaseOptions(cmd, &flags->case_options);
+  AddApproxOptions(cmd, &flags->approx);
+  AddShootOptions(cmd, &flags->shoot);
+  cmd->add_option("--out", flags->out, "output directory (default out/<case>)");
+  cmd->add_flag("--no-plots", flags->no_plots, "skip the gnuplot figures");
+
+  return [flags]() {
+    const cr3bp::Case c = ResolveCase(flags->case_options);
+    const std::filesystem::path dir = flags->out.empty() ? "out/" + c.name : flags->out;
+    std::error_code error;
+    std::filesystem::create_directories(dir, error);
+    if (error) throw InputError("--out: cannot create " + dir.string() + ": " + error.message());
+
+    std::printf("== approximate solution ==\n");
+    ApproxOptions approx = flags->approx;
+    // A solution file is taken as it is: --from replaces the whole approximate stage.
+    if (!approx.from.empty()) approx.no_polish = true;
+    const ApproxRun run = RunApprox(c, flags->case_options.nrev, approx);
+    std::printf("\n== indirect solution, shot from it ==\n");
+    const ShotExtremal shot = Shoot(c, run.solution, flags->shoot, "approx.json");
+
+    const validation::Report report = validation::Compare(
+        c, validation::ApproxFiguresOf(run.solution), IndirectFiguresOf(shot));
+    std::printf("\n%s", validation::ToText(report).c_str());
+
+    WriteFileAtomically((dir / "approx.json").string(), json_io::Dump(run.json));
+    WriteFileAtomically((dir / "approx.csv").string(),
+                        approx::TrajectoryCsv(run.solution, c.mu));
+    WriteFileAtomically((dir / "indirect.json").string(), json_io::Dump(shot.json));
+    if (shot.summary.has_solution) {
+      WriteFileAtomically((dir / "indirect.csv").string(),
+                          shooting::TrajectoryCsv(shot.solution.trajectory));
+    }
+    WriteFileAtomically((dir / "report.json").string(),
+                        json_io::Dump(validation::ToJson(report)));
+    WriteFileAtomically((dir / "report.md").string(), validation::ToMarkdown(report));
+    std::printf("\nwrote approx.json, approx.csv, indirect.json%s, report.json, report.md in %s\n",
+                shot.summary.has_solution ? ", indirect.csv" : "",
+                dir.string().c_str());
+    if (!flags->no_plots) {
+      std::vector<validation::PlotSeries> series{{"approximate", run.solution.trajectory}};
+      if (shot.summary.has_solution) series.push_back({"indirect", shot.solution.trajectory});
+      const validation::PlotResult plots = validation::PlotSolutions(c, series, dir.string());
+      std::printf("%s\n", plots.message.c_str());
+    }
+    return shot.solution.converged ? 0 : 1;
+  };
+}
+
+}  // namespace lt3b::app
