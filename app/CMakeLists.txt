@@ -3,6 +3,7 @@ add_executable(lt3b
   approx_command.cc
   guess_command.cc
   shoot_command.cc
+  plot_command.cc
   options.cc
 )
 target_link_libraries(lt3b PRIVATE lt3b_all lt3b_warnings CLI11::CLI11)

@@ -13,6 +13,7 @@ using Action = std::function<int()>;
 Action AddApproxCommand(CLI::App& app);
 Action AddGuessCommand(CLI::App& app);
 Action AddShootCommand(CLI::App& app);
+Action AddPlotCommand(CLI::App& app);
 
 }  // namespace lt3b::app
 

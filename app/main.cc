@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   add(lt3b::app::AddApproxCommand(app));
   add(lt3b::app::AddGuessCommand(app));
   add(lt3b::app::AddShootCommand(app));
+  add(lt3b::app::AddPlotCommand(app));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,123 @@
+// lt3b plot: the figures of validation/plot.h for any approx and indirect solution files, each
+// trajectory re-integrated from what its file stores (the law, or lambda0 and tf).
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+
+#include "app/commands.h"
+#include "app/options.h"
+#include "cr3bp/case_toml.h"
+#include "cr3bp/file_io.h"
+#include "cr3bp/input_error.h"
+#include "cr3bp/json_io.h"
+#include "shooting/shooting_solver.h"
+#include "validation/plot.h"
+
+namespace lt3b::app {
+namespace {
+
+std::string Describe(const std::string& path, const char* kind, double tf, int n_rev) {
+  char text[64];
+  std::snprintf(text, sizeof text, ": %s, tf %.5f TU, N_rev %d", kind, tf, n_rev);
+  return std::filesystem::path(path).filename().string() + text;
+}
+
+// An indirect file (lt3b shoot --out) re-integrated from its lambda0 and tf.
+validation::PlotSeries IndirectSeries(const std::string& path,
+                                      const json_io::Reader& file,
+                                      const cr3bp::Case& c) {
+  json_io::CheckSolutionHeader(file, "indirect", c);
+  const std::vector<double> lambda = file.Numbers("lambda0", indirect::Costate::SizeAtCompileTime);
+  const double tf = file.Number("tf");
+  if (tf <= 0.0) file.Fail("tf", "must be > 0");
+  const shooting::ShootingSolver solver(shooting::ShootingProblem::FromCase(c),
+                                        shooting::ShootingSolver::Options{});
+  validation::PlotSeries series;
+  const shooting::Reintegration r =
+      solver.Reintegrate(indirect::Costate(lambda.data()), tf, &series.trajectory);
+  if (r.status != cr3bp::PropagationStatus::kReachedEnd) {
+    std::printf(
+        "warning: %s: the re-integration stopped before tf (%s); plotting what it reached\n",
+        path.c_str(),
+        std::string(cr3bp::ToString(r.status)).c_str());
+  }
+  series.label = Describe(path, "indirect", tf, r.n_rev);
+  return series;
+}
+
+// The built-in case a file names in its "case" field.
+cr3bp::Case FileCase(const json_io::Json& document, const std::string& path) {
+  const json_io::Reader file(document, path);
+  const std::string name = file.String("case");
+  try {
+    return cr3bp::BuiltinCase(name);
+  } catch (const InputError& e) {
+    file.Fail("case", std::string(e.what()) + "; pass --case for a case file");
+  }
+}
+
+validation::PlotSeries ApproxSeries(const std::string& path, const cr3bp::Case& c) {
+  const approx::ApproxSolutionFile file = ReadApproxSolution(path, c);
+  return {Describe(path, "approx", file.tf, file.n_rev), Reintegrate(c, file).trajectory};
+}
+
+}  // namespace
+
+Action AddPlotCommand(CLI::App& app) {
+  struct Flags {
+    std::vector<std::string> files;
+    std::string case_name, out;
+  };
+  auto flags = std::make_shared<Flags>();
+  CLI::App* cmd = app.add_subcommand(
+      "plot",
+      "ECRF trajectory (x-y and 3-D), thrust acceleration and mass plots of solution files; "
+      "exit 1 when no image could be written (no gnuplot)");
+  cmd->add_option("files", flags->files, "approx or indirect solution files (JSON)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--case",
+                  flags->case_name,
+                  "built-in case (10N, 5N, 2N) or TOML file; default: the first file's \"case\"");
+  cmd->add_option("--out", flags->out, "directory of the plots; default: the first file's");
+
+  return [flags]() {
+    std::vector<json_io::Json> documents;
+    for (const std::string& path : flags->files) {
+      documents.push_back(json_io::Parse(ReadFile(path), path));
+    }
+    const cr3bp::Case c = flags->case_name.empty()
+                              ? FileCase(documents.front(), flags->files.front())
+                              : cr3bp::LoadCase(flags->case_name);
+
+    std::vector<validation::PlotSeries> series;
+    for (std::size_t i = 0; i < flags->files.size(); ++i) {
+      const std::string& path = flags->files[i];
+      const json_io::Reader file(documents[i], path);
+      const std::string kind = file.String("kind");
+      if (kind == "approx") {
+        series.push_back(ApproxSeries(path, c));
+      } else if (kind == "indirect") {
+        series.push_back(IndirectSeries(path, file, c));
+      } else {
+        file.Fail("kind", "must be \"approx\" or \"indirect\", got \"" + kind + "\"");
+      }
+    }
+    std::string out = flags->out;
+    if (out.empty()) out = std::filesystem::path(flags->files.front()).parent_path().string();
+    if (out.empty()) out = ".";
+
+    const validation::PlotResult result = validation::PlotSolutions(c, series, out);
+    std::printf("%s\n", result.message.c_str());
+    for (const std::string& file : result.files) std::printf("wrote %s\n", file.c_str());
+    const bool images = std::any_of(result.files.begin(), result.files.end(), [](auto& file) {
+      const std::string extension = std::filesystem::path(file).extension().string();
+      return extension == ".png" || extension == ".svg";
+    });
+    return images ? 0 : 1;
+  };
+}
+
+}  // namespace lt3b::app

@@ -1,0 +1,47 @@
+#ifndef LT3B_VALIDATION_PLOT_H_
+#define LT3B_VALIDATION_PLOT_H_
+
+#include <string>
+#include <vector>
+
+#include "cr3bp/case.h"
+#include "cr3bp/trajectory.h"
+
+namespace lt3b::validation {
+
+// One solution to draw; the label is its legend entry.
+struct PlotSeries {
+  std::string label;
+  cr3bp::Trajectory trajectory;
+};
+
+struct PlotOptions {
+  // The gnuplot program, looked up on PATH when it has no slash. png and svg choose the formats.
+  std::string gnuplot = "gnuplot";
+  bool png = true;
+  bool svg = true;
+};
+
+struct PlotResult {
+  bool gnuplot_found = false;
+  std::vector<std::string> files;  // every file written, data and scripts included
+  std::string message;
+};
+
+// The paper's figures 3-11 for every series overlaid, in the Earth-centred rotating frame (ECRF,
+// x_E = x + mu): trajectory_xy (Earth and Moon at true size, L1, the target), trajectory_3d,
+// thrust (the thrust acceleration Tmax/m along the ECRF radial, transverse and z axes, mm/s^2)
+// and mass (the mass fraction), against time in TU; each as .png and/or .svg in out_dir, beside
+// the gnuplot data (plots.dat, long trajectories thinned) and script (plots.gp). Images appear
+// only whole: gnuplot writes temporary names that are renamed once it has exited with 0.
+// Without gnuplot nothing is written and the result says "gnuplot not found: plots skipped"; a
+// gnuplot that fails leaves no image and its output in message. Throws InputError only when
+// out_dir or a file in it cannot be written. Series without samples are left out.
+PlotResult PlotSolutions(const cr3bp::Case& c,
+                         const std::vector<PlotSeries>& series,
+                         const std::string& out_dir,
+                         const PlotOptions& options = {});
+
+}  // namespace lt3b::validation
+
+#endif  // LT3B_VALIDATION_PLOT_H_
