@@ -4,6 +4,7 @@ add_executable(lt3b
   guess_command.cc
   scan_command.cc
   shoot_command.cc
+  plot_command.cc
   options.cc
   stages.cc
   verify_command.cc

@@ -15,6 +15,7 @@ Action AddGuessCommand(CLI::App& app);
 Action AddShootCommand(CLI::App& app);
 Action AddScanCommand(CLI::App& app);
 Action AddVerifyCommand(CLI::App& app);
+Action AddPlotCommand(CLI::App& app);
 
 }  // namespace lt3b::app
 

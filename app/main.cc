@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
   add(lt3b::app::AddShootCommand(app));
   add(lt3b::app::AddScanCommand(app));
   add(lt3b::app::AddVerifyCommand(app));
+  add(lt3b::app::AddPlotCommand(app));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
