@@ -13,6 +13,7 @@
 #include "cr3bp/input_error.h"
 #include "cr3bp/json_io.h"
 #include "shooting/shooting_solver.h"
+#include "shooting/solution_io.h"
 #include "validation/plot.h"
 
 namespace lt3b::app {
@@ -26,17 +27,15 @@ std::string Describe(const std::string& path, const char* kind, double tf, int n
 
 // An indirect file (lt3b shoot --out) re-integrated from its lambda0 and tf.
 validation::PlotSeries IndirectSeries(const std::string& path,
-                                      const json_io::Reader& file,
+                                      const json_io::Json& document,
                                       const cr3bp::Case& c) {
-  json_io::CheckSolutionHeader(file, "indirect", c);
-  const std::vector<double> lambda = file.Numbers("lambda0", indirect::Costate::SizeAtCompileTime);
-  const double tf = file.Number("tf");
-  if (tf <= 0.0) file.Fail("tf", "must be > 0");
+  const shooting::IndirectSolutionFile file =
+      shooting::IndirectSolutionFromJson(document, c, path);
+  const double tf = file.tf;
   const shooting::ShootingSolver solver(shooting::ShootingProblem::FromCase(c),
                                         shooting::ShootingSolver::Options{});
   validation::PlotSeries series;
-  const shooting::Reintegration r =
-      solver.Reintegrate(indirect::Costate(lambda.data()), tf, &series.trajectory);
+  const shooting::Reintegration r = solver.Reintegrate(file.lambda0, tf, &series.trajectory);
   if (r.status != cr3bp::PropagationStatus::kReachedEnd) {
     std::printf(
         "warning: %s: the re-integration stopped before tf (%s); plotting what it reached\n",
@@ -100,7 +99,7 @@ Action AddPlotCommand(CLI::App& app) {
       if (kind == "approx") {
         series.push_back(ApproxSeries(path, c));
       } else if (kind == "indirect") {
-        series.push_back(IndirectSeries(path, file, c));
+        series.push_back(IndirectSeries(path, documents[i], c));
       } else {
         file.Fail("kind", "must be \"approx\" or \"indirect\", got \"" + kind + "\"");
       }

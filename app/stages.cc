@@ -51,7 +51,13 @@ ApproxRun RunApprox(const cr3bp::Case& c, std::optional<int> nrev, const ApproxO
     run.summary.message = run.summary.feasible ? "feasible" : "infeasible";
   }
   const approx::ApproxSolution& s = run.solution;
-  std::printf("%s\n", run.summary.BriefReport().c_str());
+  if (!flags.from.empty() && !options.polish) {
+    std::printf("%s, re-integrated as it is: %s\n",
+                flags.from.c_str(),
+                run.summary.feasible ? "feasible" : "infeasible");
+  } else {
+    std::printf("%s\n", run.summary.BriefReport().c_str());
+  }
   std::printf("case %s: N_rev %d, tf %.6f TU (%.4f days), m_p %.6f, max terminal error %.3e\n",
               c.name.c_str(),
               s.n_rev,

@@ -14,6 +14,7 @@ namespace {
 using ::testing::AllOf;
 using ::testing::Contains;
 using ::testing::HasSubstr;
+using ::testing::ElementsAre;
 using ::testing::IsEmpty;
 
 // The check figures of METHOD.md §2 are printed to 3 decimals: half a unit of the last one.
@@ -97,7 +98,10 @@ TEST(CompareTest, ApproxAgainstIndirectOfOneFamily) {
   EXPECT_NEAR(r.errors.indirect_vs_published_indirect->tf_pct, 0.0, kRoundoff);
   ASSERT_TRUE(r.errors.approx_vs_published_approx.has_value());
   EXPECT_NEAR(r.errors.approx_vs_published_approx->tf_pct, 0.0, kRoundoff);
-  EXPECT_THAT(r.notes, IsEmpty());
+  EXPECT_THAT(r.notes,
+              ElementsAre(AllOf(HasSubstr("our indirect extremal reproduces the published one"),
+                                HasSubstr("the paper gives it N_rev = 5, METHOD.md section 3.3 "
+                                          "counts 5"))));
 }
 
 TEST(CompareTest, NrevDifferenceIsApproxMinusIndirectAndNoted) {
@@ -115,13 +119,34 @@ TEST(CompareTest, NrevDifferenceIsApproxMinusIndirectAndNoted) {
                              HasSubstr("N_rev = 5, tf = 1.806500 TU"))));
 }
 
-TEST(CompareTest, FamilyRuleNeedsEqualNrevAndTfWithinTolerance) {
+TEST(CompareTest, SameExtremalIsTfWithinTolerance) {
   const double tf = 1.8065;
-  EXPECT_TRUE(SameIndirectFamily(5, tf * (1.0 + 0.9 * kSameFamilyTfTolerance), 5, tf));
-  EXPECT_TRUE(SameIndirectFamily(5, tf * (1.0 - 0.9 * kSameFamilyTfTolerance), 5, tf));
-  EXPECT_FALSE(SameIndirectFamily(5, tf * (1.0 + 1.1 * kSameFamilyTfTolerance), 5, tf));
-  EXPECT_FALSE(SameIndirectFamily(5, tf * (1.0 - 1.1 * kSameFamilyTfTolerance), 5, tf));
-  EXPECT_FALSE(SameIndirectFamily(6, tf, 5, tf));
+  EXPECT_TRUE(SameExtremal(tf * (1.0 + 0.9 * kSameExtremalTfTolerance), tf));
+  EXPECT_TRUE(SameExtremal(tf * (1.0 - 0.9 * kSameExtremalTfTolerance), tf));
+  EXPECT_FALSE(SameExtremal(tf * (1.0 + 1.1 * kSameExtremalTfTolerance), tf));
+  EXPECT_FALSE(SameExtremal(tf * (1.0 - 1.1 * kSameExtremalTfTolerance), tf));
+}
+
+// `lt3b scan --case 10N --nrev 3..8`: the N_rev 7 extremal (our counting) at 1.80651346 TU is
+// the published one, which the paper counts as N_rev 5; the paper's approximate N_rev 5 then
+// reads as 7 in our counting, the family of an N_rev 7 approximate solution.
+TEST(CompareTest, AReproducedExtremalMapsThePublishedNrevIntoOurCounting) {
+  IndirectFigures i = PublishedLikeIndirect();
+  i.tf = 1.80651346;
+  i.n_rev = 7;
+  ApproxFigures a = PublishedLikeApprox();
+  a.n_rev = 7;
+  const Report r = Compare(cr3bp::BuiltinCase("10N"), a, i);
+  ASSERT_TRUE(r.errors.indirect_vs_published_indirect.has_value());
+  EXPECT_TRUE(r.errors.indirect_vs_published_indirect->same_family);
+  EXPECT_EQ(r.errors.indirect_vs_published_indirect->n_rev, 2);
+  ASSERT_TRUE(r.errors.approx_vs_published_approx.has_value());
+  EXPECT_TRUE(r.errors.approx_vs_published_approx->same_family);
+  EXPECT_EQ(r.errors.approx_vs_published_approx->n_rev, 0);
+  EXPECT_THAT(r.notes,
+              ElementsAre(HasSubstr("the paper gives it N_rev = 5, METHOD.md section 3.3 counts 7"),
+                          "the published approximate solution's N_rev = 5 reads as 7 in our "
+                          "counting, by the offset of the reproduced indirect extremal"));
 }
 
 // shooting/README.md: from seed 1 the shooting finds the N_rev 6 extremal at 1.72469222 TU.

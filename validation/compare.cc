@@ -52,7 +52,7 @@ std::string DifferentFamilies(const std::string& a,
         " (the same N_rev count, but tf differs by %+.3f %%, more than the %g %% of one "
         "extremal: the two may count revolutions differently)",
         PercentError(ra.tf, rb.tf),
-        100.0 * kSameFamilyTfTolerance);
+        100.0 * kSameExtremalTfTolerance);
   }
   return a + " and " + b + " belong to different revolution families" + why +
          ": the figures between them measure the distance between two families, not an error";
@@ -118,8 +118,8 @@ IndirectFigures IndirectFiguresOf(const shooting::IndirectSolution& solution) {
 
 double PercentError(double a, double b) { return 100.0 * (a - b) / b; }
 
-bool SameIndirectFamily(int n_rev_a, double tf_a, int n_rev_b, double tf_b) {
-  return n_rev_a == n_rev_b && std::abs(tf_a - tf_b) <= kSameFamilyTfTolerance * std::abs(tf_b);
+bool SameExtremal(double tf_a, double tf_b) {
+  return std::abs(tf_a - tf_b) <= kSameExtremalTfTolerance * std::abs(tf_b);
 }
 
 std::string_view ToString(AltitudeStatus status) {
@@ -174,27 +174,49 @@ Report Compare(const cr3bp::Case& c,
               Side("the approximate solution", a), Side("our indirect extremal", b), a, b));
     }
   }
-  if (approx && c.published_approx) {
-    const Row a = RowOf(*approx);
-    const Row b = RowOf(*c.published_approx);
-    errors.approx_vs_published_approx = Differ(a, b, a.n_rev == b.n_rev);
-    if (a.n_rev != b.n_rev) {
-      notes.push_back(
-          DifferentFamilies(Side("our approximate solution", a),
-                            Side("the published approximate one", b, c.published_approx->source),
-                            a,
-                            b));
-    }
-  }
+  // The published N_rev in our counting: known once our extremal is the published one.
+  std::optional<int> published_offset;
   if (indirect_usable && c.published_indirect) {
     const Row a = RowOf(*indirect);
     const Row b = RowOf(*c.published_indirect);
-    const bool same = SameIndirectFamily(a.n_rev, a.tf, b.n_rev, b.tf);
+    const bool same = SameExtremal(a.tf, b.tf);
     errors.indirect_vs_published_indirect = Differ(a, b, same);
     if (!same) {
       notes.push_back(
           DifferentFamilies(Side("our indirect extremal", a),
                             Side("the published indirect one", b, c.published_indirect->source),
+                            a,
+                            b));
+    } else {
+      published_offset = a.n_rev - b.n_rev;
+      notes.push_back(Format(
+          "our indirect extremal reproduces the published one (%s): tf %.8f TU against %.4f "
+          "(%+.4f %%); the paper gives it N_rev = %d, METHOD.md section 3.3 counts %d",
+          c.published_indirect->source.c_str(),
+          a.tf,
+          b.tf,
+          PercentError(a.tf, b.tf),
+          b.n_rev,
+          a.n_rev));
+    }
+  }
+  if (approx && c.published_approx) {
+    const Row a = RowOf(*approx);
+    Row b = RowOf(*c.published_approx);
+    // The paper's approximate and indirect solutions share one counting: read its approximate
+    // N_rev in ours through the reproduced extremal when there is one.
+    if (published_offset) b.n_rev += *published_offset;
+    errors.approx_vs_published_approx = Differ(a, b, a.n_rev == b.n_rev);
+    if (published_offset && *published_offset != 0) {
+      notes.push_back(Format("the published approximate solution's N_rev = %d reads as %d in our "
+                             "counting, by the offset of the reproduced indirect extremal",
+                             c.published_approx->n_rev,
+                             b.n_rev));
+    }
+    if (a.n_rev != b.n_rev) {
+      notes.push_back(
+          DifferentFamilies(Side("our approximate solution", a),
+                            Side("the published approximate one", b, c.published_approx->source),
                             a,
                             b));
     }

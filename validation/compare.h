@@ -56,11 +56,13 @@ IndirectFigures IndirectFiguresOf(const shooting::IndirectSolution& solution);
 // 100 (a - b) / b: the signed relative error of a against the reference b, in percent.
 double PercentError(double a, double b);
 
-// Two indirect extremals are one solution only when they turn the same number of times and
-// their tf agree to this relative tolerance: the 10 N extremals of N_rev 4, 5 and 6 differ by 5 %
-// and more in tf (shooting/README.md), two converged solves of one extremal by ~1e-8.
-inline constexpr double kSameFamilyTfTolerance = 1e-3;
-bool SameIndirectFamily(int n_rev_a, double tf_a, int n_rev_b, double tf_b);
+// Two indirect extremals are one solution only when their tf agree to this relative tolerance:
+// the 10 N extremals of N_rev 4 to 7 differ by 5 % and more in tf (shooting/README.md), two
+// converged solves of one extremal by ~1e-8. N_rev alone cannot decide it against a published
+// extremal: the paper counts revolutions its own way (its 10 N reference, which lt3b reproduces
+// to 7e-6 in tf, has N_rev 5 in the paper and 7 under METHOD.md §3.3).
+inline constexpr double kSameExtremalTfTolerance = 1e-3;
+bool SameExtremal(double tf_a, double tf_b);
 
 // a against the reference b, as Table 5 prints its error column.
 struct Difference {
@@ -113,8 +115,8 @@ struct Report {
 
 // The report of case c for whichever of our solutions exist. Our indirect solution is measured
 // against the approximate one only when it converged. Approximate solutions are of one family
-// when their N_rev agree (the swarm's tf is not an extremal's); indirect ones by
-// SameIndirectFamily.
+// when their N_rev agree (the swarm's tf is not an extremal's), the published one's N_rev read in
+// our counting when our extremal reproduces the published one; indirect ones by SameExtremal.
 Report Compare(const cr3bp::Case& c,
                const std::optional<ApproxFigures>& approx,
                const std::optional<IndirectFigures>& indirect);
