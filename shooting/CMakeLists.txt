@@ -1,4 +1,5 @@
 add_library(lt3b_shooting STATIC
+  multiple_shooting.cc
   shooting_solver.cc
   target_continuation.cc
 )

@@ -1,0 +1,488 @@
+#include "shooting/multiple_shooting.h"
+
+#include <Eigen/SVD>
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+#include "cr3bp/dynamics.h"
+
+namespace lt3b::shooting {
+namespace {
+
+using indirect::kLm;
+using indirect::kLr;
+using indirect::kLv;
+using indirect::kStateCostateSize;
+using indirect::StateCostate;
+
+constexpr int kTargetResidualSize = 7;  // r - rf, v - vf, lm
+// The rows of y(end) that the target residuals take.
+constexpr std::array<int, kTargetResidualSize> kTargetRows = {0, 1, 2, 3, 4, 5, kLm};
+
+double Seconds(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+// Stops Ceres once |residual| = sqrt(2 cost) <= tolerance, as ShootingSolver does: Ceres has no
+// absolute threshold on the cost.
+class ResidualCallback : public ceres::IterationCallback {
+ public:
+  explicit ResidualCallback(double tolerance) : tolerance_(tolerance) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
+    return std::sqrt(2.0 * s.cost) <= tolerance_ ? ceres::SOLVER_TERMINATE_SUCCESSFULLY
+                                                 : ceres::SOLVER_CONTINUE;
+  }
+
+ private:
+  double tolerance_;
+};
+
+// The guide's synodic state and mass at time t, clamped to its span: cubic Hermite between the
+// two samples around t, of the position with the velocity, and of the velocity with the
+// acceleration of the samples' own thrust.
+indirect::State GuideState(const cr3bp::Trajectory& guide,
+                           double t,
+                           const cr3bp::Engine& engine,
+                           double mu) {
+  const auto& samples = guide.samples;
+  t = std::clamp(t, samples.front().t, samples.back().t);
+  const auto after = std::upper_bound(
+      samples.begin() + 1, samples.end() - 1, t, [](double value, const cr3bp::TrajectorySample& s) {
+        return value < s.t;
+      });
+  const cr3bp::TrajectorySample& a = *(after - 1);
+  const cr3bp::TrajectorySample& b = *after;
+  auto derivative = [&](const cr3bp::TrajectorySample& s) {
+    indirect::State x;
+    x << s.state, s.mass;
+    indirect::State dx;
+    cr3bp::SynodicDerivative(x.data(), s.thrust.data(), 1.0, engine, mu, dx.data());
+    return dx;
+  };
+  const indirect::State da = derivative(a);
+  const indirect::State db = derivative(b);
+  const double h = b.t - a.t;
+  const double s = h > 0.0 ? (t - a.t) / h : 0.0;
+  const double h00 = (1.0 + 2.0 * s) * (1.0 - s) * (1.0 - s);
+  const double h10 = s * (1.0 - s) * (1.0 - s);
+  const double h01 = s * s * (3.0 - 2.0 * s);
+  const double h11 = s * s * (s - 1.0);
+  indirect::State x;
+  // Position and velocity: the state's derivative is [v, a], its first six entries.
+  x.head<6>() = h00 * a.state + h10 * h * da.head<6>() + h01 * b.state + h11 * h * db.head<6>();
+  x[6] = a.mass + s * (b.mass - a.mass);  // m is linear in t at full thrust
+  return x;
+}
+
+}  // namespace
+
+SegmentCostFunction::SegmentCostFunction(const ShootingProblem& problem,
+                                         const indirect::PropagationOptions& propagation,
+                                         Start start,
+                                         End end,
+                                         double fraction)
+    : problem_(problem),
+      propagator_(indirect::MinTimeSystem(problem.engine, problem.mu, 0.0), propagation),
+      start_(start),
+      end_(end),
+      fraction_(fraction) {
+  set_num_residuals(end == End::kNode ? kStateCostateSize : kTargetResidualSize);
+  std::vector<int32_t>* sizes = mutable_parameter_block_sizes();
+  sizes->push_back(start == Start::kInitialState ? kUnitCostateSize : kStateCostateSize);
+  sizes->push_back(1);
+  if (end == End::kNode) sizes->push_back(kStateCostateSize);
+}
+
+bool SegmentCostFunction::Evaluate(double const* const* parameters,
+                                   double* residuals,
+                                   double** jacobians) const {
+  const double tf = parameters[1][0];
+  StateCostate y0;
+  if (start_ == Start::kInitialState) {
+    y0 << problem_.initial, 1.0, Eigen::Map<const UnitCostate>(parameters[0]).tail<7>();
+  } else {
+    y0 = Eigen::Map<const StateCostate>(parameters[0]);
+  }
+  if (!(tf > 0.0) || !y0.allFinite() || y0.segment<3>(kLv).norm() == 0.0) return false;
+  const bool want_stm = jacobians != nullptr;
+  const double duration = fraction_ * tf;
+  const indirect::Propagation run = want_stm ? propagator_.PropagateWithStm(y0, 0.0, duration)
+                                             : propagator_.Propagate(y0, 0.0, duration);
+  if (run.status != indirect::PropagationStatus::kReachedEnd) return false;
+  const StateCostate& yf = run.final_state;
+
+  const int n = num_residuals();
+  // Row i of the residuals is row row(i) of y(end).
+  auto row = [&](int i) { return end_ == End::kNode ? i : kTargetRows[i]; };
+  if (end_ == End::kNode) {
+    Eigen::Map<StateCostate> r(residuals);
+    r = yf - Eigen::Map<const StateCostate>(parameters[2]);
+  } else {
+    Eigen::Map<Eigen::Matrix<double, kTargetResidualSize, 1>> r(residuals);
+    r.head<6>() = yf.head<6>() - problem_.target;
+    r[6] = yf[kLm];
+  }
+  for (int i = 0; i < n; ++i) {
+    if (!std::isfinite(residuals[i])) return false;
+  }
+  if (jacobians == nullptr) return true;
+
+  if (jacobians[0] != nullptr) {
+    if (start_ == Start::kInitialState) {
+      // Column 0 is the cost multiplier, which the flow does not see; columns 1..7 the costates.
+      Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, kUnitCostateSize, Eigen::RowMajor>> j(
+          jacobians[0], n, kUnitCostateSize);
+      for (int i = 0; i < n; ++i) {
+        j(i, 0) = 0.0;
+        j.block<1, 7>(i, 1) = run.stm.block<1, 7>(row(i), kLr);
+      }
+    } else {
+      Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, kStateCostateSize, Eigen::RowMajor>> j(
+          jacobians[0], n, kStateCostateSize);
+      for (int i = 0; i < n; ++i) j.row(i) = run.stm.row(row(i));
+    }
+  }
+  if (jacobians[1] != nullptr) {
+    const StateCostate f = propagator_.system().Derivative(yf);
+    for (int i = 0; i < n; ++i) jacobians[1][i] = fraction_ * f[row(i)];
+  }
+  if (end_ == End::kNode && jacobians[2] != nullptr) {
+    Eigen::Map<Eigen::Matrix<double, kStateCostateSize, kStateCostateSize, Eigen::RowMajor>> j(
+        jacobians[2]);
+    j = -indirect::Matrix14::Identity();
+  }
+  return true;
+}
+
+StartConditionsCostFunction::StartConditionsCostFunction(const ShootingProblem& problem)
+    : problem_(problem), system_(problem.engine, problem.mu, 0.0) {}
+
+bool StartConditionsCostFunction::Evaluate(double const* const* parameters,
+                                           double* residuals,
+                                           double** jacobians) const {
+  const Eigen::Map<const UnitCostate> z(parameters[0]);
+  if (!z.allFinite() || z.segment<3>(4).norm() == 0.0) return false;
+  StateCostate y0;
+  y0 << problem_.initial, 1.0, z.tail<7>();
+  // The multiplier-0 system's H is H without lambda0; H is linear in lambda0.
+  residuals[0] = system_.Hamiltonian(y0) + z[0];
+  residuals[1] = z.squaredNorm() - 1.0;
+  if (jacobians == nullptr || jacobians[0] == nullptr) return true;
+  Eigen::Map<Eigen::Matrix<double, 2, kUnitCostateSize, Eigen::RowMajor>> j(jacobians[0]);
+  // dH/dlambda = dx/dt at the optimal control (the envelope theorem: alpha minimises H).
+  j(0, 0) = 1.0;
+  j.block<1, 7>(0, 1) = system_.Derivative(y0).head<7>().transpose();
+  j.row(1) = 2.0 * z.transpose();
+  return true;
+}
+
+bool InitialNodes(const ShootingProblem& problem,
+                  const indirect::PropagationOptions& propagation,
+                  const UnitCostate& z,
+                  double tf,
+                  const cr3bp::Trajectory& guide,
+                  int segments,
+                  std::vector<StateCostate>* nodes) {
+  nodes->clear();
+  if (guide.size() < 2 || segments < 1 || !(tf > 0.0)) return false;
+  const indirect::MinTimePropagator propagator(
+      indirect::MinTimeSystem(problem.engine, problem.mu, 0.0), propagation);
+  const double t0 = guide.front().t;
+  const double span = guide.back().t - t0;
+  StateCostate y;
+  y << problem.initial, 1.0, z.tail<7>();
+  for (int k = 1; k < segments; ++k) {
+    const indirect::Propagation run = propagator.Propagate(y, 0.0, tf / segments);
+    if (run.status != indirect::PropagationStatus::kReachedEnd) return false;
+    y << GuideState(guide, t0 + span * k / segments, problem.engine, problem.mu),
+        run.final_state.tail<7>();
+    nodes->push_back(y);
+  }
+  return true;
+}
+
+bool MultipleShootingSolver::Options::IsValid(std::string* error) const {
+  auto fail = [&](const std::string& message) {
+    *error = "MultipleShootingSolver::Options::" + message;
+    return false;
+  };
+  std::string inner;
+  if (!shooting.IsValid(&inner)) return fail("shooting: " + inner);
+  if (segments < 1) return fail("segments must be >= 1, got " + std::to_string(segments));
+  if (linear_solver_type != ceres::SPARSE_NORMAL_CHOLESKY && linear_solver_type != ceres::DENSE_QR) {
+    return fail("linear_solver_type must be SPARSE_NORMAL_CHOLESKY or DENSE_QR");
+  }
+  if (num_threads < 1) return fail("num_threads must be >= 1, got " + std::to_string(num_threads));
+  return true;
+}
+
+std::string MultipleShootingSolver::Summary::BriefReport() const {
+  const double max_defect =
+      node_defects.empty() ? 0.0 : *std::max_element(node_defects.begin(), node_defects.end());
+  char line[768];
+  std::snprintf(line,
+                sizeof line,
+                "%s: K = %d, %d iterations (%d successful), |residual| %.3e -> %.3e, max node "
+                "defect %.3e, |d[r,v](tf)/dz| %.3e; its single re-integration pos_err %.3e, "
+                "vel_err %.3e; %s; %.3f s (multiple shooting %.3f s, %s); %s",
+                std::string(ToString(status)).c_str(),
+                segments,
+                iterations,
+                successful_iterations,
+                initial_residual_norm,
+                final_residual_norm,
+                max_defect,
+                terminal_sensitivity,
+                ms_pos_err,
+                ms_vel_err,
+                finished_with_single_shooting
+                    ? ("single-shooting finish: " + std::to_string(single.iterations) +
+                       " iterations")
+                          .c_str()
+                    : "no single-shooting finish",
+                wall_s,
+                solve_wall_s,
+                linear_solver.c_str(),
+                message.c_str());
+  return line;
+}
+
+MultipleShootingSolver::MultipleShootingSolver(const ShootingProblem& problem,
+                                               const Options& options)
+    : problem_(problem), options_(options) {}
+
+IndirectSolution MultipleShootingSolver::Solve(const indirect::Costate& lambda,
+                                               double tf_guess,
+                                               const cr3bp::Trajectory& guide,
+                                               Summary* summary) const {
+  *summary = Summary{};
+  std::string error;
+  if (!options_.IsValid(&error)) {
+    summary->status = ShootingStatus::kInvalidOptions;
+    summary->message = error;
+    return {};
+  }
+  const UnitCostate z = ToUnitForm(lambda);
+  std::vector<StateCostate> nodes;
+  if (!InitialNodes(problem_,
+                    options_.shooting.propagation,
+                    z,
+                    tf_guess,
+                    guide,
+                    options_.segments,
+                    &nodes)) {
+    summary->status = ShootingStatus::kInvalidGuess;
+    summary->message =
+        "the initial nodes: a segment of the guess does not propagate, tf <= 0 or the guide has "
+        "fewer than 2 samples";
+    return {};
+  }
+  return Solve(z, tf_guess, nodes, summary);
+}
+
+IndirectSolution MultipleShootingSolver::Solve(const UnitCostate& z_guess,
+                                               double tf_guess,
+                                               const std::vector<StateCostate>& nodes_guess,
+                                               Summary* summary) const {
+  const auto start = std::chrono::steady_clock::now();
+  *summary = Summary{};
+  IndirectSolution solution;
+  std::string error;
+  if (!options_.IsValid(&error)) {
+    summary->status = ShootingStatus::kInvalidOptions;
+    summary->message = error;
+    return solution;
+  }
+  const int k_segments = options_.segments;
+  summary->segments = k_segments;
+  if (static_cast<int>(nodes_guess.size()) != k_segments - 1) {
+    summary->status = ShootingStatus::kInvalidGuess;
+    summary->message = "expected " + std::to_string(k_segments - 1) + " interior nodes, got " +
+                       std::to_string(nodes_guess.size());
+    return solution;
+  }
+
+  // The unknowns, at addresses that stay put while Ceres works on them.
+  UnitCostate z = z_guess.normalized();
+  double tf = tf_guess;
+  std::vector<StateCostate> nodes = nodes_guess;
+
+  // The blocks: start conditions, then segment k from (z or Y_k) to (Y_{k+1} or the target).
+  struct Block {
+    std::unique_ptr<ceres::CostFunction> cost;
+    std::vector<double*> parameters;
+  };
+  std::vector<Block> blocks;
+  blocks.push_back({std::make_unique<StartConditionsCostFunction>(problem_), {z.data()}});
+  const double fraction = 1.0 / k_segments;
+  for (int k = 0; k < k_segments; ++k) {
+    using Segment = SegmentCostFunction;
+    const Segment::Start from = k == 0 ? Segment::Start::kInitialState : Segment::Start::kNode;
+    const Segment::End to = k == k_segments - 1 ? Segment::End::kTarget : Segment::End::kNode;
+    Block b{std::make_unique<Segment>(problem_, options_.shooting.propagation, from, to, fraction),
+            {k == 0 ? z.data() : nodes[k - 1].data(), &tf}};
+    if (to == Segment::End::kNode) b.parameters.push_back(nodes[k].data());
+    blocks.push_back(std::move(b));
+  }
+  // Residuals (and, when asked, the Jacobian blocks) of every block at the current unknowns.
+  struct Evaluation {
+    std::vector<Eigen::VectorXd> residuals;
+    // jacobians[b][p]: block b's residuals by its parameter p, row-major.
+    std::vector<std::vector<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>>
+        jacobians;
+    int failed_block = -1;
+    double norm = 0.0;
+  };
+  auto evaluate = [&](bool with_jacobians) {
+    Evaluation e;
+    e.residuals.resize(blocks.size());
+    e.jacobians.resize(blocks.size());
+    double squared = 0.0;
+    for (std::size_t b = 0; b < blocks.size(); ++b) {
+      const ceres::CostFunction& cost = *blocks[b].cost;
+      e.residuals[b].resize(cost.num_residuals());
+      std::vector<double*> jacobian_pointers;
+      if (with_jacobians) {
+        for (int32_t size : cost.parameter_block_sizes()) {
+          e.jacobians[b].emplace_back(cost.num_residuals(), size);
+          jacobian_pointers.push_back(e.jacobians[b].back().data());
+        }
+      }
+      if (!cost.Evaluate(blocks[b].parameters.data(),
+                         e.residuals[b].data(),
+                         with_jacobians ? jacobian_pointers.data() : nullptr)) {
+        if (e.failed_block < 0) e.failed_block = static_cast<int>(b);
+        continue;
+      }
+      squared += e.residuals[b].squaredNorm();
+    }
+    e.norm = std::sqrt(squared);
+    return e;
+  };
+
+  const Evaluation initial = evaluate(false);
+  if (initial.failed_block >= 0) {
+    summary->status = ShootingStatus::kInvalidGuess;
+    summary->message =
+        initial.failed_block == 0
+            ? std::string("the guess has |lv(0)| = 0 or is not finite")
+            : "segment " + std::to_string(initial.failed_block - 1) +
+                  " of the guess does not propagate: tf <= 0, |lv| = 0, non-finite or a primary "
+                  "hit";
+    summary->wall_s = Seconds(start);
+    return solution;
+  }
+  summary->initial_residual_norm = initial.norm;
+
+  ceres::Problem::Options problem_options;
+  problem_options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  ceres::Problem problem(problem_options);
+  for (const Block& b : blocks) problem.AddResidualBlock(b.cost.get(), nullptr, b.parameters);
+
+  const ShootingSolver::Options& o = options_.shooting;
+  ceres::Solver::Options ceres_options;
+  ceres_options.trust_region_strategy_type = o.trust_region_strategy;
+  ceres_options.linear_solver_type = options_.linear_solver_type;
+  if (options_.linear_solver_type == ceres::SPARSE_NORMAL_CHOLESKY) {
+    if (ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::SUITE_SPARSE)) {
+      ceres_options.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
+    } else if (ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::EIGEN_SPARSE)) {
+      ceres_options.sparse_linear_algebra_library_type = ceres::EIGEN_SPARSE;
+    } else {
+      ceres_options.linear_solver_type = ceres::DENSE_QR;
+    }
+  }
+  summary->linear_solver = ceres::LinearSolverTypeToString(ceres_options.linear_solver_type);
+  if (ceres_options.linear_solver_type == ceres::SPARSE_NORMAL_CHOLESKY) {
+    summary->linear_solver += std::string(" (") +
+                              ceres::SparseLinearAlgebraLibraryTypeToString(
+                                  ceres_options.sparse_linear_algebra_library_type) +
+                              ")";
+  }
+  ceres_options.max_num_iterations = o.max_iterations;
+  ceres_options.initial_trust_region_radius = o.initial_trust_region_radius;
+  ceres_options.function_tolerance = o.function_tolerance;
+  ceres_options.gradient_tolerance = o.gradient_tolerance;
+  ceres_options.parameter_tolerance = o.parameter_tolerance;
+  ceres_options.logging_type = ceres::SILENT;
+  ceres_options.num_threads = options_.num_threads;
+  ResidualCallback callback(o.residual_tolerance);
+  ceres_options.callbacks.push_back(&callback);
+  ceres::Solver::Summary ceres_summary;
+  ceres::Solve(ceres_options, &problem, &ceres_summary);
+  summary->solve_wall_s = Seconds(start);
+  summary->ceres_report = ceres_summary.BriefReport();
+  summary->iterations = ceres_summary.num_successful_steps + ceres_summary.num_unsuccessful_steps;
+  summary->successful_iterations = ceres_summary.num_successful_steps;
+
+  // With the STMs, as Ceres evaluated its iterates (see ShootingSolver::Solve).
+  const Evaluation final_point = evaluate(true);
+  summary->final_residual_norm = final_point.norm;
+  if (final_point.failed_block < 0) {
+    for (int k = 1; k < k_segments; ++k) {
+      summary->node_defects.push_back(final_point.residuals[k].norm());  // segment k - 1's end
+    }
+    // d y(end of segment k) / dz along the chain: segment 0's z block, then each STM.
+    Eigen::MatrixXd chain = final_point.jacobians[1][0];
+    for (int k = 1; k < k_segments; ++k) chain = final_point.jacobians[k + 1][0] * chain;
+    summary->terminal_sensitivity =
+        Eigen::JacobiSVD<Eigen::MatrixXd>(chain.topRows(6)).singularValues()[0];
+    const Eigen::VectorXd& terminal = final_point.residuals.back();
+    solution.residual << terminal, final_point.residuals[0][0];
+  }
+  solution.unit = z.normalized();
+  solution.tf = tf;
+  solution.m_p = problem_.engine.MassFlow() * tf;
+  if (!(z[0] > 0.0)) {
+    summary->status = ShootingStatus::kBadMultiplier;
+    summary->message = "Ceres ended at cost multiplier " + std::to_string(z[0]) + " (" +
+                       ceres_summary.message + ")";
+    summary->wall_s = Seconds(start);
+    return solution;
+  }
+  solution.lambda0 = ToMultiplierOne(solution.unit);
+
+  const ShootingSolver single(problem_, o);
+  solution.reintegration = single.Reintegrate(solution.lambda0, tf, &solution.trajectory);
+  const Reintegration& check = solution.reintegration;
+  summary->ms_pos_err = check.pos_err;
+  summary->ms_vel_err = check.vel_err;
+  auto meets = [&](const Reintegration& r) {
+    return r.status == indirect::PropagationStatus::kReachedEnd &&
+           r.pos_err < o.position_tolerance && r.vel_err < o.velocity_tolerance;
+  };
+  solution.converged = meets(check);
+  char line[256];
+  std::snprintf(line,
+                sizeof line,
+                "multiple shooting's single re-integration: %s, pos_err %.3e LU, vel_err %.3e VU "
+                "(tolerances %.1e, %.1e)",
+                std::string(indirect::ToString(check.status)).c_str(),
+                check.pos_err,
+                check.vel_err,
+                o.position_tolerance,
+                o.velocity_tolerance);
+  summary->message = std::string(line) + "; Ceres: " + ceres_summary.message;
+
+  if (!solution.converged && options_.finish_with_single_shooting) {
+    summary->finished_with_single_shooting = true;
+    IndirectSolution finished = single.Solve(solution.unit, tf, &summary->single);
+    const bool better =
+        finished.converged ||
+        (summary->single.status == ShootingStatus::kNotConverged &&
+         std::max(finished.reintegration.pos_err, finished.reintegration.vel_err) <
+             std::max(check.pos_err, check.vel_err));
+    summary->message += "; single-shooting finish: " + summary->single.message +
+                        (better ? " (kept)" : " (discarded: no better)");
+    if (better) solution = std::move(finished);
+  }
+  summary->status = solution.converged ? ShootingStatus::kConverged : ShootingStatus::kNotConverged;
+  summary->wall_s = Seconds(start);
+  return solution;
+}
+
+}  // namespace lt3b::shooting
