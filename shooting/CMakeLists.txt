@@ -1,4 +1,5 @@
 add_library(lt3b_shooting STATIC
+  multiple_shooting.cc
   shoot_pipeline.cc
   shooting_solver.cc
   solution_io.cc
