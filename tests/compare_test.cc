@@ -119,6 +119,16 @@ TEST(CompareTest, NrevDifferenceIsApproxMinusIndirectAndNoted) {
                              HasSubstr("N_rev = 5, tf = 1.806500 TU"))));
 }
 
+// Without our extremal reproducing the published one, the paper's N_rev is its own count, and
+// the report says that the families are not matched.
+TEST(CompareTest, AnUnmatchedPublishedNrevIsFlaggedAsThePapersCount) {
+  const Report r = Compare(cr3bp::BuiltinCase("10N"), PublishedLikeApprox(), std::nullopt);
+  ASSERT_TRUE(r.errors.approx_vs_published_approx.has_value());
+  EXPECT_THAT(r.notes,
+              Contains(AllOf(HasSubstr("the published N_rev = 5 is the paper's own count"),
+                             HasSubstr("is not established here"))));
+}
+
 TEST(CompareTest, SameExtremalIsTfWithinTolerance) {
   const double tf = 1.8065;
   EXPECT_TRUE(SameExtremal(tf * (1.0 + 0.9 * kSameExtremalTfTolerance), tf));

@@ -207,7 +207,14 @@ Report Compare(const cr3bp::Case& c,
     // N_rev in ours through the reproduced extremal when there is one.
     if (published_offset) b.n_rev += *published_offset;
     errors.approx_vs_published_approx = Differ(a, b, a.n_rev == b.n_rev);
-    if (published_offset && *published_offset != 0) {
+    if (!published_offset) {
+      notes.push_back(Format(
+          "the published N_rev = %d is the paper's own count; no extremal of this run reproduces "
+          "the published one, so its revolution family in our counting (METHOD.md section 3.3) "
+          "is not established here, and the approximate-vs-published figures compare tf only "
+          "(lt3b scan finds the family that reproduces it)",
+          c.published_approx->n_rev));
+    } else if (*published_offset != 0) {
       notes.push_back(Format("the published approximate solution's N_rev = %d reads as %d in our "
                              "counting, by the offset of the reproduced indirect extremal",
                              c.published_approx->n_rev,
