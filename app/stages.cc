@@ -78,6 +78,10 @@ void AddShootOptions(CLI::App* cmd, ShootOptions* options) {
   cmd->add_option("--max-iterations", options->max_iterations, "Ceres iteration cap")
       ->check(CLI::PositiveNumber);
   cmd->add_flag("--dogleg", options->dogleg, "Powell's dogleg instead of Levenberg-Marquardt");
+  cmd->add_option("--segments",
+                  options->segments,
+                  "multiple shooting over K segments for the direct solve (1: single shooting)")
+      ->check(CLI::Range(1, 64));
   cmd->add_flag("--no-continuation",
                 options->no_continuation,
                 "stop after the direct solve, without the target-state continuation");
@@ -91,6 +95,7 @@ ShotExtremal Shoot(const cr3bp::Case& c,
   options.solver.max_iterations = flags.max_iterations;
   if (flags.dogleg) options.solver.trust_region_strategy = ceres::DOGLEG;
   options.continuation = !flags.no_continuation;
+  options.segments = flags.segments;
   options.progress = [](const std::string& line) { std::printf("%s\n", line.c_str()); };
 
   ShotExtremal shot;

@@ -38,6 +38,7 @@ struct ShootOptions {
   int max_iterations = shooting::ShootingSolver::Options{}.max_iterations;
   bool dogleg = false;
   bool no_continuation = false;
+  int segments = 1;
 };
 void AddShootOptions(CLI::App* cmd, ShootOptions* options);
 

@@ -42,11 +42,33 @@ IndirectSolution ShootFromThrustHistory(const ShootingProblem& problem,
                 guess.extremal_fit.most_deg,
                 100.0 * indirect::kMostOfArc));
 
-  const ShootingSolver solver(problem, options.solver);
-  IndirectSolution solution = solver.Solve(guess.lambda0, guess.tf, &summary->direct);
-  Report(options, "direct solve: " + summary->direct.BriefReport());
+  IndirectSolution solution;
+  if (options.segments > 1) {
+    MultipleShootingSolver::Options multiple;
+    multiple.segments = options.segments;
+    multiple.shooting = options.solver;
+    MultipleShootingSolver::Summary ms;
+    solution = MultipleShootingSolver(problem, multiple).Solve(guess.lambda0, guess.tf, guide, &ms);
+    Report(options, "multiple shooting: " + ms.BriefReport());
+    ShootingSolver::Summary& direct = summary->direct;
+    direct.status = ms.status;
+    direct.message = ms.message;
+    direct.ceres_report = ms.ceres_report;
+    direct.iterations = ms.iterations + ms.single.iterations;
+    direct.successful_iterations = ms.successful_iterations + ms.single.successful_iterations;
+    direct.initial_residual_norm = ms.initial_residual_norm;
+    direct.final_residual_norm = ms.final_residual_norm;
+    direct.solve_wall_s = ms.solve_wall_s;
+    direct.wall_s = ms.wall_s;
+  } else {
+    solution = ShootingSolver(problem, options.solver)
+                   .Solve(guess.lambda0, guess.tf, &summary->direct);
+    Report(options, "direct solve: " + summary->direct.BriefReport());
+  }
   SolveRecord& record = summary->record;
-  record.method = "direct";
+  record.method = options.segments > 1
+                      ? "multiple shooting (" + std::to_string(options.segments) + " segments)"
+                      : "direct";
   record.status = summary->direct.status;
   record.message = summary->direct.message;
   record.iterations = summary->direct.iterations;

@@ -11,6 +11,7 @@
 
 #include "cr3bp/trajectory.h"
 #include "indirect/costate_estimate.h"
+#include "shooting/multiple_shooting.h"
 #include "shooting/shooting_solver.h"
 #include "shooting/solution_io.h"
 #include "shooting/target_continuation.h"
@@ -20,6 +21,9 @@ namespace lt3b::shooting {
 struct PipelineOptions {
   indirect::EstimateOptions estimate;
   ShootingSolver::Options solver;
+  // The direct solve by multiple shooting over this many segments when > 1 (shooting/README.md:
+  // from the approximate guesses it does not converge yet; single shooting does).
+  int segments = 1;
   bool continuation = true;
   ContinuationOptions continuation_options;
   // Called with one line of text as each stage ends: the progress of a long run.
@@ -28,7 +32,7 @@ struct PipelineOptions {
 
 struct PipelineSummary {
   indirect::CostateGuess guess;
-  ShootingSolver::Summary direct;
+  ShootingSolver::Summary direct;  // the direct solve's, or the equivalent of a multiple one
   std::optional<ContinuationSummary> continuation;  // set when it was tried
   SolveRecord record;  // the method that produced the returned solution, totals over all solves
   // The estimate succeeded and some solve produced an extremal to report (converged or not).
