@@ -1,6 +1,7 @@
 // lt3b verify: the paper's claim tested end to end. The approximate solution, the extremal shot
 // from it, and the report that sets both beside the published values (validation/README.md).
 
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 
@@ -53,17 +54,27 @@ Action AddVerifyCommand(CLI::App& app) {
   return [flags]() {
     const cr3bp::Case c = ResolveCase(flags->case_options);
     const std::filesystem::path dir = flags->out.empty() ? "out/" + c.name : flags->out;
+    // Bad input is reported before anything is created.
+    if (!flags->approx.from.empty()) ReadApproxSolution(flags->approx.from, c);
     std::error_code error;
     std::filesystem::create_directories(dir, error);
     if (error) throw InputError("--out: cannot create " + dir.string() + ": " + error.message());
 
+    using Clock = std::chrono::steady_clock;
+    const auto seconds_since = [](Clock::time_point start) {
+      return std::chrono::duration<double>(Clock::now() - start).count();
+    };
+    const Clock::time_point start = Clock::now();
     std::printf("== approximate solution ==\n");
     ApproxOptions approx = flags->approx;
     // A solution file is taken as it is: --from replaces the whole approximate stage.
     if (!approx.from.empty()) approx.no_polish = true;
     const ApproxRun run = RunApprox(c, flags->case_options.nrev, approx);
+    const double approx_s = seconds_since(start);
     std::printf("\n== indirect solution, shot from it ==\n");
+    const Clock::time_point shoot_start = Clock::now();
     const ShotExtremal shot = Shoot(c, run.solution, flags->shoot, "approx.json");
+    const double shoot_s = seconds_since(shoot_start);
 
     const validation::Report report = validation::Compare(
         c, validation::ApproxFiguresOf(run.solution), IndirectFiguresOf(shot));
@@ -89,6 +100,10 @@ Action AddVerifyCommand(CLI::App& app) {
       const validation::PlotResult plots = validation::PlotSolutions(c, series, dir.string());
       std::printf("%s\n", plots.message.c_str());
     }
+    std::printf("wall time: approximate %.1f s, costate estimate and shooting %.1f s, total %.1f s\n",
+                approx_s,
+                shoot_s,
+                seconds_since(start));
     return shot.solution.converged ? 0 : 1;
   };
 }

@@ -1,0 +1,70 @@
+// lt3b verify end to end from a stored approximate solution: the files it writes and what they
+// say, checked against the re-integration rule and the arithmetic of the report.
+
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "cr3bp/case.h"
+#include "cr3bp/file_io.h"
+#include "cr3bp/json_io.h"
+#include "shooting/solution_io.h"
+#include "validation/report_io.h"
+
+namespace lt3b {
+namespace {
+
+int RunLt3b(const std::string& arguments) {
+  const std::string command =
+      std::string(LT3B_BINARY_DIR) + "/app/lt3b " + arguments + " > /dev/null 2>&1";
+  const int status = std::system(command.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+TEST(VerifyTest, FromAStoredApproxSolutionItConvergesAndReportsIt) {
+  const std::filesystem::path dir = std::filesystem::path(testing::TempDir()) / "lt3b_verify";
+  std::filesystem::remove_all(dir);
+  const std::string approx = std::string(LT3B_SOURCE_DIR) + "/tests/data/10N_seed1_approx.json";
+  ASSERT_EQ(RunLt3b("verify --case 10N --no-plots --from " + approx + " --out " + dir.string()),
+            0);
+  for (const char* name :
+       {"approx.json", "approx.csv", "indirect.json", "indirect.csv", "report.json", "report.md"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir / name)) << name;
+  }
+  const cr3bp::Case c = cr3bp::BuiltinCase("10N");
+  const std::string indirect_path = (dir / "indirect.json").string();
+  const json_io::Json indirect = json_io::Parse(ReadFile(indirect_path), indirect_path);
+  const shooting::IndirectSolutionFile file =
+      shooting::IndirectSolutionFromJson(indirect, c, indirect_path);
+  EXPECT_TRUE(file.converged);
+  // Converged means the re-integration meets the target to 1e-9 (issue 4), as the file says.
+  EXPECT_LT(indirect.at("reintegration").at("pos_err").get<double>(), 1e-9);
+  EXPECT_LT(indirect.at("reintegration").at("vel_err").get<double>(), 1e-9);
+  // Always-on thrust: m_p = (tmax / c) tf.
+  EXPECT_NEAR(indirect.at("m_p").get<double>(), c.engine().MassFlow() * file.tf, 1e-15);
+
+  const std::string report_path = (dir / "report.json").string();
+  const validation::Report report =
+      validation::ReportFromJson(json_io::Parse(ReadFile(report_path), report_path), report_path);
+  ASSERT_TRUE(report.approx.has_value());
+  ASSERT_TRUE(report.indirect.has_value());
+  EXPECT_EQ(report.indirect->tf, file.tf);
+  ASSERT_TRUE(report.errors.approx_vs_indirect.has_value());
+  EXPECT_NEAR(report.errors.approx_vs_indirect->tf_pct,
+              100.0 * (report.approx->tf - file.tf) / file.tf,
+              1e-12);
+}
+
+TEST(VerifyTest, AnUnreadableApproxFileIsBadInput) {
+  const std::filesystem::path dir = std::filesystem::path(testing::TempDir()) / "lt3b_verify_bad";
+  std::filesystem::remove_all(dir);
+  EXPECT_EQ(RunLt3b("verify --case 10N --from /nonexistent.json --out " + dir.string()), 2);
+  EXPECT_FALSE(std::filesystem::exists(dir));
+}
+
+}  // namespace
+}  // namespace lt3b
