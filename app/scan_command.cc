@@ -141,17 +141,18 @@ Action AddScanCommand(CLI::App& app) {
       }
     }
     PrintTable(rows, fastest);
-    const std::string altitude =
-        judged.approx.min_altitude_km
-            ? std::to_string(*judged.approx.min_altitude_km) + " km above the Earth"
-            : "the Earth's surface";
+    char altitude[64] = "the Earth's surface";
+    if (judged.approx.min_altitude_km) {
+      std::snprintf(altitude, sizeof altitude, "%.1f km above the Earth",
+                    *judged.approx.min_altitude_km);
+    }
     if (fastest) {
       std::printf("fastest converged extremal that stays above %s: N_rev %d, tf %.8f TU\n",
-                  altitude.c_str(),
+                  altitude,
                   *fastest,
                   fastest_tf);
     } else {
-      std::printf("no converged extremal stays above %s\n", altitude.c_str());
+      std::printf("no converged extremal stays above %s\n", altitude);
     }
 
     if (!stem.empty()) {
