@@ -76,8 +76,12 @@ Action AddVerifyCommand(CLI::App& app) {
     const ShotExtremal shot = Shoot(c, run.solution, flags->shoot, "approx.json");
     const double shoot_s = seconds_since(shoot_start);
 
-    const validation::Report report = validation::Compare(
+    validation::Report report = validation::Compare(
         c, validation::ApproxFiguresOf(run.solution), IndirectFiguresOf(shot));
+    if (shot.solution.converged) {
+      report.thrust_angle =
+          validation::CompareThrust(run.solution.trajectory, shot.solution.trajectory);
+    }
     std::printf("\n%s", validation::ToText(report).c_str());
 
     WriteFileAtomically((dir / "approx.json").string(), json_io::Dump(run.json));

@@ -3,6 +3,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <numbers>
 #include <optional>
 #include <string>
 
@@ -127,6 +129,38 @@ TEST(CompareTest, AnUnmatchedPublishedNrevIsFlaggedAsThePapersCount) {
   EXPECT_THAT(r.notes,
               Contains(AllOf(HasSubstr("the published N_rev = 5 is the paper's own count"),
                              HasSubstr("is not established here"))));
+}
+
+// A thrust history against itself on another time scale is 0 deg away; against a copy turned by
+// a fixed angle about z (in-plane thrust), that angle everywhere.
+TEST(CompareTest, ThrustAngleAtEqualFractionsOfTheDuration) {
+  cr3bp::Trajectory a;
+  cr3bp::Trajectory slower;
+  cr3bp::Trajectory turned;
+  constexpr double kTurn = 10.0 * std::numbers::pi / 180.0;
+  for (int k = 0; k <= 100; ++k) {
+    const double t = 0.01 * k;
+    const double angle = 3.0 * t;  // the direction sweeps in the plane
+    cr3bp::TrajectorySample p;
+    p.t = t;
+    p.thrust = cr3bp::Vector3(std::cos(angle), std::sin(angle), 0.0);
+    a.samples.push_back(p);
+    p.t = 2.0 * t;
+    slower.samples.push_back(p);
+    p.t = t;
+    p.thrust = cr3bp::Vector3(std::cos(angle + kTurn), std::sin(angle + kTurn), 0.0);
+    turned.samples.push_back(p);
+  }
+  const std::optional<ThrustAngle> same = CompareThrust(a, slower);
+  ASSERT_TRUE(same.has_value());
+  EXPECT_NEAR(same->rms_deg, 0.0, 1e-6);
+  EXPECT_NEAR(same->max_deg, 0.0, 1e-6);
+  const std::optional<ThrustAngle> off = CompareThrust(a, turned);
+  ASSERT_TRUE(off.has_value());
+  EXPECT_NEAR(off->rms_deg, 10.0, 1e-9);
+  EXPECT_NEAR(off->max_deg, 10.0, 1e-9);
+  EXPECT_NEAR(off->most_deg, 10.0, 1e-9);
+  EXPECT_FALSE(CompareThrust(cr3bp::Trajectory{}, a).has_value());
 }
 
 TEST(CompareTest, SameExtremalIsTfWithinTolerance) {

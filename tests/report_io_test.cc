@@ -126,6 +126,12 @@ void ExpectSameReport(const Report& a, const Report& b) {
     EXPECT_EQ(a.errors.printed->tf_pct, b.errors.printed->tf_pct);
     EXPECT_EQ(a.errors.printed->n_rev, b.errors.printed->n_rev);
   }
+  ASSERT_EQ(a.thrust_angle.has_value(), b.thrust_angle.has_value());
+  if (a.thrust_angle) {
+    EXPECT_EQ(a.thrust_angle->rms_deg, b.thrust_angle->rms_deg);
+    EXPECT_EQ(a.thrust_angle->max_deg, b.thrust_angle->max_deg);
+    EXPECT_EQ(a.thrust_angle->most_deg, b.thrust_angle->most_deg);
+  }
   EXPECT_EQ(a.notes, b.notes);
 }
 
@@ -135,7 +141,8 @@ Report RoundTrip(const Report& r) {
 }
 
 TEST(ReportIoTest, FullReportSurvivesARoundTrip) {
-  const Report r = FullReport();
+  Report r = FullReport();
+  r.thrust_angle = ThrustAngle{33.5, 149.4, 40.3};
   // Every block present, so that the round trip covers every field.
   ASSERT_TRUE(r.errors.approx_vs_indirect && r.errors.approx_vs_published_approx &&
               r.errors.indirect_vs_published_indirect &&

@@ -1,7 +1,11 @@
 #include "validation/compare.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
+
+#include "indirect/costate_estimate.h"
 
 namespace lt3b::validation {
 namespace {
@@ -114,6 +118,30 @@ IndirectFigures IndirectFiguresOf(const shooting::IndirectSolution& solution) {
   f.h_drift = r.h_drift;
   f.min_altitude = r.min_altitude;
   return f;
+}
+
+std::optional<ThrustAngle> CompareThrust(const cr3bp::Trajectory& a,
+                                         const cr3bp::Trajectory& b) {
+  if (a.size() < 2 || b.size() < 2) return std::nullopt;
+  const double ta = a.back().t - a.front().t;
+  const double tb = b.back().t - b.front().t;
+  if (!(ta > 0.0) || !(tb > 0.0)) return std::nullopt;
+  std::vector<double> angles;
+  angles.reserve(a.size());
+  std::size_t j = 1;
+  for (const cr3bp::TrajectorySample& p : a.samples) {
+    const double s = (p.t - a.front().t) / ta;
+    const double t = b.front().t + s * tb;
+    while (j + 1 < b.size() && b.samples[j].t < t) ++j;
+    const cr3bp::TrajectorySample& q0 = b.samples[j - 1];
+    const cr3bp::TrajectorySample& q1 = b.samples[j];
+    const double f = q1.t > q0.t ? std::clamp((t - q0.t) / (q1.t - q0.t), 0.0, 1.0) : 0.0;
+    const cr3bp::Vector3 u = ((1.0 - f) * q0.thrust + f * q1.thrust).normalized();
+    const double c = std::clamp(u.dot(p.thrust.normalized()), -1.0, 1.0);
+    angles.push_back(std::acos(c) * 180.0 / std::numbers::pi);
+  }
+  const indirect::AngleFit fit = indirect::AngleStatistics(a, angles);
+  return ThrustAngle{fit.rms_deg, fit.max_deg, fit.most_deg};
 }
 
 double PercentError(double a, double b) { return 100.0 * (a - b) / b; }

@@ -96,6 +96,16 @@ std::string_view ToString(AltitudeStatus status);
 AltitudeStatus CheckAltitudes(const cr3bp::Altitudes& altitudes,
                               const std::optional<double>& required_km);
 
+// The angle between two thrust directions at equal fractions of their durations (t / tf), over
+// the samples of the first, time-weighted (indirect::AngleStatistics), degrees.
+struct ThrustAngle {
+  double rms_deg = 0.0;
+  double max_deg = 0.0;
+  double most_deg = 0.0;  // within this for indirect::kMostOfArc of the time
+};
+// Absent when either trajectory has fewer than two samples or zero duration.
+std::optional<ThrustAngle> CompareThrust(const cr3bp::Trajectory& a, const cr3bp::Trajectory& b);
+
 struct Report {
   std::string case_name;
   double tu_s = 0.0;  // the case's time unit, s: tf in days is tf tu_s / 86400
@@ -106,6 +116,9 @@ struct Report {
   std::optional<cr3bp::PublishedResult> published_approx;
   std::optional<cr3bp::PublishedResult> published_indirect;
   Errors errors;
+  // Our approximate thrust against our indirect extremal's, set by the caller that has both
+  // trajectories: how far the approximation is from the extremal in control, not only in tf.
+  std::optional<ThrustAngle> thrust_angle;
   // Plain-words statements a reader must see beside the numbers: different families, an
   // unconverged solve, an altitude below the limit or the surface.
   std::vector<std::string> notes;

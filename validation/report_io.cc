@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "cr3bp/json_io.h"
+#include "indirect/costate_estimate.h"
 
 namespace lt3b::validation {
 namespace {
@@ -323,6 +324,14 @@ std::vector<std::string> Details(const Report& r) {
                i->h_drift,
                AltitudeText(i->min_altitude, r.required_min_altitude_km).c_str()));
   }
+  if (const auto& a = r.thrust_angle) {
+    lines.push_back(Format("thrust direction, approximate vs indirect (ours) at equal t / tf: "
+                           "%.1f deg RMS, %.1f deg max, within %.1f deg for %.0f %% of the time",
+                           a->rms_deg,
+                           a->max_deg,
+                           a->most_deg,
+                           100.0 * indirect::kMostOfArc));
+  }
   if (r.published_approx) lines.push_back("published approximate: " + r.published_approx->source);
   if (r.published_indirect) lines.push_back("published indirect: " + r.published_indirect->source);
   return lines;
@@ -385,6 +394,9 @@ Json ToJson(const Report& r) {
       {"published_approx_vs_published_indirect",
        OrNull(e.published_approx_vs_published_indirect, DifferenceJson)},
       {"printed", OrNull(e.printed, PrintedJson)}};
+  j["thrust_angle_deg"] = OrNull(r.thrust_angle, [](const ThrustAngle& a) {
+    return Json{{"rms", a.rms_deg}, {"max", a.max_deg}, {"most", a.most_deg}};
+  });
   j["notes"] = r.notes;
   return j;
 }
@@ -416,6 +428,9 @@ Report ReportFromJson(const Json& j, const std::string& source) {
   e.published_approx_vs_published_indirect =
       Optional(errors, "published_approx_vs_published_indirect", read_difference);
   e.printed = Optional<cr3bp::PublishedErrors>(errors, "printed", ReadPrinted);
+  r.thrust_angle = Optional<ThrustAngle>(file, "thrust_angle_deg", [](const Reader& o) {
+    return ThrustAngle{o.Number("rms"), o.Number("max"), o.Number("most")};
+  });
   const Json& notes = file.Field("notes");
   if (!notes.is_array()) file.Fail("notes", "must be an array of strings");
   for (const Json& note : notes) {
