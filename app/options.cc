@@ -33,7 +33,7 @@ std::pair<int, int> ParseOrder(const std::string& text) {
 }
 
 std::pair<int, int> ParseNrevRange(const std::string& text) {
-  constexpr int kMaxNrev = 200;
+  using json_io::kMaxNrev;
   const auto parse = [&](const std::string& part) {
     char* end = nullptr;
     const long value = std::strtol(part.c_str(), &end, 10);
@@ -68,7 +68,15 @@ std::optional<double> ParseMinAltitude(const std::string& text) {
 void AddCaseOptions(CLI::App* cmd, CaseOptions* options) {
   cmd->add_option("--case", options->case_name, "built-in case (10N, 5N, 2N) or TOML file")
       ->required();
-  cmd->add_option("--seed", options->seed, "swarm seed (default: the case's)");
+  // CLI11 would read "-1" into an unsigned seed as 2^64 - 1.
+  const CLI::Validator digits(
+      [](const std::string& text) {
+        return !text.empty() && text.find_first_not_of("0123456789") == std::string::npos
+                   ? std::string()
+                   : "must be an integer >= 0, got '" + text + "'";
+      },
+      "UINT");
+  cmd->add_option("--seed", options->seed, "swarm seed (default: the case's)")->check(digits);
   cmd->add_option("--nrev", options->nrev, "fix the number of revolutions");
   cmd->add_option("--order", options->order, "Fourier orders ND,NP (default: the case's)");
   cmd->add_option("--min-altitude-km",
@@ -100,8 +108,9 @@ cr3bp::Case ResolveCase(const CaseOptions& options) {
       throw InputError(message);
     }
   }
-  if (options.nrev && *options.nrev < 0) {
-    throw InputError("--nrev must be >= 0, got " + std::to_string(*options.nrev));
+  if (options.nrev && (*options.nrev < 0 || *options.nrev > json_io::kMaxNrev)) {
+    throw InputError("--nrev must be an integer in [0, " + std::to_string(json_io::kMaxNrev) +
+                     "], got " + std::to_string(*options.nrev));
   }
   return c;
 }

@@ -56,10 +56,8 @@ ApproxSolutionFile ApproxSolutionFromJson(const Json& j, const cr3bp::Case& c,
   const json_io::Reader file(j, source);
   json_io::CheckSolutionHeader(file, "approx", c);
   ApproxSolutionFile out;
-  out.tf = file.Number("tf");
-  if (!(out.tf > 0.0)) file.Fail("tf", "must be > 0, got " + std::to_string(out.tf));
-  out.n_rev = file.Integer("n_rev");
-  if (out.n_rev < 0) file.Fail("n_rev", "must be >= 0, got " + std::to_string(out.n_rev));
+  out.tf = json_io::FinalTime(file, c);
+  out.n_rev = file.Integer("n_rev", 0, json_io::kMaxNrev);
   const json_io::Reader fourier = file.Object("fourier");
   const std::vector<double> a = fourier.Numbers("a");
   const std::vector<double> c_terms = fourier.Numbers("c");

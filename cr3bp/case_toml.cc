@@ -338,12 +338,25 @@ void RequireOutsidePrimaries(const TableReader& boundary,
   }
 }
 
-ApproxSettings ReadApprox(const TableReader& approx) {
+// engine is the case's: the swarm's times must end before its propellant does.
+ApproxSettings ReadApprox(const TableReader& approx, const Engine& engine) {
   ApproxSettings s;
   const std::array<int, 2> order = approx.Integers<int, 2>("order", 0, 30);
   s.order_delta = order[0];
   s.order_phi = order[1];
   s.tf_bounds = approx.NumberBounds("tf_bounds", kPositive);
+  // m = 1 - (tmax/c) t reaches 0 at c/tmax; beyond it thrust/m has no meaning.
+  const double burnout = 1.0 / engine.MassFlow();
+  if (!(s.tf_bounds[1] < burnout)) {
+    char what[160];
+    std::snprintf(what,
+                  sizeof what,
+                  "must end before the propellant runs out at c/tmax = %.6g TU, got [%s, %s]",
+                  burnout,
+                  ShortestDecimal(s.tf_bounds[0]).c_str(),
+                  ShortestDecimal(s.tf_bounds[1]).c_str());
+    approx.Fail("tf_bounds", what);
+  }
   s.nrev_bounds = approx.IntegerBounds("nrev_bounds", 0);
   s.a0_bounds = approx.NumberBounds("a0_bounds", kAnyNumber);
   s.c0_bounds = approx.NumberBounds("c0_bounds", kAnyNumber);
@@ -479,7 +492,8 @@ Case ParseCaseToml(std::string_view text, const std::string& source) {
                                     "min_altitude_km",
                                     "swarm_size",
                                     "iterations",
-                                    "seed"}));
+                                    "seed"}),
+                        c.engine());
 
   if (const std::optional<TableReader> published =
           root.OptionalTable("published", {"approx", "indirect", "errors"})) {

@@ -2,12 +2,13 @@
 
 #include <unistd.h>
 
+#include <array>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
+#include <memory>
 
 #include "cr3bp/input_error.h"
 
@@ -38,12 +39,25 @@ void WriteFileAtomically(const std::string& path, const std::string& content) {
 }
 
 std::string ReadFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError("cannot read " + path + ": " + std::strerror(errno));
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  if (in.bad()) throw InputError("cannot read " + path + ": read error");
-  return buffer.str();
+  const std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(path.c_str(), "rb"),
+                                                             &std::fclose);
+  if (file == nullptr) throw InputError("cannot read " + path + ": " + std::strerror(errno));
+  std::string text;
+  std::array<char, 1 << 16> buffer;
+  std::size_t n;
+  while ((n = std::fread(buffer.data(), 1, buffer.size(), file.get())) > 0) {
+    text.append(buffer.data(), n);
+    // A device or a runaway file (/dev/zero, a log) would otherwise fill the memory.
+    if (text.size() > kMaxInputBytes) {
+      throw InputError("cannot read " + path + ": larger than " +
+                       std::to_string(kMaxInputBytes >> 20) + " MiB, not an lt3b input file");
+    }
+  }
+  // fread of a directory fails with EISDIR, which strerror names.
+  if (std::ferror(file.get()) != 0) {
+    throw InputError("cannot read " + path + ": " + std::strerror(errno));
+  }
+  return text;
 }
 
 }  // namespace lt3b

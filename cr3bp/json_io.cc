@@ -1,6 +1,9 @@
 #include "cr3bp/json_io.h"
 
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <limits>
 
 #include "cr3bp/input_error.h"
 
@@ -45,8 +48,21 @@ double Reader::Number(const std::string& key) const {
 }
 
 int Reader::Integer(const std::string& key) const {
+  return Integer(key, std::numeric_limits<int>::min(), std::numeric_limits<int>::max());
+}
+
+int Reader::Integer(const std::string& key, int lo, int hi) const {
   const Json& j = Field(key);
   if (!j.is_number_integer()) Fail(key, "must be an integer");
+  // JSON integers may exceed an int: compare in their own type before converting.
+  const bool in_range = j.is_number_unsigned()
+                            ? hi >= 0 && j.get<std::uint64_t>() <= static_cast<std::uint64_t>(hi)
+                            : j.get<std::int64_t>() >= lo && j.get<std::int64_t>() <= hi;
+  if (!in_range) {
+    Fail(key,
+         "must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
+             j.dump());
+  }
   return j.get<int>();
 }
 
@@ -85,7 +101,8 @@ std::vector<double> Reader::Numbers(const std::string& key, std::size_t size) co
 Json Parse(const std::string& text, const std::string& source) {
   try {
     return Json::parse(text);
-  } catch (const Json::parse_error& e) {
+  } catch (const Json::exception& e) {
+    // parse_error, and out_of_range for a number beyond a double (1e999).
     throw InputError(source + ": not valid JSON (" + e.what() + ")");
   }
 }
@@ -125,6 +142,25 @@ void CheckSolutionHeader(const Reader& file, const std::string& kind, const cr3b
   }
 }
 
-std::string Dump(const Json& j) { return j.dump(2) + "\n"; }
+double FinalTime(const Reader& file, const cr3bp::Case& c) {
+  const double tf = file.Number("tf");
+  if (!(tf > 0.0)) file.Fail("tf", "must be > 0, got " + std::to_string(tf));
+  const double burnout = 1.0 / c.engine().MassFlow();
+  if (!(tf < burnout)) {
+    char what[200];
+    std::snprintf(what,
+                  sizeof what,
+                  "must be < %.6g TU, when the propellant of case %s runs out (c/tmax), got %.6g",
+                  burnout,
+                  c.name.c_str(),
+                  tf);
+    file.Fail("tf", what);
+  }
+  return tf;
+}
+
+std::string Dump(const Json& j) {
+  return j.dump(2, ' ', false, Json::error_handler_t::replace) + "\n";
+}
 
 }  // namespace lt3b::json_io

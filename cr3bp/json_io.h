@@ -26,7 +26,8 @@ class Reader {
   bool Has(const std::string& key) const;
   Reader Object(const std::string& key) const;
   double Number(const std::string& key) const;  // finite
-  int Integer(const std::string& key) const;
+  int Integer(const std::string& key) const;  // fits an int
+  int Integer(const std::string& key, int lo, int hi) const;  // in [lo, hi]
   bool Boolean(const std::string& key) const;
   std::string String(const std::string& key) const;
   std::vector<double> Numbers(const std::string& key, std::size_t size) const;  // finite, exact size
@@ -51,8 +52,15 @@ Json ToJson(const cr3bp::Engine& engine);
 Json SolutionHeader(const std::string& kind, const cr3bp::Case& c);
 // Checks that a solution file's header belongs to the case (same mu, engine, boundary states).
 void CheckSolutionHeader(const Reader& file, const std::string& kind, const cr3bp::Case& c);
+// The file's "tf": > 0 and before the propellant runs out at full thrust (m = 1 - (tmax/c) t
+// reaches 0 at c/tmax), beyond which the equations of motion divide by a mass <= 0.
+double FinalTime(const Reader& file, const cr3bp::Case& c);
+// The largest revolution count a file or the command line may ask for: far beyond any transfer
+// the propellant allows, small enough that 2 pi N_rev keeps its precision.
+inline constexpr int kMaxNrev = 200;
 
-// Pretty-printed with full precision (17 significant digits round-trip every double).
+// Pretty-printed with full precision (17 significant digits round-trip every double). Invalid
+// UTF-8 in a string (a path from the command line, say) is replaced, not an exception.
 std::string Dump(const Json& j);
 
 }  // namespace lt3b::json_io

@@ -56,8 +56,8 @@ IndirectSolutionFile IndirectSolutionFromJson(const Json& j, const cr3bp::Case& 
   const json_io::Reader file(j, source);
   json_io::CheckSolutionHeader(file, "indirect", c);
   IndirectSolutionFile out;
-  out.tf = file.Number("tf");
-  if (!(out.tf > 0.0)) file.Fail("tf", "must be > 0, got " + std::to_string(out.tf));
+  out.tf = json_io::FinalTime(file, c);
+  // Any int: an unconverged extremal written by lt3b itself may wind backwards.
   out.n_rev = file.Integer("n_rev");
   out.converged = file.Boolean("converged");
   const std::vector<double> lambda = file.Numbers("lambda0", indirect::Costate::RowsAtCompileTime);

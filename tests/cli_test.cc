@@ -1,14 +1,17 @@
-// The lt3b executable's handling of bad input: one line on stderr naming the field, exit code 2,
-// and no output file written.
+// The lt3b executable's handling of bad input: one line on stderr naming the file, the field and
+// what is allowed, exit code 2, and no output file written (issue 8). Each test is one class of
+// bad input, from the command line, a case file or a solution file.
 
 #include <sys/wait.h>
 
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <string>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 namespace {
 
@@ -35,6 +38,38 @@ void ExpectBadInput(const std::string& arguments, const std::string& message) {
   EXPECT_EQ(run.stderr_text, "lt3b: error: " + message + "\n") << arguments;
 }
 
+std::string ReadText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+std::string Write(const std::string& name, const std::string& text) {
+  const std::string path = testing::TempDir() + name;
+  std::ofstream(path, std::ios::binary) << text;
+  return path;
+}
+
+// The stored 10 N approx solution with one edit, written to a temporary file.
+std::string EditedApprox(const std::string& name,
+                         const std::function<void(nlohmann::json&)>& edit,
+                         const std::string& stored = "10N_seed1_approx.json") {
+  nlohmann::json j =
+      nlohmann::json::parse(ReadText(std::string(LT3B_SOURCE_DIR) + "/tests/data/" + stored));
+  edit(j);
+  return Write(name, j.dump());
+}
+
+// cases/10N.toml with its only occurrence of `from` replaced by `to`.
+std::string EditedCase(const std::string& name, const std::string& from, const std::string& to) {
+  std::string text = ReadText(std::string(LT3B_SOURCE_DIR) + "/cases/10N.toml");
+  const std::size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  EXPECT_EQ(text.find(from, at + 1), std::string::npos) << from;
+  return Write(name, text.replace(at, from.size(), to));
+}
+
+// ---- command line ----
+
 TEST(CliTest, UnknownCaseNameIsBadInput) {
   ExpectBadInput("approx --case 11N",
                  "unknown built-in case '11N' (built-in cases: 10N, 5N, 2N; or give the path of a "
@@ -46,11 +81,20 @@ TEST(CliTest, MalformedOrderIsBadInput) {
                  "--order must be ND,NP (two integers in [0, 30]), got '5'");
   ExpectBadInput("approx --case 10N --order 5,31",
                  "--order: each order must be an integer in [0, 30], got '31'");
+  ExpectBadInput("approx --case 10N --order 5,8,1",
+                 "--order: each order must be an integer in [0, 30], got '8,1'");
 }
 
 TEST(CliTest, NegativeMinimumAltitudeIsBadInput) {
   ExpectBadInput("approx --case 10N --min-altitude-km -5",
                  "--min-altitude-km must be a finite number >= 0 or 'off', got '-5'");
+}
+
+TEST(CliTest, NonFiniteMinimumAltitudeIsBadInput) {
+  ExpectBadInput("approx --case 10N --min-altitude-km nan",
+                 "--min-altitude-km must be a finite number >= 0 or 'off', got 'nan'");
+  ExpectBadInput("approx --case 10N --min-altitude-km 1e999",
+                 "--min-altitude-km must be a finite number >= 0 or 'off', got '1e999'");
 }
 
 TEST(CliTest, MinimumAltitudeAboveTheStartIsBadInput) {
@@ -59,8 +103,9 @@ TEST(CliTest, MinimumAltitudeAboveTheStartIsBadInput) {
                  "which no thrust law can change");
 }
 
-TEST(CliTest, NegativeNrevIsBadInput) {
-  ExpectBadInput("approx --case 10N --nrev -1", "--nrev must be >= 0, got -1");
+TEST(CliTest, NrevOutOfRangeIsBadInput) {
+  ExpectBadInput("approx --case 10N --nrev -1", "--nrev must be an integer in [0, 200], got -1");
+  ExpectBadInput("verify --case 10N --nrev 201", "--nrev must be an integer in [0, 200], got 201");
 }
 
 TEST(CliTest, MalformedNrevRangeIsBadInput) {
@@ -69,7 +114,74 @@ TEST(CliTest, MalformedNrevRangeIsBadInput) {
   ExpectBadInput("scan --case 10N --nrev 3..",
                  "--nrev must be A..B or A with integers in [0, 200], got '3..'");
   ExpectBadInput("scan --case 10N --nrev 8..3", "--nrev A..B needs A <= B, got '8..3'");
+  ExpectBadInput("scan --case 10N --nrev 3..201",
+                 "--nrev must be A..B or A with integers in [0, 200], got '3..201'");
 }
+
+// CLI11 alone reads "-1" into the unsigned seed as 2^64 - 1 and runs the swarm with it.
+TEST(CliTest, NegativeSeedIsBadInput) {
+  ExpectBadInput("approx --case 10N --seed -1", "--seed: must be an integer >= 0, got '-1'");
+}
+
+TEST(CliTest, ThreadsOutOfRangeIsBadInput) {
+  ExpectBadInput("approx --case 10N --threads 300", "--threads: Value 300 not in range 0 to 256");
+}
+
+TEST(CliTest, UnknownOptionIsBadInput) {
+  ExpectBadInput("approx --case 10N --bogus", "The following argument was not expected: --bogus");
+}
+
+TEST(CliTest, OutputDirectoryThatIsAFileIsBadInput) {
+  const std::string path = Write("lt3b_cli_plain_file", "not a directory\n");
+  ExpectBadInput("verify --case 10N --out " + path,
+                 "--out: cannot create " + path + ": Not a directory");
+}
+
+// ---- case files ----
+
+TEST(CliTest, CaseFileErrorsNameTheFileAndField) {
+  const std::string path = EditedCase("lt3b_cli_bad_case.toml", "thrust_n = 10.0", "thrust_n = -10.0");
+  ExpectBadInput("approx --case " + path,
+                 path + ": spacecraft.thrust_n must be a finite number > 0, got -10.0");
+}
+
+TEST(CliTest, CaseFileThatIsADirectoryIsBadInput) {
+  const std::string path = std::string(LT3B_SOURCE_DIR) + "/cases/";
+  ExpectBadInput("approx --case " + path, path + ": cannot read the case file: Is a directory");
+}
+
+TEST(CliTest, CaseWithTargetInsideTheEarthIsBadInput) {
+  const std::string path = EditedCase("lt3b_cli_target_in_earth.toml",
+                                      "0.8233851820674670, 0.0, -0.0222775562732323,",
+                                      "0.0, 0.0, 0.0,");
+  ExpectBadInput("approx --case " + path,
+                 path + ": boundary.target must not lie inside the Earth (radius 6378.137 km), "
+                        "got a position 4670.744 km from its centre");
+}
+
+TEST(CliTest, CaseWithNanStateIsBadInput) {
+  const std::string path =
+      EditedCase("lt3b_cli_nan_state.toml", "-0.0194885114586668,", "nan,");
+  ExpectBadInput("approx --case " + path,
+                 path + ": boundary.initial[0] must be a finite number, got nan");
+}
+
+// The mass m = 1 - (tmax/c) t reaches 0 at c/tmax: the swarm must not try times beyond it.
+TEST(CliTest, CaseWithTimesBeyondThePropellantIsBadInput) {
+  const std::string path =
+      EditedCase("lt3b_cli_burnout.toml", "tf_bounds = [1.2, 2.4]", "tf_bounds = [1.2, 12.0]");
+  ExpectBadInput("approx --case " + path,
+                 path + ": approx.tf_bounds must end before the propellant runs out at c/tmax = "
+                        "11.7468 TU, got [1.2, 12]");
+}
+
+TEST(CliTest, CaseWithUnknownKeyIsBadInput) {
+  const std::string path = EditedCase("lt3b_cli_typo.toml", "isp_s = ", "isp = ");
+  ExpectBadInput("approx --case " + path,
+                 path + ": unknown key 'spacecraft.isp' (known keys: mass_kg, isp_s, thrust_n)");
+}
+
+// ---- solution (guess) files ----
 
 TEST(CliTest, UnreadableSolutionFileIsBadInputAndWritesNothing) {
   const std::string out = testing::TempDir() + "lt3b_cli_never_written.json";
@@ -79,14 +191,107 @@ TEST(CliTest, UnreadableSolutionFileIsBadInputAndWritesNothing) {
   EXPECT_FALSE(std::filesystem::exists(out));
 }
 
-TEST(CliTest, CaseFileErrorsNameTheFileAndField) {
-  const std::string path = testing::TempDir() + "lt3b_cli_bad_case.toml";
-  std::ifstream good(std::string(LT3B_SOURCE_DIR) + "/cases/10N.toml");
-  std::string text((std::istreambuf_iterator<char>(good)), std::istreambuf_iterator<char>());
-  text.replace(text.find("thrust_n = 10.0"), 15, "thrust_n = -10.0");
-  std::ofstream(path) << text;
-  ExpectBadInput("approx --case " + path,
-                 path + ": spacecraft.thrust_n must be a finite number > 0, got -10.0");
+TEST(CliTest, SolutionFileThatIsADirectoryIsBadInput) {
+  const std::string path = std::string(LT3B_SOURCE_DIR) + "/cases";
+  ExpectBadInput("approx --case 10N --from " + path, "cannot read " + path + ": Is a directory");
+}
+
+TEST(CliTest, TruncatedSolutionFileIsBadInput) {
+  const std::string path = Write("lt3b_cli_truncated.json", "{\"kind\": \"approx\", \"tf\": ");
+  ExpectBadInput("shoot --case 10N --guess " + path,
+                 path + ": not valid JSON ([json.exception.parse_error.101] parse error at line "
+                        "1, column 26: syntax error while parsing value - unexpected end of "
+                        "input; expected '[', '{', or a literal)");
+}
+
+// nlohmann::json throws out_of_range, not parse_error, for a number beyond a double.
+TEST(CliTest, NumberBeyondADoubleIsBadInput) {
+  const std::string path = Write("lt3b_cli_overflow.json", "{\"tf\": 1e999}");
+  ExpectBadInput("shoot --case 10N --guess " + path,
+                 path + ": not valid JSON ([json.exception.out_of_range.406] number overflow "
+                        "parsing '1e999')");
+}
+
+TEST(CliTest, SolutionFileThatIsNotAnObjectIsBadInput) {
+  const std::string path = Write("lt3b_cli_array.json", "[1, 2, 3]");
+  ExpectBadInput("guess --case 10N --from " + path, path + ": the file must be a JSON object");
+}
+
+TEST(CliTest, SolutionFileOfAnotherCaseIsBadInput) {
+  const std::string path = std::string(LT3B_SOURCE_DIR) + "/tests/data/5N_seed1_approx.json";
+  ExpectBadInput("shoot --case 10N --guess " + path, path + ": engine does not match case 10N");
+}
+
+TEST(CliTest, SolutionFileOfAnotherKindIsBadInput) {
+  const std::string path =
+      EditedApprox("lt3b_cli_kind.json", [](auto& j) { j["kind"] = "indirect"; });
+  ExpectBadInput("shoot --case 10N --guess " + path,
+                 path + ": kind must be \"approx\", got \"indirect\"");
+}
+
+TEST(CliTest, SolutionTimeBeyondThePropellantIsBadInput) {
+  const std::string path = EditedApprox("lt3b_cli_tf.json", [](auto& j) { j["tf"] = 20.0; });
+  ExpectBadInput("approx --case 10N --from " + path,
+                 path + ": tf must be < 11.7468 TU, when the propellant of case 10N runs out "
+                        "(c/tmax), got 20");
+}
+
+TEST(CliTest, SolutionNrevBeyondAnIntIsBadInput) {
+  const std::string path =
+      EditedApprox("lt3b_cli_nrev.json", [](auto& j) { j["n_rev"] = 3000000000LL; });
+  ExpectBadInput("approx --case 10N --from " + path,
+                 path + ": n_rev must be an integer in [0, 200], got 3000000000");
+}
+
+TEST(CliTest, SolutionWithoutFourierTermsIsBadInput) {
+  const std::string path = EditedApprox(
+      "lt3b_cli_fourier.json", [](auto& j) { j["fourier"]["a"] = nlohmann::json::array(); });
+  ExpectBadInput("guess --case 10N --from " + path,
+                 path + ": fourier.a must hold 1 to 31 numbers");
+}
+
+TEST(CliTest, SolutionWithWrongVectorLengthIsBadInput) {
+  const std::string path =
+      EditedApprox("lt3b_cli_initial.json", [](auto& j) { j["initial"].erase(5); });
+  ExpectBadInput("shoot --case 10N --guess " + path,
+                 path + ": initial must hold 6 numbers, got 5");
+}
+
+TEST(CliTest, SolutionWithOtherOrdersThanTheCaseIsBadInput) {
+  const std::string path = std::string(LT3B_SOURCE_DIR) + "/tests/data/10N_seed1_approx.json";
+  ExpectBadInput("approx --case 10N --order 4,8 --from " + path,
+                 path + ": fourier orders (5, 8) differ from the case's or --order's");
+}
+
+TEST(CliTest, IndirectFileWithZeroPrimerIsBadInput) {
+  nlohmann::json j = nlohmann::json::parse(
+      ReadText(std::string(LT3B_SOURCE_DIR) + "/tests/data/10N_seed1_approx.json"));
+  j["kind"] = "indirect";
+  j["converged"] = false;
+  j["lambda0"] = {1.0, 2.0, 3.0, 0.0, 0.0, 0.0, 0.5};
+  const std::string path = Write("lt3b_cli_indirect.json", j.dump());
+  ExpectBadInput("plot --case 10N " + path,
+                 path + ": lambda0 lv = lambda0[3:6] must not be zero: it sets the thrust "
+                        "direction");
+}
+
+// ---- outputs ----
+
+// A run that fails on its input leaves an existing output as it was, and no temporary beside it.
+TEST(CliTest, FailedRunLeavesThePriorOutputUntouched) {
+  const std::filesystem::path dir = testing::TempDir() + "lt3b_cli_prior_output";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string out = (dir / "approx.json").string();
+  const std::string prior = "{\"written\": \"by an earlier run\"}\n";
+  Write("lt3b_cli_prior_output/approx.json", prior);
+  const std::string bad = EditedApprox("lt3b_cli_prior_bad.json", [](auto& j) { j["tf"] = -1; });
+  ExpectBadInput("approx --case 10N --no-polish --from " + bad + " --out " + out,
+                 bad + ": tf must be > 0, got -1.000000");
+  EXPECT_EQ(ReadText(out), prior);
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir),
+                          std::filesystem::directory_iterator()),
+            1);
 }
 
 }  // namespace
