@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <type_traits>
 
@@ -54,6 +55,7 @@ bool PropagationOptions::IsValid(std::string* error) const {
   if (!(rel_tolerance >= 0.0)) return fail("rel_tolerance must be >= 0");
   if (!(initial_step > 0.0)) return fail("initial_step must be > 0");
   if (max_steps < 1) return fail("max_steps must be >= 1");
+  if (!(max_wall_s > 0.0)) return fail("max_wall_s must be > 0");
   if (!(earth_guard_lu >= 0.0)) return fail("earth_guard_lu must be >= 0");
   if (!(moon_guard_lu >= 0.0)) return fail("moon_guard_lu must be >= 0");
   return true;
@@ -141,9 +143,21 @@ PropagationInfo Integrate(const System& system,
   // than this fraction, so that no sliver of a step is left.
   constexpr double kStretch = 1e-6;
   double dt = direction * o.initial_step;
+  const bool has_deadline = std::isfinite(o.max_wall_s);
+  const auto deadline =
+      has_deadline ? std::chrono::steady_clock::now() +
+                         std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                             std::chrono::duration<double>(o.max_wall_s))
+                   : std::chrono::steady_clock::time_point::max();
   while (t != t1) {
     if (info.steps >= o.max_steps) {
       info.status = PropagationStatus::kTooManySteps;
+      break;
+    }
+    // The clock costs ~20 ns against a 13-stage step: read it at every step.
+    if (has_deadline && std::chrono::steady_clock::now() > deadline) {
+      info.status = PropagationStatus::kTooManySteps;
+      info.timed_out = true;
       break;
     }
     const double target = next_target(t);

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <span>
 #include <string>
 #include <string_view>
@@ -130,6 +131,10 @@ struct PropagationOptions {
   // First trial step, TU.
   double initial_step = 1e-4;
   std::int64_t max_steps = 1000000;
+  // Wall-clock guard, seconds (> 0, infinite for none): a propagation that takes longer stops
+  // with kTooManySteps, like the step guard. It bounds one propagation for a caller with a
+  // deadline (ShootingSolver::Options::max_wall_s); PropagationInfo::timed_out tells the two apart.
+  double max_wall_s = std::numeric_limits<double>::infinity();
   // Guard spheres around the primaries' centres in LU; the defaults are a tenth of the mean radii
   // at the paper's LU. Passing below the surface is a matter for altitude reports: only the
   // near-singular centre stops the propagation.
@@ -144,6 +149,7 @@ struct PropagationInfo {
   double t_end = 0.0;  // time reached: the final time unless stopped early
   std::int64_t steps = 0;
   std::int64_t rejected_steps = 0;
+  bool timed_out = false;  // kTooManySteps from the wall-clock guard, not the step guard
 };
 
 struct StatePropagation : PropagationInfo {

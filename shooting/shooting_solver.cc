@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <numbers>
 #include <vector>
 
@@ -74,14 +75,18 @@ std::string_view ToString(ShootingStatus status) {
       return "cost multiplier not positive";
     case ShootingStatus::kInvalidOptions:
       return "invalid options";
+    case ShootingStatus::kTimedOut:
+      return "timed out";
   }
   return "unknown";
 }
 
 ShootingCostFunction::ShootingCostFunction(const ShootingProblem& problem,
-                                           const indirect::PropagationOptions& propagation)
+                                           const indirect::PropagationOptions& propagation,
+                                           Clock::time_point deadline)
     : problem_(problem),
-      propagator_(indirect::MinTimeSystem(problem.engine, problem.mu, 0.0), propagation) {}
+      propagator_(indirect::MinTimeSystem(problem.engine, problem.mu, 0.0), propagation),
+      deadline_(deadline) {}
 
 bool ShootingCostFunction::Evaluate(double const* const* parameters,
                                     double* residuals,
@@ -92,8 +97,15 @@ bool ShootingCostFunction::Evaluate(double const* const* parameters,
   StateCostate y0;
   y0 << problem_.initial, 1.0, z.tail<7>();
   const bool want_stm = jacobians != nullptr;
+  indirect::PropagationOptions options = propagator_.options();
+  if (deadline_ != Clock::time_point::max()) {
+    const double remaining_s = std::chrono::duration<double>(deadline_ - Clock::now()).count();
+    if (!(remaining_s > 0.0)) return false;
+    options.max_wall_s = std::min(options.max_wall_s, remaining_s);
+  }
+  const indirect::MinTimePropagator propagator(propagator_.system(), options);
   const indirect::Propagation run =
-      want_stm ? propagator_.PropagateWithStm(y0, 0.0, tf) : propagator_.Propagate(y0, 0.0, tf);
+      want_stm ? propagator.PropagateWithStm(y0, 0.0, tf) : propagator.Propagate(y0, 0.0, tf);
   if (run.status != indirect::PropagationStatus::kReachedEnd) return false;
   const StateCostate& yf = run.final_state;
   const indirect::MinTimeSystem& system = propagator_.system();
@@ -148,6 +160,7 @@ bool ShootingSolver::Options::IsValid(std::string* error) const {
   if (!(velocity_tolerance > 0.0)) return fail("velocity_tolerance must be > 0");
   if (!(residual_tolerance > 0.0)) return fail("residual_tolerance must be > 0");
   if (!(initial_trust_region_radius > 0.0)) return fail("initial_trust_region_radius must be > 0");
+  if (!(max_wall_s > 0.0)) return fail("max_wall_s must be > 0");
   if (trust_region_strategy != ceres::LEVENBERG_MARQUARDT &&
       trust_region_strategy != ceres::DOGLEG) {
     return fail("trust_region_strategy must be LEVENBERG_MARQUARDT or DOGLEG");
@@ -205,13 +218,30 @@ IndirectSolution ShootingSolver::Solve(const UnitCostate& z_guess,
   }
   UnitCostate z = z_guess.normalized();
   double tf = tf_guess;
-  const ShootingCostFunction evaluate(problem_, options_.propagation);
+  const bool has_deadline = std::isfinite(options_.max_wall_s);
+  const auto allowance = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double>(has_deadline ? options_.max_wall_s : 0.0));
+  const auto no_deadline = std::chrono::steady_clock::time_point::max();
+  const auto deadline = has_deadline ? start + allowance : no_deadline;
+  const auto timed_out = [&] { return has_deadline && Seconds(start) >= options_.max_wall_s; };
+  const auto guard_message = [&] {
+    char line[160];
+    std::snprintf(line,
+                  sizeof line,
+                  "wall-clock guard: stopped after %.1f s (max_wall_s %.1f s)",
+                  Seconds(start),
+                  options_.max_wall_s);
+    return std::string(line);
+  };
+  const ShootingCostFunction evaluate(problem_, options_.propagation, deadline);
   Residuals r;
   const double* parameters[] = {z.data(), &tf};
   if (!evaluate.Evaluate(parameters, r.data(), nullptr)) {
-    summary->status = ShootingStatus::kInvalidGuess;
+    summary->status = timed_out() ? ShootingStatus::kTimedOut : ShootingStatus::kInvalidGuess;
     summary->message =
-        "the guess does not propagate to tf: tf <= 0, |lv(0)| = 0, non-finite or a primary hit";
+        timed_out()
+            ? guard_message() + " in the guess's first propagation"
+            : "the guess does not propagate to tf: tf <= 0, |lv(0)| = 0, non-finite or a primary hit";
     summary->wall_s = Seconds(start);
     return solution;
   }
@@ -220,11 +250,14 @@ IndirectSolution ShootingSolver::Solve(const UnitCostate& z_guess,
   ceres::Problem problem;
   // The problem owns the cost function.
   problem.AddResidualBlock(
-      new ShootingCostFunction(problem_, options_.propagation), nullptr, z.data(), &tf);
+      new ShootingCostFunction(problem_, options_.propagation, deadline), nullptr, z.data(), &tf);
   ceres::Solver::Options ceres_options;
   ceres_options.trust_region_strategy_type = options_.trust_region_strategy;
   ceres_options.linear_solver_type = ceres::DENSE_QR;
   ceres_options.max_num_iterations = options_.max_iterations;
+  if (has_deadline) {
+    ceres_options.max_solver_time_in_seconds = std::max(0.0, options_.max_wall_s - Seconds(start));
+  }
   ceres_options.initial_trust_region_radius = options_.initial_trust_region_radius;
   ceres_options.function_tolerance = options_.function_tolerance;
   ceres_options.gradient_tolerance = options_.gradient_tolerance;
@@ -246,7 +279,15 @@ IndirectSolution ShootingSolver::Solve(const UnitCostate& z_guess,
   JacobianZ unused_z;
   JacobianTf unused_tf;
   double* jacobians[] = {unused_z.data(), unused_tf.data()};
-  evaluate.Evaluate(parameters, r.data(), jacobians);
+  const bool solve_timed_out = timed_out();
+  // A fresh allowance: past the solve's deadline this evaluation would be refused.
+  const ShootingCostFunction final_evaluate(
+      problem_,
+      options_.propagation,
+      has_deadline ? std::chrono::steady_clock::now() + allowance : no_deadline);
+  if (!final_evaluate.Evaluate(parameters, r.data(), jacobians)) {
+    r.setConstant(std::numeric_limits<double>::quiet_NaN());
+  }
   solution.unit = z.normalized();
   solution.tf = tf;
   solution.m_p = problem_.engine.MassFlow() * tf;
@@ -276,8 +317,12 @@ IndirectSolution ShootingSolver::Solve(const UnitCostate& z_guess,
                 check.vel_err,
                 options_.position_tolerance,
                 options_.velocity_tolerance);
-  summary->status = solution.converged ? ShootingStatus::kConverged : ShootingStatus::kNotConverged;
-  summary->message = std::string(line) + "; Ceres: " + ceres_summary.message;
+  summary->status = solution.converged  ? ShootingStatus::kConverged
+                    : solve_timed_out ? ShootingStatus::kTimedOut
+                                      : ShootingStatus::kNotConverged;
+  summary->message = std::string(line) + "; " +
+                     (solve_timed_out && !solution.converged ? guard_message() + "; " : "") +
+                     "Ceres: " + ceres_summary.message;
   summary->wall_s = Seconds(start);
   return solution;
 }
@@ -286,7 +331,9 @@ Reintegration ShootingSolver::Reintegrate(const indirect::Costate& lambda,
                                           double tf,
                                           cr3bp::Trajectory* samples) const {
   const indirect::MinTimeSystem system(problem_.engine, problem_.mu, 1.0);
-  const indirect::MinTimePropagator propagator(system, options_.reintegration);
+  indirect::PropagationOptions propagation = options_.reintegration;
+  propagation.max_wall_s = std::min(propagation.max_wall_s, options_.max_wall_s);
+  const indirect::MinTimePropagator propagator(system, propagation);
   StateCostate y0;
   y0 << problem_.initial, 1.0, lambda;
   Reintegration out;

@@ -10,6 +10,7 @@
 #include <ceres/ceres.h>
 
 #include <Eigen/Core>
+#include <chrono>
 #include <string>
 #include <string_view>
 
@@ -52,11 +53,14 @@ indirect::Costate ToMultiplierOne(const UnitCostate& z);
 // The residuals of (z, tf) and their exact Jacobian: the STM for d y(tf) / d z and the flow
 // d y(tf) / d tf = f(y(tf)); H(0) is linear in z with gradient [1, x'(0)] (dH/dlambda = x' at
 // the optimal control) and the norm row is 2 z^T. Evaluate returns false, as Ceres expects of an
-// infeasible point, when tf <= 0, |lv(0)| = 0 or the propagation does not reach tf.
+// infeasible point, when tf <= 0, |lv(0)| = 0, the propagation does not reach tf or the deadline
+// has passed (each propagation is cut off at the deadline, so one evaluation cannot outlast it).
 class ShootingCostFunction : public ceres::SizedCostFunction<kResidualSize, kUnitCostateSize, 1> {
  public:
+  using Clock = std::chrono::steady_clock;
   ShootingCostFunction(const ShootingProblem& problem,
-                       const indirect::PropagationOptions& propagation);
+                       const indirect::PropagationOptions& propagation,
+                       Clock::time_point deadline = Clock::time_point::max());
 
   bool Evaluate(double const* const* parameters,
                 double* residuals,
@@ -65,6 +69,7 @@ class ShootingCostFunction : public ceres::SizedCostFunction<kResidualSize, kUni
  private:
   ShootingProblem problem_;
   indirect::MinTimePropagator propagator_;  // multiplier 0: H is completed by z[0]
+  Clock::time_point deadline_;
 };
 
 // After the solve: the extremal from the solution integrated again, at a tighter tolerance, all
@@ -86,6 +91,7 @@ enum class ShootingStatus {
   kInvalidGuess,    // the guess is not finite, has tf <= 0, |lv(0)| = 0, or fails to propagate
   kBadMultiplier,   // the solve ended with a cost multiplier <= 0: not a minimum-time extremal
   kInvalidOptions,  // Options::IsValid failed; the message says which field
+  kTimedOut,        // Options::max_wall_s ran out before the re-integration met the target
 };
 std::string_view ToString(ShootingStatus status);
 
@@ -125,6 +131,12 @@ class ShootingSolver {
     // Levenberg-Marquardt (shooting/README.md says why); dogleg is available for comparison.
     ceres::TrustRegionStrategyType trust_region_strategy = ceres::LEVENBERG_MARQUARDT;
     int max_iterations = 50;
+    // Wall-clock guard, seconds (> 0, infinite for none): the guess and the Ceres solve stop
+    // when it runs out (status kTimedOut unless the last point converged), and the
+    // re-integration that judges the result has the same allowance again. A converging 10 N
+    // solve takes ~2 s (shooting/README.md); a wild guess can make every propagation crawl
+    // along a near-collision or a spiralling costate.
+    double max_wall_s = 120.0;
     // Ceres' default (1e4) damps the weak directions of this badly scaled Jacobian (condition
     // ~5e6 on the tests' extremal) for many iterations; a large radius starts from Newton's step
     // and lets the trust region shrink only where the model fails.

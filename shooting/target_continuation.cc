@@ -22,6 +22,7 @@ bool ContinuationOptions::IsValid(std::string* error) const {
     return fail("max_step must be in [initial_step, 1]");
   }
   if (!(intermediate_tolerance > 0.0)) return fail("intermediate_tolerance must be > 0");
+  if (!(max_wall_s > 0.0)) return fail("max_wall_s must be > 0");
   if (max_solves < 1) return fail("max_solves must be >= 1, got " + std::to_string(max_solves));
   if (max_iterations_per_solve < 1) {
     return fail("max_iterations_per_solve must be >= 1, got " +
@@ -52,6 +53,9 @@ IndirectSolution SolveByTargetContinuation(const ShootingProblem& problem,
                                            int n_rev,
                                            ContinuationSummary* summary) {
   const auto start = std::chrono::steady_clock::now();
+  const auto elapsed_s = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
   *summary = ContinuationSummary{};
   std::string error;
   if (!continuation.IsValid(&error)) {
@@ -59,8 +63,10 @@ IndirectSolution SolveByTargetContinuation(const ShootingProblem& problem,
     return {};
   }
   // The guess's own end point, in the polar state with its angle unwrapped.
+  indirect::PropagationOptions propagation = options.propagation;
+  propagation.max_wall_s = std::min(propagation.max_wall_s, continuation.max_wall_s);
   const indirect::MinTimePropagator propagator(
-      indirect::MinTimeSystem(problem.engine, problem.mu, 1.0), options.propagation);
+      indirect::MinTimeSystem(problem.engine, problem.mu, 1.0), propagation);
   indirect::StateCostate y0;
   y0 << problem.initial, 1.0, lambda;
   cr3bp::Trajectory path;
@@ -87,11 +93,24 @@ IndirectSolution SolveByTargetContinuation(const ShootingProblem& problem,
   double step = 0.0;  // the first solve is at s = 0: it sets H(0) = 0 and lm(tf) = 0 exactly
   bool have_solution = false;
   while (summary->solves < continuation.max_solves) {
+    const double remaining_s = continuation.max_wall_s - elapsed_s();
+    if (!(remaining_s > 0.0)) {
+      char line[160];
+      std::snprintf(line,
+                    sizeof line,
+                    "wall-clock guard: stopped after %.1f s (max_wall_s %.1f s) at s = %.4f",
+                    elapsed_s(),
+                    continuation.max_wall_s,
+                    s);
+      summary->message = line;
+      break;
+    }
     const double next = std::min(1.0, s + step);
     ShootingProblem p = problem;
     p.target = cr3bp::PolarToSynodic(from + next * (to - from), problem.mu);
     // The final step is judged with the caller's own options.
-    const ShootingSolver::Options& o = next == 1.0 ? options : step_options;
+    ShootingSolver::Options o = next == 1.0 ? options : step_options;
+    o.max_wall_s = std::min(o.max_wall_s, remaining_s);
     ShootingSolver::Summary solve_summary;
     const IndirectSolution solution =
         ShootingSolver(p, o).Solve(current, current_tf, &solve_summary);
@@ -136,7 +155,7 @@ IndirectSolution SolveByTargetContinuation(const ShootingProblem& problem,
       summary->message == ContinuationSummary{}.message) {
     summary->message = "max_solves reached";
   }
-  summary->wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  summary->wall_s = elapsed_s();
   return best;
 }
 

@@ -26,6 +26,10 @@ struct ContinuationOptions {
   // An intermediate solve is accepted when its re-integration meets its own target within this
   // (LU and VU): it only seeds the next one. The final solve is judged by the solver's options.
   double intermediate_tolerance = 1e-7;
+  // Wall-clock guard over the whole continuation, seconds (> 0, infinite for none); each solve
+  // is also held to what remains of it. From a wild guess the steps can keep halving for
+  // max_solves solves of minutes each.
+  double max_wall_s = 600.0;
 
   bool IsValid(std::string* error) const;
 };

@@ -1,0 +1,268 @@
+// Numerical failure as a status, never a crash or a hang (issue 8): the approximate solver among
+// trajectories that end in a primary or turn non-finite, shooting from random costates under its
+// wall-clock guard, the propagation's own guard, and `lt3b verify` from a nonsense law.
+
+#include <sys/wait.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "approx/approx_solver.h"
+#include "cr3bp/case.h"
+#include "indirect/min_time_system.h"
+#include "shooting/shooting_solver.h"
+
+namespace lt3b {
+namespace {
+
+double Seconds(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+// A 10 N case that starts `distance` LU from the centre of a primary, falling straight at it at
+// 1 VU: the thrust (2.4 LU/TU^2) cannot deflect it in time, so every law with tf beyond the impact
+// ends inside the guard sphere, and shorter ones finish. The target is a point on the way, 0.01 LU
+// nearer.
+cr3bp::Case FallingCase(double primary_x, double direction, double distance) {
+  cr3bp::Case c = cr3bp::BuiltinCase("10N");
+  c.initial << primary_x - direction * distance, 0.0, 0.0, direction * 1.0, 0.0, 0.0;
+  c.target << primary_x - direction * (distance - 0.01), 0.0, 0.0, direction * 1.0, 0.0, 0.0;
+  c.approx.tf_bounds = {0.002, 0.06};
+  c.approx.nrev_bounds = {0, 1};
+  c.approx.tolerance = {1e-2, 1e-1, 1e-2, 1e-1, 1.0, 1e-1};
+  c.approx.min_altitude_km = 200.0;
+  c.approx.swarm_size = 16;
+  c.approx.iterations = 20;
+  return c;
+}
+
+struct Sweep {
+  int failures = 0;  // propagation did not reach tf
+  int finished = 0;
+};
+
+// The swarm's box sampled uniformly: how often the objective meets a failed propagation.
+Sweep SampleBox(const approx::ApproxSolver& solver, const cr3bp::Case& c, int samples) {
+  const approx::ApproxSolver::Options o = approx::ApproxSolver::Options::FromCase(c);
+  std::mt19937_64 engine(7);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  Sweep sweep;
+  for (int k = 0; k < samples; ++k) {
+    std::vector<double> x = {0.0, c.approx.tf_bounds[0] + unit(engine) * (c.approx.tf_bounds[1] -
+                                                                          c.approx.tf_bounds[0])};
+    const auto series = [&](int order, const std::array<double, 2>& mean) {
+      x.push_back(mean[0] + unit(engine) * (mean[1] - mean[0]));
+      for (int i = 0; i < 2 * order; ++i) x.push_back((2.0 * unit(engine) - 1.0) * 0.6);
+    };
+    series(o.order_delta, c.approx.a0_bounds);
+    series(o.order_phi, c.approx.c0_bounds);
+    const double value = solver.Objective(x);
+    EXPECT_TRUE(std::isfinite(value)) << "sample " << k;
+    (value >= o.failure_penalty ? sweep.failures : sweep.finished) += 1;
+  }
+  return sweep;
+}
+
+void ExpectValidBestSolution(const cr3bp::Case& c) {
+  approx::ApproxSolver::Options options = approx::ApproxSolver::Options::FromCase(c);
+  options.polish = false;
+  options.screening_steps = 0;
+  options.dpso.num_threads = 1;
+  const approx::ApproxSolver solver(c, options);
+
+  // The box is mostly failures and partly finished trajectories: the swarm meets both.
+  const Sweep sweep = SampleBox(solver, c, 40);
+  EXPECT_GE(sweep.failures, 10) << c.name;
+  EXPECT_GE(sweep.finished, 5) << c.name;
+
+  approx::ApproxSolver::Summary summary;
+  const approx::ApproxSolution s = solver.Solve(&summary);
+  EXPECT_TRUE(summary.swarm.ran);
+  EXPECT_EQ(summary.swarm.evaluations, c.approx.swarm_size * (c.approx.iterations + 1));
+  // The best is a finished trajectory: below the failure penalty, with finite terminal errors,
+  // re-integrated to its tf, inside the box.
+  EXPECT_LT(summary.swarm.best_value, options.failure_penalty);
+  EXPECT_GE(s.tf, c.approx.tf_bounds[0]);
+  EXPECT_LE(s.tf, c.approx.tf_bounds[1]);
+  EXPECT_GE(s.n_rev, c.approx.nrev_bounds[0]);
+  EXPECT_LE(s.n_rev, c.approx.nrev_bounds[1]);
+  for (const double e : s.terminal_error) EXPECT_TRUE(std::isfinite(e));
+  ASSERT_FALSE(s.trajectory.empty());
+  // The re-integration's last accepted step lands on tf (RKF78 steps are stretched onto it).
+  EXPECT_EQ(s.trajectory.samples.back().t, s.tf);
+  for (const cr3bp::TrajectorySample& p : s.trajectory.samples) {
+    ASSERT_TRUE(p.state.allFinite() && std::isfinite(p.mass)) << "t = " << p.t;
+  }
+  // The objective at the returned point is the swarm's best value.
+  std::vector<double> x = {static_cast<double>(s.n_rev), s.tf};
+  const std::vector<double> coefficients = s.law.Coefficients();
+  x.insert(x.end(), coefficients.begin(), coefficients.end());
+  EXPECT_EQ(solver.Objective(x), summary.swarm.best_value);
+}
+
+TEST(RobustnessTest, ApproxSolverAmongTrajectoriesThroughTheMoon) {
+  // 0.02 LU, 7700 km: the impact comes at ~0.02 TU.
+  const cr3bp::Case c = FallingCase(1.0 - cr3bp::BuiltinCase("10N").mu, 1.0, 0.02);
+  ExpectValidBestSolution(c);
+}
+
+TEST(RobustnessTest, ApproxSolverAmongTrajectoriesThroughTheEarth) {
+  // 0.05 LU, 19000 km: the Earth pulls 80 times harder than the Moon.
+  const cr3bp::Case c = FallingCase(-cr3bp::BuiltinCase("10N").mu, -1.0, 0.05);
+  ExpectValidBestSolution(c);
+}
+
+// A non-finite coefficient makes the thrust and then the state non-finite: the propagation
+// reports it and the objective is the failure penalty, finite, so the swarm's comparisons hold.
+TEST(RobustnessTest, ApproxObjectiveOfNonFiniteLawIsTheFailurePenalty) {
+  const cr3bp::Case c = cr3bp::BuiltinCase("10N");
+  const approx::ApproxSolver::Options options = approx::ApproxSolver::Options::FromCase(c);
+  const approx::ApproxSolver solver(c, options);
+  const int size = 2 + 2 * options.order_delta + 1 + 2 * options.order_phi + 1;
+  for (const double bad : {std::numeric_limits<double>::quiet_NaN(),
+                           std::numeric_limits<double>::infinity()}) {
+    std::vector<double> x(size, 0.1);
+    x[0] = 5;
+    x[1] = 1.7;
+    x[2] = 0.0;
+    x[3 + 2 * options.order_delta] = 3.14;  // c0: thrust in the plane
+    x[4] = bad;
+    EXPECT_EQ(solver.Objective(x), 1.7 + options.failure_penalty) << bad;
+  }
+}
+
+struct Guess {
+  indirect::Costate lambda;
+  double tf = 0.0;
+};
+
+// Costates drawn from a unit normal and tf around the 10 N transfer's: nothing like an extremal.
+Guess RandomGuess(std::mt19937_64& engine) {
+  std::normal_distribution<double> normal(0.0, 1.0);
+  Guess guess;
+  for (int i = 0; i < 7; ++i) guess.lambda[i] = normal(engine);
+  guess.tf = 1.2 + 0.6 * std::abs(normal(engine));
+  return guess;
+}
+
+// Seconds allowed to each random-costate solve: enough for Ceres to take some steps.
+constexpr double kGuardS = 2.0;
+// The guard is checked between propagation steps and Ceres iterations; one step, one iteration's
+// bookkeeping and the re-integration's own allowance (another kGuardS) come on top.
+constexpr double kGuardSlackS = kGuardS + 1.0;
+
+TEST(RobustnessTest, ShootingFromRandomCostatesFailsWithAReasonWithinTheGuard) {
+  const cr3bp::Case c = cr3bp::BuiltinCase("10N");
+  shooting::ShootingSolver::Options options;
+  options.max_wall_s = kGuardS;
+  const shooting::ShootingSolver solver(shooting::ShootingProblem::FromCase(c), options);
+  std::mt19937_64 engine(2024);
+  for (int trial = 0; trial < 3; ++trial) {
+    const Guess guess = RandomGuess(engine);
+    shooting::ShootingSolver::Summary summary;
+    const auto start = std::chrono::steady_clock::now();
+    const shooting::IndirectSolution s = solver.Solve(guess.lambda, guess.tf, &summary);
+    const double wall_s = Seconds(start);
+    std::printf("trial %d: %s\n", trial, summary.BriefReport().c_str());
+    EXPECT_FALSE(s.converged) << trial;
+    EXPECT_NE(summary.status, shooting::ShootingStatus::kConverged) << trial;
+    EXPECT_FALSE(summary.message.empty()) << trial;
+    EXPECT_NE(summary.message, shooting::ShootingSolver::Summary{}.message) << trial;
+    EXPECT_LT(wall_s, kGuardS + kGuardSlackS) << trial;
+  }
+}
+
+TEST(RobustnessTest, ShootingWallClockGuardIsItsOwnStatus) {
+  const cr3bp::Case c = cr3bp::BuiltinCase("10N");
+  shooting::ShootingSolver::Options options;
+  options.max_wall_s = 0.2;
+  options.max_iterations = 1000;
+  const shooting::ShootingSolver solver(shooting::ShootingProblem::FromCase(c), options);
+  // The first guess of the test above: it propagates, and Ceres takes 1.7 s over 50 iterations.
+  std::mt19937_64 engine(2024);
+  const Guess guess = RandomGuess(engine);
+  shooting::ShootingSolver::Summary summary;
+  const auto start = std::chrono::steady_clock::now();
+  const shooting::IndirectSolution s = solver.Solve(guess.lambda, guess.tf, &summary);
+  EXPECT_LT(Seconds(start), 2 * options.max_wall_s + 1.0);
+  EXPECT_FALSE(s.converged);
+  EXPECT_EQ(summary.status, shooting::ShootingStatus::kTimedOut) << summary.BriefReport();
+  EXPECT_NE(summary.message.find("wall-clock guard: stopped after"), std::string::npos)
+      << summary.message;
+}
+
+TEST(RobustnessTest, PropagationWallClockGuardStopsALongPropagation) {
+  const cr3bp::Case c = cr3bp::BuiltinCase("10N");
+  indirect::PropagationOptions options;
+  options.abs_tolerance = options.rel_tolerance = 1e-14;
+  options.max_wall_s = 1e-3;
+  const indirect::MinTimePropagator propagator(indirect::MinTimeSystem(c.engine(), c.mu), options);
+  indirect::StateCostate y0;
+  y0 << c.initial, 1.0, 0.3, -0.2, 0.1, 0.5, 0.4, -0.1, 0.2;
+  const auto start = std::chrono::steady_clock::now();
+  // 100 TU with the STM: minutes without the guard.
+  const indirect::Propagation run = propagator.PropagateWithStm(y0, 0.0, 100.0);
+  EXPECT_LT(Seconds(start), 0.5);
+  EXPECT_EQ(run.status, indirect::PropagationStatus::kTooManySteps);
+  EXPECT_TRUE(run.timed_out);
+  EXPECT_LT(run.t_end, 100.0);
+}
+
+TEST(RobustnessTest, PropagationGuardMustBePositive) {
+  indirect::PropagationOptions options;
+  options.max_wall_s = 0.0;
+  std::string error;
+  EXPECT_FALSE(options.IsValid(&error));
+  EXPECT_EQ(error, "PropagationOptions::max_wall_s must be > 0");
+}
+
+// `lt3b verify --from X`, X a valid approx file whose law is nonsense: exit 1, and the report
+// says why the indirect solve did not converge.
+TEST(RobustnessTest, VerifyFromANonsenseLawExitsOneWithAReason) {
+  std::ifstream in(std::string(LT3B_SOURCE_DIR) + "/tests/data/10N_seed1_approx.json");
+  nlohmann::json j = nlohmann::json::parse(in);
+  // A law that tumbles: large harmonics in both angles.
+  std::mt19937_64 engine(5);
+  std::uniform_real_distribution<double> angle(-3.0, 3.0);
+  for (const char* key : {"a", "b", "c", "d"}) {
+    for (auto& value : j["fourier"][key]) value = angle(engine);
+  }
+  const std::string dir = testing::TempDir() + "lt3b_verify_nonsense";
+  std::filesystem::remove_all(dir);
+  const std::string from = testing::TempDir() + "lt3b_nonsense_approx.json";
+  std::ofstream(from) << j.dump();
+  const std::string command = std::string(LT3B_BINARY_DIR) +
+                              "/app/lt3b verify --case 10N --no-plots --from " + from +
+                              " --out " + dir + " > " + dir + ".log 2>&1";
+  const auto start = std::chrono::steady_clock::now();
+  const int status = std::system(command.c_str());
+  std::printf("verify took %.1f s\n", Seconds(start));
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 1);
+  std::ifstream report_file(dir + "/report.json");
+  ASSERT_TRUE(report_file.good()) << "no report.json";
+  const nlohmann::json report = nlohmann::json::parse(report_file);
+  EXPECT_FALSE(report["indirect"]["converged"].get<bool>());
+  EXPECT_FALSE(report["indirect"]["message"].get<std::string>().empty());
+  std::ifstream indirect_file(dir + "/indirect.json");
+  const nlohmann::json indirect = nlohmann::json::parse(indirect_file);
+  EXPECT_FALSE(indirect["converged"].get<bool>());
+  EXPECT_NE(indirect["status"].get<std::string>(), "converged");
+  EXPECT_FALSE(indirect["message"].get<std::string>().empty());
+  std::printf("indirect.json: status \"%s\", message \"%s\"\n",
+              indirect["status"].get<std::string>().c_str(),
+              indirect["message"].get<std::string>().c_str());
+}
+
+}  // namespace
+}  // namespace lt3b
