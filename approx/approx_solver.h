@@ -50,8 +50,12 @@ class ApproxSolver {
     PropagatorOptions swarm_propagation{1e-9, 1e-9};
     // The polish judges terminal errors, and the solution file reports them, at this tolerance.
     PropagatorOptions polish_propagation{1e-13, 1e-13};
-    // Jacobians (Newton, SQP) from the variational equations at this tolerance.
-    PropagatorOptions sensitivity_propagation{1e-12, 1e-12};
+    // Jacobians (Newton, SQP) from the variational equations at this tolerance, and the grid the
+    // Hessian's differences of them are taken on. A Jacobian good to ~1e-8 costs Newton nothing
+    // (the residuals are the polish propagator's), and on one frozen grid the truncation error
+    // nearly cancels in a difference: measured on 10 N seeds 1-5, 1e-9 (233 steps against 521 at
+    // 1e-12) ends at the same tf to 1e-6 TU (approx/README.md).
+    PropagatorOptions sensitivity_propagation{1e-9, 1e-9};
     Dpso::Options dpso;
     // Penalty added to tf when a propagation fails (hit a primary, non-finite, step guard): larger
     // than any violation a finished trajectory can have, so failures never win.

@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <numbers>
+#include <stdexcept>
 
 #include <ceres/jet.h>
 
@@ -135,6 +137,27 @@ PolarPropagation PolarPropagator::Propagate(const FourierLaw& law,
                                             const PolarState& initial,
                                             bool with_sensitivity,
                                             cr3bp::Trajectory* samples) const {
+  return Run(law, tf, initial, with_sensitivity, nullptr, samples);
+}
+
+PolarPropagation PolarPropagator::PropagateOnGrid(const FourierLaw& law,
+                                                  double tf,
+                                                  const PolarState& initial,
+                                                  bool with_sensitivity,
+                                                  const std::vector<double>& grid) const {
+  if (grid.empty() || grid.back() != 1.0 || !(grid.front() > 0.0) ||
+      !std::is_sorted(grid.begin(), grid.end(), std::less_equal<double>())) {
+    throw std::invalid_argument("PolarPropagator::PropagateOnGrid: grid must increase to 1");
+  }
+  return Run(law, tf, initial, with_sensitivity, &grid, nullptr);
+}
+
+PolarPropagation PolarPropagator::Run(const FourierLaw& law,
+                                      double tf,
+                                      const PolarState& initial,
+                                      bool with_sensitivity,
+                                      const std::vector<double>* grid,
+                                      cr3bp::Trajectory* samples) const {
   const PolarSystem system{&law, tf, engine_, mu_};
   const int p = 1 + law.size();
   PolarPropagation out;
@@ -210,33 +233,49 @@ PolarPropagation PolarPropagator::Propagate(const FourierLaw& law,
 
   auto run = [&](auto& y) {
     using State = std::decay_t<decltype(y)>;
-    auto stepper = odeint::make_controlled(
-        options_.abs_tolerance, options_.rel_tolerance, odeint::runge_kutta_fehlberg78<State>());
     record_sample(0.0, y.data());
     double s = 0.0;
-    double ds = options_.initial_step;
     State previous = y;
-    constexpr double kEndSlack = 1e-14;
-    while (s < 1.0) {
-      if (out.steps >= options_.max_steps) {
-        out.status = PropagationStatus::kTooManySteps;
-        break;
+    auto accept = [&](double s_before) {
+      ++out.steps;
+      out.grid.push_back(s);
+      return on_step(s_before, previous.data(), s, y.data());
+    };
+    if (grid != nullptr) {
+      odeint::runge_kutta_fehlberg78<State> stepper;
+      out.grid.reserve(grid->size());
+      for (const double s_next : *grid) {
+        const double s_before = s;
+        previous = y;
+        stepper.do_step(system, y, s, s_next - s);
+        s = s_next;
+        if (!accept(s_before)) break;
       }
-      const bool last = s + ds >= 1.0 - kEndSlack;
-      if (last) ds = 1.0 - s;
-      const double s_before = s;
-      previous = y;
-      if (stepper.try_step(system, y, s, ds) == odeint::fail) {
-        ++out.rejected_steps;
-        if (!(ds > 0.0) || out.rejected_steps > options_.max_steps) {
-          out.status = PropagationStatus::kNonFinite;
+    } else {
+      auto stepper = odeint::make_controlled(
+          options_.abs_tolerance, options_.rel_tolerance, odeint::runge_kutta_fehlberg78<State>());
+      double ds = options_.initial_step;
+      constexpr double kEndSlack = 1e-14;
+      while (s < 1.0) {
+        if (out.steps >= options_.max_steps) {
+          out.status = PropagationStatus::kTooManySteps;
           break;
         }
-        continue;
+        const bool last = s + ds >= 1.0 - kEndSlack;
+        if (last) ds = 1.0 - s;
+        const double s_before = s;
+        previous = y;
+        if (stepper.try_step(system, y, s, ds) == odeint::fail) {
+          ++out.rejected_steps;
+          if (!(ds > 0.0) || out.rejected_steps > options_.max_steps) {
+            out.status = PropagationStatus::kNonFinite;
+            break;
+          }
+          continue;
+        }
+        if (last) s = 1.0;
+        if (!accept(s_before)) break;
       }
-      ++out.steps;
-      if (last) s = 1.0;
-      if (!on_step(s_before, previous.data(), s, y.data())) break;
     }
     out.t_end = s * tf;
     out.final_state = Eigen::Map<const PolarState>(y.data());

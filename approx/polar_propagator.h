@@ -52,6 +52,9 @@ struct PolarPropagation {
   double min_earth_distance = 0.0;  // LU, over accepted steps and refined perigees
   double min_moon_distance = 0.0;   // LU, over accepted steps
   std::vector<Perigee> perigees;
+  // The end of every accepted step in s, ending at 1 when the propagation finished: the grid
+  // PropagateOnGrid takes.
+  std::vector<double> grid;
   std::int64_t steps = 0;
   std::int64_t rejected_steps = 0;
 };
@@ -73,7 +76,23 @@ class PolarPropagator {
                              bool with_sensitivity,
                              cr3bp::Trajectory* samples = nullptr) const;
 
+  // The same on the steps of grid (increasing step ends in (0, 1], the last 1) without error
+  // control: a finite difference between two nearby laws on one grid carries none of the step
+  // controller's noise, so its quotient is smooth in the law even on a coarse grid.
+  PolarPropagation PropagateOnGrid(const FourierLaw& law,
+                                   double tf,
+                                   const PolarState& initial,
+                                   bool with_sensitivity,
+                                   const std::vector<double>& grid) const;
+
  private:
+  PolarPropagation Run(const FourierLaw& law,
+                       double tf,
+                       const PolarState& initial,
+                       bool with_sensitivity,
+                       const std::vector<double>* grid,
+                       cr3bp::Trajectory* samples) const;
+
   cr3bp::Engine engine_;
   double mu_;
   double earth_guard_lu_;

@@ -88,10 +88,20 @@ bool Polisher::Linearize(const Eigen::VectorXd& p,
                          Eigen::MatrixXd* jacobian,
                          Eigen::VectorXd* values,
                          std::vector<int>* perigee_rows,
-                         Report* report) const {
+                         Report* report,
+                         std::vector<double>* grid) const {
   ++report->linearizations;
-  const PolarPropagation prop = sensitivity_->Propagate(LawOf(p), p[0], initial_, true);
+  PolarPropagation prop = sensitivity_->Propagate(LawOf(p), p[0], initial_, true);
   if (prop.status != PropagationStatus::kReachedEnd) return false;
+  RowsOf(prop, jacobian, values, perigee_rows);
+  if (grid != nullptr) *grid = std::move(prop.grid);
+  return true;
+}
+
+void Polisher::RowsOf(const PolarPropagation& prop,
+                      Eigen::MatrixXd* jacobian,
+                      Eigen::VectorXd* values,
+                      std::vector<int>* perigee_rows) const {
   perigee_rows->clear();
   if (required_distance_) {
     for (std::size_t k = 0; k < prop.perigees.size(); ++k) {
@@ -99,7 +109,7 @@ bool Polisher::Linearize(const Eigen::VectorXd& p,
     }
   }
   const int rows = 6 + static_cast<int>(perigee_rows->size());
-  jacobian->resize(rows, p.size());
+  jacobian->resize(rows, prop.sensitivity.cols());
   values->resize(rows);
   jacobian->topRows(6) = prop.sensitivity.topRows(6);
   const TerminalVector e = terminal_error_(prop.final_state);
@@ -109,7 +119,6 @@ bool Polisher::Linearize(const Eigen::VectorXd& p,
     jacobian->row(6 + j) = perigee.gradient;
     (*values)[6 + j] = perigee.distance - *required_distance_;
   }
-  return true;
 }
 
 bool Polisher::Correct(Eigen::VectorXd* p,
@@ -238,12 +247,14 @@ bool Polisher::RestoreOnce(Eigen::VectorXd* p,
 }
 
 Eigen::MatrixXd Polisher::LagrangianHessian(const Eigen::VectorXd& p,
+                                            const std::vector<double>& grid,
                                             const Eigen::MatrixXd& jacobian,
                                             const std::vector<int>& rows,
                                             const Eigen::VectorXd& multipliers,
                                             Report* report) const {
   // W = -sum_i lambda_i d2 c_i (tf itself is linear), by forward differences of the exact
-  // Jacobians of the variational equations: column j is -(A(p + h e_j) - A(p))^T lambda / h.
+  // Jacobians of the variational equations: column j is -(A(p + h e_j) - A(p))^T lambda / h, with
+  // A(p + h e_j) on the grid A(p) was integrated on.
   const int n = static_cast<int>(p.size());
   Eigen::MatrixXd w(n, n);
   const Eigen::VectorXd base = Select(jacobian, rows).transpose() * multipliers;
@@ -255,11 +266,18 @@ Eigen::MatrixXd Polisher::LagrangianHessian(const Eigen::VectorXd& p,
     const double h = options_.hessian_step * std::max(1.0, std::abs(p[j]));
     Eigen::VectorXd shifted = p;
     shifted[j] += h;
+    const PolarPropagation prop =
+        sensitivity_->PropagateOnGrid(LawOf(shifted), shifted[0], initial_, true, grid);
     Eigen::MatrixXd a;
     Eigen::VectorXd values;
     std::vector<int> perigee_rows;
-    Report unused;
-    if (!Linearize(shifted, &a, &values, &perigee_rows, &unused) || a.rows() < jacobian.rows()) {
+    if (prop.status != PropagationStatus::kReachedEnd) {
+      failed[j] = 1;
+      continue;
+    }
+    // Its rows must pair up with the linearisation's (the same perigees).
+    RowsOf(prop, &a, &values, &perigee_rows);
+    if (a.rows() != jacobian.rows()) {
       failed[j] = 1;
       continue;
     }
@@ -334,7 +352,8 @@ void Polisher::MinimizeTime(Eigen::VectorXd* p, Report* report, const Progress& 
     Eigen::MatrixXd jacobian;
     Eigen::VectorXd values;
     std::vector<int> perigee_rows;
-    if (!Linearize(*p, &jacobian, &values, &perigee_rows, report)) {
+    std::vector<double> grid;
+    if (!Linearize(*p, &jacobian, &values, &perigee_rows, report, &grid)) {
       report->stop_reason = "propagation failed at a feasible point";
       break;
     }
@@ -355,7 +374,7 @@ void Polisher::MinimizeTime(Eigen::VectorXd* p, Report* report, const Progress& 
     // The Hessian costs one linearisation per unknown; it changes slowly along the path, so it
     // is refreshed every hessian_refresh accepted steps and after a poor model prediction.
     if (w.size() == 0 || steps_since_hessian >= options_.hessian_refresh) {
-      w = LagrangianHessian(*p, jacobian, rows, multipliers, report);
+      w = LagrangianHessian(*p, grid, jacobian, rows, multipliers, report);
       steps_since_hessian = 0;
     }
     TrustRegionStep trs = ReducedStep(Select(jacobian, rows), gradient, w, radius);

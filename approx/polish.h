@@ -39,8 +39,9 @@ class Polisher {
     double initial_radius = 0.05;
     double max_radius = 8.0;
     double min_radius = 1e-7;
-    // Relative forward-difference step on the exact Jacobians for the Lagrangian's Hessian: the
-    // Jacobians carry ~1e-12 of integration noise, so 1e-5 keeps the Hessian good to ~1e-6.
+    // Relative forward-difference step on the exact Jacobians for the Lagrangian's Hessian, each
+    // shifted Jacobian on the grid of the one at p: the truncation error of that grid nearly
+    // cancels in the difference, which is then good to ~h relative (tests/polar_propagator_test).
     double hessian_step = 1e-5;
     // Accepted steps between Hessian evaluations (also refreshed after a poor prediction).
     // Measured on 10 N: every step gets 3x further per second than every 5th, whose stale
@@ -99,7 +100,9 @@ class Polisher {
   Residual Evaluate(const Eigen::VectorXd& p, const TerminalVector& goal) const;
   bool Correct(Eigen::VectorXd* p, const TerminalVector& goal, double tolerance, int max_iterations,
                bool move_tf, const std::vector<int>& pinned, Report* report) const;
-  Eigen::MatrixXd LagrangianHessian(const Eigen::VectorXd& p, const Eigen::MatrixXd& jacobian,
+  // grid and jacobian: the linearisation at p.
+  Eigen::MatrixXd LagrangianHessian(const Eigen::VectorXd& p, const std::vector<double>& grid,
+                                    const Eigen::MatrixXd& jacobian,
                                     const std::vector<int>& rows,
                                     const Eigen::VectorXd& multipliers, Report* report) const;
   struct TrustRegionStep {
@@ -112,9 +115,12 @@ class Polisher {
                                      const Eigen::MatrixXd& w, double radius);
   static Eigen::MatrixXd Select(const Eigen::MatrixXd& m, const std::vector<int>& rows);
   // Rows: the six terminal errors, then every perigee's distance minus the required one (when
-  // there is a requirement); jacobian over [tf, coefficients].
+  // there is a requirement); jacobian over [tf, coefficients]; grid: the propagation's steps.
   bool Linearize(const Eigen::VectorXd& p, Eigen::MatrixXd* jacobian, Eigen::VectorXd* values,
-                 std::vector<int>* perigee_rows, Report* report) const;
+                 std::vector<int>* perigee_rows, Report* report,
+                 std::vector<double>* grid = nullptr) const;
+  void RowsOf(const PolarPropagation& prop, Eigen::MatrixXd* jacobian, Eigen::VectorXd* values,
+              std::vector<int>* perigee_rows) const;
 
   const PolarPropagator* evaluation_;
   const PolarPropagator* sensitivity_;

@@ -3,6 +3,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <numbers>
 
 #include "approx/approx_solver.h"
@@ -31,7 +32,7 @@ BENCHMARK(BM_SwarmObjective)->Unit(benchmark::kMicrosecond);
 void BM_Propagation(benchmark::State& state) {
   const cr3bp::Case c = cr3bp::BuiltinCase("10N");
   PropagatorOptions options;
-  options.abs_tolerance = options.rel_tolerance = state.range(0) == 0 ? 1e-9 : 1e-12;
+  options.abs_tolerance = options.rel_tolerance = std::pow(10.0, -static_cast<double>(state.range(0)));
   const PolarPropagator propagator(c.engine(), c.mu, c.units.lu_km, options);
   const std::vector<double> decision = Decision();
   FourierLaw law(5, 8);
@@ -41,21 +42,32 @@ void BM_Propagation(benchmark::State& state) {
   x0[6] = 1.0;
   const bool sensitivities = state.range(1) != 0;
   std::int64_t steps = 0;
+  std::int64_t rejected = 0;
+  const std::vector<double> grid = propagator.Propagate(law, decision[1], x0, sensitivities).grid;
+  const bool on_grid = state.range(2) != 0;
   for (auto _ : state) {
-    const PolarPropagation p = propagator.Propagate(law, decision[1], x0, sensitivities);
+    const PolarPropagation p =
+        on_grid ? propagator.PropagateOnGrid(law, decision[1], x0, sensitivities, grid)
+                : propagator.Propagate(law, decision[1], x0, sensitivities);
     steps = p.steps;
+    rejected = p.rejected_steps;
     benchmark::DoNotOptimize(p.final_state);
   }
   state.counters["steps"] = static_cast<double>(steps);
+  state.counters["rejected"] = static_cast<double>(rejected);
   state.counters["s_per_step"] = benchmark::Counter(
       static_cast<double>(steps) * state.iterations(),
       benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
-// {tolerance 1e-9 (swarm) or 1e-12 (polish), with sensitivities}
+// {-log10 of the tolerance, with sensitivities, on the grid of a first run (the polish's Hessian
+// columns)}: the swarm's 1e-9, the polish's 1e-13, sensitivities at 1e-9 to 1e-12.
 BENCHMARK(BM_Propagation)
-    ->Args({0, 0})
-    ->Args({1, 0})
-    ->Args({1, 1})
+    ->Args({9, 0, 0})
+    ->Args({13, 0, 0})
+    ->Args({9, 1, 0})
+    ->Args({9, 1, 1})
+    ->Args({10, 1, 0})
+    ->Args({12, 1, 0})
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace

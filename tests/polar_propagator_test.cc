@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
 
 #include <gtest/gtest.h>
 
@@ -149,6 +150,72 @@ TEST(PolarPropagatorTest, StepGuardStopsTheIntegration) {
   const PolarPropagation r = propagator.Propagate(f.law, 1.8, f.x0, false);
   EXPECT_EQ(r.status, PropagationStatus::kTooManySteps);
   EXPECT_EQ(r.steps, 10);
+}
+
+// On its own grid a propagation is repeated to round-off: the grid holds every accepted step's end
+// and the controller's steps are the fixed-step formula.
+TEST(PolarPropagatorTest, PropagationOnItsOwnGridIsRepeated) {
+  const Fixture f;
+  const PolarPropagator propagator = f.Propagator(1e-9);
+  const PolarPropagation base = propagator.Propagate(f.law, 1.0, f.x0, true);
+  ASSERT_EQ(base.status, PropagationStatus::kReachedEnd);
+  ASSERT_EQ(base.grid.size(), static_cast<std::size_t>(base.steps));
+  EXPECT_EQ(base.grid.back(), 1.0);
+  const PolarPropagation again = propagator.PropagateOnGrid(f.law, 1.0, f.x0, true, base.grid);
+  ASSERT_EQ(again.status, PropagationStatus::kReachedEnd);
+  EXPECT_EQ(again.rejected_steps, 0);
+  EXPECT_EQ(again.grid, base.grid);
+  // Round-off only, though not bit for bit (measured 4e-12 relative on sensitivities of ~1).
+  constexpr double kRoundOff = 1e-10;
+  for (int i = 0; i < 7; ++i) {
+    EXPECT_TRUE(NearRelative(again.final_state[i], base.final_state[i], kRoundOff)) << i;
+    for (int k = 0; k < base.sensitivity.cols(); ++k) {
+      EXPECT_TRUE(NearRelative(again.sensitivity(i, k), base.sensitivity(i, k), kRoundOff))
+          << i << ", " << k;
+    }
+  }
+  EXPECT_THROW(propagator.PropagateOnGrid(f.law, 1.0, f.x0, true, {0.5, 0.4, 1.0}),
+               std::invalid_argument);
+}
+
+// What the polish's Hessian relies on: a forward difference of the sensitivities between two laws
+// on one coarse (1e-9) grid is as good as the same difference at 1e-13, since the coarse grid's
+// truncation error is nearly the same on both sides. Reference: fourth-order central differences
+// of 1e-13 sensitivities with step 1e-3 (noise ~1e-13 x steps / h ~ 1e-8).
+TEST(PolarPropagatorTest, DifferencesOnOneCoarseGridGiveTheDerivative) {
+  constexpr double kStep = 1e-5;  // the polish's hessian_step
+  constexpr double kReferenceStep = 1e-3;
+  constexpr double kTruncation = 2e-4;  // of a forward difference, ~h relative (measured 1.2e-4)
+  constexpr double kGridShare = 1e-5;   // what the coarse grid adds (measured <= 6e-6)
+  const Fixture f;
+  const PolarPropagator coarse = f.Propagator(1e-9);
+  const PolarPropagator fine = f.Propagator(1e-13);
+  const double tf = 1.0;
+  const std::vector<double> coefficients = f.law.Coefficients();
+  for (const int k : {0, 3, 12}) {  // tf, a harmonic of delta, one of phi
+    auto at = [&](double h, const PolarPropagator& propagator, const std::vector<double>* grid) {
+      double t = tf;
+      std::vector<double> c = coefficients;
+      (k == 0 ? t : c[k - 1]) += h;
+      FourierLaw law = f.law;
+      law.SetCoefficients(c.data());
+      return grid != nullptr ? propagator.PropagateOnGrid(law, t, f.x0, true, *grid)
+                             : propagator.Propagate(law, t, f.x0, true);
+    };
+    auto forward_difference = [&](const PolarPropagator& propagator) {
+      const PolarPropagation base = propagator.Propagate(f.law, tf, f.x0, true);
+      return Eigen::MatrixXd(
+          (at(kStep, propagator, &base.grid).sensitivity - base.sensitivity) / kStep);
+    };
+    const Eigen::MatrixXd on_coarse = forward_difference(coarse);
+    const Eigen::MatrixXd on_fine = forward_difference(fine);
+    const Eigen::MatrixXd reference = CentralDifference(
+        [&](double h) { return Eigen::MatrixXd(at(h, fine, nullptr).sensitivity); },
+        kReferenceStep);
+    const double scale = reference.cwiseAbs().maxCoeff();
+    EXPECT_LT((on_coarse - reference).cwiseAbs().maxCoeff(), kTruncation * scale) << k;
+    EXPECT_LT((on_coarse - on_fine).cwiseAbs().maxCoeff(), kGridShare * scale) << k;
+  }
 }
 
 // Every accepted step is a sample, in synodic form, consistent with the polar state.
