@@ -9,6 +9,7 @@
 #include <mutex>
 #include <numbers>
 
+#include <omp.h>
 
 #include "cr3bp/dynamics.h"
 
@@ -310,19 +311,32 @@ ApproxSolution ApproxSolver::Solve(Summary* summary, const Progress& progress) c
       ApproxSolver::Options screening = options_;
       screening.polisher.max_descent_steps = options_.screening_steps;
       const ApproxSolver screener(case_, screening);
-      double best_tf = std::numeric_limits<double>::infinity();
-      for (const auto& [n, candidate] : best_of) {
-        const std::vector<double>& x = candidate.x;
+      // The families are independent and each one's restoration is serial Newton steps, so they
+      // run side by side (their Hessians then serially inside each); every family's result is
+      // the same whatever the thread count, and they are compared in N_rev order.
+      std::vector<std::pair<int, const Candidate*>> families;
+      for (const auto& [n, candidate] : best_of) families.emplace_back(n, &candidate);
+      std::vector<ApproxSolution> screened(families.size());
+      const int threads = options_.dpso.num_threads > 0 ? options_.dpso.num_threads
+                                                         : omp_get_max_threads();
+#pragma omp parallel for schedule(dynamic) num_threads(threads)
+      for (std::size_t i = 0; i < families.size(); ++i) {
+        const std::vector<double>& x = families[i].second->x;
         Summary scratch;
-        const ApproxSolution s = screener.Polish(n, x[1], LawOf(x.data() + 2), &scratch);
+        screened[i] = screener.Polish(families[i].first, x[1], LawOf(x.data() + 2), &scratch);
+      }
+      double best_tf = std::numeric_limits<double>::infinity();
+      for (std::size_t i = 0; i < families.size(); ++i) {
+        const auto [n, candidate] = families[i];
+        ApproxSolution& s = screened[i];
         screening_evaluations += s.evaluations;
         const double screened_tf =
             IsFeasible(s) ? s.tf : std::numeric_limits<double>::infinity();
-        summary->screening.push_back({n, candidate.value, screened_tf});
+        summary->screening.push_back({n, candidate->value, screened_tf});
         if (progress) {
           progress(Format("screening N_rev %d: swarm J %.4f, tf %.6f after %d polish steps",
                           n,
-                          candidate.value,
+                          candidate->value,
                           screened_tf,
                           options_.screening_steps));
         }
@@ -330,7 +344,7 @@ ApproxSolution ApproxSolver::Solve(Summary* summary, const Progress& progress) c
           best_tf = screened_tf;
           n_rev = n;
           tf = s.tf;
-          law = s.law;
+          law = std::move(s.law);
         }
       }
     }

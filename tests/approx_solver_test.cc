@@ -113,6 +113,37 @@ TEST(ApproxSolverTest, SwarmIsDeterministicAcrossThreadCounts) {
   EXPECT_EQ(a.terminal_error, b.terminal_error);
 }
 
+// The screening polishes its families in parallel: the answer must not depend on the threads.
+// The swarm's box is narrow around the reachable law, so that its family restores and descends
+// in a few steps; the neighbouring N_rev cannot be restored (2 pi more angle in 0.4 TU).
+TEST(ApproxSolverTest, ScreeningAndPolishAreDeterministicAcrossThreadCounts) {
+  ReachableCase rc;
+  rc.options.dpso.swarm_size = 8;
+  rc.options.dpso.max_iterations = 4;
+  rc.options.screening_steps = 2;
+  rc.options.polisher.max_descent_steps = 3;
+  const int n_rev = static_cast<int>(rc.decision[0]);
+  rc.c.approx.nrev_bounds = {n_rev, n_rev + 1};
+  rc.c.approx.tf_bounds = {0.39, 0.41};
+  rc.c.approx.a0_bounds = {0.19, 0.21};
+  rc.c.approx.c0_bounds = {std::numbers::pi - 0.01, std::numbers::pi + 0.01};
+  rc.c.approx.harmonic_bound = 0.05;
+  ApproxSolver::Summary one, two;
+  rc.options.dpso.num_threads = 1;
+  const ApproxSolution a = ApproxSolver(rc.c, rc.options).Solve(&one);
+  rc.options.dpso.num_threads = 2;
+  const ApproxSolution b = ApproxSolver(rc.c, rc.options).Solve(&two);
+  ASSERT_EQ(one.screening.size(), 2u);
+  ASSERT_EQ(two.screening.size(), 2u);
+  EXPECT_TRUE(std::isfinite(one.screening[0].tf));
+  for (int i = 0; i < 2; ++i) EXPECT_EQ(one.screening[i].tf, two.screening[i].tf) << i;
+  EXPECT_TRUE(one.feasible);
+  EXPECT_EQ(a.n_rev, b.n_rev);
+  EXPECT_EQ(a.tf, b.tf);
+  EXPECT_EQ(a.law.Coefficients(), b.law.Coefficients());
+  EXPECT_EQ(a.terminal_error, b.terminal_error);
+}
+
 // The polish from a perturbed law reaches the exactly reachable target, and the reported
 // terminal error is what an independent re-integration at 1e-14 finds.
 TEST(ApproxSolverTest, PolishMakesTheTerminalStateExact) {
