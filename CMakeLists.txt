@@ -29,7 +29,10 @@ find_package(CLI11 REQUIRED)
 add_library(lt3b_warnings INTERFACE)
 target_compile_options(lt3b_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
 if(LT3B_SANITIZE)
-  target_compile_options(lt3b_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
+  # UBSan stops at its first finding, so that a test fails instead of printing and passing.
+  target_compile_options(lt3b_warnings INTERFACE -fsanitize=address,undefined
+                                                 -fno-sanitize-recover=undefined
+                                                 -fno-omit-frame-pointer)
   target_link_options(lt3b_warnings INTERFACE -fsanitize=address,undefined)
 endif()
 if(LT3B_FUZZ)
