@@ -78,6 +78,14 @@ void AddShootOptions(CLI::App* cmd, ShootOptions* options) {
   cmd->add_option("--max-iterations", options->max_iterations, "Ceres iteration cap")
       ->check(CLI::PositiveNumber);
   cmd->add_flag("--dogleg", options->dogleg, "Powell's dogleg instead of Levenberg-Marquardt");
+  cmd->add_option("--solve-tolerance",
+                  options->solve_tolerance,
+                  "RKF78 tolerance of the propagations inside the solve")
+      ->check(CLI::Range(1e-15, 1e-6));
+  cmd->add_option("--check-tolerance",
+                  options->check_tolerance,
+                  "RKF78 tolerance of the re-integration that decides converged")
+      ->check(CLI::Range(1e-15, 1e-6));
   cmd->add_option("--segments",
                   options->segments,
                   "multiple shooting over K segments for the direct solve (1: single shooting)")
@@ -96,6 +104,10 @@ ShotExtremal Shoot(const cr3bp::Case& c,
   if (flags.dogleg) options.solver.trust_region_strategy = ceres::DOGLEG;
   options.continuation = !flags.no_continuation;
   options.segments = flags.segments;
+  options.solver.propagation =
+      shooting::ShootingSolver::Options::WithTolerance(flags.solve_tolerance);
+  options.solver.reintegration =
+      shooting::ShootingSolver::Options::WithTolerance(flags.check_tolerance);
   options.progress = [](const std::string& line) { std::printf("%s\n", line.c_str()); };
 
   ShotExtremal shot;

@@ -39,6 +39,8 @@ struct ShootOptions {
   bool dogleg = false;
   bool no_continuation = false;
   int segments = 1;
+  double solve_tolerance = shooting::ShootingSolver::Options{}.propagation.rel_tolerance;
+  double check_tolerance = shooting::ShootingSolver::Options{}.reintegration.rel_tolerance;
 };
 void AddShootOptions(CLI::App* cmd, ShootOptions* options);
 

@@ -24,6 +24,12 @@ struct PipelineOptions {
   // The direct solve by multiple shooting over this many segments when > 1 (shooting/README.md:
   // from the approximate guesses it does not converge yet; single shooting does).
   int segments = 1;
+  // A direct solve that ends this close to the target (LU, VU, on the re-integration) without
+  // meeting it is solved again from its end with the solve's integration 10 times tighter, down to
+  // tightest_solve_tolerance, the check 10 times tighter still: over 10 revolutions (5 N) the
+  // integrations at 1e-13 and 1e-14 differ by ~1e-9 at the end, the convergence threshold itself.
+  double tighten_below = 1e-6;
+  double tightest_solve_tolerance = 1e-14;
   bool continuation = true;
   ContinuationOptions continuation_options;
   // Called with one line of text as each stage ends: the progress of a long run.

@@ -5,7 +5,10 @@
 #include <string>
 #include <vector>
 
+#include "approx/approx_solver.h"
+#include "approx/solution_io.h"
 #include "cr3bp/case.h"
+#include "cr3bp/file_io.h"
 #include "cr3bp/input_error.h"
 #include "cr3bp/json_io.h"
 #include "shooting/shoot_pipeline.h"
@@ -78,6 +81,44 @@ TEST(ShootPipelineTest, AnUnusableThrustHistoryIsAStatus) {
   EXPECT_EQ(summary.record.message,
             "costate estimate failed (invalid trajectory): the trajectory has 2 samples, at "
             "least 3 needed");
+}
+
+// 5 N from a stored approximate solution (tests/data, `lt3b approx --case 5N --seed 1`): about 8
+// revolutions, where the integration at the solve's 1e-13 and at the check's 1e-14 differ by
+// ~1e-8 LU at the end. The direct solve misses the 1e-9 target by that much; solved again at
+// 1e-14 and checked at 1e-15 it converges. Measured: tf 2.88379674 TU, N_rev 8, 400 km; an
+// independent pure-Python Dormand-Prince re-integration of that file agrees (shooting/README.md).
+TEST(ShootPipelineTest, TheFiveNewtonSpiralConvergesOnceTheIntegrationIsTightened) {
+  const cr3bp::Case c = cr3bp::BuiltinCase("5N");
+  const std::string path = std::string(LT3B_SOURCE_DIR) + "/tests/data/5N_seed1_approx.json";
+  const approx::ApproxSolutionFile file =
+      approx::ApproxSolutionFromJson(json_io::Parse(ReadFile(path), path), c, path);
+  approx::ApproxSolver::Options approx_options = approx::ApproxSolver::Options::FromCase(c);
+  approx_options.order_delta = file.law.delta.order();
+  approx_options.order_phi = file.law.phi.order();
+  const approx::ApproxSolution guide =
+      approx::ApproxSolver(c, approx_options).Evaluate(file.n_rev, file.tf, file.law);
+
+  PipelineOptions options;
+  options.continuation = false;
+  std::vector<std::string> lines;
+  options.progress = [&](const std::string& line) { lines.push_back(line); };
+  PipelineSummary summary;
+  const IndirectSolution s = ShootFromThrustHistory(
+      ShootingProblem::FromCase(c), guide.trajectory, guide.n_rev, options, &summary);
+  for (const std::string& line : lines) std::printf("%s\n", line.c_str());
+  ASSERT_TRUE(s.converged) << summary.record.message;
+  ASSERT_EQ(lines.size(), 3u);
+  EXPECT_EQ(lines[1].rfind("direct solve: not converged", 0), 0u);
+  EXPECT_EQ(lines[2].rfind("solve again with the integration at 1e-14 (check at 1e-15): converged",
+                           0),
+            0u);
+  EXPECT_LT(s.reintegration.pos_err, 1e-9);
+  EXPECT_LT(s.reintegration.vel_err, 1e-9);
+  // Transversality and H on the check, relative to |lambda| (the multiplier-1 form).
+  EXPECT_LT(std::abs(s.reintegration.lm_tf), 1e-8 * s.lambda0.norm());
+  EXPECT_LT(std::abs(s.reintegration.h0), 1e-8 * s.lambda0.norm());
+  EXPECT_NEAR(s.m_p, c.engine().MassFlow() * s.tf, 1e-15);
 }
 
 TEST(IndirectSolutionIoTest, TheFileRoundTripsAndSaysWhatItMeans) {
