@@ -440,8 +440,16 @@ Report ReportFromJson(const Json& j, const std::string& source) {
   return r;
 }
 
+// "Table 5" for 10 N, "Table 6" for 5 N and 2 N: the table the published columns come from.
+std::string Title(const Report& r) {
+  const std::string source = r.published_approx ? r.published_approx->source : "";
+  const auto table = source.find("Table ");
+  return "Case " + r.case_name + ": ours beside the published values" +
+         (table == std::string::npos ? "" : " (" + source.substr(table) + ", recomputed)");
+}
+
 std::string ToMarkdown(const Report& r) {
-  std::string out = "## Case " + r.case_name + ": Table 5, recomputed\n\n";
+  std::string out = "## " + Title(r) + "\n\n";
   out += MarkdownTable(FiguresTable(r)) + "\n";
   const Table errors = ErrorsTable(r);
   if (!errors.rows.empty()) out += MarkdownTable(errors) + "\n";
@@ -454,7 +462,7 @@ std::string ToMarkdown(const Report& r) {
 }
 
 std::string ToText(const Report& r) {
-  std::string out = "Case " + r.case_name + ": Table 5, recomputed\n\n";
+  std::string out = Title(r) + "\n\n";
   out += TextTable(FiguresTable(r)) + "\n";
   const Table errors = ErrorsTable(r);
   if (!errors.rows.empty()) out += TextTable(errors) + "\n";
