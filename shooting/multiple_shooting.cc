@@ -9,6 +9,7 @@
 #include <memory>
 
 #include "cr3bp/dynamics.h"
+#include "shooting/solve_support.h"
 
 namespace lt3b::shooting {
 namespace {
@@ -23,23 +24,8 @@ constexpr int kTargetResidualSize = 7;  // r - rf, v - vf, lm
 // The rows of y(end) that the target residuals take.
 constexpr std::array<int, kTargetResidualSize> kTargetRows = {0, 1, 2, 3, 4, 5, kLm};
 
-double Seconds(std::chrono::steady_clock::time_point since) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
-}
-
-// Stops Ceres once |residual| = sqrt(2 cost) <= tolerance, as ShootingSolver does: Ceres has no
-// absolute threshold on the cost.
-class ResidualCallback : public ceres::IterationCallback {
- public:
-  explicit ResidualCallback(double tolerance) : tolerance_(tolerance) {}
-  ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
-    return std::sqrt(2.0 * s.cost) <= tolerance_ ? ceres::SOLVER_TERMINATE_SUCCESSFULLY
-                                                 : ceres::SOLVER_CONTINUE;
-  }
-
- private:
-  double tolerance_;
-};
+using internal::ResidualCallback;
+using internal::Seconds;
 
 // The guide's synodic state and mass at time t, clamped to its span: cubic Hermite between the
 // two samples around t, of the position with the velocity, and of the velocity with the

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "cr3bp/state.h"
+#include "shooting/solve_support.h"
 
 namespace lt3b::shooting {
 namespace {
@@ -18,22 +19,8 @@ using indirect::kLr;
 using indirect::kLv;
 using indirect::StateCostate;
 
-double Seconds(std::chrono::steady_clock::time_point since) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
-}
-
-// Stops Ceres once the residual is small enough: Ceres has no absolute threshold on the cost.
-class ResidualCallback : public ceres::IterationCallback {
- public:
-  explicit ResidualCallback(double tolerance) : tolerance_(tolerance) {}
-  ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
-    return std::sqrt(2.0 * s.cost) <= tolerance_ ? ceres::SOLVER_TERMINATE_SUCCESSFULLY
-                                                 : ceres::SOLVER_CONTINUE;
-  }
-
- private:
-  double tolerance_;
-};
+using internal::ResidualCallback;
+using internal::Seconds;
 
 }  // namespace
 
