@@ -13,39 +13,17 @@
 #include "cr3bp/json_io.h"
 #include "shooting/shoot_pipeline.h"
 #include "shooting/solution_io.h"
-#include "tests/random_extremal.h"
+#include "tests/shooting_extremal.h"
 #include "tests/test_util.h"
 
 namespace lt3b::shooting {
 namespace {
 
-using indirect::MinTimePropagator;
-using indirect::MinTimeSystem;
 using lt3b::testing::NearRelative;
 
-// A synthetic extremal (random costate direction, fixed seed, H(0) = 0, lm(tf) = 0) whose end
-// point is the problem's target, with its sampled path: the pipeline sees only the path.
-struct Extremal {
-  cr3bp::Case c = cr3bp::BuiltinCase("10N");
-  ShootingProblem problem;
-  indirect::Costate lambda = indirect::Costate::Zero();
-  double tf = 1.0;
-  cr3bp::Trajectory samples;
-};
-
-Extremal MakeExtremal() {
-  Extremal e;
-  const MinTimeSystem system(e.c.engine(), e.c.mu);
-  const MinTimePropagator propagator(system, ShootingSolver::Options::WithTolerance(1e-13));
-  const auto start = lt3b::testing::DrawExtremalStart(
-      /*seed=*/2024, e.tf, /*want_positive=*/true, e.c.initial, system, propagator);
-  const indirect::Propagation run = propagator.Propagate(start.y0, 0.0, e.tf, &e.samples);
-  e.problem = ShootingProblem::FromCase(e.c);
-  e.problem.target = run.final_state.head<6>();
-  e.c.target = e.problem.target;
-  e.lambda = start.y0.tail<7>();
-  return e;
-}
+// The synthetic extremal (tests/shooting_extremal.h): the pipeline sees only its sampled path.
+using Extremal = lt3b::testing::ShootingExtremal;
+Extremal MakeExtremal() { return lt3b::testing::DrawShootingExtremal(/*seed=*/2024, /*tf=*/1.0); }
 
 TEST(ShootPipelineTest, RecoversTheExtremalFromItsThrustHistory) {
   const Extremal e = MakeExtremal();

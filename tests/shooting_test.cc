@@ -7,15 +7,13 @@
 #include "cr3bp/case.h"
 #include "shooting/shooting_solver.h"
 #include "shooting/target_continuation.h"
-#include "tests/random_extremal.h"
+#include "tests/shooting_extremal.h"
 #include "tests/test_util.h"
 
 namespace lt3b::shooting {
 namespace {
 
 using indirect::Costate;
-using indirect::MinTimePropagator;
-using indirect::MinTimeSystem;
 using indirect::Propagation;
 using indirect::PropagationOptions;
 using indirect::PropagationStatus;
@@ -23,33 +21,10 @@ using indirect::StateCostate;
 using lt3b::testing::CentralDifference;
 using lt3b::testing::NearRelative;
 
-// A minimum-time extremal from the 10 N perigee, built as in costate_estimate_test.cc: a random
-// costate direction (fixed seed), lm(0) set so that lm(tf) = 0, scaled to H(0) = 0 with the
-// multiplier 1, for the first draw where that scale is positive. Its end point is the target.
-struct Extremal {
-  ShootingProblem problem;
-  Costate lambda = Costate::Zero();
-  double tf = 0.0;
-};
-
+// The synthetic extremal (tests/shooting_extremal.h); its end point is the target.
+using Extremal = lt3b::testing::ShootingExtremal;
 Extremal DrawExtremal(std::uint64_t seed, double tf) {
-  const cr3bp::Case c = cr3bp::BuiltinCase("10N");
-  const MinTimeSystem system(c.engine(), c.mu);
-  const MinTimePropagator propagator(system, ShootingSolver::Options::WithTolerance(1e-13));
-  const lt3b::testing::RandomExtremalStart start =
-      lt3b::testing::DrawExtremalStart(seed, tf, /*want_positive=*/true, c.initial, system,
-                                       propagator);
-  const Propagation run = propagator.Propagate(start.y0, 0.0, tf);
-  Extremal e;
-  e.problem = ShootingProblem::FromCase(c);
-  e.problem.target = run.final_state.head<6>();
-  e.lambda = start.y0.tail<7>();
-  e.tf = tf;
-  std::printf("seed %llu, draw %d, scale %.4g\n",
-              static_cast<unsigned long long>(seed),
-              start.draw,
-              start.scale);
-  return e;
+  return lt3b::testing::DrawShootingExtremal(seed, tf);
 }
 
 constexpr std::uint64_t kSeed = 2024;
