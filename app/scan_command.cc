@@ -11,7 +11,9 @@
 #include "app/options.h"
 #include "app/stages.h"
 #include "cr3bp/file_io.h"
+#include "cr3bp/input_error.h"
 #include "cr3bp/json_io.h"
+#include "validation/families.h"
 
 namespace lt3b::app {
 namespace {
@@ -65,6 +67,71 @@ void PrintTable(const std::vector<Row>& rows, std::optional<int> fastest) {
   }
 }
 
+// The converged extremals of the scan, once each.
+std::vector<validation::FamilyExtremal> Extremals(const std::vector<Row>& rows) {
+  std::vector<validation::FamilyExtremal> extremals;
+  for (const Row& row : rows) {
+    if (!row.solution.converged) continue;
+    const shooting::IndirectSolution& s = row.solution;
+    extremals.push_back({s.reintegration.n_rev, s.tf, s.m_p, s.reintegration.min_altitude});
+  }
+  return validation::DistinctExtremals(std::move(extremals));
+}
+
+std::vector<validation::PublishedAssessment> Assess(const cr3bp::Case& c,
+                                                    const std::vector<Row>& rows) {
+  const std::vector<validation::FamilyExtremal> extremals = Extremals(rows);
+  std::vector<validation::PublishedAssessment> assessments;
+  const std::optional<double>& required = c.approx.min_altitude_km;
+  if (c.published_approx) {
+    assessments.push_back(validation::AssessPublished(
+        validation::PublishedKind::kApproximate, *c.published_approx, extremals, required));
+  }
+  if (c.published_indirect) {
+    assessments.push_back(validation::AssessPublished(
+        validation::PublishedKind::kIndirect, *c.published_indirect, extremals, required));
+  }
+  return assessments;
+}
+
+json_io::Json ToJson(const std::optional<validation::FamilyExtremal>& e) {
+  if (!e) return nullptr;
+  return {{"n_rev", e->n_rev},
+          {"tf", e->tf},
+          {"m_p", e->m_p},
+          {"min_altitude_km", e->min_altitude.earth_km}};
+}
+
+std::string Markdown(const cr3bp::Case& c,
+                     const std::vector<Row>& rows,
+                     const std::vector<validation::PublishedAssessment>& assessments,
+                     const std::string& altitude) {
+  std::string md = "# Case " + c.name + ": one minimum-time extremal per revolution count\n\n";
+  md += "Made by `lt3b scan`: each row's approximate solution has N_rev fixed (min altitude off), "
+        "the shooting starts from it; `N_rev (ext.)` is the extremal's own count (METHOD.md "
+        "section 3.3), which may differ. Extremals are judged against " + altitude + ".\n\n";
+  md += "| N_rev | approx tf | tf (TU) | m_p | Earth alt. km | N_rev (ext.) | converged | file |\n";
+  md += "|---|---|---|---|---|---|---|---|\n";
+  char line[512];
+  for (const Row& row : rows) {
+    const shooting::IndirectSolution& s = row.solution;
+    if (!row.shot) {
+      std::snprintf(line, sizeof line, "| %d | %.6f | - | - | - | - | no | |\n", row.n_rev, row.approx_tf);
+    } else {
+      std::snprintf(line, sizeof line, "| %d | %.6f | %.8f | %.6f | %.1f | %d | %s | %s |\n",
+                    row.n_rev, row.approx_tf, s.tf, s.m_p, s.reintegration.min_altitude.earth_km,
+                    s.reintegration.n_rev, s.converged ? "yes" : "no", row.file.c_str());
+    }
+    md += line;
+  }
+  for (const validation::PublishedAssessment& a : assessments) {
+    md += "\n## The published " + std::string(validation::ToString(a.kind)) + " result (" +
+          a.published.source + ")\n\n";
+    for (const std::string& statement : a.statements) md += "- " + statement + "\n";
+  }
+  return md;
+}
+
 }  // namespace
 
 Action AddScanCommand(CLI::App& app) {
@@ -107,6 +174,10 @@ Action AddScanCommand(CLI::App& app) {
     std::filesystem::path stem;
     if (!flags->out.empty()) {
       const std::filesystem::path out(flags->out);
+      // The markdown report goes beside it under the same stem.
+      if (out.extension() != ".json") {
+        throw InputError("--out must name a .json file, got '" + flags->out + "'");
+      }
       stem = out.parent_path() / out.stem();
     }
     std::vector<Row> rows;
@@ -154,6 +225,13 @@ Action AddScanCommand(CLI::App& app) {
     } else {
       std::printf("no converged extremal stays above %s\n", altitude);
     }
+    const std::vector<validation::PublishedAssessment> assessments = Assess(judged, rows);
+    for (const validation::PublishedAssessment& a : assessments) {
+      std::printf("\nthe published %s result (%s):\n",
+                  std::string(validation::ToString(a.kind)).c_str(),
+                  a.published.source.c_str());
+      for (const std::string& statement : a.statements) std::printf("- %s\n", statement.c_str());
+    }
 
     if (!stem.empty()) {
       json_io::Json j;
@@ -176,7 +254,20 @@ Action AddScanCommand(CLI::App& app) {
                              {"file", row.file}});
       }
       j["fastest_feasible_n_rev"] = fastest ? json_io::Json(*fastest) : json_io::Json(nullptr);
+      j["published"] = json_io::Json::array();
+      for (const validation::PublishedAssessment& a : assessments) {
+        j["published"].push_back({{"kind", validation::ToString(a.kind)},
+                                  {"source", a.published.source},
+                                  {"tf", a.published.tf},
+                                  {"n_rev", a.published.n_rev},
+                                  {"reproduced", ToJson(a.reproduced)},
+                                  {"same_count", ToJson(a.same_count)},
+                                  {"fastest", ToJson(a.fastest)},
+                                  {"fastest_any", ToJson(a.fastest_any)},
+                                  {"statements", a.statements}});
+      }
       for (const auto& [path, text] : files) WriteFileAtomically(path, text);
+      WriteFileAtomically(stem.string() + ".md", Markdown(judged, rows, assessments, altitude));
       WriteFileAtomically(flags->out, json_io::Dump(j));
     }
     return fastest ? 0 : 1;

@@ -1,5 +1,6 @@
 add_library(lt3b_validation STATIC
   compare.cc
+  families.cc
   plot.cc
   report_io.cc
 )
