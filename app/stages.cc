@@ -30,6 +30,19 @@ ApproxRun RunApprox(const cr3bp::Case& c, std::optional<int> nrev, const ApproxO
     progress = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
   }
   if (flags.from.empty()) {
+    const approx::SearchBounds& box = solver.search_bounds();
+    std::string spiral;
+    if (box.spiral) {
+      char text[128];
+      std::snprintf(text, sizeof text, " (from the transverse spiral: %.4f TU, %.2f turns)",
+                    box.spiral->t, box.spiral->turns);
+      spiral = text;
+    }
+    const std::string n_rev = nrev ? "fixed at " + std::to_string(*nrev)
+                                   : "[" + std::to_string(box.n_rev[0]) + ", " +
+                                         std::to_string(box.n_rev[1]) + "]";
+    std::printf("search box: tf [%.4f, %.4f] TU, N_rev %s%s\n", box.tf[0], box.tf[1],
+                n_rev.c_str(), spiral.c_str());
     run.solution = solver.Solve(&run.summary, progress);
   } else {
     const approx::ApproxSolutionFile file = ReadApproxSolution(flags.from, c);

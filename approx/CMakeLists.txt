@@ -4,6 +4,7 @@ add_library(lt3b_approx STATIC
   fourier_law.cc
   polar_propagator.cc
   polish.cc
+  search_bounds.cc
   solution_io.cc
 )
 target_link_libraries(lt3b_approx

@@ -106,7 +106,8 @@ ApproxSolver::ApproxSolver(const cr3bp::Case& c, const Options& options)
       options_(options),
       swarm_propagator_(c.engine(), c.mu, c.units.lu_km, options.swarm_propagation),
       polish_propagator_(c.engine(), c.mu, c.units.lu_km, options.polish_propagation),
-      sensitivity_propagator_(c.engine(), c.mu, c.units.lu_km, options.sensitivity_propagation) {
+      sensitivity_propagator_(c.engine(), c.mu, c.units.lu_km, options.sensitivity_propagation),
+      bounds_(ResolveSearchBounds(c)) {
   std::string error;
   if (!options_.IsValid(&error)) throw std::invalid_argument(error);
   initial_.head<6>() = cr3bp::SynodicToPolar(c.initial, c.mu);
@@ -177,9 +178,9 @@ Dpso::Problem ApproxSolver::SwarmProblem() const {
   if (options_.fixed_nrev) {
     add(*options_.fixed_nrev, *options_.fixed_nrev, true);
   } else {
-    add(s.nrev_bounds[0], s.nrev_bounds[1], true);
+    add(bounds_.n_rev[0], bounds_.n_rev[1], true);
   }
-  add(s.tf_bounds[0], s.tf_bounds[1], false);
+  add(bounds_.tf[0], bounds_.tf[1], false);
   auto add_series = [&](int order, const std::array<double, 2>& mean_bounds) {
     add(mean_bounds[0], mean_bounds[1], false);
     for (int k = 0; k < 2 * order; ++k) add(-s.harmonic_bound, s.harmonic_bound, false);

@@ -12,6 +12,7 @@
 #include "approx/fourier_law.h"
 #include "approx/polar_propagator.h"
 #include "approx/polish.h"
+#include "approx/search_bounds.h"
 #include "cr3bp/case.h"
 #include "cr3bp/trajectory.h"
 
@@ -126,6 +127,8 @@ class ApproxSolver {
 
   const PolarState& initial_polar() const { return initial_; }
   const PolarState& target_polar() const { return target_; }
+  // The swarm's box in tf and N_rev, the case's or derived from its thrust level.
+  const SearchBounds& search_bounds() const { return bounds_; }
 
  private:
   struct Penalty {
@@ -145,6 +148,7 @@ class ApproxSolver {
   PolarPropagator swarm_propagator_;
   PolarPropagator polish_propagator_;
   PolarPropagator sensitivity_propagator_;
+  SearchBounds bounds_;
 };
 
 }  // namespace lt3b::approx

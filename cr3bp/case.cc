@@ -48,8 +48,8 @@ Case BuiltinCase(std::string_view name) {
     Case c = PaperCase("5N", 5.0);
     c.approx.order_delta = 5;
     c.approx.order_phi = 9;
-    c.approx.tf_bounds = {2.2, 4.2};
-    c.approx.nrev_bounds = {7, 14};
+    c.approx.tf_bounds.reset();  // from the thrust level: approx::ResolveSearchBounds
+    c.approx.nrev_bounds.reset();
     c.published_approx = PublishedResult{3.02396, std::nullopt, 10, "paper, Table 6"};
     return c;
   }
@@ -57,8 +57,8 @@ Case BuiltinCase(std::string_view name) {
     Case c = PaperCase("2N", 2.0);
     c.approx.order_delta = 5;
     c.approx.order_phi = 9;
-    c.approx.tf_bounds = {5.0, 9.0};
-    c.approx.nrev_bounds = {18, 32};
+    c.approx.tf_bounds.reset();
+    c.approx.nrev_bounds.reset();
     c.published_approx = PublishedResult{6.8730, std::nullopt, 25, "paper, Table 6"};
     return c;
   }

@@ -23,8 +23,10 @@ inline constexpr std::array<std::string_view, 6> kTerminalNames = {
 struct ApproxSettings {
   int order_delta = 5;  // Nd of eq. 24
   int order_phi = 8;    // Np of eq. 24
-  std::array<double, 2> tf_bounds = {1.2, 2.4};  // TU
-  std::array<int, 2> nrev_bounds = {4, 6};
+  // The swarm's box in tf (TU) and N_rev; nullopt derives it from the thrust level
+  // (approx::ResolveSearchBounds).
+  std::optional<std::array<double, 2>> tf_bounds = std::array{1.2, 2.4};
+  std::optional<std::array<int, 2>> nrev_bounds = std::array{4, 6};
   // Swarm box of the Fourier coefficients, radians. a0 and c0 are twice the mean angles (eq. 24).
   std::array<double, 2> a0_bounds = {-2.0, 2.0};
   std::array<double, 2> c0_bounds = {2.0, 4.3};

@@ -230,6 +230,14 @@ class TableReader {
     return Increasing(key, Integers<int, 2>(key, lo));
   }
 
+  // True when key holds the string word; any other string is rejected, naming the alternative.
+  bool IsWord(std::string_view key, std::string_view word, const std::string& otherwise) const {
+    const toml::node* node = Get(key);
+    if (node == nullptr || !node->is_string()) return false;
+    if (node->as_string()->get() == word) return true;
+    Mismatch(node, Path(key), otherwise + " or \"" + std::string(word) + "\"");
+  }
+
   // Throws "source: path.key what".
   [[noreturn]] void Fail(std::string_view key, const std::string& what) const {
     Throw(Path(key) + " " + what);
@@ -344,20 +352,31 @@ ApproxSettings ReadApprox(const TableReader& approx, const Engine& engine) {
   const std::array<int, 2> order = approx.Integers<int, 2>("order", 0, 30);
   s.order_delta = order[0];
   s.order_phi = order[1];
-  s.tf_bounds = approx.NumberBounds("tf_bounds", kPositive);
-  // m = 1 - (tmax/c) t reaches 0 at c/tmax; beyond it thrust/m has no meaning.
-  const double burnout = 1.0 / engine.MassFlow();
-  if (!(s.tf_bounds[1] < burnout)) {
-    char what[160];
-    std::snprintf(what,
-                  sizeof what,
-                  "must end before the propellant runs out at c/tmax = %.6g TU, got [%s, %s]",
-                  burnout,
-                  ShortestDecimal(s.tf_bounds[0]).c_str(),
-                  ShortestDecimal(s.tf_bounds[1]).c_str());
-    approx.Fail("tf_bounds", what);
+  // "spiral": derived from the thrust level (approx::ResolveSearchBounds).
+  constexpr std::string_view kDerived = "spiral";
+  if (approx.IsWord("tf_bounds", kDerived, "[lo, hi] TU")) {
+    s.tf_bounds.reset();
+  } else {
+    const std::array<double, 2> tf = approx.NumberBounds("tf_bounds", kPositive);
+    // m = 1 - (tmax/c) t reaches 0 at c/tmax; beyond it thrust/m has no meaning.
+    const double burnout = 1.0 / engine.MassFlow();
+    if (!(tf[1] < burnout)) {
+      char what[160];
+      std::snprintf(what,
+                    sizeof what,
+                    "must end before the propellant runs out at c/tmax = %.6g TU, got [%s, %s]",
+                    burnout,
+                    ShortestDecimal(tf[0]).c_str(),
+                    ShortestDecimal(tf[1]).c_str());
+      approx.Fail("tf_bounds", what);
+    }
+    s.tf_bounds = tf;
   }
-  s.nrev_bounds = approx.IntegerBounds("nrev_bounds", 0);
+  if (approx.IsWord("nrev_bounds", kDerived, "[lo, hi] integers")) {
+    s.nrev_bounds.reset();
+  } else {
+    s.nrev_bounds = approx.IntegerBounds("nrev_bounds", 0);
+  }
   s.a0_bounds = approx.NumberBounds("a0_bounds", kAnyNumber);
   s.c0_bounds = approx.NumberBounds("c0_bounds", kAnyNumber);
   s.harmonic_bound = approx.Number("harmonic_bound", kNonNegative);
@@ -529,8 +548,10 @@ std::string CaseToToml(const Case& c) {
 
   out << "\n[approx]\n";
   out << "order = " << TomlArray(std::array{a.order_delta, a.order_phi}, IntegerText) << "\n";
-  out << "tf_bounds = " << TomlArray(a.tf_bounds, TomlFloat) << "\n";
-  out << "nrev_bounds = " << TomlArray(a.nrev_bounds, IntegerText) << "\n";
+  out << "tf_bounds = " << (a.tf_bounds ? TomlArray(*a.tf_bounds, TomlFloat) : TomlString("spiral"))
+      << "\n";
+  out << "nrev_bounds = "
+      << (a.nrev_bounds ? TomlArray(*a.nrev_bounds, IntegerText) : TomlString("spiral")) << "\n";
   out << "a0_bounds = " << TomlArray(a.a0_bounds, TomlFloat) << "\n";
   out << "c0_bounds = " << TomlArray(a.c0_bounds, TomlFloat) << "\n";
   out << "harmonic_bound = " << TomlFloat(a.harmonic_bound) << "\n";

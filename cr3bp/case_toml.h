@@ -28,8 +28,9 @@ namespace lt3b::cr3bp {
 //   target = [6 numbers]               at (1 - mu, 0, 0) (mean radii of cr3bp/units.h)
 //   [approx]                           ApproxSettings
 //   order = [5, 8]                     [Nd, Np], integers in [0, 30]
-//   tf_bounds = [1.2, 2.4]             TU, 0 < lo < hi
-//   nrev_bounds = [3, 8]               integers, 0 <= lo < hi
+//   tf_bounds = [1.2, 2.4]             TU, 0 < lo < hi < c/tmax, or "spiral" (from the thrust level,
+//                                      approx::ResolveSearchBounds)
+//   nrev_bounds = [3, 8]               integers, 0 <= lo < hi, or "spiral"
 //   a0_bounds = [-2.0, 2.0]            rad, lo < hi
 //   c0_bounds = [2.0, 4.3]             rad, lo < hi
 //   harmonic_bound = 0.6               rad, >= 0

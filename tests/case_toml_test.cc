@@ -361,6 +361,20 @@ TEST(CaseTomlTest, WrongElementTypeIsRejected) {
                  "bad.toml: boundary.initial[0] must be a finite number, got \"x\"");
 }
 
+TEST(CaseTomlTest, BoundsFromTheSpiralAreTheWordSpiralAndNoOther) {
+  std::string text = Edited("tf_bounds = [1.2, 2.4]", "tf_bounds = \"spiral\"");
+  text = text.replace(text.find("nrev_bounds = [3, 8]"), 20, "nrev_bounds = \"spiral\"");
+  const Case c = ParseCaseToml(text, "spiral.toml");
+  EXPECT_FALSE(c.approx.tf_bounds);
+  EXPECT_FALSE(c.approx.nrev_bounds);
+  EXPECT_EQ(ParseCaseToml(CaseToToml(c), "again.toml").approx.tf_bounds, std::nullopt);
+  ExpectRejected(Edited("tf_bounds = [1.2, 2.4]", "tf_bounds = \"auto\""),
+                 "bad.toml: approx.tf_bounds must be [lo, hi] TU or \"spiral\", got \"auto\"");
+  ExpectRejected(Edited("nrev_bounds = [3, 8]", "nrev_bounds = \"Spiral\""),
+                 "bad.toml: approx.nrev_bounds must be [lo, hi] integers or \"spiral\", got "
+                 "\"Spiral\"");
+}
+
 TEST(CaseTomlTest, BoundsNotIncreasingAreRejected) {
   ExpectRejected(Edited("tf_bounds = [1.2, 2.4]", "tf_bounds = [2.4, 1.2]"),
                  "bad.toml: approx.tf_bounds must be [lo, hi] with lo < hi, got [2.4, 1.2]");

@@ -131,6 +131,14 @@ TEST(CompareTest, AnUnmatchedPublishedNrevIsFlaggedAsThePapersCount) {
                              HasSubstr("is not established here"))));
 }
 
+// Table 6 has no indirect column: the report sends the reader to the families instead.
+TEST(CompareTest, WithoutAPublishedIndirectTheFamiliesJudgeThePublishedTime) {
+  const Report r = Compare(cr3bp::BuiltinCase("5N"), PublishedLikeApprox(), std::nullopt);
+  EXPECT_THAT(r.notes,
+              Contains(AllOf(HasSubstr("the paper gives no indirect solution for this case"),
+                             HasSubstr("its N_rev = 10 is its own count"))));
+}
+
 // A thrust history against itself on another time scale is 0 deg away; against a copy turned by
 // a fixed angle about z (in-plane thrust), that angle everywhere.
 TEST(CompareTest, ThrustAngleAtEqualFractionsOfTheDuration) {

@@ -58,8 +58,8 @@ Sweep SampleBox(const approx::ApproxSolver& solver, const cr3bp::Case& c, int sa
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   Sweep sweep;
   for (int k = 0; k < samples; ++k) {
-    std::vector<double> x = {0.0, c.approx.tf_bounds[0] + unit(engine) * (c.approx.tf_bounds[1] -
-                                                                          c.approx.tf_bounds[0])};
+    const std::array<double, 2>& tf = *c.approx.tf_bounds;
+    std::vector<double> x = {0.0, tf[0] + unit(engine) * (tf[1] - tf[0])};
     const auto series = [&](int order, const std::array<double, 2>& mean) {
       x.push_back(mean[0] + unit(engine) * (mean[1] - mean[0]));
       for (int i = 0; i < 2 * order; ++i) x.push_back((2.0 * unit(engine) - 1.0) * 0.6);
@@ -92,10 +92,10 @@ void ExpectValidBestSolution(const cr3bp::Case& c) {
   // The best is a finished trajectory: below the failure penalty, with finite terminal errors,
   // re-integrated to its tf, inside the box.
   EXPECT_LT(summary.swarm.best_value, options.failure_penalty);
-  EXPECT_GE(s.tf, c.approx.tf_bounds[0]);
-  EXPECT_LE(s.tf, c.approx.tf_bounds[1]);
-  EXPECT_GE(s.n_rev, c.approx.nrev_bounds[0]);
-  EXPECT_LE(s.n_rev, c.approx.nrev_bounds[1]);
+  EXPECT_GE(s.tf, (*c.approx.tf_bounds)[0]);
+  EXPECT_LE(s.tf, (*c.approx.tf_bounds)[1]);
+  EXPECT_GE(s.n_rev, (*c.approx.nrev_bounds)[0]);
+  EXPECT_LE(s.n_rev, (*c.approx.nrev_bounds)[1]);
   for (const double e : s.terminal_error) EXPECT_TRUE(std::isfinite(e));
   ASSERT_FALSE(s.trajectory.empty());
   // The re-integration's last accepted step lands on tf (RKF78 steps are stretched onto it).

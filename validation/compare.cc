@@ -235,7 +235,13 @@ Report Compare(const cr3bp::Case& c,
     // N_rev in ours through the reproduced extremal when there is one.
     if (published_offset) b.n_rev += *published_offset;
     errors.approx_vs_published_approx = Differ(a, b, a.n_rev == b.n_rev);
-    if (!published_offset) {
+    if (!c.published_indirect) {
+      notes.push_back(Format(
+          "the paper gives no indirect solution for this case, and its N_rev = %d is its own "
+          "count: whether its tf is achievable is for the extremals of each revolution family "
+          "(lt3b scan compares it with the extremal of the same count and with the fastest)",
+          c.published_approx->n_rev));
+    } else if (!published_offset) {
       notes.push_back(Format(
           "the published N_rev = %d is the paper's own count; no extremal of this run reproduces "
           "the published one, so its revolution family in our counting (METHOD.md section 3.3) "
