@@ -13,6 +13,7 @@
 #include "cr3bp/file_io.h"
 #include "cr3bp/input_error.h"
 #include "cr3bp/json_io.h"
+#include "validation/compare.h"
 #include "validation/families.h"
 
 namespace lt3b::app {
@@ -109,7 +110,7 @@ std::string Markdown(const cr3bp::Case& c,
   std::string md = "# Case " + c.name + ": one minimum-time extremal per revolution count\n\n";
   md += "Made by `lt3b scan`: each row's approximate solution has N_rev fixed (min altitude off), "
         "the shooting starts from it; `N_rev (ext.)` is the extremal's own count (METHOD.md "
-        "section 3.3), which may differ. Extremals are judged against " + altitude + ".\n\n";
+        "section 3.3), which may differ. An extremal is feasible when it stays above " + altitude + ".\n\n";
   md += "| N_rev | approx tf | tf (TU) | m_p | Earth alt. km | N_rev (ext.) | converged | file |\n";
   md += "|---|---|---|---|---|---|---|---|\n";
   char line[512];
@@ -202,28 +203,37 @@ Action AddScanCommand(CLI::App& app) {
       rows.push_back(std::move(row));
     }
 
-    std::optional<int> fastest;
-    double fastest_tf = 0.0;
-    for (const Row& row : rows) {
+    // The row whose extremal is the fastest that clears the altitude; of equal extremals
+    // (SameExtremal) the first seed's.
+    std::optional<std::size_t> fastest_row;
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      const Row& row = rows[i];
       if (row.solution.converged && ClearsAltitude(row, judged.approx.min_altitude_km) &&
-          (!fastest || row.solution.tf < fastest_tf)) {
-        fastest = row.n_rev;
-        fastest_tf = row.solution.tf;
+          (!fastest_row || (row.solution.tf < rows[*fastest_row].solution.tf &&
+                            !validation::SameExtremal(row.solution.tf,
+                                                      rows[*fastest_row].solution.tf)))) {
+        fastest_row = i;
       }
     }
+    std::optional<int> fastest;
+    if (fastest_row) fastest = rows[*fastest_row].n_rev;
     PrintTable(rows, fastest);
-    char altitude[64] = "the Earth's surface";
+    std::string altitude = "the Earth's surface";
     if (judged.approx.min_altitude_km) {
-      std::snprintf(altitude, sizeof altitude, "%.1f km above the Earth",
-                    *judged.approx.min_altitude_km);
+      char text[64];
+      std::snprintf(text, sizeof text, "%g km over the Earth", *judged.approx.min_altitude_km);
+      altitude = text;
     }
-    if (fastest) {
-      std::printf("fastest converged extremal that stays above %s: N_rev %d, tf %.8f TU\n",
-                  altitude,
+    if (fastest_row) {
+      const shooting::IndirectSolution& s = rows[*fastest_row].solution;
+      std::printf("fastest converged extremal that stays above %s: N_rev %d (seeded at N_rev %d), "
+                  "tf %.8f TU\n",
+                  altitude.c_str(),
+                  s.reintegration.n_rev,
                   *fastest,
-                  fastest_tf);
+                  s.tf);
     } else {
-      std::printf("no converged extremal stays above %s\n", altitude);
+      std::printf("no converged extremal stays above %s\n", altitude.c_str());
     }
     const std::vector<validation::PublishedAssessment> assessments = Assess(judged, rows);
     for (const validation::PublishedAssessment& a : assessments) {
@@ -253,7 +263,11 @@ Action AddScanCommand(CLI::App& app) {
                              {"converged", s.converged},
                              {"file", row.file}});
       }
+      // The row's N_rev (its seed's) and its extremal's own.
       j["fastest_feasible_n_rev"] = fastest ? json_io::Json(*fastest) : json_io::Json(nullptr);
+      j["fastest_feasible_extremal_n_rev"] =
+          fastest_row ? json_io::Json(rows[*fastest_row].solution.reintegration.n_rev)
+                      : json_io::Json(nullptr);
       j["published"] = json_io::Json::array();
       for (const validation::PublishedAssessment& a : assessments) {
         j["published"].push_back({{"kind", validation::ToString(a.kind)},
