@@ -1,10 +1,12 @@
-// Cost of the approximate solver's inner loops: one swarm objective evaluation and one
-// propagation with sensitivities (the polish's unit of work), on the 10 N case.
+// Cost of the approximate solver's inner loops: one swarm objective evaluation (10 N and 2 N) and
+// one propagation with sensitivities (the polish's unit of work), on the 10 N case.
 
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <cstdint>
 #include <numbers>
+#include <string>
 
 #include "approx/approx_solver.h"
 #include "cr3bp/case.h"
@@ -12,22 +14,44 @@
 namespace lt3b::approx {
 namespace {
 
-// A near-tangential law of the paper's orders over the published transfer time.
-std::vector<double> Decision() {
-  std::vector<double> d(2 + 11 + 17, 0.0);
-  d[0] = 5;
-  d[1] = 1.8;
-  d[2 + 11] = std::numbers::pi;  // c0 / 2 = pi / 2: in the orbit plane
+// A near-tangential law of the case's orders: [N_rev, tf, a_0..b_Nd, c_0..d_Np] with c0 / 2 =
+// pi / 2 (in the orbit plane) and no harmonics.
+std::vector<double> TangentialDecision(const cr3bp::Case& c, double n_rev, double tf) {
+  std::vector<double> d(2 + 2 * c.approx.order_delta + 1 + 2 * c.approx.order_phi + 1, 0.0);
+  d[0] = n_rev;
+  d[1] = tf;
+  d[2 + 2 * c.approx.order_delta + 1] = std::numbers::pi;
   return d;
 }
 
+// The 10 N law over the published transfer time, for BM_Propagation.
+std::vector<double> Decision() { return TangentialDecision(cr3bp::BuiltinCase("10N"), 5, 1.8); }
+
+// Arg: 0 for 10 N (orders 5/8, tf 1.8, ~5 revolutions), 1 for 2 N (orders 5/9, tf 6.9, ~25
+// revolutions), both at the swarm's tolerance. s_per_attempted_step is the evaluation's CPU time over its
+// attempted steps (accepted + rejected, 13 right-hand sides each); the counts come from one
+// propagation with the objective's own propagator settings.
 void BM_SwarmObjective(benchmark::State& state) {
-  const cr3bp::Case c = cr3bp::BuiltinCase("10N");
-  const ApproxSolver solver(c, ApproxSolver::Options::FromCase(c));
-  const std::vector<double> decision = Decision();
+  const bool two_newton = state.range(0) != 0;
+  const cr3bp::Case c = cr3bp::BuiltinCase(two_newton ? "2N" : "10N");
+  const ApproxSolver::Options options = ApproxSolver::Options::FromCase(c);
+  const ApproxSolver solver(c, options);
+  const std::vector<double> decision =
+      two_newton ? TangentialDecision(c, 25, 6.9) : TangentialDecision(c, 5, 1.8);
+  FourierLaw law(options.order_delta, options.order_phi);
+  law.SetCoefficients(decision.data() + 2);
+  const PolarPropagation p =
+      PolarPropagator(c.engine(), c.mu, c.units.lu_km, options.swarm_propagation)
+          .Propagate(law, decision[1], solver.initial_polar(), false);
+  state.SetLabel(c.name + ", " + std::string(ToString(p.status)));
   for (auto _ : state) benchmark::DoNotOptimize(solver.Objective(decision));
+  const double attempted = static_cast<double>(p.steps + p.rejected_steps);
+  state.counters["steps"] = static_cast<double>(p.steps);
+  state.counters["rejected"] = static_cast<double>(p.rejected_steps);
+  state.counters["s_per_attempted_step"] = benchmark::Counter(
+      attempted * state.iterations(), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
-BENCHMARK(BM_SwarmObjective)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_SwarmObjective)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 void BM_Propagation(benchmark::State& state) {
   const cr3bp::Case c = cr3bp::BuiltinCase("10N");

@@ -5,12 +5,15 @@
 #include <numbers>
 #include <vector>
 
+#include "approx/approx_solver.h"
 #include "approx/dpso.h"
+#include "cr3bp/case.h"
 
-// Objective evaluations per second of Dpso::Minimize on 1 and 2 threads, with an objective cheap
-// enough that the optimiser's serial part (random draws, moves, best updates, the log) and the
-// OpenMP fork-join per iteration show in the ratio, and dear enough to be worth threading, as the
-// approximate solver's propagations are.
+// Objective evaluations per second of Dpso::Minimize on 1 and 2 threads: with a synthetic
+// objective of fixed cost, cheap enough that the optimiser's serial part (random draws, moves,
+// best updates, the log) and the OpenMP fork-join per iteration show in the ratio; and with the
+// approximate solver's own 10 N swarm, whose evaluations differ in cost from particle to particle
+// (a propagation that hits a primary stops early, a close perigee pass takes many short steps).
 
 namespace lt3b::approx {
 namespace {
@@ -65,6 +68,31 @@ void BM_DpsoEvaluationsPerSecond(benchmark::State& state) {
   state.counters["evals_per_s"] = static_cast<double>(evaluations) / wall_s;
 }
 BENCHMARK(BM_DpsoEvaluationsPerSecond)
+    ->Arg(1)
+    ->Arg(2)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+
+// Arg: num_threads. The 10 N swarm as `lt3b approx --no-polish` runs it (60 particles, the case's
+// seed), cut to a few iterations; evals_per_s over the swarm's own wall time, as above.
+void BM_SwarmEvaluationsPerSecond10N(benchmark::State& state) {
+  const cr3bp::Case c = cr3bp::BuiltinCase("10N");
+  ApproxSolver::Options options = ApproxSolver::Options::FromCase(c);
+  options.polish = false;
+  options.dpso.max_iterations = 20;
+  options.dpso.num_threads = static_cast<int>(state.range(0));
+  const ApproxSolver solver(c, options);
+  std::int64_t evaluations = 0;
+  double wall_s = 0.0;
+  for (auto _ : state) {
+    ApproxSolver::Summary summary;
+    benchmark::DoNotOptimize(solver.Solve(&summary).tf);
+    evaluations += summary.swarm.evaluations;
+    wall_s += summary.swarm.wall_s;
+  }
+  state.counters["evals_per_s"] = static_cast<double>(evaluations) / wall_s;
+}
+BENCHMARK(BM_SwarmEvaluationsPerSecond10N)
     ->Arg(1)
     ->Arg(2)
     ->UseRealTime()
