@@ -6,8 +6,8 @@
 namespace lt3b::approx {
 namespace {
 
-// Walks cos(n x), sin(n x) for n = 1..order by the angle-addition recurrence, so that a series
-// costs one cos and one sin whatever its order.
+// Walks cos(n x), sin(n x) for n = 1..order by the angle-addition recurrence, so that a law
+// costs one cos and one sin whatever its orders.
 template <typename Visit>
 void ForEachHarmonic(double phase, int order, Visit visit) {
   const double c1 = std::cos(phase);
@@ -22,23 +22,47 @@ void ForEachHarmonic(double phase, int order, Visit visit) {
   }
 }
 
+// One series' share of a walk over the harmonics: its value and, when basis is set, its basis.
+struct SeriesSum {
+  SeriesSum(const FourierSeries& s, double* b) : series(s), basis(b), value(0.5 * s.cos_terms[0]) {
+    if (basis != nullptr) basis[0] = 0.5;
+  }
+  void Add(int n, double cn, double sn) {
+    const int order = series.order();
+    if (n > order) return;
+    value += series.cos_terms[n] * cn + series.sin_terms[n - 1] * sn;
+    if (basis != nullptr) {
+      basis[n] = cn;
+      basis[order + n] = sn;
+    }
+  }
+
+  const FourierSeries& series;
+  double* basis;
+  double value;
+};
+
 }  // namespace
 
 double FourierSeries::Value(double phase) const {
-  double value = 0.5 * cos_terms[0];
-  ForEachHarmonic(phase, order(), [&](int n, double cn, double sn) {
-    value += cos_terms[n] * cn + sin_terms[n - 1] * sn;
-  });
-  return value;
+  SeriesSum sum(*this, nullptr);
+  ForEachHarmonic(phase, order(), [&](int n, double cn, double sn) { sum.Add(n, cn, sn); });
+  return sum.value;
 }
 
-void FourierSeries::Basis(double phase, double* basis) const {
-  const int n_max = order();
-  basis[0] = 0.5;
-  ForEachHarmonic(phase, n_max, [&](int n, double cn, double sn) {
-    basis[n] = cn;
-    basis[n_max + n] = sn;
+void FourierLaw::Evaluate(double phase,
+                          double* delta_value,
+                          double* phi_value,
+                          double* basis_delta,
+                          double* basis_phi) const {
+  SeriesSum d(delta, basis_delta);
+  SeriesSum p(phi, basis_phi);
+  ForEachHarmonic(phase, std::max(delta.order(), phi.order()), [&](int n, double cn, double sn) {
+    d.Add(n, cn, sn);
+    p.Add(n, cn, sn);
   });
+  *delta_value = d.value;
+  *phi_value = p.value;
 }
 
 std::vector<double> FourierLaw::Coefficients() const {

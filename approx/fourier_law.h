@@ -16,8 +16,6 @@ struct FourierSeries {
   int size() const { return 2 * order() + 1; }
 
   double Value(double phase) const;
-  // d f / d coefficient, in the order [a_0..a_N, b_1..b_N]; basis must hold size() values.
-  void Basis(double phase, double* basis) const;
 };
 
 // The thrust-angle law of eq. 24: delta(t) in-plane from the transverse axis toward radial, phi(t)
@@ -30,6 +28,16 @@ struct FourierLaw {
   FourierLaw(int order_delta, int order_phi) : delta(order_delta), phi(order_phi) {}
 
   int size() const { return delta.size() + phi.size(); }
+
+  // delta and phi at one phase, from one walk of the harmonics shared by both series (one cos and
+  // one sin of the phase), bit-identical to delta.Value and phi.Value. With basis_delta and
+  // basis_phi (delta.size() and phi.size() values) also d delta / d [a_0..a_Nd, b_1..b_Nd] and
+  // d phi / d [c_0..c_Np, d_1..d_Np], the series' terms without their coefficients.
+  void Evaluate(double phase,
+                double* delta_value,
+                double* phi_value,
+                double* basis_delta = nullptr,
+                double* basis_phi = nullptr) const;
   std::vector<double> Coefficients() const;
   void SetCoefficients(const double* coefficients);
 };

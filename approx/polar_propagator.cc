@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <functional>
 #include <limits>
 #include <numbers>
@@ -52,37 +54,82 @@ struct Hermite {
   }
 };
 
+// The law at one time s: what every right-hand side at that time needs of it.
+struct LawAt {
+  double s;
+  cr3bp::ThrustAngleTrig<double> trig;
+  double* basis_delta;  // delta.size() then phi.size() values, with sensitivities only
+  double* basis_phi;
+};
+
+// RKF78 evaluates the right-hand side 13 times a step at only 10 distinct times (c = 0, 1/6 and 1
+// twice each), and a step starts at the time where the previous one ended, so a step needs the law
+// at 9 new times, not 13; the law (a walk of the harmonics and three sin/cos pairs) is most of the
+// plain right-hand side's cost. The cache is direct-mapped on the bits of s, so a look-up is one
+// comparison (a scan of the recent times cost as much as it saved); two live times that share a
+// slot only cost a re-evaluation. A hit is exact: the stepper forms each stage time the same way
+// (t + c dt), so it returns what evaluating would.
+class LawCache {
+ public:
+  LawCache(const FourierLaw& law, bool with_basis) : law_(law) {
+    for (LawAt& slot : slots_) slot.s = std::numeric_limits<double>::quiet_NaN();
+    if (with_basis) basis_.resize(static_cast<std::size_t>(kSlots * law.size()));
+  }
+
+  const LawAt& At(double s) {
+    const std::size_t index = (std::bit_cast<std::uint64_t>(s) * 0x9E3779B97F4A7C15ull) >> 59;
+    LawAt& slot = slots_[index];
+    if (slot.s == s) return slot;
+    slot.s = s;
+    slot.basis_delta = basis_.empty() ? nullptr : basis_.data() + index * law_.size();
+    slot.basis_phi = basis_.empty() ? nullptr : slot.basis_delta + law_.delta.size();
+    double delta, phi;
+    law_.Evaluate(std::numbers::pi * s, &delta, &phi, slot.basis_delta, slot.basis_phi);
+    slot.trig = {std::sin(delta), std::cos(delta), std::sin(phi), std::cos(phi)};
+    return slot;
+  }
+
+ private:
+  static constexpr int kSlots = 32;  // the top 5 bits of the hash
+  const FourierLaw& law_;
+  std::array<LawAt, kSlots> slots_;
+  std::vector<double> basis_;
+};
+
+// sin and cos of a Jet that is an independent variable (derivative 1 in slot), from its value's
+// stored sin and cos, exactly as ceres::sin and ceres::cos would form them.
+template <typename Jet>
+void JetSinCos(double sin_value, double cos_value, int slot, Jet* sin_jet, Jet* cos_jet) {
+  const Jet unit(0.0, slot);
+  *sin_jet = Jet(sin_value, cos_value * unit.v);
+  *cos_jet = Jet(cos_value, -sin_value * unit.v);
+}
+
 // The right-hand side in s: the state alone, or the state followed by the 7 x P sensitivity matrix
-// (column-major), P = 1 + law.size(), column 0 for tf.
+// (column-major), P = 1 + law.size(), column 0 for tf. The cache is the propagation's own, so the
+// system stays cheap to copy for odeint and one propagation never sees another's law.
 struct PolarSystem {
   const FourierLaw* law;
   double tf;
   cr3bp::Engine engine;
   double mu;
-
-  void Angles(double s, double* delta, double* phi) const {
-    const double phase = std::numbers::pi * s;
-    *delta = law->delta.Value(phase);
-    *phi = law->phi.Value(phase);
-  }
+  LawCache* cache;
 
   void operator()(const std::array<double, kN>& x, std::array<double, kN>& dxds, double s) const {
-    double delta, phi;
-    Angles(s, &delta, &phi);
-    cr3bp::PolarDerivative(x.data(), delta, phi, 1.0, engine, mu, dxds.data());
+    cr3bp::PolarDerivative(x.data(), cache->At(s).trig, 1.0, engine, mu, dxds.data());
     for (double& v : dxds) v *= tf;
   }
 
   void operator()(const std::vector<double>& y, std::vector<double>& dyds, double s) const {
     using Jet = ceres::Jet<double, kN + 2>;
-    double delta, phi;
-    Angles(s, &delta, &phi);
+    const LawAt& at = cache->At(s);
     Jet xj[kN];
     for (int i = 0; i < kN; ++i) xj[i] = Jet(y[i], i);
-    const Jet dj(delta, kN);
-    const Jet pj(phi, kN + 1);
+    cr3bp::ThrustAngleTrig<Jet> trig;
+    JetSinCos(at.trig.sin_delta, at.trig.cos_delta, kN, &trig.sin_delta, &trig.cos_delta);
+    JetSinCos(at.trig.sin_phi, at.trig.cos_phi, kN + 1, &trig.sin_phi, &trig.cos_phi);
     Jet fj[kN];
-    cr3bp::PolarDerivative(xj, dj, pj, Jet(1.0), engine, mu, fj);
+    cr3bp::PolarDerivative(xj, trig, Jet(1.0), engine, mu, fj);
 
     const int p = 1 + law->size();
     Eigen::Matrix<double, kN, kN> a;
@@ -99,12 +146,8 @@ struct PolarSystem {
     // Control sensitivities: d delta / d(a_n, b_n) and d phi / d(c_n, d_n) are the Fourier basis.
     const int nd = law->delta.size();
     const int np = law->phi.size();
-    double basis_delta[64];
-    double basis_phi[64];
-    law->delta.Basis(std::numbers::pi * s, basis_delta);
-    law->phi.Basis(std::numbers::pi * s, basis_phi);
-    for (int k = 0; k < nd; ++k) phi_out.col(1 + k) += (tf * basis_delta[k]) * b.col(0);
-    for (int k = 0; k < np; ++k) phi_out.col(1 + nd + k) += (tf * basis_phi[k]) * b.col(1);
+    for (int k = 0; k < nd; ++k) phi_out.col(1 + k) += (tf * at.basis_delta[k]) * b.col(0);
+    for (int k = 0; k < np; ++k) phi_out.col(1 + nd + k) += (tf * at.basis_phi[k]) * b.col(1);
     for (int i = 0; i < kN; ++i) phi_out(i, 0) += fj[i].a;
   }
 };
@@ -158,7 +201,8 @@ PolarPropagation PolarPropagator::Run(const FourierLaw& law,
                                       bool with_sensitivity,
                                       const std::vector<double>* grid,
                                       cr3bp::Trajectory* samples) const {
-  const PolarSystem system{&law, tf, engine_, mu_};
+  LawCache cache(law, with_sensitivity);
+  const PolarSystem system{&law, tf, engine_, mu_, &cache};
   const int p = 1 + law.size();
   PolarPropagation out;
   out.min_earth_distance = std::sqrt(EarthDistance2(initial.data()));
@@ -168,7 +212,7 @@ PolarPropagation PolarPropagator::Run(const FourierLaw& law,
     if (samples == nullptr) return;
     Eigen::Matrix<double, 6, 1> polar = Eigen::Map<const Eigen::Matrix<double, 6, 1>>(x);
     double delta, phi;
-    system.Angles(s, &delta, &phi);
+    law.Evaluate(std::numbers::pi * s, &delta, &phi);
     samples->samples.push_back({s * tf,
                                 cr3bp::PolarToSynodic(polar, mu_),
                                 x[6],

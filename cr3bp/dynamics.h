@@ -47,10 +47,17 @@ void SynodicDerivative(const T* x, const T* alpha, const T& u, const Engine& eng
   dx[6] = -u * engine.MassFlow();
 }
 
-// Eq. 28: delta the in-plane thrust angle from the transverse direction toward the radial one, phi
-// the angle from +z (METHOD.md §3.1).
+// sin and cos of the thrust angles of eq. 28, for a caller that evaluates its law once per time
+// and reuses it across right-hand sides at that time.
 template <typename T>
-void PolarDerivative(const T* x, const T& delta, const T& phi, const T& u, const Engine& engine,
+struct ThrustAngleTrig {
+  T sin_delta, cos_delta, sin_phi, cos_phi;
+};
+
+// Eq. 28: delta the in-plane thrust angle from the transverse direction toward the radial one, phi
+// the angle from +z (METHOD.md §3.1), given by their sin and cos.
+template <typename T>
+void PolarDerivative(const T* x, const ThrustAngleTrig<T>& trig, const T& u, const Engine& engine,
                      double mu, T* dx) {
   using std::cos;
   using std::sin;
@@ -67,16 +74,26 @@ void PolarDerivative(const T* x, const T& delta, const T& phi, const T& u, const
   const T re3 = re2 * sqrt(re2);
   const T rm3 = rm2 * sqrt(rm2);
   const T accel = u * engine.tmax / x[6];
-  const T sphi = sin(phi);
   const T w = 1.0 + thdot;
   dx[0] = rdot;
   dx[1] = thdot;
   dx[2] = x[5];
   dx[3] = r * w * w - mu * cth - (1.0 - mu) * r / re3 - mu * (r - cth) / rm3 +
-          accel * sin(delta) * sphi;
-  dx[4] = (-2.0 * rdot * w + mu * sth * (1.0 - 1.0 / rm3) + accel * cos(delta) * sphi) / r;
-  dx[5] = (-(1.0 - mu) / re3 - mu / rm3) * z + accel * cos(phi);
+          accel * trig.sin_delta * trig.sin_phi;
+  dx[4] =
+      (-2.0 * rdot * w + mu * sth * (1.0 - 1.0 / rm3) + accel * trig.cos_delta * trig.sin_phi) / r;
+  dx[5] = (-(1.0 - mu) / re3 - mu / rm3) * z + accel * trig.cos_phi;
   dx[6] = -u * engine.MassFlow();
+}
+
+// Eq. 28 with the thrust angles themselves.
+template <typename T>
+void PolarDerivative(const T* x, const T& delta, const T& phi, const T& u, const Engine& engine,
+                     double mu, T* dx) {
+  using std::cos;
+  using std::sin;
+  PolarDerivative(x, ThrustAngleTrig<T>{sin(delta), cos(delta), sin(phi), cos(phi)}, u, engine, mu,
+                  dx);
 }
 
 // The Jacobi constant C = 2 Omega - v^2 with Omega = (x^2 + y^2)/2 + (1-mu)/r1 + mu/r2; conserved

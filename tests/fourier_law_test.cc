@@ -39,19 +39,40 @@ TEST(FourierLawTest, ValueMatchesTheDirectSum) {
   }
 }
 
-// The series is linear in its coefficients, so the basis dotted with them is the value.
+// The propagator's path: both series from one walk of the harmonics give exactly what each
+// series' own Value gives, whichever order is the higher.
+TEST(FourierLawTest, EvaluateIsValueForBothSeries) {
+  for (const FourierLaw& law : {RandomLaw(5, 9, 7), RandomLaw(8, 3, 11), RandomLaw(0, 4, 13)}) {
+    for (double phase = 0.0; phase <= std::numbers::pi; phase += 0.05) {
+      double delta, phi;
+      law.Evaluate(phase, &delta, &phi);
+      EXPECT_EQ(delta, law.delta.Value(phase)) << phase;
+      EXPECT_EQ(phi, law.phi.Value(phase)) << phase;
+    }
+  }
+}
+
+// The series are linear in their coefficients, so each basis dotted with them is the value, and
+// its entries are the direct cos(n x) and sin(n x).
 TEST(FourierLawTest, BasisIsTheDerivativeWithRespectToTheCoefficients) {
   const FourierLaw law = RandomLaw(4, 9, 5);
   const double phase = 1.234;
-  std::vector<double> basis(law.phi.size());
-  law.phi.Basis(phase, basis.data());
-  double dot = 0.0;
+  std::vector<double> basis_delta(law.delta.size());
+  std::vector<double> basis_phi(law.phi.size());
+  double delta, phi;
+  law.Evaluate(phase, &delta, &phi, basis_delta.data(), basis_phi.data());
   const std::vector<double> all = law.Coefficients();
-  for (int k = 0; k < law.phi.size(); ++k) dot += basis[k] * all[law.delta.size() + k];
-  EXPECT_NEAR(dot, law.phi.Value(phase), kRecurrence);
-  EXPECT_EQ(basis[0], 0.5);
-  EXPECT_NEAR(basis[3], std::cos(3 * phase), kRecurrence);
-  EXPECT_NEAR(basis[9 + 2], std::sin(2 * phase), kRecurrence);
+  double dot_delta = 0.0;
+  for (int k = 0; k < law.delta.size(); ++k) dot_delta += basis_delta[k] * all[k];
+  double dot_phi = 0.0;
+  for (int k = 0; k < law.phi.size(); ++k) dot_phi += basis_phi[k] * all[law.delta.size() + k];
+  EXPECT_NEAR(dot_delta, delta, kRecurrence);
+  EXPECT_NEAR(dot_phi, phi, kRecurrence);
+  EXPECT_EQ(basis_phi[0], 0.5);
+  EXPECT_NEAR(basis_phi[3], std::cos(3 * phase), kRecurrence);
+  EXPECT_NEAR(basis_phi[9 + 2], std::sin(2 * phase), kRecurrence);
+  EXPECT_NEAR(basis_delta[4], std::cos(4 * phase), kRecurrence);
+  EXPECT_NEAR(basis_delta[4 + 1], std::sin(phase), kRecurrence);
 }
 
 TEST(FourierLawTest, CoefficientsRoundTripInFileOrder) {

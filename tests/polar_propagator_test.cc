@@ -1,5 +1,6 @@
 #include "approx/polar_propagator.h"
 
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -8,6 +9,7 @@
 
 #include "cr3bp/case.h"
 #include "cr3bp/dynamics.h"
+#include "cr3bp/odeint.h"
 #include "tests/test_util.h"
 
 namespace lt3b::approx {
@@ -118,6 +120,33 @@ TEST(PolarPropagatorTest, TighterToleranceConvergesToTheReference) {
                         reference).cwiseAbs().maxCoeff();
   EXPECT_LT(tight, 1e-10);
   EXPECT_LT(tight, 1e-2 * loose);
+}
+
+// The propagator evaluates the law once per distinct stage time and reuses it; the reference here
+// evaluates it afresh in every right-hand side (eq. 28 scaled by tf in s = t / tf), both RKF78 at
+// 1e-13 over 1.8 TU, where each is good to ~1e-11.
+TEST(PolarPropagatorTest, MatchesEq28WithTheLawEvaluatedAtEveryStage) {
+  constexpr double kAgreement = 1e-9;
+  const Fixture f;
+  const double tf = 1.8;
+  const PolarPropagation p = f.Propagator(1e-13).Propagate(f.law, tf, f.x0, false);
+  ASSERT_EQ(p.status, PropagationStatus::kReachedEnd);
+  using State = std::array<double, 7>;
+  State x;
+  for (int i = 0; i < 7; ++i) x[i] = f.x0[i];
+  const cr3bp::Engine engine = f.c.engine();
+  boost::numeric::odeint::integrate_adaptive(
+      boost::numeric::odeint::make_controlled(
+          1e-13, 1e-13, boost::numeric::odeint::runge_kutta_fehlberg78<State>()),
+      [&](const State& y, State& dyds, double s) {
+        const double phase = std::numbers::pi * s;
+        cr3bp::PolarDerivative(
+            y.data(), f.law.delta.Value(phase), f.law.phi.Value(phase), 1.0, engine, f.c.mu,
+            dyds.data());
+        for (double& v : dyds) v *= tf;
+      },
+      x, 0.0, 1.0, 1e-5);
+  for (int i = 0; i < 7; ++i) EXPECT_NEAR(p.final_state[i], x[i], kAgreement) << i;
 }
 
 // Mass in the state follows m = 1 - (tmax/c) t exactly (METHOD.md §2).
