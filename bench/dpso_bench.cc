@@ -45,8 +45,23 @@ void BM_SlowRastrigin(benchmark::State& state) {
 }
 BENCHMARK(BM_SlowRastrigin)->Unit(benchmark::kMicrosecond);
 
-// Arg: num_threads. evals_per_s is evaluations over Minimize's own wall time; real time, not CPU
-// time, is what threading buys.
+// Runs the benchmark loop over run(), which returns one Dpso::Summary a call, and reports
+// evals_per_s: evaluations over Minimize's own wall time, since real time, not CPU time, is what
+// threading buys.
+template <typename Run>
+void CountEvaluations(benchmark::State& state, const Run& run) {
+  std::int64_t evaluations = 0;
+  double wall_s = 0.0;
+  for (auto _ : state) {
+    const Dpso::Summary summary = run();
+    benchmark::DoNotOptimize(summary.best_value);
+    evaluations += summary.evaluations;
+    wall_s += summary.wall_s;
+  }
+  state.counters["evals_per_s"] = static_cast<double>(evaluations) / wall_s;
+}
+
+// Arg: num_threads.
 void BM_DpsoEvaluationsPerSecond(benchmark::State& state) {
   Dpso::Problem problem;
   problem.lower.assign(kDimension, -5.12);
@@ -57,15 +72,7 @@ void BM_DpsoEvaluationsPerSecond(benchmark::State& state) {
   options.swarm_size = 40;
   options.max_iterations = 20;
   options.num_threads = static_cast<int>(state.range(0));
-  std::int64_t evaluations = 0;
-  double wall_s = 0.0;
-  for (auto _ : state) {
-    const Dpso::Summary summary = Dpso::Minimize(problem, options);
-    benchmark::DoNotOptimize(summary.best_value);
-    evaluations += summary.evaluations;
-    wall_s += summary.wall_s;
-  }
-  state.counters["evals_per_s"] = static_cast<double>(evaluations) / wall_s;
+  CountEvaluations(state, [&] { return Dpso::Minimize(problem, options); });
 }
 BENCHMARK(BM_DpsoEvaluationsPerSecond)
     ->Arg(1)
@@ -74,7 +81,7 @@ BENCHMARK(BM_DpsoEvaluationsPerSecond)
     ->Unit(benchmark::kMillisecond);
 
 // Arg: num_threads. The 10 N swarm as `lt3b approx --no-polish` runs it (60 particles, the case's
-// seed), cut to a few iterations; evals_per_s over the swarm's own wall time, as above.
+// seed), cut to a few iterations.
 void BM_SwarmEvaluationsPerSecond10N(benchmark::State& state) {
   const cr3bp::Case c = cr3bp::BuiltinCase("10N");
   ApproxSolver::Options options = ApproxSolver::Options::FromCase(c);
@@ -82,15 +89,11 @@ void BM_SwarmEvaluationsPerSecond10N(benchmark::State& state) {
   options.dpso.max_iterations = 20;
   options.dpso.num_threads = static_cast<int>(state.range(0));
   const ApproxSolver solver(c, options);
-  std::int64_t evaluations = 0;
-  double wall_s = 0.0;
-  for (auto _ : state) {
+  CountEvaluations(state, [&] {
     ApproxSolver::Summary summary;
-    benchmark::DoNotOptimize(solver.Solve(&summary).tf);
-    evaluations += summary.swarm.evaluations;
-    wall_s += summary.swarm.wall_s;
-  }
-  state.counters["evals_per_s"] = static_cast<double>(evaluations) / wall_s;
+    solver.Solve(&summary);
+    return summary.swarm;
+  });
 }
 BENCHMARK(BM_SwarmEvaluationsPerSecond10N)
     ->Arg(1)
