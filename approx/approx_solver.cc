@@ -53,7 +53,9 @@ bool ApproxSolver::Options::IsValid(std::string* error) const {
     *error = "ApproxSolver::Options::" + message;
     return false;
   };
-  constexpr int kMaxOrder = 30;  // the propagator's basis buffers hold 2 * 30 + 1 terms
+  // An input guard, the bound the CLI and the case files state: more terms polish ever more slowly
+  // (approx/README.md, "Known limits"); the propagator itself sizes its buffers by the law.
+  constexpr int kMaxOrder = 30;
   if (order_delta < 0 || order_delta > kMaxOrder) {
     return fail("order_delta must be in [0, 30], got " + std::to_string(order_delta));
   }
