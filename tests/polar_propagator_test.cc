@@ -124,9 +124,11 @@ TEST(PolarPropagatorTest, TighterToleranceConvergesToTheReference) {
 
 // The propagator evaluates the law once per distinct stage time and reuses it; the reference here
 // evaluates it afresh in every right-hand side (eq. 28 scaled by tf in s = t / tf), both RKF78 at
-// 1e-13 over 1.8 TU, where each is good to ~1e-11.
+// 1e-13 over 1.8 TU. Measured: equal to the bit, since the steps are the same; the tolerance is
+// each run's own truncation error (measured ~1e-12 against a long-double RKF78 run), which
+// would show if the last step were cut differently.
 TEST(PolarPropagatorTest, MatchesEq28WithTheLawEvaluatedAtEveryStage) {
-  constexpr double kAgreement = 1e-9;
+  constexpr double kAgreement = 1e-11;
   const Fixture f;
   const double tf = 1.8;
   const PolarPropagation p = f.Propagator(1e-13).Propagate(f.law, tf, f.x0, false);
