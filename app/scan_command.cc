@@ -91,8 +91,7 @@ Action AddScanCommand(CLI::App& app) {
   cmd->add_option("--out",
                   flags->out,
                   "write the scan JSON here and each family's approx and indirect files beside it");
-  cmd->add_option("--threads", flags->approx.threads, "swarm threads (0 = all cores)")
-      ->check(CLI::Range(0, 256));
+  AddSwarmOptions(cmd, &flags->approx);
   cmd->add_flag("--quiet", flags->approx.quiet, "no swarm progress on stderr");
   AddShootOptions(cmd, &flags->shoot);
 

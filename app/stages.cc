@@ -9,11 +9,36 @@
 
 namespace lt3b::app {
 
+void AddSwarmOptions(CLI::App* cmd, ApproxOptions* options) {
+  // A validator rather than a check in the run, so that a build without pagmo refuses before
+  // anything runs, with CLI11's one line.
+  const CLI::Validator known(
+      [](const std::string& name) -> std::string {
+        const std::optional<approx::Optimizer> o = approx::OptimizerFromName(name);
+        if (!o) return "must be one of " + approx::OptimizerNameList() + ", got " + name;
+        if (!approx::IsBuilt(*o)) {
+          return name + " needs pagmo, and this build has none (LT3B_WITH_PAGMO=ON "
+                        "scripts/bootstrap builds it)";
+        }
+        return "";
+      },
+      "OPTIMIZER");
+  cmd->add_option_function<std::string>(
+         "--optimizer",
+         [options](const std::string& name) {
+           options->optimizer = *approx::OptimizerFromName(name);
+         },
+         "swarm optimiser: " + approx::OptimizerNameList() +
+             " (all but dpso need a build with pagmo; default dpso)")
+      ->check(known);
+  cmd->add_option("--threads", options->threads, "swarm threads (0 = all cores)")
+      ->check(CLI::Range(0, 256));
+}
+
 void AddApproxOptions(CLI::App* cmd, ApproxOptions* options) {
   cmd->add_option("--from", options->from, "skip the swarm: polish this approx solution file");
   cmd->add_flag("--no-polish", options->no_polish, "swarm only, the paper's method");
-  cmd->add_option("--threads", options->threads, "swarm threads (0 = all cores)")
-      ->check(CLI::Range(0, 256));
+  AddSwarmOptions(cmd, options);
   cmd->add_flag("--quiet", options->quiet, "no progress on stderr");
 }
 
@@ -24,6 +49,13 @@ ApproxRun RunApprox(const cr3bp::Case& c, std::optional<int> nrev, const ApproxO
   options.fixed_nrev = nrev;
   options.polish = !flags.no_polish;
   options.dpso.num_threads = flags.threads;
+  options.optimizer = flags.optimizer;
+  if (options.dpso.swarm_size < approx::MinimumPopulation(flags.optimizer)) {
+    throw InputError("--optimizer " + approx::OptimizerName(flags.optimizer) +
+                     " needs a population of at least " +
+                     std::to_string(approx::MinimumPopulation(flags.optimizer)) +
+                     ", but the case's swarm_size is " + std::to_string(options.dpso.swarm_size));
+  }
   const approx::ApproxSolver solver(c, options);
   approx::ApproxSolver::Progress progress;
   if (!flags.quiet) {

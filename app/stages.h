@@ -21,7 +21,11 @@ struct ApproxOptions {
   bool no_polish = false;
   bool quiet = false;
   int threads = 0;
+  approx::Optimizer optimizer = approx::Optimizer::kDpso;
 };
+// --optimizer and --threads: what every command that runs the swarm takes (scan offers no more).
+void AddSwarmOptions(CLI::App* cmd, ApproxOptions* options);
+// AddSwarmOptions, --from, --no-polish and --quiet.
 void AddApproxOptions(CLI::App* cmd, ApproxOptions* options);
 
 struct ApproxRun {

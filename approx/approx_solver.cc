@@ -68,6 +68,15 @@ bool ApproxSolver::Options::IsValid(std::string* error) const {
     return false;
   }
   if (!dpso.IsValid(error)) return false;
+  if (!IsBuilt(optimizer)) {
+    return fail("optimizer " + OptimizerName(optimizer) +
+                " needs pagmo, and this build has none (configure with -DLT3B_WITH_PAGMO=ON)");
+  }
+  if (dpso.swarm_size < MinimumPopulation(optimizer)) {
+    return fail("dpso.swarm_size must be >= " + std::to_string(MinimumPopulation(optimizer)) +
+                " for the optimizer " + OptimizerName(optimizer) + ", got " +
+                std::to_string(dpso.swarm_size));
+  }
   if (!(failure_penalty > 0.0)) return fail("failure_penalty must be > 0");
   if (!polisher.IsValid(error)) return false;
   if (screening_steps < 0) return fail("screening_steps must be >= 0");
@@ -79,9 +88,13 @@ bool ApproxSolver::Options::IsValid(std::string* error) const {
 
 std::string ApproxSolver::Summary::BriefReport() const {
   std::string report = message;
-  report += Format("\n  swarm: N_rev %d, tf %.6f TU, max terminal error %.3e, %lld evaluations, %.1f s",
+  // The penalty is J - tf: 0 exactly when the swarm's point is within the case's tolerances.
+  report += Format("\n  swarm (%s): N_rev %d, tf %.6f TU, penalty %.3e, max terminal error %.3e, "
+                   "%lld evaluations, %.1f s",
+                   OptimizerName(optimizer).c_str(),
                    swarm_nrev,
                    swarm_tf,
+                   swarm.best_value - swarm_tf,
                    MaxAbs(swarm_terminal_error),
                    static_cast<long long>(swarm.evaluations),
                    swarm.wall_s);
@@ -296,7 +309,8 @@ ApproxSolution ApproxSolver::Solve(Summary* summary, const Progress& progress) c
     }
     return value;
   };
-  summary->swarm = Dpso::Minimize(recording, options_.dpso, on_iteration);
+  summary->optimizer = options_.optimizer;
+  summary->swarm = Minimize(options_.optimizer, recording, options_.dpso, on_iteration);
   const std::vector<double>& best = summary->swarm.best_x;
   int n_rev = static_cast<int>(std::lround(best[0]));
   double tf = best[1];

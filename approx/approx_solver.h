@@ -10,6 +10,7 @@
 
 #include "approx/dpso.h"
 #include "approx/fourier_law.h"
+#include "approx/optimizer.h"
 #include "approx/polar_propagator.h"
 #include "approx/polish.h"
 #include "cr3bp/case.h"
@@ -56,6 +57,10 @@ class ApproxSolver {
     // nearly cancels in a difference: measured on 10 N seeds 1-5, 1e-9 (233 steps against 521 at
     // 1e-12) ends at the same tf to 1e-6 TU (approx/README.md).
     PropagatorOptions sensitivity_propagation{1e-9, 1e-9};
+    // The global optimiser of the decision vector. Every optimiser takes its budget
+    // (dpso.swarm_size * (dpso.max_iterations + 1) evaluations), seed and threads from dpso; the
+    // PSO coefficients there are the DPSO's own (approx/optimizer.h).
+    Optimizer optimizer = Optimizer::kDpso;
     Dpso::Options dpso;
     // Penalty added to tf when a propagation fails (hit a primary, non-finite, step guard): larger
     // than any violation a finished trajectory can have, so failures never win.
@@ -80,6 +85,7 @@ class ApproxSolver {
   struct Summary {
     std::string message = "Solve was not called";
     bool feasible = false;  // every terminal error within newton_tolerance and the altitude held
+    Optimizer optimizer = Optimizer::kDpso;
     Dpso::Summary swarm;
     double swarm_tf = 0.0;
     int swarm_nrev = 0;
@@ -102,7 +108,8 @@ class ApproxSolver {
 
   ApproxSolver(const cr3bp::Case& c, const Options& options);
 
-  // The swarm, then (unless Options::polish is off) Polish from its best point.
+  // The swarm (Options::optimizer), then (unless Options::polish is off) Polish from its best
+  // point.
   ApproxSolution Solve(Summary* summary, const Progress& progress = {}) const;
 
   // Keeps n_rev; restores feasibility at fixed tf, then minimises tf under the terminal equalities

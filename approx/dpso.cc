@@ -111,12 +111,14 @@ double RandomPosition(const Box& box, Engine& engine) {
   return std::min(box.lo + std::floor(u * count), box.hi);
 }
 
+}  // namespace
+
 // Only this runs in parallel. Each thread writes its own slots, and exceptions are carried out of
 // the parallel region (where they would terminate the program) and the lowest index is rethrown.
-void Evaluate(const Dpso::Problem& problem,
-              const std::vector<std::vector<double>>& positions,
-              int num_threads,
-              std::vector<double>* values) {
+void Dpso::Evaluate(const Problem& problem,
+                    const std::vector<std::vector<double>>& positions,
+                    int num_threads,
+                    std::vector<double>* values) {
   const int n = static_cast<int>(positions.size());
   std::vector<std::exception_ptr> errors(positions.size());
 #pragma omp parallel for schedule(dynamic) num_threads(num_threads)
@@ -132,8 +134,6 @@ void Evaluate(const Dpso::Problem& problem,
     if (e) std::rethrow_exception(e);
   }
 }
-
-}  // namespace
 
 bool Dpso::Options::IsValid(std::string* error) const {
   const auto in_unit = [](double v) { return v >= 0.0 && v <= 1.0; };  // false for NaN

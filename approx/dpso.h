@@ -127,6 +127,15 @@ class Dpso {
   // Called once per log entry, serially and in iteration order, e.g. for progress output.
   using Callback = std::function<void(const IterationLog&)>;
 
+  // The objective at every position into (*values)[i] (sized by the caller), on num_threads
+  // threads, a non-finite value as +inf; an exception from the objective is rethrown, the one of
+  // the lowest index. Each iteration of Minimize is one call; other optimisers of a Problem
+  // (approx/optimizer.h) evaluate through it too, so that they treat the objective alike.
+  static void Evaluate(const Problem& problem,
+                       const std::vector<std::vector<double>>& positions,
+                       int num_threads,
+                       std::vector<double>* values);
+
   // Throws std::invalid_argument with the IsValid message if options or problem is invalid, or if
   // problem has more initial positions than options.swarm_size.
   static Summary Minimize(const Problem& problem,

@@ -1,5 +1,8 @@
 # One test executable per unit: tests/<unit>_test.cc, linked against every stage library.
 file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
+if(NOT LT3B_WITH_PAGMO)
+  list(FILTER test_sources EXCLUDE REGEX "/pagmo_optimizer_test\\.cc$")
+endif()
 include(GoogleTest)
 foreach(source ${test_sources})
   get_filename_component(name ${source} NAME_WE)
