@@ -68,14 +68,14 @@ bool ApproxSolver::Options::IsValid(std::string* error) const {
     return false;
   }
   if (!dpso.IsValid(error)) return false;
-  if (!IsBuilt(optimizer)) {
-    return fail("optimizer " + OptimizerName(optimizer) +
-                " needs pagmo, and this build has none (configure with -DLT3B_WITH_PAGMO=ON)");
-  }
   if (dpso.swarm_size < MinimumPopulation(optimizer)) {
     return fail("dpso.swarm_size must be >= " + std::to_string(MinimumPopulation(optimizer)) +
                 " for the optimizer " + OptimizerName(optimizer) + ", got " +
                 std::to_string(dpso.swarm_size));
+  }
+  if (!IsBuilt(optimizer)) {
+    return fail("optimizer " + OptimizerName(optimizer) +
+                " needs pagmo, and this build has none (configure with -DLT3B_WITH_PAGMO=ON)");
   }
   if (!(failure_penalty > 0.0)) return fail("failure_penalty must be > 0");
   if (!polisher.IsValid(error)) return false;

@@ -121,7 +121,11 @@ void Dpso::Evaluate(const Problem& problem,
                     std::vector<double>* values) {
   const int n = static_cast<int>(positions.size());
   std::vector<std::exception_ptr> errors(positions.size());
-#pragma omp parallel for schedule(dynamic) num_threads(num_threads)
+  // No more threads than positions: sade and cmaes (approx/pagmo_optimizer.h) evaluate one
+  // position at a time, and a thread with nothing to do still costs the fork and the barrier; on
+  // a loaded machine that made sade's swarm 7x slower on 2 threads than on 1 (approx/README.md).
+  const int threads = std::clamp(num_threads, 1, std::max(n, 1));
+#pragma omp parallel for schedule(dynamic) num_threads(threads)
   for (int i = 0; i < n; ++i) {
     try {
       const double f = problem.objective(positions[i]);

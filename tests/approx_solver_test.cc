@@ -51,6 +51,23 @@ TEST(ApproxSolverTest, DefaultsAreValid) {
   EXPECT_EQ(error, "ApproxSolver::Options::order_phi must be in [0, 30], got 31");
 }
 
+TEST(ApproxSolverTest, OptimizerNeedsItsPopulationAndItsBuild) {
+  ApproxSolver::Options options = ApproxSolver::Options::FromCase(cr3bp::BuiltinCase("10N"));
+  options.optimizer = Optimizer::kSade;
+  options.dpso.swarm_size = 6;
+  std::string error;
+  EXPECT_FALSE(options.IsValid(&error));
+  EXPECT_EQ(error,
+            "ApproxSolver::Options::dpso.swarm_size must be >= 7 for the optimizer sade, got 6");
+  options.dpso.swarm_size = 7;
+  EXPECT_EQ(options.IsValid(&error), IsBuilt(Optimizer::kSade));
+  if (!IsBuilt(Optimizer::kSade)) {
+    EXPECT_EQ(error,
+              "ApproxSolver::Options::optimizer sade needs pagmo, and this build has none "
+              "(configure with -DLT3B_WITH_PAGMO=ON)");
+  }
+}
+
 // Eqs. 32-35: inside the dead zone J = tf exactly; an error of 3 zeta in one component adds
 // 3 - 1 = 2.
 TEST(ApproxSolverTest, PenaltyFollowsTheDeadZoneOfEq32) {
