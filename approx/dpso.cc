@@ -111,15 +111,21 @@ double RandomPosition(const Box& box, Engine& engine) {
   return std::min(box.lo + std::floor(u * count), box.hi);
 }
 
+}  // namespace
+
 // Only this runs in parallel. Each thread writes its own slots, and exceptions are carried out of
 // the parallel region (where they would terminate the program) and the lowest index is rethrown.
-void Evaluate(const Dpso::Problem& problem,
-              const std::vector<std::vector<double>>& positions,
-              int num_threads,
-              std::vector<double>* values) {
+void Dpso::Evaluate(const Problem& problem,
+                    const std::vector<std::vector<double>>& positions,
+                    int num_threads,
+                    std::vector<double>* values) {
   const int n = static_cast<int>(positions.size());
   std::vector<std::exception_ptr> errors(positions.size());
-#pragma omp parallel for schedule(dynamic) num_threads(num_threads)
+  // No more threads than positions: sade and cmaes (approx/pagmo_optimizer.h) evaluate one
+  // position at a time, and a thread with nothing to do still costs the fork and the barrier; on
+  // a loaded machine that made sade's swarm 7x slower on 2 threads than on 1 (approx/README.md).
+  const int threads = std::clamp(num_threads, 1, std::max(n, 1));
+#pragma omp parallel for schedule(dynamic) num_threads(threads)
   for (int i = 0; i < n; ++i) {
     try {
       const double f = problem.objective(positions[i]);
@@ -132,8 +138,6 @@ void Evaluate(const Dpso::Problem& problem,
     if (e) std::rethrow_exception(e);
   }
 }
-
-}  // namespace
 
 bool Dpso::Options::IsValid(std::string* error) const {
   const auto in_unit = [](double v) { return v >= 0.0 && v <= 1.0; };  // false for NaN
