@@ -148,10 +148,6 @@ bool ShootingSolver::Options::IsValid(std::string* error) const {
   if (!(residual_tolerance > 0.0)) return fail("residual_tolerance must be > 0");
   if (!(initial_trust_region_radius > 0.0)) return fail("initial_trust_region_radius must be > 0");
   if (!(max_wall_s > 0.0)) return fail("max_wall_s must be > 0");
-  if (trust_region_strategy != ceres::LEVENBERG_MARQUARDT &&
-      trust_region_strategy != ceres::DOGLEG) {
-    return fail("trust_region_strategy must be LEVENBERG_MARQUARDT or DOGLEG");
-  }
   if (max_iterations < 1) {
     return fail("max_iterations must be >= 1, got " + std::to_string(max_iterations));
   }

@@ -45,11 +45,12 @@ TEST(ShootingSolverTest, DefaultsAreValid) {
   EXPECT_EQ(
       error,
       "ShootingSolver::Options::reintegration: PropagationOptions::abs_tolerance must be > 0");
+  // trust_region_strategy has no invalid value to test: Ceres' enum holds only its two strategies
+  // (casting any other integer into it is undefined behaviour, which UBSan reports).
   bad = ShootingSolver::Options{};
-  bad.trust_region_strategy = static_cast<ceres::TrustRegionStrategyType>(7);
+  bad.max_wall_s = 0.0;
   EXPECT_FALSE(bad.IsValid(&error));
-  EXPECT_EQ(error,
-            "ShootingSolver::Options::trust_region_strategy must be LEVENBERG_MARQUARDT or DOGLEG");
+  EXPECT_EQ(error, "ShootingSolver::Options::max_wall_s must be > 0");
   ShootingSolver::Summary summary;
   EXPECT_EQ(summary.message, "Solve was not called");
   bad = ShootingSolver::Options{};
