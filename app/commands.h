@@ -10,6 +10,13 @@ namespace lt3b::app {
 // Each subcommand registers itself and returns the action to run once parsing succeeded; the
 // action returns the process exit code and throws InputError for bad input.
 using Action = std::function<int()>;
+
+// The process's exit codes.
+inline constexpr int kExitRunFailed = 1;  // a numerical failure the run reports, or its budget
+inline constexpr int kExitBadInput = 2;   // InputError: the file, the field, what is allowed
+// An exception other than InputError (out of memory, say): a bug or a resource limit, never the
+// input's or the numerics' fault that 1 and 2 report.
+inline constexpr int kExitUnforeseen = 3;
 Action AddApproxCommand(CLI::App& app);
 Action AddGuessCommand(CLI::App& app);
 Action AddShootCommand(CLI::App& app);

@@ -8,11 +8,6 @@
 #include "app/commands.h"
 #include "cr3bp/input_error.h"
 
-namespace {
-// Exit codes: 0 success, 1 a numerical failure reported by the run, 2 bad input.
-constexpr int kBadInput = 2;
-}  // namespace
-
 int main(int argc, char** argv) {
   // Line-buffered even into a file or a pipe: long runs report their progress as it happens.
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
@@ -33,7 +28,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help
     std::fprintf(stderr, "lt3b: error: %s\n", e.what());
-    return kBadInput;
+    return lt3b::app::kExitBadInput;
   }
   try {
     for (auto& [command, action] : actions) {
@@ -41,7 +36,10 @@ int main(int argc, char** argv) {
     }
   } catch (const lt3b::InputError& e) {
     std::fprintf(stderr, "lt3b: error: %s\n", e.what());
-    return kBadInput;
+    return lt3b::app::kExitBadInput;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "lt3b: internal error: %s\n", e.what());
+    return lt3b::app::kExitUnforeseen;
   }
-  return kBadInput;
+  return lt3b::app::kExitBadInput;
 }

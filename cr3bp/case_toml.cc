@@ -4,14 +4,11 @@
 
 #include <algorithm>
 #include <array>
-#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
-#include <cstring>
 #include <limits>
-#include <memory>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -19,13 +16,21 @@
 #include <utility>
 #include <vector>
 
+#include "cr3bp/file_io.h"
 #include "cr3bp/input_error.h"
+#include "cr3bp/json_io.h"
 
 namespace lt3b::cr3bp {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr std::int64_t kLargestTomlInteger = std::numeric_limits<std::int64_t>::max();
+// The swarm's sizes, far above any useful run (the cases use 60 x 500, and 100 x 1000 found no
+// better basin: approx/README.md) and low enough for its memory: positions, velocities and
+// personal bests of swarm_size x (at most 124) doubles, ~30 MB at the bound, and a log of one
+// best point per iteration, ~100 MB. A swarm_size of 2^31 - 1 used to abort with bad_alloc.
+constexpr std::int64_t kMaxSwarmSize = 10000;
+constexpr std::int64_t kMaxIterations = 100000;
 
 // The shortest decimal that reads back as x.
 std::string ShortestDecimal(double x) {
@@ -226,8 +231,8 @@ class TableReader {
     return Increasing(key, Numbers<2>(key, range));
   }
 
-  std::array<int, 2> IntegerBounds(std::string_view key, std::int64_t lo) const {
-    return Increasing(key, Integers<int, 2>(key, lo));
+  std::array<int, 2> IntegerBounds(std::string_view key, std::int64_t lo, std::int64_t hi) const {
+    return Increasing(key, Integers<int, 2>(key, lo, hi));
   }
 
   // Throws "source: path.key what".
@@ -357,7 +362,8 @@ ApproxSettings ReadApprox(const TableReader& approx, const Engine& engine) {
                   ShortestDecimal(s.tf_bounds[1]).c_str());
     approx.Fail("tf_bounds", what);
   }
-  s.nrev_bounds = approx.IntegerBounds("nrev_bounds", 0);
+  // The solution files the run writes hold n_rev <= kMaxNrev, and --nrev asks for no more.
+  s.nrev_bounds = approx.IntegerBounds("nrev_bounds", 0, json_io::kMaxNrev);
   s.a0_bounds = approx.NumberBounds("a0_bounds", kAnyNumber);
   s.c0_bounds = approx.NumberBounds("c0_bounds", kAnyNumber);
   s.harmonic_bound = approx.Number("harmonic_bound", kNonNegative);
@@ -367,8 +373,8 @@ ApproxSettings ReadApprox(const TableReader& approx, const Engine& engine) {
     s.tolerance[i] = tolerance.Number(kTerminalNames[i], kPositive);
   }
   s.min_altitude_km = approx.NumberOrOff("min_altitude_km", kNonNegative);
-  s.swarm_size = approx.Integer<int>("swarm_size", 2);
-  s.iterations = approx.Integer<int>("iterations", 1);
+  s.swarm_size = approx.Integer<int>("swarm_size", 2, kMaxSwarmSize);
+  s.iterations = approx.Integer<int>("iterations", 1, kMaxIterations);
   s.seed = approx.Integer<std::uint64_t>("seed", 0);
   return s;
 }
@@ -410,22 +416,6 @@ toml::table ParseToml(std::string_view text, const std::string& source) {
     throw InputError(source + ":" + std::to_string(e.source().begin.line) + ":" +
                      std::to_string(e.source().begin.column) + ": " + std::string(e.description()));
   }
-}
-
-// The whole file; strerror(errno) says why it could not be read.
-std::string ReadFile(const std::string& path) {
-  const std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(path.c_str(), "rb"),
-                                                             &std::fclose);
-  if (file != nullptr) {
-    std::string text;
-    std::array<char, 1 << 16> buffer;
-    std::size_t n;
-    while ((n = std::fread(buffer.data(), 1, buffer.size(), file.get())) > 0) {
-      text.append(buffer.data(), n);
-    }
-    if (std::ferror(file.get()) == 0) return text;
-  }
-  throw InputError(path + ": cannot read the case file: " + std::strerror(errno));
 }
 
 void WritePublished(std::ostringstream& out,

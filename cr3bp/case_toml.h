@@ -29,15 +29,15 @@ namespace lt3b::cr3bp {
 //   [approx]                           ApproxSettings
 //   order = [5, 8]                     [Nd, Np], integers in [0, 30]
 //   tf_bounds = [1.2, 2.4]             TU, 0 < lo < hi
-//   nrev_bounds = [3, 8]               integers, 0 <= lo < hi
+//   nrev_bounds = [3, 8]               integers in [0, 200], lo < hi
 //   a0_bounds = [-2.0, 2.0]            rad, lo < hi
 //   c0_bounds = [2.0, 4.3]             rad, lo < hi
 //   harmonic_bound = 0.6               rad, >= 0
 //   tolerance = { r = 5e-3, theta = 5e-3, z = 5e-3, rdot = 2e-2, thetadot = 2e-2, zdot = 2e-2 }
 //                                      each > 0, normalised units (keys: kTerminalNames)
 //   min_altitude_km = 200.0            >= 0, or "off" for the paper's unconstrained problem
-//   swarm_size = 40                    integer >= 2
-//   iterations = 300                   integer >= 1
+//   swarm_size = 40                    integer in [2, 10000]
+//   iterations = 300                   integer in [1, 100000]
 //   seed = 1                           integer >= 0
 //   [published.approx]                 optional PublishedResult
 //   tf = 1.8265                        TU, > 0

@@ -373,7 +373,7 @@ TEST(CaseTomlTest, EqualIntegerBoundsAreRejected) {
 
 TEST(CaseTomlTest, NegativeNrevIsRejected) {
   ExpectRejected(Edited("nrev_bounds = [3, 8]", "nrev_bounds = [-1, 8]"),
-                 "bad.toml: approx.nrev_bounds[0] must be an integer in [0, 2147483647], got -1");
+                 "bad.toml: approx.nrev_bounds[0] must be an integer in [0, 200], got -1");
 }
 
 TEST(CaseTomlTest, NonPositiveTfBoundIsRejected) {
@@ -403,13 +403,29 @@ TEST(CaseTomlTest, NegativeToleranceIsRejected) {
 
 TEST(CaseTomlTest, TooSmallSwarmIsRejected) {
   ExpectRejected(Edited("swarm_size = 2", "swarm_size = 1"),
-                 "bad.toml: approx.swarm_size must be an integer in [2, 2147483647], got 1");
+                 "bad.toml: approx.swarm_size must be an integer in [2, 10000], got 1");
 }
 
 TEST(CaseTomlTest, IterationsBeyondIntAreRejected) {
   ExpectRejected(Edited("iterations = 1", "iterations = 3000000000"),
-                 "bad.toml: approx.iterations must be an integer in [1, 2147483647], got "
-                 "3000000000");
+                 "bad.toml: approx.iterations must be an integer in [1, 100000], got 3000000000");
+}
+
+// Beyond the revolution counts a solution file may hold (json_io::kMaxNrev).
+TEST(CaseTomlTest, NrevBeyondTheSolutionFilesIsRejected) {
+  ExpectRejected(Edited("nrev_bounds = [3, 8]", "nrev_bounds = [3, 201]"),
+                 "bad.toml: approx.nrev_bounds[1] must be an integer in [0, 200], got 201");
+}
+
+// A swarm of 2^31 - 1 particles used to abort with bad_alloc.
+TEST(CaseTomlTest, TooLargeSwarmIsRejected) {
+  ExpectRejected(Edited("swarm_size = 2", "swarm_size = 10001"),
+                 "bad.toml: approx.swarm_size must be an integer in [2, 10000], got 10001");
+}
+
+TEST(CaseTomlTest, TooManyIterationsAreRejected) {
+  ExpectRejected(Edited("iterations = 1", "iterations = 100001"),
+                 "bad.toml: approx.iterations must be an integer in [1, 100000], got 100001");
 }
 
 TEST(CaseTomlTest, NegativeSeedIsRejected) {
@@ -471,7 +487,7 @@ TEST(CaseTomlTest, MissingFileIsRejected) {
     LoadCase(path);
     FAIL() << "no InputError";
   } catch (const InputError& e) {
-    EXPECT_EQ(e.what(), path + ": cannot read the case file: No such file or directory");
+    EXPECT_EQ(e.what(), "cannot read " + path + ": No such file or directory");
   }
 }
 
@@ -481,7 +497,7 @@ TEST(CaseTomlTest, DirectoryIsRejected) {
     LoadCase(path);
     FAIL() << "no InputError";
   } catch (const InputError& e) {
-    EXPECT_EQ(e.what(), path + ": cannot read the case file: Is a directory");
+    EXPECT_EQ(e.what(), "cannot read " + path + ": Is a directory");
   }
 }
 
@@ -491,7 +507,7 @@ TEST(CaseTomlTest, NameEndingInTomlIsAPath) {
     LoadCase("10N.toml");
     FAIL() << "no InputError";
   } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "10N.toml: cannot read the case file: No such file or directory");
+    EXPECT_STREQ(e.what(), "cannot read 10N.toml: No such file or directory");
   }
 }
 

@@ -147,7 +147,7 @@ TEST(CliTest, CaseFileErrorsNameTheFileAndField) {
 
 TEST(CliTest, CaseFileThatIsADirectoryIsBadInput) {
   const std::string path = std::string(LT3B_SOURCE_DIR) + "/cases/";
-  ExpectBadInput("approx --case " + path, path + ": cannot read the case file: Is a directory");
+  ExpectBadInput("approx --case " + path, "cannot read " + path + ": Is a directory");
 }
 
 TEST(CliTest, CaseWithTargetInsideTheEarthIsBadInput) {
@@ -173,6 +173,14 @@ TEST(CliTest, CaseWithTimesBeyondThePropellantIsBadInput) {
   ExpectBadInput("approx --case " + path,
                  path + ": approx.tf_bounds must end before the propellant runs out at c/tmax = "
                         "11.7468 TU, got [1.2, 12]");
+}
+
+// It used to abort in the swarm's allocation (bad_alloc, exit 134).
+TEST(CliTest, CaseWithHugeSwarmIsBadInput) {
+  const std::string path =
+      EditedCase("lt3b_cli_huge_swarm.toml", "swarm_size = 60", "swarm_size = 2147483647");
+  ExpectBadInput("approx --case " + path,
+                 path + ": approx.swarm_size must be an integer in [2, 10000], got 2147483647");
 }
 
 TEST(CliTest, CaseWithUnknownKeyIsBadInput) {
