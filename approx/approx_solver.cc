@@ -130,16 +130,22 @@ TerminalVector ApproxSolver::TerminalError(const PolarState& final_state, int n_
 }
 
 ApproxSolver::Penalty ApproxSolver::PenaltyOf(const std::vector<double>& decision) const {
-  const int n_rev = static_cast<int>(std::lround(decision[0]));
   const double tf = decision[1];
+  const auto failed = [&](double worst_tf) {
+    return Penalty{.value = worst_tf + options_.failure_penalty,
+                   .worst_violation = std::numeric_limits<double>::infinity()};
+  };
+  // No transfer time or no revolution count: rejected like a failed propagation, at the box's
+  // longest tf so that it never ranks above one (tf + failure_penalty would be NaN, or would win
+  // for tf <= 0).
+  if (!std::isfinite(decision[0]) || !std::isfinite(tf) || !(tf > 0.0)) {
+    return failed(case_.approx.tf_bounds[1]);
+  }
+  const int n_rev = static_cast<int>(std::lround(decision[0]));
   const FourierLaw law = LawOf(decision.data() + 2);
   const PolarPropagation prop = swarm_propagator_.Propagate(law, tf, initial_, false);
+  if (prop.status != PropagationStatus::kReachedEnd) return failed(tf);
   Penalty penalty;
-  if (prop.status != PropagationStatus::kReachedEnd) {
-    penalty.value = tf + options_.failure_penalty;
-    penalty.worst_violation = std::numeric_limits<double>::infinity();
-    return penalty;
-  }
   penalty.finished = true;
   // Eq. 32 for |e_i| <= zeta_i: a dead zone, then the violation relative to the tolerance.
   const TerminalVector e = TerminalError(prop.final_state, n_rev);

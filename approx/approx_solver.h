@@ -57,8 +57,10 @@ class ApproxSolver {
     // 1e-12) ends at the same tf to 1e-6 TU (approx/README.md).
     PropagatorOptions sensitivity_propagation{1e-9, 1e-9};
     Dpso::Options dpso;
-    // Penalty added to tf when a propagation fails (hit a primary, non-finite, step guard): larger
-    // than any violation a finished trajectory can have, so failures never win.
+    // Penalty added to tf when a propagation fails (hit a primary, non-finite, step guard,
+    // propellant exhausted): larger than any violation a finished trajectory can have, so
+    // failures never win. A decision with a non-finite or non-positive tf, or a non-finite N_rev,
+    // costs it at the box's longest tf.
     double failure_penalty = 1e3;
     bool polish = true;
     Polisher::Options polisher;

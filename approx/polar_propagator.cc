@@ -161,8 +161,17 @@ PolarPropagation PolarPropagator::Run(const FourierLaw& law,
   const PolarSystem system{&law, tf, engine_, mu_};
   const int p = 1 + law.size();
   PolarPropagation out;
+  out.final_state = initial;
   out.min_earth_distance = std::sqrt(EarthDistance2(initial.data()));
   out.min_moon_distance = std::sqrt(MoonDistance2(initial.data()));
+  // Always-on thrust spends mass linearly, m(tf) = m0 - (tmax/c) tf. Past the burnout the
+  // integration stepped through the singular tmax/m at m = 0 and reported the final time reached
+  // (measured on 10 N: tf = 1.2 c/tmax ended at m = -0.2), so such a tf is refused before the
+  // first step.
+  if (initial[6] - engine_.MassFlow() * tf <= 0.0) {
+    out.status = PropagationStatus::kPropellantExhausted;
+    return out;
+  }
 
   auto record_sample = [&](double s, const double* x) {
     if (samples == nullptr) return;

@@ -44,6 +44,8 @@ struct Perigee {
 };
 
 struct PolarPropagation {
+  // kPropellantExhausted is found before the first step, from m0 - (tmax/c) tf <= 0: then t_end
+  // is 0 and final_state the initial state.
   PropagationStatus status = PropagationStatus::kReachedEnd;
   double t_end = 0.0;  // time reached, tf unless stopped early
   PolarState final_state = PolarState::Zero();

@@ -12,6 +12,8 @@ std::string_view ToString(PropagationStatus status) {
       return "non-finite state";
     case PropagationStatus::kTooManySteps:
       return "too many steps";
+    case PropagationStatus::kPropellantExhausted:
+      return "propellant exhausted";
   }
   return "unknown";
 }

@@ -12,6 +12,8 @@ enum class PropagationStatus {
                   // down
   kNonFinite,     // a non-finite state after an accepted step, or a step size that collapsed
   kTooManySteps,  // more accepted steps than the propagator's step guard
+  kPropellantExhausted,  // the mass would reach zero before the final time: the thrust
+                         // acceleration tmax/m has no meaning there
 };
 std::string_view ToString(PropagationStatus status);
 

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
+#include <utility>
 
 #include <gtest/gtest.h>
 
@@ -150,6 +151,33 @@ TEST(PolarPropagatorTest, StepGuardStopsTheIntegration) {
   const PolarPropagation r = propagator.Propagate(f.law, 1.8, f.x0, false);
   EXPECT_EQ(r.status, PropagationStatus::kTooManySteps);
   EXPECT_EQ(r.steps, 10);
+}
+
+// m = m0 - (tmax/c) t under always-on thrust reaches 0 at m0 c/tmax (11.7468 TU for 10 N from
+// m0 = 1, METHOD.md §1): a tf past it is refused before the first step, where it used to be
+// integrated through m = 0 to a negative mass.
+TEST(PolarPropagatorTest, TimePastThePropellantIsAStatus) {
+  const Fixture f;
+  const PolarPropagator propagator = f.Propagator(1e-9);
+  const double burnout = 1.0 / f.c.engine().MassFlow();
+  EXPECT_NEAR(burnout, 11.7468, 1e-4);
+  PolarState half = f.x0;
+  half[6] = 0.5;
+  for (const auto& [x0, tf] :
+       {std::pair{f.x0, burnout * 1.001}, std::pair{half, 0.5 * burnout * 1.001}}) {
+    const PolarPropagation r = propagator.Propagate(f.law, tf, x0, true);
+    EXPECT_EQ(r.status, PropagationStatus::kPropellantExhausted) << tf;
+    EXPECT_EQ(r.steps, 0);
+    EXPECT_EQ(r.t_end, 0.0);
+    EXPECT_EQ(r.final_state, x0);
+  }
+  EXPECT_EQ(ToString(PropagationStatus::kPropellantExhausted), "propellant exhausted");
+  // Before it, the integration runs, and the mass falls linearly (RKF78 is exact on it; measured
+  // 1e-15 from the closed form).
+  constexpr double kRoundOff = 1e-14;
+  const PolarPropagation r = propagator.Propagate(f.law, 1.8, half, false);
+  ASSERT_EQ(r.status, PropagationStatus::kReachedEnd) << ToString(r.status);
+  EXPECT_NEAR(r.final_state[6], 0.5 - f.c.engine().MassFlow() * 1.8, kRoundOff);
 }
 
 // On its own grid a propagation is repeated to round-off: the grid holds every accepted step's end

@@ -122,23 +122,49 @@ TEST(RobustnessTest, ApproxSolverAmongTrajectoriesThroughTheEarth) {
   ExpectValidBestSolution(c);
 }
 
+// A 10 N decision [N_rev 5, tf, coefficients] whose law is valid: thrust in the plane.
+std::vector<double> Decision(const approx::ApproxSolver::Options& options, double tf) {
+  std::vector<double> x(2 + 2 * options.order_delta + 1 + 2 * options.order_phi + 1, 0.1);
+  x[0] = 5;
+  x[1] = tf;
+  x[2] = 0.0;
+  x[3 + 2 * options.order_delta] = 3.14;  // c0: thrust in the plane
+  return x;
+}
+
 // A non-finite coefficient makes the thrust and then the state non-finite: the propagation
 // reports it and the objective is the failure penalty, finite, so the swarm's comparisons hold.
 TEST(RobustnessTest, ApproxObjectiveOfNonFiniteLawIsTheFailurePenalty) {
   const cr3bp::Case c = cr3bp::BuiltinCase("10N");
   const approx::ApproxSolver::Options options = approx::ApproxSolver::Options::FromCase(c);
   const approx::ApproxSolver solver(c, options);
-  const int size = 2 + 2 * options.order_delta + 1 + 2 * options.order_phi + 1;
   for (const double bad : {std::numeric_limits<double>::quiet_NaN(),
                            std::numeric_limits<double>::infinity()}) {
-    std::vector<double> x(size, 0.1);
-    x[0] = 5;
-    x[1] = 1.7;
-    x[2] = 0.0;
-    x[3 + 2 * options.order_delta] = 3.14;  // c0: thrust in the plane
+    std::vector<double> x = Decision(options, 1.7);
     x[4] = bad;
     EXPECT_EQ(solver.Objective(x), 1.7 + options.failure_penalty) << bad;
   }
+}
+
+// A tf that is no transfer time, or a N_rev that is no count, costs the failure penalty at the
+// box's longest tf (2.4 TU for 10 N): finite, and no better than any failed propagation in the
+// box. A tf past the propellant (c/tmax = 11.7468 TU) fails in the propagation, like an impact.
+TEST(RobustnessTest, ApproxObjectiveOfAnInvalidTimeIsAFailure) {
+  const cr3bp::Case c = cr3bp::BuiltinCase("10N");
+  const approx::ApproxSolver::Options options = approx::ApproxSolver::Options::FromCase(c);
+  const approx::ApproxSolver solver(c, options);
+  const double worst = c.approx.tf_bounds[1] + options.failure_penalty;
+  for (const double bad : {std::numeric_limits<double>::quiet_NaN(),
+                           std::numeric_limits<double>::infinity(),
+                           -std::numeric_limits<double>::infinity(),
+                           0.0,
+                           -1.0}) {
+    EXPECT_EQ(solver.Objective(Decision(options, bad)), worst) << bad;
+  }
+  std::vector<double> x = Decision(options, 1.7);
+  x[0] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(solver.Objective(x), worst);
+  EXPECT_EQ(solver.Objective(Decision(options, 12.0)), 12.0 + options.failure_penalty);
 }
 
 struct Guess {
