@@ -8,5 +8,6 @@ add_executable(lt3b
   options.cc
   stages.cc
   verify_command.cc
+  wall_budget.cc
 )
 target_link_libraries(lt3b PRIVATE lt3b_all lt3b_warnings CLI11::CLI11)

@@ -10,6 +10,7 @@
 #include "app/commands.h"
 #include "app/options.h"
 #include "app/stages.h"
+#include "app/wall_budget.h"
 #include "cr3bp/file_io.h"
 #include "cr3bp/json_io.h"
 
@@ -73,6 +74,7 @@ Action AddScanCommand(CLI::App& app) {
     ApproxOptions approx;
     ShootOptions shoot;
     std::string nrev_range, out;
+    std::optional<double> max_wall_s;
   };
   auto flags = std::make_shared<Flags>();
   CLI::App* cmd = app.add_subcommand(
@@ -95,8 +97,10 @@ Action AddScanCommand(CLI::App& app) {
       ->check(CLI::Range(0, 256));
   cmd->add_flag("--quiet", flags->approx.quiet, "no swarm progress on stderr");
   AddShootOptions(cmd, &flags->shoot);
+  AddWallBudgetOption(cmd, &flags->max_wall_s);
 
   return [flags]() {
+    WallBudget budget(flags->max_wall_s);
     const auto [first, last] = ParseNrevRange(flags->nrev_range);
     const cr3bp::Case judged = ResolveCase(flags->case_options);
     // The extremals know no altitude constraint, so neither may their seeds: a seed held above
@@ -131,6 +135,7 @@ Action AddScanCommand(CLI::App& app) {
       rows.push_back(std::move(row));
     }
 
+    budget.Disarm();
     std::optional<int> fastest;
     double fastest_tf = 0.0;
     for (const Row& row : rows) {

@@ -6,6 +6,7 @@
 #include "app/commands.h"
 #include "app/options.h"
 #include "app/stages.h"
+#include "app/wall_budget.h"
 #include "cr3bp/file_io.h"
 #include "cr3bp/json_io.h"
 #include "shooting/solution_io.h"
@@ -17,6 +18,7 @@ Action AddShootCommand(CLI::App& app) {
     CaseOptions case_options;
     std::string guess, out, csv;
     ShootOptions shoot;
+    std::optional<double> max_wall_s;
   };
   auto flags = std::make_shared<Flags>();
   CLI::App* cmd =
@@ -28,8 +30,10 @@ Action AddShootCommand(CLI::App& app) {
   cmd->add_option("--out", flags->out, "write the indirect solution JSON here");
   cmd->add_option("--csv", flags->csv, "write the extremal's samples as CSV here");
   AddShootOptions(cmd, &flags->shoot);
+  AddWallBudgetOption(cmd, &flags->max_wall_s);
 
   return [flags]() {
+    WallBudget budget(flags->max_wall_s);
     const cr3bp::Case c = ResolveCase(flags->case_options);
     const approx::ApproxSolutionFile file = ReadApproxSolution(flags->guess, c);
     const approx::ApproxSolution approx = Reintegrate(c, file);
@@ -39,6 +43,7 @@ Action AddShootCommand(CLI::App& app) {
                 file.n_rev,
                 file.tf);
     const ShotExtremal shot = Shoot(c, approx, flags->shoot, flags->guess);
+    budget.Disarm();
     if (!flags->out.empty()) WriteFileAtomically(flags->out, json_io::Dump(shot.json));
     if (!flags->csv.empty()) {
       WriteFileAtomically(flags->csv, shooting::TrajectoryCsv(shot.solution.trajectory));

@@ -8,6 +8,7 @@
 #include "app/commands.h"
 #include "app/options.h"
 #include "app/stages.h"
+#include "app/wall_budget.h"
 #include "approx/solution_io.h"
 #include "cr3bp/file_io.h"
 #include "cr3bp/input_error.h"
@@ -41,6 +42,7 @@ Action AddVerifyCommand(CLI::App& app) {
     ShootOptions shoot;
     std::string out;
     bool no_plots = false;
+    std::optional<double> max_wall_s;
   };
   auto flags = std::make_shared<Flags>();
   CLI::App* cmd = app.add_subcommand(
@@ -50,8 +52,10 @@ Action AddVerifyCommand(CLI::App& app) {
   AddShootOptions(cmd, &flags->shoot);
   cmd->add_option("--out", flags->out, "output directory (default out/<case>)");
   cmd->add_flag("--no-plots", flags->no_plots, "skip the gnuplot figures");
+  AddWallBudgetOption(cmd, &flags->max_wall_s);
 
   return [flags]() {
+    WallBudget budget(flags->max_wall_s);
     const cr3bp::Case c = ResolveCase(flags->case_options);
     const std::filesystem::path dir = flags->out.empty() ? "out/" + c.name : flags->out;
     // Bad input is reported before anything is created.
@@ -83,6 +87,7 @@ Action AddVerifyCommand(CLI::App& app) {
           validation::CompareThrust(run.solution.trajectory, shot.solution.trajectory);
     }
     std::printf("\n%s", validation::ToText(report).c_str());
+    budget.Disarm();
 
     WriteFileAtomically((dir / "approx.json").string(), json_io::Dump(run.json));
     WriteFileAtomically((dir / "approx.csv").string(),

@@ -127,6 +127,13 @@ TEST(CliTest, ThreadsOutOfRangeIsBadInput) {
   ExpectBadInput("approx --case 10N --threads 300", "--threads: Value 300 not in range 0 to 256");
 }
 
+TEST(CliTest, NonPositiveWallBudgetIsBadInput) {
+  ExpectBadInput("verify --case 10N --max-wall-s 0",
+                 "--max-wall-s: must be a number of seconds in (0, 2.6e+06], got '0'");
+  ExpectBadInput("approx --case 10N --max-wall-s nan",
+                 "--max-wall-s: must be a number of seconds in (0, 2.6e+06], got 'nan'");
+}
+
 TEST(CliTest, UnknownOptionIsBadInput) {
   ExpectBadInput("approx --case 10N --bogus", "The following argument was not expected: --bogus");
 }
@@ -297,6 +304,26 @@ TEST(CliTest, FailedRunLeavesThePriorOutputUntouched) {
   ExpectBadInput("approx --case 10N --no-polish --from " + bad + " --out " + out,
                  bad + ": tf must be > 0, got -1.000000");
   EXPECT_EQ(ReadText(out), prior);
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir),
+                          std::filesystem::directory_iterator()),
+            1);
+}
+
+// A run past its --max-wall-s ends with its reason and exit 1, and writes nothing: the prior
+// output stays, and no temporary is left. The swarm alone takes ~10 s, so 0.5 s always runs out
+// in the approximate stage, and only the watchdog prints this line.
+TEST(CliTest, RunPastItsWallBudgetWritesNothing) {
+  const std::filesystem::path dir = testing::TempDir() + "lt3b_cli_budget";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string prior = "{\"written\": \"by an earlier run\"}\n";
+  Write("lt3b_cli_budget/report.json", prior);
+  const auto run = RunLt3b("verify --case 10N --quiet --no-plots --max-wall-s 0.5 --out " +
+                          dir.string());
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_EQ(run.stderr_text,
+            "lt3b: error: the wall-clock budget ran out (--max-wall-s 0.5); nothing written\n");
+  EXPECT_EQ(ReadText((dir / "report.json").string()), prior);
   EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir),
                           std::filesystem::directory_iterator()),
             1);
