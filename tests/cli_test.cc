@@ -21,7 +21,9 @@ struct Run {
 };
 
 Run RunLt3b(const std::string& arguments) {
-  const std::string err = testing::TempDir() + "lt3b_cli_stderr.txt";
+  // One file per test: ctest -j runs the tests side by side.
+  const std::string err = testing::TempDir() + "lt3b_cli_stderr_" +
+                          testing::UnitTest::GetInstance()->current_test_info()->name() + ".txt";
   const std::string command =
       std::string(LT3B_BINARY_DIR) + "/app/lt3b " + arguments + " > /dev/null 2> " + err;
   const int status = std::system(command.c_str());
@@ -127,6 +129,13 @@ TEST(CliTest, ThreadsOutOfRangeIsBadInput) {
   ExpectBadInput("approx --case 10N --threads 300", "--threads: Value 300 not in range 0 to 256");
 }
 
+TEST(CliTest, NonPositiveWallBudgetIsBadInput) {
+  ExpectBadInput("verify --case 10N --max-wall-s 0",
+                 "--max-wall-s: must be a number of seconds in (0, 2.6e+06], got '0'");
+  ExpectBadInput("approx --case 10N --max-wall-s nan",
+                 "--max-wall-s: must be a number of seconds in (0, 2.6e+06], got 'nan'");
+}
+
 TEST(CliTest, UnknownOptionIsBadInput) {
   ExpectBadInput("approx --case 10N --bogus", "The following argument was not expected: --bogus");
 }
@@ -147,7 +156,7 @@ TEST(CliTest, CaseFileErrorsNameTheFileAndField) {
 
 TEST(CliTest, CaseFileThatIsADirectoryIsBadInput) {
   const std::string path = std::string(LT3B_SOURCE_DIR) + "/cases/";
-  ExpectBadInput("approx --case " + path, path + ": cannot read the case file: Is a directory");
+  ExpectBadInput("approx --case " + path, "cannot read " + path + ": Is a directory");
 }
 
 TEST(CliTest, CaseWithTargetInsideTheEarthIsBadInput) {
@@ -173,6 +182,14 @@ TEST(CliTest, CaseWithTimesBeyondThePropellantIsBadInput) {
   ExpectBadInput("approx --case " + path,
                  path + ": approx.tf_bounds must end before the propellant runs out at c/tmax = "
                         "11.7468 TU, got [1.2, 12]");
+}
+
+// It used to abort in the swarm's allocation (bad_alloc, exit 134).
+TEST(CliTest, CaseWithHugeSwarmIsBadInput) {
+  const std::string path =
+      EditedCase("lt3b_cli_huge_swarm.toml", "swarm_size = 60", "swarm_size = 2147483647");
+  ExpectBadInput("approx --case " + path,
+                 path + ": approx.swarm_size must be an integer in [2, 10000], got 2147483647");
 }
 
 TEST(CliTest, CaseWithUnknownKeyIsBadInput) {
@@ -289,6 +306,26 @@ TEST(CliTest, FailedRunLeavesThePriorOutputUntouched) {
   ExpectBadInput("approx --case 10N --no-polish --from " + bad + " --out " + out,
                  bad + ": tf must be > 0, got -1.000000");
   EXPECT_EQ(ReadText(out), prior);
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir),
+                          std::filesystem::directory_iterator()),
+            1);
+}
+
+// A run past its --max-wall-s ends with its reason and exit 1, and writes nothing: the prior
+// output stays, and no temporary is left. The swarm alone takes ~10 s, so 0.5 s always runs out
+// in the approximate stage, and only the watchdog prints this line.
+TEST(CliTest, RunPastItsWallBudgetWritesNothing) {
+  const std::filesystem::path dir = testing::TempDir() + "lt3b_cli_budget";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string prior = "{\"written\": \"by an earlier run\"}\n";
+  Write("lt3b_cli_budget/report.json", prior);
+  const auto run = RunLt3b("verify --case 10N --quiet --no-plots --max-wall-s 0.5 --out " +
+                          dir.string());
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_EQ(run.stderr_text,
+            "lt3b: error: the wall-clock budget ran out (--max-wall-s 0.5); nothing written\n");
+  EXPECT_EQ(ReadText((dir / "report.json").string()), prior);
   EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir),
                           std::filesystem::directory_iterator()),
             1);

@@ -197,10 +197,10 @@ TEST_P(PagmoOptimizerTest, ApproxSolverRunsItOnTheCaseObjective) {
   const ApproxSolution s = solver.Solve(&summary);
   EXPECT_EQ(summary.optimizer, GetParam());
   EXPECT_EQ(summary.swarm.evaluations, 8 * 4);
-  EXPECT_GE(s.tf, c.approx.tf_bounds[0]);
-  EXPECT_LE(s.tf, c.approx.tf_bounds[1]);
-  EXPECT_GE(s.n_rev, c.approx.nrev_bounds[0]);
-  EXPECT_LE(s.n_rev, c.approx.nrev_bounds[1]);
+  EXPECT_GE(s.tf, (*c.approx.tf_bounds)[0]);
+  EXPECT_LE(s.tf, (*c.approx.tf_bounds)[1]);
+  EXPECT_GE(s.n_rev, (*c.approx.nrev_bounds)[0]);
+  EXPECT_LE(s.n_rev, (*c.approx.nrev_bounds)[1]);
   std::vector<double> x = {static_cast<double>(s.n_rev), s.tf};
   const std::vector<double> coefficients = s.law.Coefficients();
   x.insert(x.end(), coefficients.begin(), coefficients.end());
