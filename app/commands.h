@@ -17,6 +17,7 @@ inline constexpr int kExitBadInput = 2;   // InputError: the file, the field, wh
 // An exception other than InputError (out of memory, say): a bug or a resource limit, never the
 // input's or the numerics' fault that 1 and 2 report.
 inline constexpr int kExitUnforeseen = 3;
+
 Action AddApproxCommand(CLI::App& app);
 Action AddGuessCommand(CLI::App& app);
 Action AddShootCommand(CLI::App& app);

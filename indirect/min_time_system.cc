@@ -118,10 +118,20 @@ PropagationInfo Integrate(const System& system,
                           double t0,
                           double t1,
                           std::span<const double> stops,
-                          double mu,
+                          const MinTimeSystem& model,
                           const PropagationOptions& o,
                           OnPoint on_point) {
   PropagationInfo info;
+  info.t_end = t0;
+  // Full thrust spends mass linearly, m(t1) = m(t0) - (tmax/c) (t1 - t0). Past the burnout the
+  // integration stepped through the singular tmax/m at m = 0 and reported t1 reached (measured
+  // on 10 N, the state alone over 1.2 c/tmax: m = -0.2), so such an interval is refused before
+  // the first step.
+  if (y[6] - model.engine().MassFlow() * (t1 - t0) <= 0.0) {
+    info.status = PropagationStatus::kPropellantExhausted;
+    return info;
+  }
+  const double mu = model.mu();
   auto stepper = odeint::make_controlled(
       o.abs_tolerance, o.rel_tolerance, odeint::runge_kutta_fehlberg78<Y>());
   const double direction = t1 >= t0 ? 1.0 : -1.0;
@@ -227,7 +237,7 @@ Propagation PropagateCostates(const MinTimeSystem& system,
     }
   };
   static_cast<PropagationInfo&>(out) =
-      Integrate(Rhs{&system}, y, t0, t1, stop_times, system.mu(), options, on_point);
+      Integrate(Rhs{&system}, y, t0, t1, stop_times, system, options, on_point);
   out.final_state = Eigen::Map<const StateCostate>(y.data());
   if constexpr (kWithStm) out.stm = Eigen::Map<const Matrix14>(y.data() + kN);
   return out;
@@ -245,7 +255,7 @@ StatePropagation MinTimePropagator::PropagateState(
   Eigen::Map<State>(x.data()) = x0;
   StatePropagation out;
   static_cast<PropagationInfo&>(out) = Integrate(
-      rhs, x, t0, t1, {}, system_.mu(), options_, [&](double t, const StateArray& xt, int) {
+      rhs, x, t0, t1, {}, system_, options_, [&](double t, const StateArray& xt, int) {
         if (samples != nullptr) AddSample(t, xt.data(), rhs.Direction(xt, t), samples);
       });
   out.final_state = Eigen::Map<const State>(x.data());

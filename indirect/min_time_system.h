@@ -173,7 +173,8 @@ using StopVisitor = std::function<void(int index, const StateCostate& y, const M
 // samples, when given, receive the state and thrust direction at t0 and at every accepted step.
 // Stop times, when given, must run monotonically from t0 toward t1 within that interval: steps
 // are shortened to land on them exactly, and the visitor sees the solution there. Numerical
-// failure is a status, never an exception.
+// failure is a status, never an exception; an interval over which full thrust would spend more
+// than the mass is kPropellantExhausted before the first step (t_end = t0).
 class MinTimePropagator {
  public:
   MinTimePropagator(const MinTimeSystem& system, const PropagationOptions& options);

@@ -451,5 +451,29 @@ TEST(MinTimeSystemTest, FailuresAreStatusesNotCrashes) {
   EXPECT_EQ(ToString(PropagationStatus::kHitPrimary), "hit a primary");
 }
 
+// Full thrust spends the mass m = m0 - (tmax/c) t down to 0 at m0 c/tmax (11.7468 TU for 10 N,
+// METHOD.md §1): an interval past it is refused before the first step, where the state alone
+// used to be integrated through m = 0 to a negative mass. Backward in time the mass grows.
+TEST(MinTimeSystemTest, IntervalPastThePropellantIsAStatus) {
+  const Fixture f;
+  const MinTimePropagator propagator = f.Propagator(1e-10);
+  const double burnout = 1.0 / f.c.engine().MassFlow();
+  const State x0 = Fixture::WithMass(f.c.initial, 1.0);
+  const ThrustLaw along_velocity = [](double, const State& x) {
+    return cr3bp::Vector3(x.segment<3>(3).normalized());
+  };
+  const StatePropagation alone = propagator.PropagateState(x0, 0.0, 1.01 * burnout, along_velocity);
+  EXPECT_EQ(alone.status, PropagationStatus::kPropellantExhausted) << ToString(alone.status);
+  EXPECT_EQ(alone.steps, 0);
+  EXPECT_EQ(alone.t_end, 0.0);
+  StateCostate y;
+  y << Fixture::WithMass(f.c.initial, 0.5), 0.1, 0.1, 0.0, -0.5, 0.3, 0.0, 0.5;
+  const Propagation with_costates = propagator.Propagate(y, 2.0, 2.0 + 0.51 * burnout);
+  EXPECT_EQ(with_costates.status, PropagationStatus::kPropellantExhausted);
+  EXPECT_EQ(with_costates.t_end, 2.0);
+  const Propagation backward = propagator.Propagate(y, 0.0, -0.1);
+  EXPECT_EQ(backward.status, PropagationStatus::kReachedEnd) << ToString(backward.status);
+}
+
 }  // namespace
 }  // namespace lt3b::indirect

@@ -236,12 +236,13 @@ TEST(RobustnessTest, PropagationWallClockGuardStopsALongPropagation) {
   indirect::StateCostate y0;
   y0 << c.initial, 1.0, 0.3, -0.2, 0.1, 0.5, 0.4, -0.1, 0.2;
   const auto start = std::chrono::steady_clock::now();
-  // 100 TU with the STM: minutes without the guard.
-  const indirect::Propagation run = propagator.PropagateWithStm(y0, 0.0, 100.0);
+  // 11 TU with the STM, inside the 11.7468 TU the propellant lasts: without the guard it runs
+  // 8275 steps to an impact at 1.05 TU, 0.43 s (measured), against the guard's 1 ms.
+  const indirect::Propagation run = propagator.PropagateWithStm(y0, 0.0, 11.0);
   EXPECT_LT(Seconds(start), 0.5);
   EXPECT_EQ(run.status, indirect::PropagationStatus::kTooManySteps);
   EXPECT_TRUE(run.timed_out);
-  EXPECT_LT(run.t_end, 100.0);
+  EXPECT_LT(run.t_end, 1.05);
 }
 
 TEST(RobustnessTest, PropagationGuardMustBePositive) {
