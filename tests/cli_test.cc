@@ -21,7 +21,9 @@ struct Run {
 };
 
 Run RunLt3b(const std::string& arguments) {
-  const std::string err = testing::TempDir() + "lt3b_cli_stderr.txt";
+  // One file per test: ctest -j runs the tests side by side.
+  const std::string err = testing::TempDir() + "lt3b_cli_stderr_" +
+                          testing::UnitTest::GetInstance()->current_test_info()->name() + ".txt";
   const std::string command =
       std::string(LT3B_BINARY_DIR) + "/app/lt3b " + arguments + " > /dev/null 2> " + err;
   const int status = std::system(command.c_str());
