@@ -116,6 +116,9 @@ TEST(CliTest, MalformedNrevRangeIsBadInput) {
   ExpectBadInput("scan --case 10N --nrev 3..",
                  "--nrev must be A..B or A with integers in [0, 200], got '3..'");
   ExpectBadInput("scan --case 10N --nrev 8..3", "--nrev A..B needs A <= B, got '8..3'");
+  // scan.md goes beside the JSON under the same stem, so --out must be the JSON.
+  ExpectBadInput("scan --case 10N --nrev 5 --out scan.md",
+                 "--out must name a .json file, got 'scan.md'");
   ExpectBadInput("scan --case 10N --nrev 3..201",
                  "--nrev must be A..B or A with integers in [0, 200], got '3..201'");
 }
