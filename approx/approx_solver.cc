@@ -12,6 +12,7 @@
 #include <omp.h>
 
 #include "cr3bp/dynamics.h"
+#include "cr3bp/format.h"
 
 namespace lt3b::approx {
 namespace {
@@ -26,12 +27,6 @@ double MaxAbs(const TerminalVector& e) {
   double m = 0.0;
   for (double v : e) m = std::max(m, std::abs(v));
   return m;
-}
-
-std::string Format(const char* format, auto... args) {
-  char buffer[256];
-  std::snprintf(buffer, sizeof buffer, format, args...);
-  return buffer;
 }
 
 }  // namespace

@@ -7,14 +7,10 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/QR>
 
+#include "cr3bp/format.h"
+
 namespace lt3b::approx {
 namespace {
-
-std::string Format(const char* format, auto... args) {
-  char buffer[256];
-  std::snprintf(buffer, sizeof buffer, format, args...);
-  return buffer;
-}
 
 constexpr TerminalVector kZeroGoal{};
 

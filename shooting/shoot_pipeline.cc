@@ -3,17 +3,13 @@
 #include <algorithm>
 #include <cstdio>
 
+#include "cr3bp/format.h"
+
 namespace lt3b::shooting {
 namespace {
 
 void Report(const PipelineOptions& options, const std::string& line) {
   if (options.progress) options.progress(line);
-}
-
-std::string Format(const char* format, auto... args) {
-  char buffer[512];
-  std::snprintf(buffer, sizeof buffer, format, args...);
-  return buffer;
 }
 
 }  // namespace

@@ -5,16 +5,11 @@
 #include <cstdio>
 #include <numbers>
 
+#include "cr3bp/format.h"
 #include "indirect/costate_estimate.h"
 
 namespace lt3b::validation {
 namespace {
-
-std::string Format(const char* format, auto... args) {
-  char buffer[512];
-  std::snprintf(buffer, sizeof buffer, format, args...);
-  return buffer;
-}
 
 // The rows of one column that the errors are computed from.
 struct Row {

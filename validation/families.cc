@@ -3,16 +3,11 @@
 #include <algorithm>
 #include <cstdio>
 
+#include "cr3bp/format.h"
 #include "validation/compare.h"
 
 namespace lt3b::validation {
 namespace {
-
-std::string Format(const char* format, auto... args) {
-  char buffer[512];
-  std::snprintf(buffer, sizeof buffer, format, args...);
-  return buffer;
-}
 
 std::string Describe(const FamilyExtremal& e) {
   return Format("N_rev %d, tf %.6f TU, %.1f km over the Earth", e.n_rev, e.tf, e.min_altitude.earth_km);

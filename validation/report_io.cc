@@ -9,6 +9,7 @@
 #include <optional>
 #include <vector>
 
+#include "cr3bp/format.h"
 #include "cr3bp/json_io.h"
 #include "indirect/costate_estimate.h"
 
@@ -17,12 +18,6 @@ namespace {
 
 using Json = nlohmann::json;
 using json_io::Reader;
-
-std::string Format(const char* format, auto... args) {
-  char buffer[512];
-  std::snprintf(buffer, sizeof buffer, format, args...);
-  return buffer;
-}
 
 // A published figure as the paper printed it: the shortest decimal that reads back exactly.
 std::string Printed(double x) {
