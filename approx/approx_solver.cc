@@ -371,6 +371,7 @@ ApproxSolution ApproxSolver::Solve(Summary* summary, const Progress& progress) c
   ApproxSolution solution = options_.polish ? Polish(n_rev, tf, std::move(law), summary, progress)
                                              : Evaluate(n_rev, tf, law);
   solution.seed = options_.dpso.seed;
+  solution.optimizer = options_.optimizer;
   solution.evaluations += summary->swarm.evaluations + screening_evaluations;
   solution.wall_s = Seconds(start);
   summary->feasible = IsFeasible(solution);

@@ -33,6 +33,8 @@ struct ApproxSolution {
   std::optional<double> required_min_altitude_km;
   bool polished = false;
   std::uint64_t seed = 0;
+  // The swarm optimiser that found the law; none when the law was only polished or evaluated.
+  std::optional<Optimizer> optimizer;
   std::int64_t evaluations = 0;
   double wall_s = 0.0;
   cr3bp::Trajectory trajectory;  // every accepted step of the final re-integration

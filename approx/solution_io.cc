@@ -43,6 +43,7 @@ Json ToJson(const ApproxSolution& s, const cr3bp::Case& c, const PropagatorOptio
       s.required_min_altitude_km ? Json(*s.required_min_altitude_km) : Json(nullptr);
   j["polished"] = s.polished;
   j["seed"] = s.seed;
+  j["optimizer"] = s.optimizer ? Json(OptimizerName(*s.optimizer)) : Json(nullptr);
   j["evaluations"] = s.evaluations;
   j["wall_s"] = s.wall_s;
   j["integrator"] = {{"method", "RKF78, error per component <= abs + rel |x|"},

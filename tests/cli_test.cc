@@ -13,6 +13,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "approx/optimizer.h"
+
 namespace {
 
 struct Run {
@@ -137,6 +139,18 @@ TEST(CliTest, NonPositiveWallBudgetIsBadInput) {
                  "--max-wall-s: must be a number of seconds in (0, 2.6e+06], got '0'");
   ExpectBadInput("approx --case 10N --max-wall-s nan",
                  "--max-wall-s: must be a number of seconds in (0, 2.6e+06], got 'nan'");
+}
+
+TEST(CliTest, UnknownOptimizerIsBadInput) {
+  ExpectBadInput("approx --case 10N --optimizer bogus",
+                 "--optimizer: must be one of " + lt3b::approx::OptimizerNameList() + ", got bogus");
+}
+
+TEST(CliTest, PagmoOptimizerWithoutPagmoIsBadInput) {
+  if (lt3b::approx::IsBuilt(lt3b::approx::Optimizer::kCmaes)) GTEST_SKIP() << "built with pagmo";
+  ExpectBadInput("verify --case 10N --optimizer cmaes",
+                 "--optimizer: cmaes needs pagmo, and this build has none (LT3B_WITH_PAGMO=ON "
+                 "scripts/bootstrap builds it)");
 }
 
 TEST(CliTest, UnknownOptionIsBadInput) {

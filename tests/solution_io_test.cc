@@ -40,10 +40,14 @@ TEST(SolutionIoTest, WritesTheDocumentedFields) {
   const nlohmann::json j = ToJson(Sample(c), c, PropagatorOptions{});
   for (const char* key : {"kind", "case", "mu", "engine", "initial", "target", "tf", "n_rev", "m_p",
                           "fourier", "terminal_error", "tolerance", "min_altitude_km", "order",
-                          "polished", "seed", "evaluations", "wall_s"}) {
+                          "polished", "seed", "optimizer", "evaluations", "wall_s"}) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
   EXPECT_EQ(j["kind"], "approx");
+  EXPECT_TRUE(j["optimizer"].is_null());  // Sample's law was found by no swarm
+  ApproxSolution by_swarm = Sample(c);
+  by_swarm.optimizer = Optimizer::kSade;
+  EXPECT_EQ(ToJson(by_swarm, c, PropagatorOptions{})["optimizer"], "sade");
   EXPECT_EQ(j["order"], (nlohmann::json{2, 1}));
   EXPECT_EQ(j["terminal_error"]["thetadot"], 1e-11);
 }
