@@ -96,19 +96,25 @@ IndirectSolution ShootFromThrustHistory(const ShootingProblem& problem,
 
   const bool can_continue = summary->direct.status != ShootingStatus::kInvalidGuess &&
                             summary->direct.status != ShootingStatus::kInvalidOptions;
-  if (!solution.converged && can_continue && options.continuation) {
+  // First to the revolution count the guess's own extremal ends nearest to, then to the guide's:
+  // on 2 N the guide has 22 and the estimate's extremal 21; the line to 21 converges (shooting/
+  // README.md), the one to 22 stalls, and the first costs little when it is the guide's count.
+  const auto continue_to = [&](std::optional<int> target_n_rev) {
     Report(options,
-           Format("continuation on the target state from the guess's end point (N_rev %d)", n_rev));
-    summary->continuation.emplace();
+           target_n_rev ? Format("continuation on the target state from the guess's end point "
+                                 "(N_rev %d, the guide's)",
+                                 *target_n_rev)
+                        : std::string("continuation on the target state from the guess's end "
+                                      "point (to the nearest revolution count)"));
+    ContinuationSummary& c = summary->continuations.emplace_back();
     IndirectSolution continued = SolveByTargetContinuation(problem,
                                                            options.solver,
                                                            options.continuation_options,
                                                            guess.lambda0,
                                                            guess.tf,
-                                                           n_rev,
-                                                           &*summary->continuation);
-    const ContinuationSummary& c = *summary->continuation;
-    Report(options, "continuation: " + c.BriefReport());
+                                                           target_n_rev,
+                                                           &c);
+    Report(options, Format("continuation to N_rev %d: ", c.target_n_rev) + c.BriefReport());
     record.iterations += c.iterations;
     record.wall_s += c.wall_s;
     if (c.reached_target) {
@@ -116,6 +122,12 @@ IndirectSolution ShootFromThrustHistory(const ShootingProblem& problem,
       record.method = "target continuation";
       record.status = c.last.status;
       record.message = c.last.message;
+    }
+  };
+  if (!solution.converged && can_continue && options.continuation) {
+    continue_to(std::nullopt);
+    if (!solution.converged && summary->continuations.back().target_n_rev != n_rev) {
+      continue_to(n_rev);
     }
   }
   summary->has_solution = can_continue && record.status != ShootingStatus::kBadMultiplier;

@@ -8,6 +8,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "cr3bp/trajectory.h"
 #include "indirect/costate_estimate.h"
@@ -39,7 +40,7 @@ struct PipelineOptions {
 struct PipelineSummary {
   indirect::CostateGuess guess;
   ShootingSolver::Summary direct;  // the direct solve's, or the equivalent of a multiple one
-  std::optional<ContinuationSummary> continuation;  // set when it was tried
+  std::vector<ContinuationSummary> continuations;  // those tried, in order
   SolveRecord record;  // the method that produced the returned solution, totals over all solves
   // The estimate succeeded and some solve produced an extremal to report (converged or not).
   bool has_solution = false;

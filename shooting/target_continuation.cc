@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <numbers>
 
@@ -50,7 +51,7 @@ IndirectSolution SolveByTargetContinuation(const ShootingProblem& problem,
                                            const ContinuationOptions& continuation,
                                            const indirect::Costate& lambda,
                                            double tf,
-                                           int n_rev,
+                                           std::optional<int> n_rev,
                                            ContinuationSummary* summary) {
   const auto start = std::chrono::steady_clock::now();
   const auto elapsed_s = [&] {
@@ -80,7 +81,10 @@ IndirectSolution SolveByTargetContinuation(const ShootingProblem& problem,
   const cr3bp::Vector6 from =
       cr3bp::SynodicToPolar(run.final_state.head<6>(), problem.mu, theta_end);
   cr3bp::Vector6 to = cr3bp::SynodicToPolar(problem.target, problem.mu);
-  to[1] = cr3bp::UnwrapNear(to[1], 2.0 * std::numbers::pi * n_rev);
+  constexpr double kTwoPi = 2.0 * std::numbers::pi;
+  to[1] = cr3bp::UnwrapNear(to[1], n_rev ? kTwoPi * *n_rev : theta_end);
+  // N_rev as METHOD.md §3.3 counts it, from theta_f = 0 (the paper's targets lie on y = 0).
+  summary->target_n_rev = static_cast<int>(std::lround(to[1] / kTwoPi));
 
   ShootingSolver::Options step_options = options;
   step_options.max_iterations = continuation.max_iterations_per_solve;

@@ -7,6 +7,7 @@
 // unwrapped, so that the intermediate targets keep the revolution count instead of cutting
 // through the Earth as a Cartesian line between two far points could.
 
+#include <optional>
 #include <string>
 
 #include "indirect/min_time_system.h"
@@ -37,6 +38,7 @@ struct ContinuationOptions {
 struct ContinuationSummary {
   bool reached_target = false;
   double s = 0.0;  // the last homotopy parameter solved (1 at the target)
+  int target_n_rev = 0;  // the revolution count the targets were unwrapped to
   int solves = 0;
   int failed_solves = 0;
   int iterations = 0;  // Ceres iterations over all solves
@@ -48,14 +50,15 @@ struct ContinuationSummary {
 };
 
 // From lambda (multiplier 1) and tf, whose extremal ends at its own point, to problem.target
-// reached with n_rev revolutions. The solution is the last converged one: at the target only
-// if summary->reached_target.
+// reached with n_rev revolutions, or without n_rev with the count nearest that end point's
+// unwrapped angle (the line then turns the angle by less than half a revolution). The solution is
+// the last converged one: at the target only if summary->reached_target.
 IndirectSolution SolveByTargetContinuation(const ShootingProblem& problem,
                                            const ShootingSolver::Options& options,
                                            const ContinuationOptions& continuation,
                                            const indirect::Costate& lambda,
                                            double tf,
-                                           int n_rev,
+                                           std::optional<int> n_rev,
                                            ContinuationSummary* summary);
 
 }  // namespace lt3b::shooting

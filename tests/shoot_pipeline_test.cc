@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -35,7 +36,7 @@ TEST(ShootPipelineTest, RecoversTheExtremalFromItsThrustHistory) {
   ASSERT_TRUE(summary.has_solution) << summary.record.message;
   EXPECT_TRUE(s.converged);
   EXPECT_EQ(summary.record.method, "direct");
-  EXPECT_FALSE(summary.continuation.has_value());
+  EXPECT_TRUE(summary.continuations.empty());
   // The estimate recovers lambda to 1e-6 relative (costate_estimate_test) and the solve from
   // there to the solver's 1e-10 residual: 1e-6 is the estimate's bound, not the solve's.
   EXPECT_TRUE(NearRelative(s.tf, e.tf, 1e-6));
@@ -61,6 +62,18 @@ TEST(ShootPipelineTest, AnUnusableThrustHistoryIsAStatus) {
             "least 3 needed");
 }
 
+// The stored 5 N approximate solution (tests/data, `lt3b approx --case 5N --seed 1`: N_rev 9,
+// tf 3.081823), re-integrated: the guide the shooting starts from.
+approx::ApproxSolution FiveNewtonGuide(const cr3bp::Case& c) {
+  const std::string path = std::string(LT3B_SOURCE_DIR) + "/tests/data/5N_seed1_approx.json";
+  const approx::ApproxSolutionFile file =
+      approx::ApproxSolutionFromJson(json_io::Parse(ReadFile(path), path), c, path);
+  approx::ApproxSolver::Options approx_options = approx::ApproxSolver::Options::FromCase(c);
+  approx_options.order_delta = file.law.delta.order();
+  approx_options.order_phi = file.law.phi.order();
+  return approx::ApproxSolver(c, approx_options).Evaluate(file.n_rev, file.tf, file.law);
+}
+
 // 5 N from a stored approximate solution (tests/data, `lt3b approx --case 5N --seed 1`): about 8
 // revolutions, where the integration at the solve's 1e-13 and at the check's 1e-14 differ by
 // ~1e-8 LU at the end. The direct solve misses the 1e-9 target by that much; solved again at
@@ -68,14 +81,7 @@ TEST(ShootPipelineTest, AnUnusableThrustHistoryIsAStatus) {
 // independent pure-Python Dormand-Prince re-integration of that file agrees (shooting/README.md).
 TEST(ShootPipelineTest, TheFiveNewtonSpiralConvergesOnceTheIntegrationIsTightened) {
   const cr3bp::Case c = cr3bp::BuiltinCase("5N");
-  const std::string path = std::string(LT3B_SOURCE_DIR) + "/tests/data/5N_seed1_approx.json";
-  const approx::ApproxSolutionFile file =
-      approx::ApproxSolutionFromJson(json_io::Parse(ReadFile(path), path), c, path);
-  approx::ApproxSolver::Options approx_options = approx::ApproxSolver::Options::FromCase(c);
-  approx_options.order_delta = file.law.delta.order();
-  approx_options.order_phi = file.law.phi.order();
-  const approx::ApproxSolution guide =
-      approx::ApproxSolver(c, approx_options).Evaluate(file.n_rev, file.tf, file.law);
+  const approx::ApproxSolution guide = FiveNewtonGuide(c);
 
   PipelineOptions options;
   options.continuation = false;
@@ -97,6 +103,39 @@ TEST(ShootPipelineTest, TheFiveNewtonSpiralConvergesOnceTheIntegrationIsTightene
   EXPECT_LT(std::abs(s.reintegration.lm_tf), 1e-8 * s.lambda0.norm());
   EXPECT_LT(std::abs(s.reintegration.h0), 1e-8 * s.lambda0.norm());
   EXPECT_NEAR(s.m_p, c.engine().MassFlow() * s.tf, 1e-15);
+}
+
+// The same guide by continuation on the target alone (no direct solve): from the end of the
+// costate estimate's extremal, which is nearest 8 revolutions, along the polar line to the target
+// at that count. It must end on the extremal the direct solve finds (above) and that an
+// independent Dormand-Prince re-integration confirmed: tf 2.88379674 TU, N_rev 8. At the
+// pipeline's 1e-13 the last step misses 1e-9 VU by the same integration error as the direct solve
+// (shooting/README.md), so the solve runs at 1e-14, the check at 1e-15.
+TEST(ShootPipelineTest, TheFiveNewtonSpiralConvergesByContinuationToItsOwnCount) {
+  const cr3bp::Case c = cr3bp::BuiltinCase("5N");
+  const approx::ApproxSolution guide = FiveNewtonGuide(c);
+  const ShootingProblem problem = ShootingProblem::FromCase(c);
+  const indirect::CostateGuess guess =
+      indirect::EstimateCostates(guide.trajectory, problem.engine, problem.mu);
+  ASSERT_EQ(guess.status, indirect::EstimateStatus::kSuccess) << guess.message;
+  ShootingSolver::Options options;
+  options.propagation = ShootingSolver::Options::WithTolerance(1e-14);
+  options.reintegration = ShootingSolver::Options::WithTolerance(1e-15);
+  ContinuationSummary summary;
+  const IndirectSolution s = SolveByTargetContinuation(
+      problem, options, ContinuationOptions{}, guess.lambda0, guess.tf, std::nullopt, &summary);
+  std::printf("%s\n", summary.BriefReport().c_str());
+  EXPECT_EQ(summary.target_n_rev, 8);
+  ASSERT_TRUE(summary.reached_target) << summary.BriefReport();
+  ASSERT_TRUE(s.converged);
+  EXPECT_LT(s.reintegration.pos_err, 1e-9);
+  EXPECT_LT(s.reintegration.vel_err, 1e-9);
+  EXPECT_LT(std::abs(s.reintegration.lm_tf), 1e-8 * s.lambda0.norm());
+  EXPECT_LT(std::abs(s.reintegration.h0), 1e-8 * s.lambda0.norm());
+  EXPECT_EQ(s.reintegration.n_rev, 8);
+  // 1e-8 TU: the 5e-9 rounding of the figure plus the spread of two solves that each end within
+  // 1e-9 of the target.
+  EXPECT_NEAR(s.tf, 2.88379674, 1e-8);
 }
 
 TEST(IndirectSolutionIoTest, TheFileRoundTripsAndSaysWhatItMeans) {
