@@ -195,7 +195,9 @@ Action AddScanCommand(CLI::App& app) {
       row.approx_tf = run.solution.tf;
       const std::string tag = "_n" + std::to_string(n);
       const std::string approx_file = stem.empty() ? "" : stem.string() + tag + "_approx.json";
-      const ShotExtremal shot = Shoot(judged, run.solution, flags->shoot, approx_file);
+      ShootOptions shoot = flags->shoot;
+      shoot.keep_family = true;  // each row is the family of its own count when it can be found
+      const ShotExtremal shot = Shoot(judged, run.solution, shoot, approx_file);
       row.shot = shot.summary.has_solution;
       row.solution = shot.solution;
       if (!stem.empty()) {

@@ -148,6 +148,7 @@ ShotExtremal Shoot(const cr3bp::Case& c,
   options.solver.max_iterations = flags.max_iterations;
   if (flags.dogleg) options.solver.trust_region_strategy = ceres::DOGLEG;
   options.continuation = !flags.no_continuation;
+  options.keep_family = flags.keep_family;
   options.segments = flags.segments;
   options.solver.propagation =
       shooting::ShootingSolver::Options::WithTolerance(flags.solve_tolerance);

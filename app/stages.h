@@ -45,6 +45,7 @@ struct ShootOptions {
   int segments = 1;
   double solve_tolerance = shooting::ShootingSolver::Options{}.propagation.rel_tolerance;
   double check_tolerance = shooting::ShootingSolver::Options{}.reintegration.rel_tolerance;
+  bool keep_family = false;  // PipelineOptions::keep_family; set by scan, not a flag
 };
 void AddShootOptions(CLI::App* cmd, ShootOptions* options);
 

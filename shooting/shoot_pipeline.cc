@@ -62,28 +62,13 @@ IndirectSolution ShootFromThrustHistory(const ShootingProblem& problem,
                    .Solve(guess.lambda0, guess.tf, &summary->direct);
     Report(options, "direct solve: " + summary->direct.BriefReport());
   }
-  ShootingSolver::Options tight = options.solver;
-  while (!solution.converged && options.segments <= 1 &&
-         summary->direct.status == ShootingStatus::kNotConverged &&
-         std::max(solution.reintegration.pos_err, solution.reintegration.vel_err) <
-             options.tighten_below &&
-         tight.propagation.rel_tolerance > options.tightest_solve_tolerance) {
-    const double solve_tolerance = tight.propagation.rel_tolerance / 10.0;
-    tight.propagation = ShootingSolver::Options::WithTolerance(solve_tolerance);
-    tight.reintegration = ShootingSolver::Options::WithTolerance(
-        std::min(tight.reintegration.rel_tolerance, solve_tolerance / 10.0));
-    ShootingSolver::Summary again;
-    solution = ShootingSolver(problem, tight).Solve(solution.unit, solution.tf, &again);
-    Report(options,
-           Format("solve again with the integration at %.0e (check at %.0e): ",
-                  solve_tolerance,
-                  tight.reintegration.rel_tolerance) +
-               again.BriefReport());
-    again.iterations += summary->direct.iterations;
-    again.successful_iterations += summary->direct.successful_iterations;
-    again.wall_s += summary->direct.wall_s;
-    again.initial_residual_norm = summary->direct.initial_residual_norm;
-    summary->direct = std::move(again);
+  if (options.segments <= 1) {
+    solution = SolveTighter(problem,
+                            options.solver,
+                            options.tightening,
+                            std::move(solution),
+                            &summary->direct,
+                            [&](const std::string& line) { Report(options, line); });
   }
   SolveRecord& record = summary->record;
   record.method = options.segments > 1
@@ -129,6 +114,13 @@ IndirectSolution ShootFromThrustHistory(const ShootingProblem& problem,
     if (!solution.converged && summary->continuations.back().target_n_rev != n_rev) {
       continue_to(n_rev);
     }
+  } else if (solution.converged && options.continuation && options.keep_family &&
+             solution.reintegration.n_rev != n_rev) {
+    Report(options,
+           Format("the direct solve's extremal has N_rev %d, the guide %d",
+                  solution.reintegration.n_rev,
+                  n_rev));
+    continue_to(n_rev);
   }
   summary->has_solution = can_continue && record.status != ShootingStatus::kBadMultiplier;
   return solution;

@@ -25,13 +25,14 @@ struct PipelineOptions {
   // The direct solve by multiple shooting over this many segments when > 1 (shooting/README.md:
   // from the approximate guesses it does not converge yet; single shooting does).
   int segments = 1;
-  // A direct solve that ends this close to the target (LU, VU, on the re-integration) without
-  // meeting it is solved again from its end with the solve's integration 10 times tighter, down to
-  // tightest_solve_tolerance, the check 10 times tighter still: over 10 revolutions (5 N) the
-  // integrations at 1e-13 and 1e-14 differ by ~1e-9 at the end, the convergence threshold itself.
-  double tighten_below = 1e-6;
-  double tightest_solve_tolerance = 1e-14;
+  // For the direct solve; the continuation's last step has its own (ContinuationOptions).
+  Tightening tightening;
   bool continuation = true;
+  // When the direct solve converges to an extremal of another revolution count than the guide's,
+  // continue on the target to the guide's count as well, and return that extremal if it is
+  // reached: a scan's row is then its own family (on 5 N the N_rev 9 and 10 guides both solve
+  // directly to the N_rev 8 extremal).
+  bool keep_family = false;
   ContinuationOptions continuation_options;
   // Called with one line of text as each stage ends: the progress of a long run.
   std::function<void(const std::string&)> progress;

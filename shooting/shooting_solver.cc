@@ -8,6 +8,7 @@
 #include <numbers>
 #include <vector>
 
+#include "cr3bp/format.h"
 #include "cr3bp/state.h"
 #include "shooting/solve_support.h"
 
@@ -342,6 +343,38 @@ Reintegration ShootingSolver::Reintegrate(const indirect::Costate& lambda,
   const double theta = UnwrappedFinalAngle(path, problem_.mu);
   out.n_rev = static_cast<int>(std::lround(theta / (2.0 * std::numbers::pi)));
   return out;
+}
+
+IndirectSolution SolveTighter(const ShootingProblem& problem,
+                              const ShootingSolver::Options& options,
+                              const Tightening& tightening,
+                              IndirectSolution solution,
+                              ShootingSolver::Summary* summary,
+                              const std::function<void(const std::string&)>& report) {
+  ShootingSolver::Options tight = options;
+  while (!solution.converged && summary->status == ShootingStatus::kNotConverged &&
+         std::max(solution.reintegration.pos_err, solution.reintegration.vel_err) <
+             tightening.below &&
+         tight.propagation.rel_tolerance > tightening.tightest_solve_tolerance) {
+    const double solve_tolerance = tight.propagation.rel_tolerance / 10.0;
+    tight.propagation = ShootingSolver::Options::WithTolerance(solve_tolerance);
+    tight.reintegration = ShootingSolver::Options::WithTolerance(
+        std::min(tight.reintegration.rel_tolerance, solve_tolerance / 10.0));
+    ShootingSolver::Summary again;
+    solution = ShootingSolver(problem, tight).Solve(solution.unit, solution.tf, &again);
+    if (report) {
+      report(Format("solve again with the integration at %.0e (check at %.0e): ",
+                    solve_tolerance,
+                    tight.reintegration.rel_tolerance) +
+             again.BriefReport());
+    }
+    again.iterations += summary->iterations;
+    again.successful_iterations += summary->successful_iterations;
+    again.wall_s += summary->wall_s;
+    again.initial_residual_norm = summary->initial_residual_norm;
+    *summary = std::move(again);
+  }
+  return solution;
 }
 
 }  // namespace lt3b::shooting

@@ -11,6 +11,7 @@
 
 #include <Eigen/Core>
 #include <chrono>
+#include <functional>
 #include <string>
 #include <string_view>
 
@@ -185,6 +186,26 @@ class ShootingSolver {
   ShootingProblem problem_;
   Options options_;
 };
+
+// A solve that ends within `below` (LU and VU, on its re-integration) of the target without
+// meeting it is solved again from its end with the solve's integration 10 times tighter and the
+// check 10 times tighter still, down to tightest_solve_tolerance: over 10 revolutions (5 N) the
+// integrations at 1e-13 and 1e-14 differ by ~1e-9 at the end, the convergence threshold itself.
+struct Tightening {
+  double below = 1e-6;
+  double tightest_solve_tolerance = 1e-14;
+};
+
+// Applies tightening to solution, the result of a solve with options that ended as *summary says
+// (a kNotConverged status; others are returned as they are). *summary becomes the last solve's,
+// with the iterations, wall time and initial residual of all of them; report, if set, gets one
+// line per solve again.
+IndirectSolution SolveTighter(const ShootingProblem& problem,
+                              const ShootingSolver::Options& options,
+                              const Tightening& tightening,
+                              IndirectSolution solution,
+                              ShootingSolver::Summary* summary,
+                              const std::function<void(const std::string&)>& report = {});
 
 }  // namespace lt3b::shooting
 

@@ -116,8 +116,11 @@ IndirectSolution SolveByTargetContinuation(const ShootingProblem& problem,
     ShootingSolver::Options o = next == 1.0 ? options : step_options;
     o.max_wall_s = std::min(o.max_wall_s, remaining_s);
     ShootingSolver::Summary solve_summary;
-    const IndirectSolution solution =
-        ShootingSolver(p, o).Solve(current, current_tf, &solve_summary);
+    IndirectSolution solution = ShootingSolver(p, o).Solve(current, current_tf, &solve_summary);
+    if (next == 1.0) {
+      solution =
+          SolveTighter(p, o, continuation.tightening, std::move(solution), &solve_summary);
+    }
     ++summary->solves;
     summary->iterations += solve_summary.iterations;
     if (solution.converged) {

@@ -31,6 +31,9 @@ struct ContinuationOptions {
   // is also held to what remains of it. From a wild guess the steps can keep halving for
   // max_solves solves of minutes each.
   double max_wall_s = 600.0;
+  // The last step, to the real target, tightened as a direct solve is (on 5 N it ends at
+  // ~1.2e-9 VU at the solve's 1e-13 and converges at 1e-14).
+  Tightening tightening;
 
   bool IsValid(std::string* error) const;
 };

@@ -109,8 +109,9 @@ TEST(ShootPipelineTest, TheFiveNewtonSpiralConvergesOnceTheIntegrationIsTightene
 // costate estimate's extremal, which is nearest 8 revolutions, along the polar line to the target
 // at that count. It must end on the extremal the direct solve finds (above) and that an
 // independent Dormand-Prince re-integration confirmed: tf 2.88379674 TU, N_rev 8. At the
-// pipeline's 1e-13 the last step misses 1e-9 VU by the same integration error as the direct solve
-// (shooting/README.md), so the solve runs at 1e-14, the check at 1e-15.
+// default 1e-13 the last step misses 1e-9 VU by the same integration error as the direct solve
+// (shooting/README.md), and its tightening (ContinuationOptions::tightening) solves it again at
+// 1e-14.
 TEST(ShootPipelineTest, TheFiveNewtonSpiralConvergesByContinuationToItsOwnCount) {
   const cr3bp::Case c = cr3bp::BuiltinCase("5N");
   const approx::ApproxSolution guide = FiveNewtonGuide(c);
@@ -118,12 +119,14 @@ TEST(ShootPipelineTest, TheFiveNewtonSpiralConvergesByContinuationToItsOwnCount)
   const indirect::CostateGuess guess =
       indirect::EstimateCostates(guide.trajectory, problem.engine, problem.mu);
   ASSERT_EQ(guess.status, indirect::EstimateStatus::kSuccess) << guess.message;
-  ShootingSolver::Options options;
-  options.propagation = ShootingSolver::Options::WithTolerance(1e-14);
-  options.reintegration = ShootingSolver::Options::WithTolerance(1e-15);
   ContinuationSummary summary;
-  const IndirectSolution s = SolveByTargetContinuation(
-      problem, options, ContinuationOptions{}, guess.lambda0, guess.tf, std::nullopt, &summary);
+  const IndirectSolution s = SolveByTargetContinuation(problem,
+                                                       ShootingSolver::Options{},
+                                                       ContinuationOptions{},
+                                                       guess.lambda0,
+                                                       guess.tf,
+                                                       std::nullopt,
+                                                       &summary);
   std::printf("%s\n", summary.BriefReport().c_str());
   EXPECT_EQ(summary.target_n_rev, 8);
   ASSERT_TRUE(summary.reached_target) << summary.BriefReport();
