@@ -109,18 +109,20 @@ IndirectSolution ShootFromThrustHistory(const ShootingProblem& problem,
       record.message = c.last.message;
     }
   };
-  if (!solution.converged && can_continue && options.continuation) {
-    continue_to(std::nullopt);
-    if (!solution.converged && summary->continuations.back().target_n_rev != n_rev) {
+  if (can_continue && options.continuation) {
+    if (!solution.converged) continue_to(std::nullopt);
+    const bool other_family = solution.converged && solution.reintegration.n_rev != n_rev;
+    const bool tried_guide_count =
+        !summary->continuations.empty() && summary->continuations.back().target_n_rev == n_rev;
+    if (!tried_guide_count && (!solution.converged || (options.keep_family && other_family))) {
+      if (other_family) {
+        Report(options,
+               Format("the extremal found has N_rev %d, the guide %d",
+                      solution.reintegration.n_rev,
+                      n_rev));
+      }
       continue_to(n_rev);
     }
-  } else if (solution.converged && options.continuation && options.keep_family &&
-             solution.reintegration.n_rev != n_rev) {
-    Report(options,
-           Format("the direct solve's extremal has N_rev %d, the guide %d",
-                  solution.reintegration.n_rev,
-                  n_rev));
-    continue_to(n_rev);
   }
   summary->has_solution = can_continue && record.status != ShootingStatus::kBadMultiplier;
   return solution;

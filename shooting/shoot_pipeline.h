@@ -28,10 +28,10 @@ struct PipelineOptions {
   // For the direct solve; the continuation's last step has its own (ContinuationOptions).
   Tightening tightening;
   bool continuation = true;
-  // When the direct solve converges to an extremal of another revolution count than the guide's,
-  // continue on the target to the guide's count as well, and return that extremal if it is
-  // reached: a scan's row is then its own family (on 5 N the N_rev 9 and 10 guides both solve
-  // directly to the N_rev 8 extremal).
+  // When the extremal found (direct, or by the continuation to the nearest count) has another
+  // revolution count than the guide's, continue on the target to the guide's count as well, and
+  // return that extremal if it is reached: a scan's row is then its own family when it can be
+  // (on 5 N the N_rev 9 and 10 guides both solve directly to the N_rev 8 extremal).
   bool keep_family = false;
   ContinuationOptions continuation_options;
   // Called with one line of text as each stage ends: the progress of a long run.
