@@ -1,0 +1,61 @@
+#!/usr/bin/env python3
+# Independent check of an lt3b indirect solution file (`lt3b shoot/verify/scan --out`): integrates
+# its extremal again from "initial", "lambda0" (multiplier 1) and m(0) = 1 over [0, "tf"] with a
+# Dormand-Prince 5(4) of its own and the equations of METHOD.md section 2 written out from the
+# text, sharing no code with lt3b, and prints the distance from "target", m(tf) against 1 - m_p,
+# lm(tf), H and the lowest altitude over the Earth. Pure Python, no packages.
+#
+#     scripts/check_indirect.py docs/2N/indirect.json [rtol, default 1e-12]
+import json, math, sys
+j = json.load(open(sys.argv[1]))
+rtol = float(sys.argv[2]) if len(sys.argv) > 2 else 1e-12
+mu = j['mu']; T = j['engine']['tmax']; c = j['engine']['c']
+x0 = j['initial']; lam = j['lambda0']; tf = j['tf']; tgt = j['target']
+def rhs(y):
+    x, yy, z, vx, vy, vz, m, lx, ly, lz, lvx, lvy, lvz, lm = y
+    r1 = math.sqrt((x + mu)**2 + yy**2 + z**2); r2 = math.sqrt((x - 1 + mu)**2 + yy**2 + z**2)
+    a1 = (1 - mu) / r1**3; a2 = mu / r2**3
+    gx = x - a1 * (x + mu) - a2 * (x - 1 + mu); gy = yy - a1 * yy - a2 * yy; gz = -a1 * z - a2 * z
+    nlv = math.sqrt(lvx**2 + lvy**2 + lvz**2); acc = T / m
+    ux, uy, uz = -lvx / nlv, -lvy / nlv, -lvz / nlv
+    # G = dg/dr
+    b1 = 3 * (1 - mu) / r1**5; b2 = 3 * mu / r2**5
+    dx1, dx2 = x + mu, x - 1 + mu
+    Gxx = 1 - a1 - a2 + b1 * dx1**2 + b2 * dx2**2
+    Gyy = 1 - a1 - a2 + b1 * yy**2 + b2 * yy**2
+    Gzz = -a1 - a2 + b1 * z**2 + b2 * z**2
+    Gxy = b1 * dx1 * yy + b2 * dx2 * yy
+    Gxz = b1 * dx1 * z + b2 * dx2 * z
+    Gyz = b1 * yy * z + b2 * yy * z
+    dlx = -(Gxx * lvx + Gxy * lvy + Gxz * lvz)
+    dly = -(Gxy * lvx + Gyy * lvy + Gyz * lvz)
+    dlz = -(Gxz * lvx + Gyz * lvy + Gzz * lvz)
+    # h(v) = [2 vy, -2 vx, 0]; Hv^T lv = [-2 lvy, 2 lvx, 0]
+    dlvx = -lx + 2 * lvy; dlvy = -ly - 2 * lvx; dlvz = -lz
+    return [vx, vy, vz, gx + 2 * vy + acc * ux, gy - 2 * vx + acc * uy, gz + acc * uz, -T / c,
+            dlx, dly, dlz, dlvx, dlvy, dlvz, -T * nlv / m**2]
+def ham(y):
+    d = rhs(y)
+    return sum(y[7 + i] * d[i] for i in range(6)) + y[13] * d[6] + 1.0
+A = [[], [1/5], [3/40, 9/40], [44/45, -56/15, 32/9], [19372/6561, -25360/2187, 64448/6561, -212/729],
+     [9017/3168, -355/33, 46732/5247, 49/176, -5103/18656], [35/384, 0, 500/1113, 125/192, -2187/6784, 11/84]]
+C = [0, 1/5, 3/10, 4/5, 8/9, 1, 1]
+B = [35/384, 0, 500/1113, 125/192, -2187/6784, 11/84, 0]
+E = [71/57600, 0, -71/16695, 71/1920, -17253/339200, 22/525, -1/40]
+y = list(x0) + [1.0] + list(lam); t = 0.0; h = 1e-4; H0 = ham(y); hmax = 0; steps = 0
+rmin = 1e9
+while t < tf:
+    h = min(h, tf - t)
+    k = []
+    for s in range(7):
+        ys = [y[i] + h * sum(A[s][q] * k[q][i] for q in range(s)) for i in range(14)]
+        k.append(rhs(ys))
+    yn = [y[i] + h * sum(B[q] * k[q][i] for q in range(7)) for i in range(14)]
+    err = max(abs(h * sum(E[q] * k[q][i] for q in range(7))) / (rtol * (1 + max(abs(y[i]), abs(yn[i])))) for i in range(14))
+    if err <= 1:
+        t += h; y = yn; steps += 1
+        hmax = max(hmax, abs(ham(y) - H0))
+        rmin = min(rmin, math.sqrt((y[0] + mu)**2 + y[1]**2 + y[2]**2))
+    h *= min(5, max(0.2, 0.9 * err ** (-0.2))) if err > 0 else 5
+pos = math.sqrt(sum((y[i] - tgt[i])**2 for i in range(3))); vel = math.sqrt(sum((y[i] - tgt[i])**2 for i in range(3, 6)))
+print(f"{sys.argv[1]} rtol {rtol:g}: steps {steps}, |r - rf| {pos:.2e} LU, |v - vf| {vel:.2e} VU, m(tf) {y[6]:.15f} (1 - m_p {1 - j['m_p']:.15f}), lm(tf) {y[13]:.2e}, H(0) {H0:.2e}, H drift {hmax:.2e}, min alt {(rmin * j['units']['lu_km'] - 6378.137):.1f} km")
