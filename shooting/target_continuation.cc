@@ -112,9 +112,8 @@ IndirectSolution SolveByTargetContinuation(const ShootingProblem& problem,
     const double next = std::min(1.0, s + step);
     ShootingProblem p = problem;
     p.target = cr3bp::PolarToSynodic(from + next * (to - from), problem.mu);
-    // The final step is judged with the caller's own options. The first has no step to halve: it
-    // gets the caller's iteration cap (on a 2 N guide 15 iterations ended at 1.7e-6 of the
-    // guess's own end point, and the continuation with them).
+    // The final step is judged with the caller's own options. The first has no step to halve, and
+    // its failure ends the continuation: it gets the caller's iteration cap.
     ShootingSolver::Options o = next == 1.0 ? options : step_options;
     if (!have_solution) o.max_iterations = options.max_iterations;
     o.max_wall_s = std::min(o.max_wall_s, remaining_s);
