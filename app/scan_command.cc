@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "app/commands.h"
@@ -12,6 +13,7 @@
 #include "app/stages.h"
 #include "app/wall_budget.h"
 #include "cr3bp/file_io.h"
+#include "cr3bp/format.h"
 #include "cr3bp/input_error.h"
 #include "cr3bp/json_io.h"
 #include "validation/compare.h"
@@ -29,13 +31,19 @@ struct Row {
   std::string file;
 };
 
+// The approximate tf, marked when that solution misses the terminal state: the shooting starts
+// from it all the same, but its tf is not a transfer time.
+std::string ApproxCell(const Row& row) {
+  return Format("%.6f", row.approx_tf) + (row.approx_feasible ? "" : " (infeasible)");
+}
+
 bool ClearsAltitude(const Row& row, const std::optional<double>& min_altitude_km) {
   const double earth = row.solution.reintegration.min_altitude.earth_km;
   return min_altitude_km ? earth >= *min_altitude_km : earth >= 0.0;
 }
 
 void PrintTable(const std::vector<Row>& rows, std::optional<int> fastest) {
-  std::printf("\n%6s %10s %12s %9s %12s %12s %10s %9s\n",
+  std::printf("\n%6s %21s %12s %9s %12s %12s %10s %9s\n",
               "N_rev",
               "approx tf",
               "tf (TU)",
@@ -47,9 +55,9 @@ void PrintTable(const std::vector<Row>& rows, std::optional<int> fastest) {
   for (const Row& row : rows) {
     const shooting::IndirectSolution& s = row.solution;
     if (!row.shot) {
-      std::printf("%6d %10.6f %12s %9s %12s %12s %10s\n",
+      std::printf("%6d %21s %12s %9s %12s %12s %10s\n",
                   row.n_rev,
-                  row.approx_tf,
+                  ApproxCell(row).c_str(),
                   "-",
                   "-",
                   "-",
@@ -57,9 +65,9 @@ void PrintTable(const std::vector<Row>& rows, std::optional<int> fastest) {
                   "no");
       continue;
     }
-    std::printf("%6d %10.6f %12.8f %9.6f %12.1f %12d %10s %9s\n",
+    std::printf("%6d %21s %12.8f %9.6f %12.1f %12d %10s %9s\n",
                 row.n_rev,
-                row.approx_tf,
+                ApproxCell(row).c_str(),
                 s.tf,
                 s.m_p,
                 s.reintegration.min_altitude.earth_km,
@@ -111,17 +119,19 @@ std::string Markdown(const cr3bp::Case& c,
   std::string md = "# Case " + c.name + ": one minimum-time extremal per revolution count\n\n";
   md += "Made by `lt3b scan`: each row's approximate solution has N_rev fixed (min altitude off), "
         "the shooting starts from it; `N_rev (ext.)` is the extremal's own count (METHOD.md "
-        "section 3.3), which may differ. An extremal is feasible when it stays above " + altitude + ".\n\n";
+        "section 3.3), which may differ; an approximate solution that misses the terminal state "
+        "is marked (infeasible). An extremal is feasible when it stays above " + altitude + ".\n\n";
   md += "| N_rev | approx tf | tf (TU) | m_p | Earth alt. km | N_rev (ext.) | converged | file |\n";
   md += "|---|---|---|---|---|---|---|---|\n";
   char line[512];
   for (const Row& row : rows) {
     const shooting::IndirectSolution& s = row.solution;
     if (!row.shot) {
-      std::snprintf(line, sizeof line, "| %d | %.6f | - | - | - | - | no | |\n", row.n_rev, row.approx_tf);
+      std::snprintf(line, sizeof line, "| %d | %s | - | - | - | - | no | |\n", row.n_rev,
+                    ApproxCell(row).c_str());
     } else {
-      std::snprintf(line, sizeof line, "| %d | %.6f | %.8f | %.6f | %.1f | %d | %s | %s |\n",
-                    row.n_rev, row.approx_tf, s.tf, s.m_p, s.reintegration.min_altitude.earth_km,
+      std::snprintf(line, sizeof line, "| %d | %s | %.8f | %.6f | %.1f | %d | %s | %s |\n",
+                    row.n_rev, ApproxCell(row).c_str(), s.tf, s.m_p, s.reintegration.min_altitude.earth_km,
                     s.reintegration.n_rev, s.converged ? "yes" : "no", row.file.c_str());
     }
     md += line;
