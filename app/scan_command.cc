@@ -123,18 +123,20 @@ std::string Markdown(const cr3bp::Case& c,
         "is marked (infeasible). An extremal is feasible when it stays above " + altitude + ".\n\n";
   md += "| N_rev | approx tf | tf (TU) | m_p | Earth alt. km | N_rev (ext.) | converged | file |\n";
   md += "|---|---|---|---|---|---|---|---|\n";
-  char line[512];
   for (const Row& row : rows) {
     const shooting::IndirectSolution& s = row.solution;
-    if (!row.shot) {
-      std::snprintf(line, sizeof line, "| %d | %s | - | - | - | - | no | |\n", row.n_rev,
-                    ApproxCell(row).c_str());
-    } else {
-      std::snprintf(line, sizeof line, "| %d | %s | %.8f | %.6f | %.1f | %d | %s | %s |\n",
-                    row.n_rev, ApproxCell(row).c_str(), s.tf, s.m_p, s.reintegration.min_altitude.earth_km,
-                    s.reintegration.n_rev, s.converged ? "yes" : "no", row.file.c_str());
-    }
-    md += line;
+    md += row.shot ? Format("| %d | %s | %.8f | %.6f | %.1f | %d | %s | %s |\n",
+                            row.n_rev,
+                            ApproxCell(row).c_str(),
+                            s.tf,
+                            s.m_p,
+                            s.reintegration.min_altitude.earth_km,
+                            s.reintegration.n_rev,
+                            s.converged ? "yes" : "no",
+                            row.file.c_str())
+                   : Format("| %d | %s | - | - | - | - | no | |\n",
+                            row.n_rev,
+                            ApproxCell(row).c_str());
   }
   for (const validation::PublishedAssessment& a : assessments) {
     md += "\n## The published " + std::string(validation::ToString(a.kind)) + " result (" +

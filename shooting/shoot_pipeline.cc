@@ -1,8 +1,5 @@
 #include "shooting/shoot_pipeline.h"
 
-#include <algorithm>
-#include <cstdio>
-
 #include "cr3bp/format.h"
 
 namespace lt3b::shooting {
