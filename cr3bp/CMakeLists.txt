@@ -2,7 +2,9 @@ add_library(lt3b_cr3bp STATIC
   case.cc
   case_toml.cc
   dynamics.cc
+  events.cc
   file_io.cc
+  integrator.cc
   json_io.cc
   lagrange.cc
   propagation_status.cc
