@@ -1,10 +1,12 @@
 #include <benchmark/benchmark.h>
 
+#include <array>
 #include <cstdint>
 #include <random>
 
 #include "cr3bp/case.h"
 #include "indirect/min_time_system.h"
+#include "indirect/min_time_variational.h"
 
 // One 1.8 TU (the 10 N transfer's duration) state-costate propagation from the GTO perigee at
 // RKF78 1e-12, with and without the 14x14 STM: the unit of work of a shooting iteration. The
@@ -57,6 +59,37 @@ BENCHMARK(BM_StateCostatePropagation)
     ->Arg(0)
     ->Arg(1)
     ->Unit(benchmark::kMillisecond);
+
+// One evaluation of the STM propagation's right-hand side (y and a 14x14 Phi in, dy and dPhi
+// out) at the perigee state-costate of Setup with a fixed-seed random Phi. Arg 0: as the
+// propagation's StmSystem does it, Derivative plus the Jet Jacobian times Phi, dense; arg 1:
+// MinTimeStmDerivative on A's block structure. The ratio of the two is the point: both run in
+// one binary and one invocation, under the same load.
+void BM_StmRightHandSide(benchmark::State& state) {
+  static const Setup setup;
+  const bool closed_form = state.range(0) != 0;
+  std::array<double, kStmStateSize> y;
+  Eigen::Map<StateCostate>(y.data()) = setup.y0;
+  std::mt19937_64 engine(2);
+  std::normal_distribution<double> normal;
+  for (int i = kStateCostateSize; i < kStmStateSize; ++i) y[i] = normal(engine);
+  std::array<double, kStmStateSize> dy;
+  const MinTimeSystem& system = setup.system;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(y.data());
+    if (closed_form) {
+      MinTimeStmDerivative(system, y.data(), dy.data());
+    } else {
+      const Eigen::Map<const StateCostate> x(y.data());
+      Eigen::Map<StateCostate>(dy.data()) = system.Derivative(x);
+      const Eigen::Map<const Matrix14> phi(y.data() + kStateCostateSize);
+      Eigen::Map<Matrix14>(dy.data() + kStateCostateSize).noalias() = system.Jacobian(x) * phi;
+    }
+    benchmark::DoNotOptimize(dy.data());
+    benchmark::ClobberMemory();
+  }
+}
+BENCHMARK(BM_StmRightHandSide)->ArgName("closed_form")->Arg(0)->Arg(1);
 
 }  // namespace
 }  // namespace lt3b::indirect

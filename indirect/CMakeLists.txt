@@ -1,6 +1,7 @@
 add_library(lt3b_indirect STATIC
   costate_estimate.cc
   min_time_system.cc
+  min_time_variational.cc
 )
 target_link_libraries(lt3b_indirect
   PUBLIC lt3b_cr3bp Ceres::ceres Boost::headers
