@@ -49,7 +49,7 @@ Action AddGuessCommand(CLI::App& app) {
     indirect::EstimateOptions estimate_options;
     estimate_options.refine = !flags->no_refine;
     const indirect::CostateGuess guess =
-        indirect::EstimateCostates(approx.trajectory, c.engine(), c.mu, estimate_options);
+        indirect::EstimateCostates(approx.trajectory, c.engine(), c.mu, c.units.lu_km, estimate_options);
     if (guess.status != indirect::EstimateStatus::kSuccess) {
       std::printf("costate estimate failed (%s): %s\n",
                   std::string(indirect::ToString(guess.status)).c_str(),

@@ -151,9 +151,9 @@ ShotExtremal Shoot(const cr3bp::Case& c,
   options.keep_family = flags.keep_family;
   options.segments = flags.segments;
   options.solver.propagation =
-      shooting::ShootingSolver::Options::WithTolerance(flags.solve_tolerance);
+      cr3bp::IntegratorOptions::WithTolerance(flags.solve_tolerance);
   options.solver.reintegration =
-      shooting::ShootingSolver::Options::WithTolerance(flags.check_tolerance);
+      cr3bp::IntegratorOptions::WithTolerance(flags.check_tolerance);
   options.progress = [](const std::string& line) { std::printf("%s\n", line.c_str()); };
 
   ShotExtremal shot;

@@ -51,15 +51,15 @@ class ApproxSolver {
     std::optional<int> fixed_nrev;
     // Swarm evaluations stall at ~1e-2 of terminal error, so a looser integration costs nothing in
     // the answer; the polish integrates at polish_propagation.
-    PropagatorOptions swarm_propagation{1e-9, 1e-9};
+    cr3bp::IntegratorOptions swarm_propagation = PolarIntegratorOptions(1e-9);
     // The polish judges terminal errors, and the solution file reports them, at this tolerance.
-    PropagatorOptions polish_propagation{1e-13, 1e-13};
+    cr3bp::IntegratorOptions polish_propagation = PolarIntegratorOptions(1e-13);
     // Jacobians (Newton, SQP) from the variational equations at this tolerance, and the grid the
     // Hessian's differences of them are taken on. A Jacobian good to ~1e-8 costs Newton nothing
     // (the residuals are the polish propagator's), and on one frozen grid the truncation error
     // nearly cancels in a difference: measured on 10 N seeds 1-5, 1e-9 (233 steps against 521 at
     // 1e-12) ends at the same tf to 1e-6 TU (approx/README.md).
-    PropagatorOptions sensitivity_propagation{1e-9, 1e-9};
+    cr3bp::IntegratorOptions sensitivity_propagation = PolarIntegratorOptions(1e-9);
     // The global optimiser of the decision vector. Every optimiser takes its budget
     // (dpso.swarm_size * (dpso.max_iterations + 1) evaluations), seed and threads from dpso; the
     // PSO coefficients there are the DPSO's own (approx/optimizer.h).

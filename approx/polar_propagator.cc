@@ -13,46 +13,20 @@
 #include <ceres/jet.h>
 
 #include "cr3bp/dynamics.h"
-#include "cr3bp/odeint.h"
+#include "cr3bp/events.h"
+#include "cr3bp/integrator.h"
 
 namespace lt3b::approx {
-namespace odeint = boost::numeric::odeint;
 
-bool PropagatorOptions::IsValid(std::string* error) const {
-  auto fail = [&](const std::string& message) {
-    *error = "PropagatorOptions::" + message;
-    return false;
-  };
-  if (!(abs_tolerance > 0.0)) return fail("abs_tolerance must be > 0");
-  if (!(rel_tolerance >= 0.0)) return fail("rel_tolerance must be >= 0");
-  if (!(initial_step > 0.0 && initial_step <= 1.0)) return fail("initial_step must be in (0, 1]");
-  if (max_steps < 1) return fail("max_steps must be >= 1");
-  if (!(guard_radius_fraction > 0.0 && guard_radius_fraction <= 1.0)) {
-    return fail("guard_radius_fraction must be in (0, 1]");
-  }
-  return true;
+cr3bp::IntegratorOptions PolarIntegratorOptions(double tolerance) {
+  cr3bp::IntegratorOptions o = cr3bp::IntegratorOptions::WithTolerance(tolerance);
+  o.initial_step = 1e-5;
+  return o;
 }
 
 namespace {
 
 constexpr int kN = cr3bp::kStateSize;
-
-// Cubic Hermite interpolation on [0, 1] of a quantity with values y0, y1 and derivatives d0, d1
-// (with respect to the unit interval): value and derivative at u.
-struct Hermite {
-  double y0, y1, d0, d1;
-  double Value(double u) const {
-    const double u2 = u * u;
-    const double u3 = u2 * u;
-    return (2 * u3 - 3 * u2 + 1) * y0 + (u3 - 2 * u2 + u) * d0 + (-2 * u3 + 3 * u2) * y1 +
-           (u3 - u2) * d1;
-  }
-  double Slope(double u) const {
-    const double u2 = u * u;
-    return (6 * u2 - 6 * u) * y0 + (3 * u2 - 4 * u + 1) * d0 + (-6 * u2 + 6 * u) * y1 +
-           (3 * u2 - 2 * u) * d1;
-  }
-};
 
 // The law at one time s: what every right-hand side at that time needs of it.
 struct LawAt {
@@ -152,10 +126,6 @@ struct PolarSystem {
   }
 };
 
-bool AllFinite(const double* x, std::size_t n) {
-  return std::all_of(x, x + n, [](double v) { return std::isfinite(v); });
-}
-
 double EarthDistance2(const double* x) { return x[0] * x[0] + x[2] * x[2]; }
 
 // In Earth-centred coordinates the Moon sits at (1, 0, 0).
@@ -168,12 +138,8 @@ double MoonDistance2(const double* x) {
 PolarPropagator::PolarPropagator(const cr3bp::Engine& engine,
                                  double mu,
                                  double lu_km,
-                                 const PropagatorOptions& options)
-    : engine_(engine),
-      mu_(mu),
-      earth_guard_lu_(options.guard_radius_fraction * cr3bp::kEarthRadiusKm / lu_km),
-      moon_guard_lu_(options.guard_radius_fraction * cr3bp::kMoonRadiusKm / lu_km),
-      options_(options) {}
+                                 const cr3bp::IntegratorOptions& options)
+    : engine_(engine), mu_(mu), lu_km_(lu_km), options_(options) {}
 
 PolarPropagation PolarPropagator::Propagate(const FourierLaw& law,
                                             double tf,
@@ -188,10 +154,6 @@ PolarPropagation PolarPropagator::PropagateOnGrid(const FourierLaw& law,
                                                   const PolarState& initial,
                                                   bool with_sensitivity,
                                                   const std::vector<double>& grid) const {
-  if (grid.empty() || grid.back() != 1.0 || !(grid.front() > 0.0) ||
-      !std::is_sorted(grid.begin(), grid.end(), std::less_equal<double>())) {
-    throw std::invalid_argument("PolarPropagator::PropagateOnGrid: grid must increase to 1");
-  }
   return Run(law, tf, initial, with_sensitivity, &grid, nullptr);
 }
 
@@ -208,17 +170,12 @@ PolarPropagation PolarPropagator::Run(const FourierLaw& law,
   out.final_state = initial;
   out.min_earth_distance = std::sqrt(EarthDistance2(initial.data()));
   out.min_moon_distance = std::sqrt(MoonDistance2(initial.data()));
-  // Always-on thrust spends mass linearly, m(tf) = m0 - (tmax/c) tf. Past the burnout the
-  // integration stepped through the singular tmax/m at m = 0 and reported the final time reached
-  // (measured on 10 N: tf = 1.2 c/tmax ended at m = -0.2), so such a tf is refused before the
-  // first step.
-  if (initial[6] - engine_.MassFlow() * tf <= 0.0) {
-    out.status = PropagationStatus::kPropellantExhausted;
-    return out;
-  }
+  // In s the mass falls at (tmax/c) tf per unit.
+  const cr3bp::Model model{cr3bp::Frame::kEarthPolar, mu_, lu_km_, engine_.MassFlow() * tf};
+  const std::vector<cr3bp::Event> events = {cr3bp::PolarEarthApsisEvent(
+      cr3bp::Apsis::kPeriapsis, std::numeric_limits<double>::infinity())};
 
   auto record_sample = [&](double s, const double* x) {
-    if (samples == nullptr) return;
     Eigen::Matrix<double, 6, 1> polar = Eigen::Map<const Eigen::Matrix<double, 6, 1>>(x);
     double delta, phi;
     law.Evaluate(std::numbers::pi * s, &delta, &phi);
@@ -228,112 +185,42 @@ PolarPropagation PolarPropagator::Run(const FourierLaw& law,
                                 cr3bp::PolarThrustDirection(x[1], delta, phi)});
   };
 
-  // Called after every accepted step from (s0, y0) to (s1, y1); returns false to stop.
-  auto on_step = [&](double s0, const double* y0, double s1, const double* y1) {
-    const double h = s1 - s0;
-    if (!AllFinite(y1, with_sensitivity ? kN * (1 + p) : kN)) {
-      out.status = PropagationStatus::kNonFinite;
-      return false;
+  auto run = [&](const auto& y0) {
+    using Y = std::decay_t<decltype(y0)>;
+    cr3bp::Watch<Y> watch;
+    watch.events = events;
+    watch.event_components = kN;
+    if (grid != nullptr) watch.grid = *grid;
+    watch.observer = [&](double s, const Y& y) {
+      if (s != 0.0) out.grid.push_back(s);
+      out.min_earth_distance = std::min(out.min_earth_distance, std::sqrt(EarthDistance2(y.data())));
+      out.min_moon_distance = std::min(out.min_moon_distance, std::sqrt(MoonDistance2(y.data())));
+      if (samples != nullptr) record_sample(s, y.data());
+    };
+    const auto result = cr3bp::Propagate(system, model, y0, 0.0, 1.0, options_, watch);
+    out.status = result.status;
+    out.steps = result.steps;
+    out.rejected_steps = result.rejected_steps;
+    out.t_end = result.t_end * tf;
+    out.final_state = Eigen::Map<const PolarState>(result.y.data());
+    if (with_sensitivity) {
+      out.sensitivity = Eigen::Map<const Eigen::MatrixXd>(result.y.data() + kN, kN, p);
     }
-    const double re2 = EarthDistance2(y1);
-    const double rm2 = MoonDistance2(y1);
-    out.min_moon_distance = std::min(out.min_moon_distance, std::sqrt(rm2));
-    if (re2 < earth_guard_lu_ * earth_guard_lu_ || rm2 < moon_guard_lu_ * moon_guard_lu_) {
-      out.status = PropagationStatus::kHitPrimary;
-      return false;
-    }
-    // A perigee lies in the step where rE rE' + z z' turns from negative to non-negative; it is
-    // located on the cubic Hermite interpolants of rE and z, accurate to the step's own order.
-    const double radial0 = y0[0] * y0[3] + y0[2] * y0[5];
-    const double radial1 = y1[0] * y1[3] + y1[2] * y1[5];
-    out.min_earth_distance = std::min(out.min_earth_distance, std::sqrt(re2));
-    if (radial0 < 0.0 && radial1 >= 0.0) {
-      const Hermite rh{y0[0], y1[0], h * tf * y0[3], h * tf * y1[3]};
-      const Hermite zh{y0[2], y1[2], h * tf * y0[5], h * tf * y1[5]};
-      auto radial = [&](double u) { return rh.Value(u) * rh.Slope(u) + zh.Value(u) * zh.Slope(u); };
-      double lo = 0.0, hi = 1.0;
-      for (int it = 0; it < 60 && hi - lo > 1e-15; ++it) {
-        const double mid = 0.5 * (lo + hi);
-        (radial(mid) < 0.0 ? lo : hi) = mid;
-      }
-      const double u = 0.5 * (lo + hi);
+    for (const cr3bp::EventHit<Y>& hit : result.events) {
+      const double* y = hit.y.data();
       Perigee perigee;
-      perigee.t = (s0 + u * h) * tf;
-      const double r_at = rh.Value(u);
-      const double z_at = zh.Value(u);
-      perigee.distance = std::hypot(r_at, z_at);
+      perigee.t = hit.t * tf;
+      perigee.distance = std::hypot(y[0], y[2]);
       if (with_sensitivity) {
         // Envelope theorem: at a minimum in time, d distance / dp = (rE drE/dp + z dz/dp) / D.
         perigee.gradient.resize(p);
         for (int k = 0; k < p; ++k) {
-          const double* c0 = y0 + kN * (1 + k);
-          const double* c1 = y1 + kN * (1 + k);
-          const double extra0 = (k == 0) ? y0[3] : 0.0;
-          const double extra1 = (k == 0) ? y1[3] : 0.0;
-          const double extra_z0 = (k == 0) ? y0[5] : 0.0;
-          const double extra_z1 = (k == 0) ? y1[5] : 0.0;
-          const Hermite drh{c0[0], c1[0], h * (tf * c0[3] + extra0), h * (tf * c1[3] + extra1)};
-          const Hermite dzh{c0[2], c1[2], h * (tf * c0[5] + extra_z0), h * (tf * c1[5] + extra_z1)};
-          perigee.gradient[k] = (r_at * drh.Value(u) + z_at * dzh.Value(u)) / perigee.distance;
+          const double* column = y + kN * (1 + k);
+          perigee.gradient[k] = (y[0] * column[0] + y[2] * column[2]) / perigee.distance;
         }
       }
       out.min_earth_distance = std::min(out.min_earth_distance, perigee.distance);
       out.perigees.push_back(std::move(perigee));
-    }
-    record_sample(s1, y1);
-    return true;
-  };
-
-  auto run = [&](auto& y) {
-    using State = std::decay_t<decltype(y)>;
-    record_sample(0.0, y.data());
-    double s = 0.0;
-    State previous = y;
-    auto accept = [&](double s_before) {
-      ++out.steps;
-      out.grid.push_back(s);
-      return on_step(s_before, previous.data(), s, y.data());
-    };
-    if (grid != nullptr) {
-      odeint::runge_kutta_fehlberg78<State> stepper;
-      out.grid.reserve(grid->size());
-      for (const double s_next : *grid) {
-        const double s_before = s;
-        previous = y;
-        stepper.do_step(system, y, s, s_next - s);
-        s = s_next;
-        if (!accept(s_before)) break;
-      }
-    } else {
-      auto stepper = odeint::make_controlled(
-          options_.abs_tolerance, options_.rel_tolerance, odeint::runge_kutta_fehlberg78<State>());
-      double ds = options_.initial_step;
-      constexpr double kEndSlack = 1e-14;
-      while (s < 1.0) {
-        if (out.steps >= options_.max_steps) {
-          out.status = PropagationStatus::kTooManySteps;
-          break;
-        }
-        const bool last = s + ds >= 1.0 - kEndSlack;
-        if (last) ds = 1.0 - s;
-        const double s_before = s;
-        previous = y;
-        if (stepper.try_step(system, y, s, ds) == odeint::fail) {
-          ++out.rejected_steps;
-          if (!(ds > 0.0) || out.rejected_steps > options_.max_steps) {
-            out.status = PropagationStatus::kNonFinite;
-            break;
-          }
-          continue;
-        }
-        if (last) s = 1.0;
-        if (!accept(s_before)) break;
-      }
-    }
-    out.t_end = s * tf;
-    out.final_state = Eigen::Map<const PolarState>(y.data());
-    if (with_sensitivity) {
-      out.sensitivity = Eigen::Map<const Eigen::MatrixXd>(y.data() + kN, kN, p);
     }
   };
 

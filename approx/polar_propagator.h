@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 
 #include "approx/fourier_law.h"
+#include "cr3bp/integrator.h"
 #include "cr3bp/propagation_status.h"
 #include "cr3bp/trajectory.h"
 #include "cr3bp/units.h"
@@ -21,22 +22,14 @@ using PolarState = Eigen::Matrix<double, 7, 1>;
 using cr3bp::PropagationStatus;
 using cr3bp::ToString;
 
-struct PropagatorOptions {
-  // RKF78 error control, per component: |err_i| <= abs_tolerance + rel_tolerance |x_i|, with the
-  // variational components controlled like the state when sensitivities are on.
-  double abs_tolerance = 1e-12;
-  double rel_tolerance = 1e-12;
-  // First trial step in the normalised time s = t / tf in [0, 1].
-  double initial_step = 1e-5;
-  std::int64_t max_steps = 1000000;
-  // The guard sphere of a primary is this fraction of its radius: passing below the surface is
-  // reported as an altitude, only the near-singular centre stops the propagation.
-  double guard_radius_fraction = 0.1;
+// The options of the polar propagation: the core's, with the first trial step in s = t / tf.
+// The defaults of the approximate method take 1e-5 (PolarIntegratorOptions).
+cr3bp::IntegratorOptions PolarIntegratorOptions(double tolerance);
 
-  bool IsValid(std::string* error) const;
-};
-
-// A local minimum of the distance from the Earth's centre along the path (not counting t = 0).
+// A local minimum of the distance from the Earth's centre along the path (not counting t = 0),
+// located by the integration core's perigee event on the step's cubic Hermite interpolant: at a
+// minimum the distance is second-order in the time error, so the interpolant's root is as good as
+// the step's interpolated position (O(h^4)).
 struct Perigee {
   double t = 0.0;
   double distance = 0.0;      // LU
@@ -51,8 +44,8 @@ struct PolarPropagation {
   PolarState final_state = PolarState::Zero();
   // d final_state / d [tf, coefficients in FourierLaw order], 7 x (1 + law.size()); empty without.
   Eigen::MatrixXd sensitivity;
-  double min_earth_distance = 0.0;  // LU, over accepted steps and refined perigees
-  double min_moon_distance = 0.0;   // LU, over accepted steps
+  double min_earth_distance = 0.0;  // LU, over accepted steps and located perigees
+  double min_moon_distance = 0.0;   // LU, over accepted steps (the Moon stays ~60000 km away)
   std::vector<Perigee> perigees;
   // The end of every accepted step in s, ending at 1 when the propagation finished: the grid
   // PropagateOnGrid takes.
@@ -69,7 +62,7 @@ class PolarPropagator {
   PolarPropagator(const cr3bp::Engine& engine,
                   double mu,
                   double lu_km,
-                  const PropagatorOptions& options);
+                  const cr3bp::IntegratorOptions& options);
 
   // samples, when given, receives the synodic state and thrust direction at every accepted step.
   PolarPropagation Propagate(const FourierLaw& law,
@@ -80,7 +73,8 @@ class PolarPropagator {
 
   // The same on the steps of grid (increasing step ends in (0, 1], the last 1) without error
   // control: a finite difference between two nearby laws on one grid carries none of the step
-  // controller's noise, so its quotient is smooth in the law even on a coarse grid.
+  // controller's noise, so its quotient is smooth in the law even on a coarse grid. Any other
+  // grid is kInvalidOptions.
   PolarPropagation PropagateOnGrid(const FourierLaw& law,
                                    double tf,
                                    const PolarState& initial,
@@ -97,9 +91,8 @@ class PolarPropagator {
 
   cr3bp::Engine engine_;
   double mu_;
-  double earth_guard_lu_;
-  double moon_guard_lu_;
-  PropagatorOptions options_;
+  double lu_km_;
+  cr3bp::IntegratorOptions options_;
 };
 
 }  // namespace lt3b::approx

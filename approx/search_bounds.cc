@@ -17,9 +17,7 @@ constexpr double kTwoPi = 2.0 * std::numbers::pi;
 }  // namespace
 
 TransverseSpiral TransverseThrustSpiral(const cr3bp::Case& c) {
-  PropagatorOptions options;
-  options.abs_tolerance = options.rel_tolerance = 1e-11;
-  const PolarPropagator propagator(c.engine(), c.mu, c.units.lu_km, options);
+  const PolarPropagator propagator(c.engine(), c.mu, c.units.lu_km, PolarIntegratorOptions(1e-11));
   FourierLaw law(0, 0);
   law.phi.cos_terms[0] = std::numbers::pi;  // phi = c0 / 2 = pi / 2, delta = 0
   PolarState initial;

@@ -18,7 +18,7 @@ Json TerminalJson(const TerminalVector& v) {
 
 }  // namespace
 
-Json ToJson(const ApproxSolution& s, const cr3bp::Case& c, const PropagatorOptions& integration) {
+Json ToJson(const ApproxSolution& s, const cr3bp::Case& c, const cr3bp::IntegratorOptions& integration) {
   Json j = json_io::SolutionHeader("approx", c);
   j["description"] =
       "Always-on thrust at engine.tmax / m, m(t) = 1 - (tmax/c) t. Thrust direction in the "

@@ -12,7 +12,7 @@ namespace lt3b::approx {
 
 // The solution file of `lt3b approx` (README "The approximate solution file").
 nlohmann::json ToJson(const ApproxSolution& solution, const cr3bp::Case& c,
-                      const PropagatorOptions& integration);
+                      const cr3bp::IntegratorOptions& integration);
 
 // The law and its timing read back from a solution file written for case c; InputError names the
 // file and the field of anything missing, malformed or belonging to another case.

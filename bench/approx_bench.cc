@@ -55,8 +55,8 @@ BENCHMARK(BM_SwarmObjective)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 void BM_Propagation(benchmark::State& state) {
   const cr3bp::Case c = cr3bp::BuiltinCase("10N");
-  PropagatorOptions options;
-  options.abs_tolerance = options.rel_tolerance = std::pow(10.0, -static_cast<double>(state.range(0)));
+  const cr3bp::IntegratorOptions options =
+      PolarIntegratorOptions(std::pow(10.0, -static_cast<double>(state.range(0))));
   const PolarPropagator propagator(c.engine(), c.mu, c.units.lu_km, options);
   const std::vector<double> decision = Decision();
   FourierLaw law(5, 8);

@@ -20,7 +20,7 @@ constexpr double kTf = 1.8;
 struct Setup {
   cr3bp::Case c = cr3bp::BuiltinCase("10N");
   MinTimeSystem system{c.engine(), c.mu};
-  MinTimePropagator propagator{system, PropagationOptions{}};
+  MinTimePropagator propagator{system, cr3bp::IntegratorOptions{}, c.units.lu_km};
   StateCostate y0;
 
   Setup() {

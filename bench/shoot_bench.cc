@@ -69,7 +69,8 @@ void BM_SingleShoot(benchmark::State& state) {
   const ShootingSolver solver(ShootingProblem::FromCase(setup.c), ShootingSolver::Options{});
   for (auto _ : state) {
     const indirect::CostateGuess guess =
-        indirect::EstimateCostates(setup.approx.trajectory, setup.c.engine(), setup.c.mu);
+        indirect::EstimateCostates(
+            setup.approx.trajectory, setup.c.engine(), setup.c.mu, setup.c.units.lu_km);
     ShootingSolver::Summary summary;
     const IndirectSolution s = solver.Solve(guess.lambda0, guess.tf, &summary);
     Report(state, s, summary.iterations, summary.wall_s, summary.BriefReport());
@@ -92,7 +93,8 @@ void BM_MultipleShoot(benchmark::State& state) {
   const MultipleShootingSolver solver(ShootingProblem::FromCase(setup.c), options);
   for (auto _ : state) {
     const indirect::CostateGuess guess =
-        indirect::EstimateCostates(setup.approx.trajectory, setup.c.engine(), setup.c.mu);
+        indirect::EstimateCostates(
+            setup.approx.trajectory, setup.c.engine(), setup.c.mu, setup.c.units.lu_km);
     MultipleShootingSolver::Summary summary;
     const IndirectSolution s =
         solver.Solve(guess.lambda0, guess.tf, setup.approx.trajectory, &summary);

@@ -143,7 +143,8 @@ struct Watch {
   // scanning a step, the whole vector at a root.
   int event_components = 0;
   // Times where the caller needs the exact state, strictly monotone from t0 toward t1: steps are
-  // shortened to land on them. Times not ahead of t0 or beyond t1 are never visited.
+  // shortened to land on them; one at t0 is visited with y0. Times behind t0 or beyond t1 are
+  // never visited.
   std::span<const double> stop_times;
   std::function<void(int index, const Y& y)> at_stop;
   // Times served from the step's interpolant (monotone from t0 toward t1): the steps are not
@@ -237,15 +238,16 @@ class Stepper<Y, StepperKind::kRkf78> {
   void Derivative(const System& sys, const Y& yb, Y& fb, double t) {
     sys(yb, fb, t);
   }
+  // A plain step from ta to tb, with the derivative at tb.
   template <class System>
-  void Step(const System& sys, const Y& ya, const Y& fa, double ta, double h, Y& yb, Y& fb) {
-    plain_.do_step(sys, ya, fa, ta, yb, h);
-    sys(yb, fb, ta + h);
+  void Step(const System& sys, const Y& ya, const Y& fa, double ta, double tb, Y& yb, Y& fb) {
+    plain_.do_step(sys, ya, fa, ta, yb, tb - ta);
+    sys(yb, fb, tb);
   }
   // Grid steps use the same plain stepper: the interpolant below needs nothing of the stages.
   template <class System>
-  void GridStep(const System& sys, const Y& ya, const Y& fa, double ta, double h, Y& yb, Y& fb) {
-    Step(sys, ya, fa, ta, h, yb, fb);
+  void GridStep(const System& sys, const Y& ya, const Y& fa, double ta, double tb, Y& yb, Y& fb) {
+    Step(sys, ya, fa, ta, tb, yb, fb);
   }
   // Cubic Hermite on [ta, tb] of the first n components (n <= 0: all).
   void Interpolate(double t,
@@ -292,13 +294,13 @@ class Stepper<Y, StepperKind::kDopri5> {
   template <class System>
   void Derivative(const System&, const Y&, Y&, double) {}
   template <class System>
-  void Step(const System& sys, const Y& ya, const Y& fa, double ta, double h, Y& yb, Y& fb) {
-    plain_.do_step(sys, ya, fa, ta, yb, fb, h);
+  void Step(const System& sys, const Y& ya, const Y& fa, double ta, double tb, Y& yb, Y& fb) {
+    plain_.do_step(sys, ya, fa, ta, yb, fb, tb - ta);
   }
   // A grid step keeps its stages in the controlled stepper, where Interpolate reads them.
   template <class System>
-  void GridStep(const System& sys, const Y& ya, const Y& fa, double ta, double h, Y& yb, Y& fb) {
-    controlled_.stepper().do_step(sys, ya, fa, ta, yb, fb, h);
+  void GridStep(const System& sys, const Y& ya, const Y& fa, double ta, double tb, Y& yb, Y& fb) {
+    controlled_.stepper().do_step(sys, ya, fa, ta, yb, fb, tb - ta);
   }
   // The continuous extension of the last accepted (or grid) step; it fills every component.
   void Interpolate(double t,
@@ -497,7 +499,7 @@ class EventLocator {
         hit->y = ya;
         f = fa;
       } else {
-        stepper_.Step(sys_, ya, fa, ta, t - ta, hit->y, f);
+        stepper_.Step(sys_, ya, fa, ta, t, hit->y, f);
       }
       const double g = e.value(t, hit->y.data());
       double correction = 0.0;
@@ -605,7 +607,11 @@ PropagationResult<Y> Run(const System& sys,
   const bool on_grid = !watch.grid.empty();
   const std::span<const double> stops = on_grid ? std::span<const double>() : watch.stop_times;
   std::size_t next_stop = 0;
-  while (next_stop < stops.size() && direction * (stops[next_stop] - t0) <= 0.0) ++next_stop;
+  while (next_stop < stops.size() && direction * (stops[next_stop] - t0) < 0.0) ++next_stop;
+  if (next_stop < stops.size() && stops[next_stop] == t0) {
+    if (watch.at_stop) watch.at_stop(static_cast<int>(next_stop), ya);
+    ++next_stop;
+  }
   std::size_t next_sample = 0;
   while (next_sample < watch.sample_times.size() &&
          direction * (watch.sample_times[next_sample] - t0) < 0.0) {
@@ -639,7 +645,7 @@ PropagationResult<Y> Run(const System& sys,
     bool landed_stop = false;
     if (on_grid) {
       tb = watch.grid[next_grid++];
-      stepper.GridStep(sys, ya, fa, ta, tb - ta, yb, fb);
+      stepper.GridStep(sys, ya, fa, ta, tb, yb, fb);
     } else {
       const bool stop_ahead = next_stop < stops.size() &&
                               direction * (t1 - stops[next_stop]) >= 0.0;

@@ -13,10 +13,9 @@
 #include <optional>
 
 #include "cr3bp/dynamics.h"
-#include "cr3bp/odeint.h"
+#include "cr3bp/integrator.h"
 
 namespace lt3b::indirect {
-namespace odeint = boost::numeric::odeint;
 
 std::string_view ToString(EstimateStatus status) {
   switch (status) {
@@ -211,16 +210,17 @@ std::vector<Matrix36> AdjointAtSamples(const cr3bp::Trajectory& trajectory,
   b.reserve(trajectory.size());
   AdjointArray phi;
   Eigen::Map<Matrix6>(phi.data()).setIdentity();
-  auto stepper =
-      odeint::make_controlled(tolerance, tolerance, odeint::runge_kutta_fehlberg78<AdjointArray>());
+  cr3bp::IntegratorOptions options = cr3bp::IntegratorOptions::WithTolerance(tolerance);
   for (std::size_t k = 0;; ++k) {
     b.push_back(Eigen::Map<const Matrix6>(phi.data()).bottomRows<3>());
     if (k + 1 == trajectory.size()) break;
     const cr3bp::TrajectorySample& from = trajectory.samples[k];
     const cr3bp::TrajectorySample& to = trajectory.samples[k + 1];
     const PositionInterpolant path(from, to, engine, mu);
-    // One step of the source's own integrator spans the interval: a good first trial.
-    odeint::integrate_adaptive(stepper, AdjointSystem{&path, mu}, phi, from.t, to.t, to.t - from.t);
+    // One step of the source's own integrator spans the interval: a good first trial. The path
+    // was checked when it was integrated: the adjoint has no position of its own to guard.
+    options.initial_step = to.t - from.t;
+    phi = cr3bp::Propagate(AdjointSystem{&path, mu}, cr3bp::Model{}, phi, from.t, to.t, options).y;
   }
   return b;
 }
@@ -425,6 +425,7 @@ std::optional<Vector6> EigenFit(const std::vector<Matrix36>& b,
 CostateGuess EstimateCostates(const cr3bp::Trajectory& trajectory,
                               const cr3bp::Engine& engine,
                               double mu,
+                              double lu_km,
                               const EstimateOptions& options) {
   CostateGuess guess;
   auto fail = [&](EstimateStatus status, const std::string& message) {
@@ -451,7 +452,7 @@ CostateGuess EstimateCostates(const cr3bp::Trajectory& trajectory,
   const Vector6 p_path = Refine(&path, *eigen, *path.Cost(*eigen), options).p;
   guess.path_fit = AngleStatistics(trajectory, ThrustAngles(PathModel(&b), p_path, trajectory));
 
-  const MinTimePropagator propagator(MinTimeSystem(engine, mu), options.propagation);
+  const MinTimePropagator propagator(MinTimeSystem(engine, mu), options.propagation, lu_km);
   const LvModel extremal_model = ExtremalModel(&propagator, &trajectory, &times);
   ThrustResidual extremal(extremal_model, &trajectory, &w);
   const std::optional<double> cost = extremal.Cost(p_path);

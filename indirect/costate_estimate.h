@@ -30,7 +30,7 @@ struct EstimateOptions {
   // RKF78 error control of the 6x6 adjoint transition matrix along the interpolated path.
   double adjoint_tolerance = 1e-12;
   // The extremal: fit statistics, lm(0), and the refinement.
-  PropagationOptions propagation;
+  cr3bp::IntegratorOptions propagation;
   // |thrust| of every sample must be 1 within this: the minimum-time control is always on.
   double thrust_norm_tolerance = 1e-9;
   // Largest condition number of the stacked adjoint rows sqrt(w_k) B_k, lv(t_k) = B_k p(0), with
@@ -88,10 +88,12 @@ struct CostateGuess {
 
 // Costates that make the minimum-time extremal from trajectory.front() follow the trajectory's
 // thrust direction. The samples must be dense and accurate, as the accepted steps of an RKF78
-// propagation are: positions between them are quintic Hermite interpolants.
+// propagation are: positions between them are quintic Hermite interpolants. lu_km is the case's
+// length unit, for the guard spheres of the extremal's propagation.
 CostateGuess EstimateCostates(const cr3bp::Trajectory& trajectory,
                               const cr3bp::Engine& engine,
                               double mu,
+                              double lu_km,
                               const EstimateOptions& options = {});
 
 // The weights of the samples as nodes of the trapezoidal rule in time.

@@ -9,6 +9,7 @@
 // the state-costate y = [x; lambda] (14). Time in TU.
 
 #include <Eigen/Core>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <functional>
@@ -18,6 +19,7 @@
 #include <string_view>
 
 #include "cr3bp/dynamics.h"
+#include "cr3bp/integrator.h"
 #include "cr3bp/propagation_status.h"
 #include "cr3bp/state.h"
 #include "cr3bp/trajectory.h"
@@ -123,33 +125,11 @@ class MinTimeSystem {
 using cr3bp::PropagationStatus;
 using cr3bp::ToString;
 
-struct PropagationOptions {
-  // RKF78 error control, per component: |err_i| <= abs_tolerance + rel_tolerance |y_i|; the STM,
-  // when propagated, is controlled like the state.
-  double abs_tolerance = 1e-12;
-  double rel_tolerance = 1e-12;
-  // First trial step, TU.
-  double initial_step = 1e-4;
-  std::int64_t max_steps = 1000000;
-  // Wall-clock guard, seconds (> 0, infinite for none): a propagation that takes longer stops
-  // with kTooManySteps, like the step guard. It bounds one propagation for a caller with a
-  // deadline (ShootingSolver::Options::max_wall_s); PropagationInfo::timed_out tells the two apart.
-  double max_wall_s = std::numeric_limits<double>::infinity();
-  // Guard spheres around the primaries' centres in LU; the defaults are a tenth of the mean radii
-  // at the paper's LU. Passing below the surface is a matter for altitude reports: only the
-  // near-singular centre stops the propagation.
-  double earth_guard_lu = 0.1 * cr3bp::kEarthRadiusKm / 384405.0;
-  double moon_guard_lu = 0.1 * cr3bp::kMoonRadiusKm / 384405.0;
-
-  bool IsValid(std::string* error) const;
-};
-
 struct PropagationInfo {
   PropagationStatus status = PropagationStatus::kReachedEnd;
   double t_end = 0.0;  // time reached: the final time unless stopped early
   std::int64_t steps = 0;
   std::int64_t rejected_steps = 0;
-  bool timed_out = false;  // kTooManySteps from the wall-clock guard, not the step guard
 };
 
 struct StatePropagation : PropagationInfo {
@@ -162,6 +142,11 @@ struct Propagation : PropagationInfo {
   Matrix14 stm = Matrix14::Identity();
 };
 
+// The vectors the integration core propagates: the state-costate, and it followed by the STM
+// (column-major).
+using StateCostateArray = std::array<double, kStateCostateSize>;
+using StmArray = std::array<double, kStateCostateSize*(1 + kStateCostateSize)>;
+
 // Unit thrust direction (synodic) as a function of time and state, for the state alone.
 using ThrustLaw = std::function<cr3bp::Vector3(double t, const State& x)>;
 
@@ -169,15 +154,18 @@ using ThrustLaw = std::function<cr3bp::Vector3(double t, const State& x)>;
 // the STM is propagated.
 using StopVisitor = std::function<void(int index, const StateCostate& y, const Matrix14* stm)>;
 
-// RKF78 propagation (controlled, Boost.Odeint) of the system, forward or backward in time.
-// samples, when given, receive the state and thrust direction at t0 and at every accepted step.
-// Stop times, when given, must run monotonically from t0 toward t1 within that interval: steps
-// are shortened to land on them exactly, and the visitor sees the solution there. Numerical
-// failure is a status, never an exception; an interval over which full thrust would spend more
-// than the mass is kPropellantExhausted before the first step (t_end = t0).
+// The system's propagations on the integration core (cr3bp/integrator.h), forward or backward in
+// time, in the synodic frame with guard spheres from the case's length unit. samples, when given,
+// receive the state and thrust direction at t0 and at every accepted step. Stop times, when given,
+// must run monotonically from t0 toward t1 within that interval: steps are shortened to land on
+// them exactly, and the visitor sees the solution there. Numerical failure is a status, never an
+// exception; an interval over which full thrust would spend more than the mass is
+// kPropellantExhausted before the first step (t_end = t0).
 class MinTimePropagator {
  public:
-  MinTimePropagator(const MinTimeSystem& system, const PropagationOptions& options);
+  MinTimePropagator(const MinTimeSystem& system,
+                    const cr3bp::IntegratorOptions& options,
+                    double lu_km);
 
   // The state alone under a given thrust direction, u = 1.
   StatePropagation PropagateState(const State& x0,
@@ -202,12 +190,22 @@ class MinTimePropagator {
                                std::span<const double> stop_times = {},
                                const StopVisitor& visit = {}) const;
 
+  // The state and costates with whatever the caller watches (events, observers, samples).
+  cr3bp::PropagationResult<StateCostateArray> Run(
+      const StateCostate& y0,
+      double t0,
+      double t1,
+      const cr3bp::Watch<StateCostateArray>& watch) const;
+
   const MinTimeSystem& system() const { return system_; }
-  const PropagationOptions& options() const { return options_; }
+  const cr3bp::IntegratorOptions& options() const { return options_; }
+  // The model the core checks between steps: synodic frame, the case's LU, full-thrust mass flow.
+  const cr3bp::Model& model() const { return model_; }
 
  private:
   MinTimeSystem system_;
-  PropagationOptions options_;
+  cr3bp::IntegratorOptions options_;
+  cr3bp::Model model_;
 };
 
 }  // namespace lt3b::indirect

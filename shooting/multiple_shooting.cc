@@ -67,12 +67,12 @@ indirect::State GuideState(const cr3bp::Trajectory& guide,
 }  // namespace
 
 SegmentCostFunction::SegmentCostFunction(const ShootingProblem& problem,
-                                         const indirect::PropagationOptions& propagation,
+                                         const cr3bp::IntegratorOptions& propagation,
                                          Start start,
                                          End end,
                                          double fraction)
     : problem_(problem),
-      propagator_(indirect::MinTimeSystem(problem.engine, problem.mu, 0.0), propagation),
+      propagator_(indirect::MinTimeSystem(problem.engine, problem.mu, 0.0), propagation, problem.lu_km),
       start_(start),
       end_(end),
       fraction_(fraction) {
@@ -167,7 +167,7 @@ bool StartConditionsCostFunction::Evaluate(double const* const* parameters,
 }
 
 bool InitialNodes(const ShootingProblem& problem,
-                  const indirect::PropagationOptions& propagation,
+                  const cr3bp::IntegratorOptions& propagation,
                   const UnitCostate& z,
                   double tf,
                   const cr3bp::Trajectory& guide,
@@ -176,7 +176,7 @@ bool InitialNodes(const ShootingProblem& problem,
   nodes->clear();
   if (guide.size() < 2 || segments < 1 || !(tf > 0.0)) return false;
   const indirect::MinTimePropagator propagator(
-      indirect::MinTimeSystem(problem.engine, problem.mu, 0.0), propagation);
+      indirect::MinTimeSystem(problem.engine, problem.mu, 0.0), propagation, problem.lu_km);
   const double t0 = guide.front().t;
   const double span = guide.back().t - t0;
   StateCostate y;

@@ -36,7 +36,7 @@ class SegmentCostFunction : public ceres::CostFunction {
   enum class End { kNode, kTarget };
 
   SegmentCostFunction(const ShootingProblem& problem,
-                      const indirect::PropagationOptions& propagation,
+                      const cr3bp::IntegratorOptions& propagation,
                       Start start,
                       End end,
                       double fraction);
@@ -75,7 +75,7 @@ class StartConditionsCostFunction : public ceres::SizedCostFunction<2, kUnitCost
 // revolution; the costates are the extremal's, which the adjoint along the guide is not.
 // Returns false when a segment does not propagate or the guide has fewer than 2 samples.
 bool InitialNodes(const ShootingProblem& problem,
-                  const indirect::PropagationOptions& propagation,
+                  const cr3bp::IntegratorOptions& propagation,
                   const UnitCostate& z,
                   double tf,
                   const cr3bp::Trajectory& guide,

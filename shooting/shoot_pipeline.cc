@@ -17,7 +17,7 @@ IndirectSolution ShootFromThrustHistory(const ShootingProblem& problem,
                                         const PipelineOptions& options,
                                         PipelineSummary* summary) {
   *summary = PipelineSummary{};
-  summary->guess = indirect::EstimateCostates(guide, problem.engine, problem.mu, options.estimate);
+  summary->guess = indirect::EstimateCostates(guide, problem.engine, problem.mu, problem.lu_km, options.estimate);
   const indirect::CostateGuess& guess = summary->guess;
   if (guess.status != indirect::EstimateStatus::kSuccess) {
     summary->record.status = ShootingStatus::kInvalidGuess;

@@ -8,6 +8,7 @@
 #include <numbers>
 #include <vector>
 
+#include "cr3bp/events.h"
 #include "cr3bp/format.h"
 #include "cr3bp/state.h"
 #include "shooting/solve_support.h"
@@ -70,10 +71,10 @@ std::string_view ToString(ShootingStatus status) {
 }
 
 ShootingCostFunction::ShootingCostFunction(const ShootingProblem& problem,
-                                           const indirect::PropagationOptions& propagation,
+                                           const cr3bp::IntegratorOptions& propagation,
                                            Clock::time_point deadline)
     : problem_(problem),
-      propagator_(indirect::MinTimeSystem(problem.engine, problem.mu, 0.0), propagation),
+      propagator_(indirect::MinTimeSystem(problem.engine, problem.mu, 0.0), propagation, problem.lu_km),
       deadline_(deadline) {}
 
 bool ShootingCostFunction::Evaluate(double const* const* parameters,
@@ -85,13 +86,13 @@ bool ShootingCostFunction::Evaluate(double const* const* parameters,
   StateCostate y0;
   y0 << problem_.initial, 1.0, z.tail<7>();
   const bool want_stm = jacobians != nullptr;
-  indirect::PropagationOptions options = propagator_.options();
+  cr3bp::IntegratorOptions options = propagator_.options();
   if (deadline_ != Clock::time_point::max()) {
     const double remaining_s = std::chrono::duration<double>(deadline_ - Clock::now()).count();
     if (!(remaining_s > 0.0)) return false;
     options.max_wall_s = std::min(options.max_wall_s, remaining_s);
   }
-  const indirect::MinTimePropagator propagator(propagator_.system(), options);
+  const indirect::MinTimePropagator propagator(propagator_.system(), options, problem_.lu_km);
   const indirect::Propagation run =
       want_stm ? propagator.PropagateWithStm(y0, 0.0, tf) : propagator.Propagate(y0, 0.0, tf);
   if (run.status != indirect::PropagationStatus::kReachedEnd) return false;
@@ -130,12 +131,6 @@ bool ShootingCostFunction::Evaluate(double const* const* parameters,
   return true;
 }
 
-indirect::PropagationOptions ShootingSolver::Options::WithTolerance(double tolerance) {
-  indirect::PropagationOptions o;
-  o.abs_tolerance = o.rel_tolerance = tolerance;
-  return o;
-}
-
 bool ShootingSolver::Options::IsValid(std::string* error) const {
   auto fail = [&](const std::string& message) {
     *error = "ShootingSolver::Options::" + message;
@@ -155,9 +150,6 @@ bool ShootingSolver::Options::IsValid(std::string* error) const {
   if (!(function_tolerance >= 0.0)) return fail("function_tolerance must be >= 0");
   if (!(gradient_tolerance >= 0.0)) return fail("gradient_tolerance must be >= 0");
   if (!(parameter_tolerance >= 0.0)) return fail("parameter_tolerance must be >= 0");
-  if (drift_samples < 1) {
-    return fail("drift_samples must be >= 1, got " + std::to_string(drift_samples));
-  }
   return true;
 }
 
@@ -315,30 +307,54 @@ Reintegration ShootingSolver::Reintegrate(const indirect::Costate& lambda,
                                           double tf,
                                           cr3bp::Trajectory* samples) const {
   const indirect::MinTimeSystem system(problem_.engine, problem_.mu, 1.0);
-  indirect::PropagationOptions propagation = options_.reintegration;
+  cr3bp::IntegratorOptions propagation = options_.reintegration;
   propagation.max_wall_s = std::min(propagation.max_wall_s, options_.max_wall_s);
-  const indirect::MinTimePropagator propagator(system, propagation);
+  const indirect::MinTimePropagator propagator(system, propagation, problem_.lu_km);
   StateCostate y0;
   y0 << problem_.initial, 1.0, lambda;
   Reintegration out;
   out.h0 = system.Hamiltonian(y0);
-  std::vector<double> stops;
-  for (int i = 1; i <= options_.drift_samples; ++i) {
-    stops.push_back(tf * i / options_.drift_samples);
-  }
-  const indirect::StopVisitor visit = [&](int, const StateCostate& y, const indirect::Matrix14*) {
-    out.h_drift = std::max(out.h_drift, std::abs(system.Hamiltonian(y) - out.h0));
-  };
   cr3bp::Trajectory local;
   cr3bp::Trajectory& path = samples != nullptr ? *samples : local;
   path.samples.clear();
-  const indirect::Propagation run = propagator.Propagate(y0, 0.0, tf, &path, stops, visit);
+  // The altitudes are the located periapses' (and the end points'): the steps, which an observer
+  // never changes, sample H and the trajectory.
+  const std::vector<cr3bp::Event> events = {
+      cr3bp::ApsisEvent(cr3bp::Primary::kEarth, cr3bp::Apsis::kPeriapsis, problem_.mu),
+      cr3bp::ApsisEvent(cr3bp::Primary::kMoon, cr3bp::Apsis::kPeriapsis, problem_.mu)};
+  cr3bp::Watch<indirect::StateCostateArray> watch;
+  watch.events = events;
+  watch.event_components = indirect::kStateCostateSize;
+  double earth_lu = std::numeric_limits<double>::infinity();
+  double moon_lu = earth_lu;
+  auto note_distances = [&](const double* y) {
+    const cr3bp::Vector3 r(y[0], y[1], y[2]);
+    earth_lu = std::min(earth_lu, cr3bp::EarthDistance(r, problem_.mu));
+    moon_lu = std::min(moon_lu, cr3bp::MoonDistance(r, problem_.mu));
+  };
+  watch.observer = [&](double t, const indirect::StateCostateArray& y) {
+    const Eigen::Map<const StateCostate> state(y.data());
+    out.h_drift = std::max(out.h_drift, std::abs(system.Hamiltonian(state) - out.h0));
+    path.samples.push_back({t,
+                            state.head<6>(),
+                            y[6],
+                            indirect::MinTimeSystem::ThrustDirection(state)});
+    if (t == 0.0) note_distances(y.data());
+  };
+  const auto run = propagator.Run(y0, 0.0, tf, watch);
+  note_distances(run.y.data());
+  for (const auto& hit : run.events) {
+    const cr3bp::Vector3 r(hit.y[0], hit.y[1], hit.y[2]);
+    if (hit.event == 0) earth_lu = std::min(earth_lu, cr3bp::EarthDistance(r, problem_.mu));
+    if (hit.event == 1) moon_lu = std::min(moon_lu, cr3bp::MoonDistance(r, problem_.mu));
+  }
   out.status = run.status;
-  const StateCostate& yf = run.final_state;
+  const Eigen::Map<const StateCostate> yf(run.y.data());
   out.pos_err = (yf.head<3>() - problem_.target.head<3>()).norm();
   out.vel_err = (yf.segment<3>(3) - problem_.target.tail<3>()).norm();
   out.lm_tf = yf[kLm];
-  out.min_altitude = cr3bp::MinimumAltitudes(path, problem_.mu, problem_.lu_km);
+  out.min_altitude = {earth_lu * problem_.lu_km - cr3bp::kEarthRadiusKm,
+                      moon_lu * problem_.lu_km - cr3bp::kMoonRadiusKm};
   // N_rev as METHOD.md §3.3: theta unwrapped from atan2 of the initial state, theta_f = 0.
   const double theta = UnwrappedFinalAngle(path, problem_.mu);
   out.n_rev = static_cast<int>(std::lround(theta / (2.0 * std::numbers::pi)));
@@ -357,8 +373,8 @@ IndirectSolution SolveTighter(const ShootingProblem& problem,
              tightening.below &&
          tight.propagation.rel_tolerance > tightening.tightest_solve_tolerance) {
     const double solve_tolerance = tight.propagation.rel_tolerance / 10.0;
-    tight.propagation = ShootingSolver::Options::WithTolerance(solve_tolerance);
-    tight.reintegration = ShootingSolver::Options::WithTolerance(
+    tight.propagation = cr3bp::IntegratorOptions::WithTolerance(solve_tolerance);
+    tight.reintegration = cr3bp::IntegratorOptions::WithTolerance(
         std::min(tight.reintegration.rel_tolerance, solve_tolerance / 10.0));
     ShootingSolver::Summary again;
     solution = ShootingSolver(problem, tight).Solve(solution.unit, solution.tf, &again);

@@ -38,7 +38,7 @@ struct ShootingProblem {
   cr3bp::Engine engine;
   cr3bp::Vector6 initial = cr3bp::Vector6::Zero();
   cr3bp::Vector6 target = cr3bp::Vector6::Zero();
-  double lu_km = cr3bp::Units{}.lu_km;  // for altitudes only
+  double lu_km = cr3bp::Units{}.lu_km;  // for altitudes and the guard spheres
 
   static ShootingProblem FromCase(const cr3bp::Case& c);
 };
@@ -60,7 +60,7 @@ class ShootingCostFunction : public ceres::SizedCostFunction<kResidualSize, kUni
  public:
   using Clock = std::chrono::steady_clock;
   ShootingCostFunction(const ShootingProblem& problem,
-                       const indirect::PropagationOptions& propagation,
+                       const cr3bp::IntegratorOptions& propagation,
                        Clock::time_point deadline = Clock::time_point::max());
 
   bool Evaluate(double const* const* parameters,
@@ -81,8 +81,9 @@ struct Reintegration {
   double vel_err = 0.0;           // |v(tf) - vf|, VU
   double lm_tf = 0.0;             // lm(tf), 0 by transversality
   double h0 = 0.0;                // H(0), 0 by transversality
-  double h_drift = 0.0;           // max |H(t) - H(0)| over the stop times, integration error only
-  cr3bp::Altitudes min_altitude;  // over the accepted steps, km
+  double h_drift = 0.0;  // max |H(t) - H(0)| over the accepted steps, integration error only
+  // Over the located perigees and perilunes (and the end points), km.
+  cr3bp::Altitudes min_altitude;
   int n_rev = 0;                  // METHOD.md §3.3
 };
 
@@ -117,10 +118,10 @@ class ShootingSolver {
     // The propagation inside the solve (residuals and STM). RKF78 at 1e-13: on the 10 N guesses
     // (6 revolutions, 1.9 TU) 1e-12 leaves the end point ~1e-8 LU from a 1e-13 integration,
     // more than the 1e-9 that converged demands.
-    indirect::PropagationOptions propagation = WithTolerance(1e-13);
+    cr3bp::IntegratorOptions propagation = cr3bp::IntegratorOptions::WithTolerance(1e-13);
     // The re-integration that judges the result: tighter than the solve, so that the check does
     // not share the solve's integration error.
-    indirect::PropagationOptions reintegration = WithTolerance(1e-14);
+    cr3bp::IntegratorOptions reintegration = cr3bp::IntegratorOptions::WithTolerance(1e-14);
     // Converged: |r(tf) - rf| < position_tolerance (LU) and |v(tf) - vf| < velocity_tolerance
     // (VU) on the re-integration (issue 4).
     double position_tolerance = 1e-9;
@@ -147,12 +148,8 @@ class ShootingSolver {
     double function_tolerance = 1e-16;
     double gradient_tolerance = 1e-20;
     double parameter_tolerance = 1e-14;
-    // H(t) is sampled at this many equally spaced times of the re-integration for H_drift.
-    int drift_samples = 1000;
 
     bool IsValid(std::string* error) const;
-    // Default PropagationOptions with abs_tolerance = rel_tolerance = tolerance.
-    static indirect::PropagationOptions WithTolerance(double tolerance);
   };
 
   struct Summary {

@@ -64,10 +64,10 @@ IndirectSolution SolveByTargetContinuation(const ShootingProblem& problem,
     return {};
   }
   // The guess's own end point, in the polar state with its angle unwrapped.
-  indirect::PropagationOptions propagation = options.propagation;
+  cr3bp::IntegratorOptions propagation = options.propagation;
   propagation.max_wall_s = std::min(propagation.max_wall_s, continuation.max_wall_s);
   const indirect::MinTimePropagator propagator(
-      indirect::MinTimeSystem(problem.engine, problem.mu, 1.0), propagation);
+      indirect::MinTimeSystem(problem.engine, problem.mu, 1.0), propagation, problem.lu_km);
   indirect::StateCostate y0;
   y0 << problem.initial, 1.0, lambda;
   cr3bp::Trajectory path;

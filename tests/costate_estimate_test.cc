@@ -27,9 +27,9 @@ struct Fixture {
 
   // RKF78 at 1e-13: the samples the estimate sees are as accurate as the tests can make them.
   MinTimePropagator Propagator() const {
-    PropagationOptions o;
+    cr3bp::IntegratorOptions o;
     o.abs_tolerance = o.rel_tolerance = 1e-13;
-    return MinTimePropagator(system, o);
+    return MinTimePropagator(system, o, c.units.lu_km);
   }
 
   // The extremal from the perigee in a random costate direction (fixed seed) with lm(0) set so
@@ -64,7 +64,7 @@ TEST(CostateEstimateTest, DefaultsAreValid) {
   bad = EstimateOptions{};
   bad.propagation.abs_tolerance = 0.0;
   EXPECT_FALSE(bad.IsValid(&error));
-  EXPECT_EQ(error, "EstimateOptions::propagation: PropagationOptions::abs_tolerance must be > 0");
+  EXPECT_EQ(error, "EstimateOptions::propagation: IntegratorOptions::abs_tolerance must be > 0, got 0");
 }
 
 // Trapezoidal weights sum to the duration; the "most of the arc" angle is the time-weighted
@@ -102,7 +102,7 @@ TEST(CostateEstimateTest, RecoversTheCostatesOfAnExtremal) {
   for (bool refine : {false, true}) {
     EstimateOptions options;
     options.refine = refine;
-    const CostateGuess guess = EstimateCostates(e.samples, f.c.engine(), f.c.mu, options);
+    const CostateGuess guess = EstimateCostates(e.samples, f.c.engine(), f.c.mu, f.c.units.lu_km, options);
     ASSERT_EQ(guess.status, EstimateStatus::kSuccess) << guess.message;
     const Costate expected = e.y0.tail<7>();
     const double error = (guess.lambda0 - expected).cwiseAbs().maxCoeff() / expected.norm();
@@ -151,10 +151,10 @@ TEST(CostateEstimateTest, SpiralIsFitToAFewDegreesAndTheRefinementPays) {
   State x0;
   x0 << f.c.initial, 1.0;
   cr3bp::Trajectory spiral;
-  const StatePropagation run = MinTimePropagator(f.system, PropagationOptions{})
+  const StatePropagation run = MinTimePropagator(f.system, cr3bp::IntegratorOptions{}, f.c.units.lu_km)
                                    .PropagateState(x0, 0.0, kTf, along_inertial_velocity, &spiral);
   ASSERT_EQ(run.status, PropagationStatus::kReachedEnd);
-  const CostateGuess guess = EstimateCostates(spiral, f.c.engine(), f.c.mu);
+  const CostateGuess guess = EstimateCostates(spiral, f.c.engine(), f.c.mu, f.c.units.lu_km);
   ASSERT_EQ(guess.status, EstimateStatus::kSuccess) << guess.message;
   std::printf("%s; %d iterations, cost %.3e -> %.3e\n",
               guess.message.c_str(),
@@ -172,21 +172,21 @@ TEST(CostateEstimateTest, InvalidTrajectoriesAreStatuses) {
   const Fixture f;
   cr3bp::Trajectory two;
   two.samples.resize(2);
-  CostateGuess guess = EstimateCostates(two, f.c.engine(), f.c.mu);
+  CostateGuess guess = EstimateCostates(two, f.c.engine(), f.c.mu, f.c.units.lu_km);
   EXPECT_EQ(guess.status, EstimateStatus::kInvalidTrajectory);
   EXPECT_EQ(guess.message, "the trajectory has 2 samples, at least 3 needed");
 
   const Extremal e = f.Draw(2024, 0.2, true);
   cr3bp::Trajectory coasting = e.samples;
   coasting.samples[5].thrust *= 0.5;
-  guess = EstimateCostates(coasting, f.c.engine(), f.c.mu);
+  guess = EstimateCostates(coasting, f.c.engine(), f.c.mu, f.c.units.lu_km);
   EXPECT_EQ(guess.status, EstimateStatus::kInvalidTrajectory);
   EXPECT_EQ(guess.message,
             "sample 5: |thrust| = 0.5, but the minimum-time control is full thrust (u = 1)");
 
   cr3bp::Trajectory backwards = e.samples;
   backwards.samples[3].t = backwards.samples[2].t;
-  guess = EstimateCostates(backwards, f.c.engine(), f.c.mu);
+  guess = EstimateCostates(backwards, f.c.engine(), f.c.mu, f.c.units.lu_km);
   EXPECT_EQ(guess.status, EstimateStatus::kInvalidTrajectory);
   EXPECT_EQ(guess.message, "sample 3: time is not increasing");
 }
@@ -196,7 +196,7 @@ TEST(CostateEstimateTest, InvalidTrajectoriesAreStatuses) {
 TEST(CostateEstimateTest, NegativeScaleIsAStatus) {
   const Fixture f;
   const Extremal e = f.Draw(99, 0.3, false);
-  const CostateGuess guess = EstimateCostates(e.samples, f.c.engine(), f.c.mu);
+  const CostateGuess guess = EstimateCostates(e.samples, f.c.engine(), f.c.mu, f.c.units.lu_km);
   EXPECT_EQ(guess.status, EstimateStatus::kNegativeScale) << guess.message;
   EXPECT_NE(guess.message.find("H(0) = 0 needs the costate scale -"), std::string::npos)
       << guess.message;
@@ -206,7 +206,7 @@ TEST(CostateEstimateTest, NegativeScaleIsAStatus) {
 TEST(CostateEstimateTest, ShortArcIsIllConditioned) {
   const Fixture f;
   const Extremal e = f.Draw(2024, 1e-5, true, 5);
-  const CostateGuess guess = EstimateCostates(e.samples, f.c.engine(), f.c.mu);
+  const CostateGuess guess = EstimateCostates(e.samples, f.c.engine(), f.c.mu, f.c.units.lu_km);
   std::printf("%s\n", guess.message.c_str());
   EXPECT_EQ(guess.status, EstimateStatus::kIllConditioned) << guess.message;
   EXPECT_NE(guess.message.find("the direction is not determined"), std::string::npos);
@@ -219,13 +219,13 @@ TEST(CostateEstimateTest, ConditionLimitAndExtremalFailureAreStatuses) {
   const Extremal e = f.Draw(2024, 0.2, true);
   EstimateOptions options;
   options.max_condition = 1.5;
-  CostateGuess guess = EstimateCostates(e.samples, f.c.engine(), f.c.mu, options);
+  CostateGuess guess = EstimateCostates(e.samples, f.c.engine(), f.c.mu, f.c.units.lu_km, options);
   EXPECT_EQ(guess.status, EstimateStatus::kRankDeficient) << guess.message;
   EXPECT_NE(guess.message.find("the samples do not determine lv(t)"), std::string::npos);
 
   options = EstimateOptions{};
   options.propagation.max_steps = 5;
-  guess = EstimateCostates(e.samples, f.c.engine(), f.c.mu, options);
+  guess = EstimateCostates(e.samples, f.c.engine(), f.c.mu, f.c.units.lu_km, options);
   EXPECT_EQ(guess.status, EstimateStatus::kExtremalFailed) << guess.message;
   EXPECT_EQ(ToString(guess.status), "extremal propagation failed");
 }

@@ -26,9 +26,9 @@ struct Fixture {
   MinTimeSystem system{c.engine(), c.mu};
 
   MinTimePropagator Propagator(double tolerance) const {
-    PropagationOptions o;
+    cr3bp::IntegratorOptions o;
     o.abs_tolerance = o.rel_tolerance = tolerance;
-    return MinTimePropagator(system, o);
+    return MinTimePropagator(system, o, c.units.lu_km);
   }
   // The case's initial state (GTO perigee) or target (halo), with mass fraction m.
   static State WithMass(const cr3bp::Vector6& synodic, double m) {
@@ -107,15 +107,15 @@ double DifferenceStep(const StateCostate& y, int i, double mu) {
 
 TEST(MinTimeSystemTest, DefaultsAreValid) {
   std::string error;
-  EXPECT_TRUE(PropagationOptions{}.IsValid(&error)) << error;
-  PropagationOptions bad;
+  EXPECT_TRUE(cr3bp::IntegratorOptions{}.IsValid(&error)) << error;
+  cr3bp::IntegratorOptions bad;
   bad.rel_tolerance = -1.0;
   EXPECT_FALSE(bad.IsValid(&error));
-  EXPECT_EQ(error, "PropagationOptions::rel_tolerance must be >= 0");
-  bad = PropagationOptions{};
+  EXPECT_EQ(error, "IntegratorOptions::rel_tolerance must be finite and >= 0, got -1");
+  bad = cr3bp::IntegratorOptions{};
   bad.max_steps = 0;
   EXPECT_FALSE(bad.IsValid(&error));
-  EXPECT_EQ(error, "PropagationOptions::max_steps must be >= 1");
+  EXPECT_EQ(error, "IntegratorOptions::max_steps must be >= 1, got 0");
 }
 
 // Pontryagin's canonical equations: x' = dH/dlambda and lambda' = -dH/dx, where H is minimised
@@ -189,10 +189,10 @@ TEST(MinTimeSystemTest, StmMatchesCentralDifferences) {
   ASSERT_EQ(base.status, PropagationStatus::kReachedEnd) << ToString(base.status);
   std::vector<double> step_times;
   for (const cr3bp::TrajectorySample& s : samples.samples) step_times.push_back(s.t);
-  PropagationOptions replay_options;
+  cr3bp::IntegratorOptions replay_options;
   replay_options.abs_tolerance = replay_options.rel_tolerance = 1.0;
   replay_options.initial_step = kArc;
-  const MinTimePropagator replay(f.system, replay_options);
+  const MinTimePropagator replay(f.system, replay_options, f.c.units.lu_km);
   double worst = 0.0;
   for (int j = 0; j < kStateCostateSize; ++j) {
     auto difference = [&](double step) {
@@ -439,12 +439,12 @@ TEST(MinTimeSystemTest, FailuresAreStatusesNotCrashes) {
     EXPECT_EQ(r.status, PropagationStatus::kNonFinite) << ToString(r.status);
   }
   {
-    PropagationOptions o;
+    cr3bp::IntegratorOptions o;
     o.max_steps = 10;
     std::mt19937_64 engine(1);
     StateCostate y;
     y << Fixture::WithMass(f.c.initial, 1.0), RandomDirection(engine);
-    const Propagation r = MinTimePropagator(f.system, o).PropagateWithStm(y, 0.0, 1.8);
+    const Propagation r = MinTimePropagator(f.system, o, f.c.units.lu_km).PropagateWithStm(y, 0.0, 1.8);
     EXPECT_EQ(r.status, PropagationStatus::kTooManySteps);
     EXPECT_EQ(r.steps, 10);
   }

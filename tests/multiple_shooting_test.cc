@@ -40,7 +40,8 @@ struct Extremal {
 Extremal DrawExtremal(std::uint64_t seed, double tf, int segments) {
   const cr3bp::Case c = cr3bp::BuiltinCase("10N");
   const MinTimeSystem system(c.engine(), c.mu);
-  const MinTimePropagator propagator(system, ShootingSolver::Options::WithTolerance(1e-13));
+  const MinTimePropagator propagator(
+      system, cr3bp::IntegratorOptions::WithTolerance(1e-13), c.units.lu_km);
   const lt3b::testing::RandomExtremalStart start = lt3b::testing::DrawExtremalStart(
       seed, tf, /*want_positive=*/true, c.initial, system, propagator);
   Extremal e;
@@ -120,7 +121,7 @@ TEST(MultipleShootingSolverTest, BlockJacobiansMatchCentralDifferences) {
   constexpr double kRelativeStep = 1e-3;
   constexpr double kAgreement = 1e-5;  // relative to the largest entry of each row
   const Extremal e = DrawExtremal(kSeed, kTf, kSegments);
-  const indirect::PropagationOptions propagation = ShootingSolver::Options::WithTolerance(1e-13);
+  const cr3bp::IntegratorOptions propagation = cr3bp::IntegratorOptions::WithTolerance(1e-13);
   const UnitCostate z = ToUnitForm(e.lambda);
   double tf = e.tf;
   // Step sizes of a block's parameters: z, tf or a node.
@@ -211,7 +212,7 @@ TEST(MultipleShootingSolverTest, InitialNodesFollowTheGuide) {
   const Extremal e = DrawExtremal(kSeed, kTf, kSegments);
   std::vector<StateCostate> nodes;
   ASSERT_TRUE(InitialNodes(e.problem,
-                           ShootingSolver::Options::WithTolerance(1e-13),
+                           cr3bp::IntegratorOptions::WithTolerance(1e-13),
                            ToUnitForm(e.lambda),
                            e.tf,
                            e.path,

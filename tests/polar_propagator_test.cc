@@ -32,19 +32,13 @@ struct Fixture {
     law.SetCoefficients(coefficients.data());
   }
   PolarPropagator Propagator(double tolerance) const {
-    PropagatorOptions o;
-    o.abs_tolerance = o.rel_tolerance = tolerance;
-    return PolarPropagator(c.engine(), c.mu, c.units.lu_km, o);
+    return PolarPropagator(c.engine(), c.mu, c.units.lu_km, PolarIntegratorOptions(tolerance));
   }
 };
 
 TEST(PolarPropagatorTest, DefaultsAreValid) {
   std::string error;
-  EXPECT_TRUE(PropagatorOptions{}.IsValid(&error)) << error;
-  PropagatorOptions bad;
-  bad.abs_tolerance = 0.0;
-  EXPECT_FALSE(bad.IsValid(&error));
-  EXPECT_EQ(error, "PropagatorOptions::abs_tolerance must be > 0");
+  EXPECT_TRUE(PolarIntegratorOptions(1e-12).IsValid(&error)) << error;
 }
 
 // The sensitivities of the variational equations against fourth-order central differences of the
@@ -176,7 +170,7 @@ TEST(PolarPropagatorTest, DiveIntoTheEarthIsAStatusNotACrash) {
 
 TEST(PolarPropagatorTest, StepGuardStopsTheIntegration) {
   const Fixture f;
-  PropagatorOptions o;
+  cr3bp::IntegratorOptions o = PolarIntegratorOptions(1e-12);
   o.max_steps = 10;
   const PolarPropagator propagator(f.c.engine(), f.c.mu, f.c.units.lu_km, o);
   const PolarPropagation r = propagator.Propagate(f.law, 1.8, f.x0, false);
@@ -233,8 +227,8 @@ TEST(PolarPropagatorTest, PropagationOnItsOwnGridIsRepeated) {
           << i << ", " << k;
     }
   }
-  EXPECT_THROW(propagator.PropagateOnGrid(f.law, 1.0, f.x0, true, {0.5, 0.4, 1.0}),
-               std::invalid_argument);
+  EXPECT_EQ(propagator.PropagateOnGrid(f.law, 1.0, f.x0, true, {0.5, 0.4, 1.0}).status,
+            PropagationStatus::kInvalidOptions);
 }
 
 // What the polish's Hessian relies on: a forward difference of the sensitivities between two laws

@@ -23,11 +23,7 @@ struct SyntheticProblem {
   static constexpr int kOrderPhi = 2;
   static constexpr double kTf = 0.6;
 
-  static PropagatorOptions Tolerance(double t) {
-    PropagatorOptions o;
-    o.abs_tolerance = o.rel_tolerance = t;
-    return o;
-  }
+  static cr3bp::IntegratorOptions Tolerance(double t) { return PolarIntegratorOptions(t); }
 
   // a0 sets the mean in-plane angle: 0.1 thrusts nearly along the velocity and raises the
   // perigees; 3.6 (mean delta 1.8 rad) is partly retrograde and lowers them.

@@ -229,10 +229,11 @@ TEST(RobustnessTest, ShootingWallClockGuardIsItsOwnStatus) {
 
 TEST(RobustnessTest, PropagationWallClockGuardStopsALongPropagation) {
   const cr3bp::Case c = cr3bp::BuiltinCase("10N");
-  indirect::PropagationOptions options;
+  cr3bp::IntegratorOptions options;
   options.abs_tolerance = options.rel_tolerance = 1e-14;
   options.max_wall_s = 1e-3;
-  const indirect::MinTimePropagator propagator(indirect::MinTimeSystem(c.engine(), c.mu), options);
+  const indirect::MinTimePropagator propagator(
+      indirect::MinTimeSystem(c.engine(), c.mu), options, c.units.lu_km);
   indirect::StateCostate y0;
   y0 << c.initial, 1.0, 0.3, -0.2, 0.1, 0.5, 0.4, -0.1, 0.2;
   const auto start = std::chrono::steady_clock::now();
@@ -240,17 +241,16 @@ TEST(RobustnessTest, PropagationWallClockGuardStopsALongPropagation) {
   // 8275 steps to an impact at 1.05 TU, 0.43 s (measured), against the guard's 1 ms.
   const indirect::Propagation run = propagator.PropagateWithStm(y0, 0.0, 11.0);
   EXPECT_LT(Seconds(start), 0.5);
-  EXPECT_EQ(run.status, indirect::PropagationStatus::kTooManySteps);
-  EXPECT_TRUE(run.timed_out);
+  EXPECT_EQ(run.status, indirect::PropagationStatus::kTimedOut);
   EXPECT_LT(run.t_end, 1.05);
 }
 
 TEST(RobustnessTest, PropagationGuardMustBePositive) {
-  indirect::PropagationOptions options;
+  cr3bp::IntegratorOptions options;
   options.max_wall_s = 0.0;
   std::string error;
   EXPECT_FALSE(options.IsValid(&error));
-  EXPECT_EQ(error, "PropagationOptions::max_wall_s must be > 0");
+  EXPECT_EQ(error, "IntegratorOptions::max_wall_s must be > 0, got 0");
 }
 
 // `lt3b verify --from X`, X a valid approx file whose law is nonsense: exit 1, and the report

@@ -22,7 +22,7 @@ constexpr double kTwoPi = 2.0 * std::numbers::pi;
 void ExpectSpiralReintegrates(const cr3bp::Case& c) {
   const TransverseSpiral spiral = TransverseThrustSpiral(c);
   const indirect::MinTimeSystem system(c.engine(), c.mu);
-  indirect::PropagationOptions options;
+  cr3bp::IntegratorOptions options;
   options.abs_tolerance = options.rel_tolerance = 1e-12;
   const indirect::ThrustLaw transverse = [&](double, const indirect::State& x) {
     return cr3bp::TransverseAxis(std::atan2(x[1], x[0] + c.mu));
@@ -31,7 +31,7 @@ void ExpectSpiralReintegrates(const cr3bp::Case& c) {
   x0 << c.initial, 1.0;
   cr3bp::Trajectory path;
   const indirect::StatePropagation run =
-      indirect::MinTimePropagator(system, options).PropagateState(x0, 0.0, spiral.t, transverse, &path);
+      indirect::MinTimePropagator(system, options, c.units.lu_km).PropagateState(x0, 0.0, spiral.t, transverse, &path);
   ASSERT_EQ(run.status, cr3bp::PropagationStatus::kReachedEnd);
 
   const cr3bp::Vector6 target = cr3bp::SynodicToPolar(c.target, c.mu);

@@ -117,7 +117,7 @@ TEST(ShootPipelineTest, TheFiveNewtonSpiralConvergesByContinuationToItsOwnCount)
   const approx::ApproxSolution guide = FiveNewtonGuide(c);
   const ShootingProblem problem = ShootingProblem::FromCase(c);
   const indirect::CostateGuess guess =
-      indirect::EstimateCostates(guide.trajectory, problem.engine, problem.mu);
+      indirect::EstimateCostates(guide.trajectory, problem.engine, problem.mu, problem.lu_km);
   ASSERT_EQ(guess.status, indirect::EstimateStatus::kSuccess) << guess.message;
   ContinuationSummary summary;
   const IndirectSolution s = SolveByTargetContinuation(problem,

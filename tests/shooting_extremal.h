@@ -27,7 +27,7 @@ inline ShootingExtremal DrawShootingExtremal(std::uint64_t seed, double tf) {
   e.c = cr3bp::BuiltinCase("10N");
   const indirect::MinTimeSystem system(e.c.engine(), e.c.mu);
   const indirect::MinTimePropagator propagator(
-      system, shooting::ShootingSolver::Options::WithTolerance(1e-13));
+      system, cr3bp::IntegratorOptions::WithTolerance(1e-13), e.c.units.lu_km);
   const RandomExtremalStart start =
       DrawExtremalStart(seed, tf, /*want_positive=*/true, e.c.initial, system, propagator);
   const indirect::Propagation run = propagator.Propagate(start.y0, 0.0, tf, &e.samples);

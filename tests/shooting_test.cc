@@ -15,7 +15,7 @@ namespace {
 
 using indirect::Costate;
 using indirect::Propagation;
-using indirect::PropagationOptions;
+using cr3bp::IntegratorOptions;
 using indirect::PropagationStatus;
 using indirect::StateCostate;
 using lt3b::testing::CentralDifference;
@@ -44,7 +44,7 @@ TEST(ShootingSolverTest, DefaultsAreValid) {
   EXPECT_FALSE(bad.IsValid(&error));
   EXPECT_EQ(
       error,
-      "ShootingSolver::Options::reintegration: PropagationOptions::abs_tolerance must be > 0");
+      "ShootingSolver::Options::reintegration: IntegratorOptions::abs_tolerance must be > 0, got 0");
   // trust_region_strategy has no invalid value to test: Ceres' enum holds only its two strategies
   // (casting any other integer into it is undefined behaviour, which UBSan reports).
   bad = ShootingSolver::Options{};
@@ -83,7 +83,7 @@ TEST(ShootingSolverTest, JacobianMatchesCentralDifferences) {
   constexpr double kRelativeStep = 1e-3;
   constexpr double kAgreement = 1e-5;  // relative to the largest entry of each row
   const Extremal e = DrawExtremal(kSeed, kTf);
-  const ShootingCostFunction cost(e.problem, ShootingSolver::Options::WithTolerance(1e-13));
+  const ShootingCostFunction cost(e.problem, cr3bp::IntegratorOptions::WithTolerance(1e-13));
   const UnitCostate z = ToUnitForm(e.lambda);
   const double tf = kTf;
   const double costate_scale = z.segment<6>(1).norm();
@@ -174,7 +174,7 @@ TEST(ShootingSolverTest, TheReintegrationDecidesNotCeres) {
   constexpr double kPerturbation = 1e-3;
   const Extremal e = DrawExtremal(kSeed, kTf);
   ShootingSolver::Options options;
-  options.propagation = ShootingSolver::Options::WithTolerance(kLooseTolerance);
+  options.propagation = cr3bp::IntegratorOptions::WithTolerance(kLooseTolerance);
   const ShootingSolver solver(e.problem, options);
   ShootingSolver::Summary summary;
   IndirectSolution s = solver.Solve(e.lambda, e.tf, &summary);

@@ -28,7 +28,7 @@ ApproxSolution Sample(const cr3bp::Case& c) {
 TEST(SolutionIoTest, RoundTripsTheLawExactly) {
   const cr3bp::Case c = cr3bp::BuiltinCase("10N");
   const ApproxSolution s = Sample(c);
-  const std::string text = json_io::Dump(ToJson(s, c, PropagatorOptions{}));
+  const std::string text = json_io::Dump(ToJson(s, c, PolarIntegratorOptions(1e-13)));
   const ApproxSolutionFile back = ApproxSolutionFromJson(json_io::Parse(text, "s.json"), c, "s.json");
   EXPECT_EQ(back.n_rev, s.n_rev);
   EXPECT_EQ(back.tf, s.tf);
@@ -37,7 +37,7 @@ TEST(SolutionIoTest, RoundTripsTheLawExactly) {
 
 TEST(SolutionIoTest, WritesTheDocumentedFields) {
   const cr3bp::Case c = cr3bp::BuiltinCase("10N");
-  const nlohmann::json j = ToJson(Sample(c), c, PropagatorOptions{});
+  const nlohmann::json j = ToJson(Sample(c), c, PolarIntegratorOptions(1e-13));
   for (const char* key : {"kind", "case", "mu", "engine", "initial", "target", "tf", "n_rev", "m_p",
                           "fourier", "terminal_error", "tolerance", "min_altitude_km", "order",
                           "polished", "seed", "optimizer", "evaluations", "wall_s"}) {
@@ -47,7 +47,7 @@ TEST(SolutionIoTest, WritesTheDocumentedFields) {
   EXPECT_TRUE(j["optimizer"].is_null());  // Sample's law was found by no swarm
   ApproxSolution by_swarm = Sample(c);
   by_swarm.optimizer = Optimizer::kSade;
-  EXPECT_EQ(ToJson(by_swarm, c, PropagatorOptions{})["optimizer"], "sade");
+  EXPECT_EQ(ToJson(by_swarm, c, PolarIntegratorOptions(1e-13))["optimizer"], "sade");
   EXPECT_EQ(j["order"], (nlohmann::json{2, 1}));
   EXPECT_EQ(j["terminal_error"]["thetadot"], 1e-11);
 }
@@ -55,7 +55,7 @@ TEST(SolutionIoTest, WritesTheDocumentedFields) {
 // Each malformed file is refused with the file and the field named.
 TEST(SolutionIoTest, RejectsMalformedFiles) {
   const cr3bp::Case c = cr3bp::BuiltinCase("10N");
-  const nlohmann::json good = ToJson(Sample(c), c, PropagatorOptions{});
+  const nlohmann::json good = ToJson(Sample(c), c, PolarIntegratorOptions(1e-13));
   struct Bad {
     const char* what;
     std::function<void(nlohmann::json&)> edit;
