@@ -81,7 +81,9 @@ void JetSinCos(double sin_value, double cos_value, int slot, Jet* sin_jet, Jet* 
 
 // The right-hand side in s: the state alone, or the state followed by the 7 x P sensitivity matrix
 // (column-major), P = 1 + law.size(), column 0 for tf. The cache is the propagation's own, so the
-// system stays cheap to copy for odeint and one propagation never sees another's law.
+// system stays cheap to copy for odeint and one propagation never sees another's law. Both are
+// flattened: GCC's unit-growth limit left the Jets' Eigen loops out of line once this unit also
+// instantiated the integration core (measured: the sensitivity propagation 1.22x slower).
 struct PolarSystem {
   const FourierLaw* law;
   double tf;
@@ -89,12 +91,16 @@ struct PolarSystem {
   double mu;
   LawCache* cache;
 
-  void operator()(const std::array<double, kN>& x, std::array<double, kN>& dxds, double s) const {
+  [[gnu::flatten]] void operator()(const std::array<double, kN>& x,
+                                   std::array<double, kN>& dxds,
+                                   double s) const {
     cr3bp::PolarDerivative(x.data(), cache->At(s).trig, 1.0, engine, mu, dxds.data());
     for (double& v : dxds) v *= tf;
   }
 
-  void operator()(const std::vector<double>& y, std::vector<double>& dyds, double s) const {
+  [[gnu::flatten]] void operator()(const std::vector<double>& y,
+                                   std::vector<double>& dyds,
+                                   double s) const {
     using Jet = ceres::Jet<double, kN + 2>;
     const LawAt& at = cache->At(s);
     Jet xj[kN];
@@ -172,8 +178,11 @@ PolarPropagation PolarPropagator::Run(const FourierLaw& law,
   out.min_moon_distance = std::sqrt(MoonDistance2(initial.data()));
   // In s the mass falls at (tmax/c) tf per unit.
   const cr3bp::Model model{cr3bp::Frame::kEarthPolar, mu_, lu_km_, engine_.MassFlow() * tf};
-  const std::vector<cr3bp::Event> events = {cr3bp::PolarEarthApsisEvent(
+  // The perigee on the interpolant (see Perigee), watched at the step ends only: a step spans a
+  // small part of a revolution, so it never holds a perigee and the apogee beside it.
+  std::vector<cr3bp::Event> events = {cr3bp::PolarEarthApsisEvent(
       cr3bp::Apsis::kPeriapsis, std::numeric_limits<double>::infinity())};
+  events[0].scan_parts = 1;
 
   auto record_sample = [&](double s, const double* x) {
     Eigen::Matrix<double, 6, 1> polar = Eigen::Map<const Eigen::Matrix<double, 6, 1>>(x);

@@ -9,7 +9,6 @@ add_library(lt3b_cr3bp STATIC
   lagrange.cc
   propagation_status.cc
   state.cc
-  trajectory.cc
   units.cc
 )
 target_include_directories(lt3b_cr3bp PUBLIC ${PROJECT_SOURCE_DIR})

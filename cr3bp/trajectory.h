@@ -26,12 +26,11 @@ struct Trajectory {
   const TrajectorySample& back() const { return samples.back(); }
 };
 
-// Smallest sampled distances from the surfaces of the Earth and the Moon, in km.
+// Smallest distances from the surfaces of the Earth and the Moon, in km.
 struct Altitudes {
   double earth_km = 0.0;
   double moon_km = 0.0;
 };
-Altitudes MinimumAltitudes(const Trajectory& trajectory, double mu, double lu_km);
 
 }  // namespace lt3b::cr3bp
 

@@ -27,7 +27,7 @@ Json ToJson(const IndirectSolution& s, const SolveRecord& record, const cr3bp::C
       "v(tf) - vf (3), lm(tf), H(0)] at the solver's last point, in its unit-norm form. "
       "reintegration: the extremal integrated again from lambda0 over [0, tf] at a tighter "
       "tolerance; converged means pos_err < 1e-9 LU and vel_err < 1e-9 VU there. "
-      "min_altitude_km over the accepted integration steps (negative: below the surface). n_rev "
+      "min_altitude_km at the located periapses over each primary (negative: below the surface). n_rev "
       "counted as in METHOD.md section 3.3.";
   j["source"] = record.source;
   j["method"] = record.method;

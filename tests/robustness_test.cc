@@ -211,10 +211,11 @@ TEST(RobustnessTest, ShootingFromRandomCostatesFailsWithAReasonWithinTheGuard) {
 TEST(RobustnessTest, ShootingWallClockGuardIsItsOwnStatus) {
   const cr3bp::Case c = cr3bp::BuiltinCase("10N");
   shooting::ShootingSolver::Options options;
-  options.max_wall_s = 0.2;
+  options.max_wall_s = 0.02;
   options.max_iterations = 1000;
   const shooting::ShootingSolver solver(shooting::ShootingProblem::FromCase(c), options);
-  // The first guess of the test above: it propagates, and Ceres takes 1.7 s over 50 iterations.
+  // The first guess of the test above: it propagates, and Ceres takes 0.2 s over 50 iterations
+  // (measured with the block-structured STM; 1.7 s with Jets).
   std::mt19937_64 engine(2024);
   const Guess guess = RandomGuess(engine);
   shooting::ShootingSolver::Summary summary;

@@ -1,0 +1,69 @@
+// The committed extremals of docs/ re-integrated from their files' numbers alone (lambda0, tf,
+// the case) with the integration core's Dormand-Prince 5(4), a stepper that shares no stages or
+// error estimate with the RKF78 that solved them: what scripts/check_indirect.py does in Python.
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <string>
+
+#include "cr3bp/case.h"
+#include "cr3bp/file_io.h"
+#include "cr3bp/json_io.h"
+#include "indirect/min_time_system.h"
+#include "shooting/shooting_solver.h"
+#include "shooting/solution_io.h"
+
+namespace lt3b {
+namespace {
+
+// "Converged" is 1e-9 LU and VU on the re-integration; DOPRI5 at 1e-13 keeps its own error below
+// that on these arcs (scripts/check_indirect.py's Dormand-Prince at 1e-13: 2.2e-10 / 4.3e-10 on
+// 5 N, 3.5e-10 / 5.2e-10 on 2 N).
+constexpr double kConverged = 1e-9;
+constexpr double kDopriTolerance = 1e-13;
+
+struct Committed {
+  const char* case_name;
+  const char* file;
+};
+
+class CommittedExtremalTest : public ::testing::TestWithParam<Committed> {};
+
+TEST_P(CommittedExtremalTest, ReachesTheTargetUnderAnotherStepper) {
+  const cr3bp::Case c = cr3bp::BuiltinCase(GetParam().case_name);
+  const std::string path = std::string(LT3B_SOURCE_DIR) + "/" + GetParam().file;
+  const shooting::IndirectSolutionFile file = shooting::IndirectSolutionFromJson(
+      json_io::Parse(ReadFile(path), path), c, path);
+  ASSERT_TRUE(file.converged) << path;
+  cr3bp::IntegratorOptions o = cr3bp::IntegratorOptions::WithTolerance(kDopriTolerance);
+  o.stepper = cr3bp::StepperKind::kDopri5;
+  const indirect::MinTimeSystem system(c.engine(), c.mu, 1.0);
+  const indirect::MinTimePropagator propagator(system, o, c.units.lu_km);
+  indirect::StateCostate y0;
+  y0 << c.initial, 1.0, file.lambda0;
+  const indirect::Propagation run = propagator.Propagate(y0, 0.0, file.tf);
+  ASSERT_EQ(run.status, cr3bp::PropagationStatus::kReachedEnd) << ToString(run.status);
+  const double pos_err = (run.final_state.head<3>() - c.target.head<3>()).norm();
+  const double vel_err = (run.final_state.segment<3>(3) - c.target.tail<3>()).norm();
+  std::printf("%s: DOPRI5 at %.0e, %lld steps: |r - rf| %.2e LU, |v - vf| %.2e VU\n",
+              GetParam().file,
+              kDopriTolerance,
+              static_cast<long long>(run.steps),
+              pos_err,
+              vel_err);
+  EXPECT_LT(pos_err, kConverged);
+  EXPECT_LT(vel_err, kConverged);
+  // m' is constant: only the round-off of the steps' sums accumulates (1e-16 a step).
+  EXPECT_NEAR(run.final_state[6], 1.0 - c.engine().MassFlow() * file.tf, 1e-16 * run.steps);
+}
+
+INSTANTIATE_TEST_SUITE_P(Docs,
+                         CommittedExtremalTest,
+                         ::testing::Values(Committed{"10N", "docs/10N/indirect.json"},
+                                           Committed{"5N", "docs/5N/indirect.json"},
+                                           Committed{"2N", "docs/2N/indirect.json"}),
+                         [](const auto& info) { return std::string(info.param.case_name); });
+
+}  // namespace
+}  // namespace lt3b
