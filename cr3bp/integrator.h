@@ -11,8 +11,10 @@
 //   Dormand-Prince 5(4) with its continuous extension for independent checks.
 // - Observers see the accepted steps and never change them; sample times are served from the
 //   step's interpolant; stop times shorten steps so that the state there is exact.
-// - Events g(t, y) = 0 are located on the step's interpolant and refined on exact sub-steps from
-//   the step's start to a stated tolerance in time (docs/METHOD.md, "Integration core").
+// - Events g(t, y) = 0 are located on the step's interpolant (Illinois) and refined by Newton's
+//   method (or the secant) on exact sub-steps from the step's start, to a stated tolerance in time
+//   (Event::time_tolerance): from the interpolant's root the first correction is of the
+//   interpolation error and the next of its square, so one or two sub-steps suffice.
 // - Numerical failure is a PropagationStatus, never an exception.
 
 #include <algorithm>
