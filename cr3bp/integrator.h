@@ -192,6 +192,10 @@ class ErrorChecker {
   using value_type = double;
   ErrorChecker(double abs_tolerance, double rel_tolerance, const std::vector<double>* each)
       : abs_(abs_tolerance), rel_(rel_tolerance), each_(each) {}
+  static ErrorChecker Of(const IntegratorOptions& o) {
+    return ErrorChecker(
+        o.abs_tolerance, o.rel_tolerance, o.abs_tolerances.empty() ? nullptr : &o.abs_tolerances);
+  }
 
   template <class Algebra, class State, class Deriv, class Err, class Time>
   double error(Algebra& /*algebra*/,
@@ -225,10 +229,7 @@ template <class Y>
 class Stepper<Y, StepperKind::kRkf78> {
  public:
   using Plain = odeint::runge_kutta_fehlberg78<Y>;
-  explicit Stepper(const IntegratorOptions& o)
-      : controlled_(ErrorChecker(o.abs_tolerance,
-                                 o.rel_tolerance,
-                                 o.abs_tolerances.empty() ? nullptr : &o.abs_tolerances)) {}
+  explicit Stepper(const IntegratorOptions& o) : controlled_(ErrorChecker::Of(o)) {}
 
   // On success t is advanced and h is the controller's next suggestion; yb is the new state (fb
   // is filled by Derivative once the caller has fixed the step's end time).
@@ -283,10 +284,7 @@ template <class Y>
 class Stepper<Y, StepperKind::kDopri5> {
  public:
   using Plain = odeint::runge_kutta_dopri5<Y>;
-  explicit Stepper(const IntegratorOptions& o)
-      : controlled_(ErrorChecker(o.abs_tolerance,
-                                 o.rel_tolerance,
-                                 o.abs_tolerances.empty() ? nullptr : &o.abs_tolerances)) {}
+  explicit Stepper(const IntegratorOptions& o) : controlled_(ErrorChecker::Of(o)) {}
 
   template <class System>
   bool Try(const System& sys, const Y& ya, const Y& fa, double& t, Y& yb, Y& fb, double& h) {
