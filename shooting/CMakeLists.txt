@@ -1,5 +1,7 @@
 add_library(lt3b_shooting STATIC
+  arclength.cc
   multiple_shooting.cc
+  revolution_continuation.cc
   shoot_pipeline.cc
   shooting_solver.cc
   solution_io.cc

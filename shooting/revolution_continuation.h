@@ -1,0 +1,59 @@
+#ifndef LT3B_SHOOTING_REVOLUTION_CONTINUATION_H_
+#define LT3B_SHOOTING_REVOLUTION_CONTINUATION_H_
+
+// Across revolution counts: from a converged extremal of N revolutions, the target's polar angle
+// about the Earth turned by 2 pi p (direction +1) or -2 pi p (direction -1), all its other polar
+// components fixed, and p traced from 0 to 1 by pseudo-arclength continuation (shooting/
+// arclength.h). At p = 1 the target is the real one again and the extremal has N + 1 (or N - 1)
+// revolutions. The curve in (costates, tf, p) turns back in p on the way (a natural-parameter
+// continuation stops there); the arclength one passes it.
+//
+// The rotated target, about the Earth's centre r_E = (-mu, 0, 0) and the z axis, by phi:
+//   r(phi) = r_E + R_z(phi) (r_f - r_E),  v(phi) = R_z(phi) v_f,
+// so d/dphi [r; v] = [z x (r - r_E); z x v], the column of dF/dp with dphi/dp = +-2 pi.
+
+#include <functional>
+#include <string>
+
+#include "shooting/arclength.h"
+#include "shooting/shooting_solver.h"
+
+namespace lt3b::shooting {
+
+struct RevolutionContinuationOptions {
+  ArclengthOptions arclength;
+  // The solve at the real target from the curve's end, judged by the caller's options and
+  // tightened like a direct solve.
+  Tightening tightening;
+};
+
+struct RevolutionContinuationSummary {
+  int from_n_rev = 0;
+  int direction = 0;
+  ArclengthSummary curve;
+  ShootingSolver::Summary final_solve;  // Solve was not called unless the curve reached p = 1
+  bool converged = false;
+
+  std::string BriefReport() const;
+};
+
+// The target rotated by angle phi about the Earth (see above).
+cr3bp::Vector6 RotatedAboutEarth(const cr3bp::Vector6& target, double mu, double phi);
+
+// From (lambda, tf), a converged extremal of problem with from_n_rev revolutions, to the extremal
+// of from_n_rev + direction revolutions (direction +1 or -1) at the same target. progress sees
+// every accepted point of the curve.
+IndirectSolution SolveByRevolutionContinuation(
+    const ShootingProblem& problem,
+    const ShootingSolver::Options& options,
+    const RevolutionContinuationOptions& continuation,
+    const indirect::Costate& lambda,
+    double tf,
+    int from_n_rev,
+    int direction,
+    RevolutionContinuationSummary* summary,
+    const std::function<void(const ArclengthPoint&)>& progress = {});
+
+}  // namespace lt3b::shooting
+
+#endif  // LT3B_SHOOTING_REVOLUTION_CONTINUATION_H_
