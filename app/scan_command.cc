@@ -2,6 +2,8 @@
 // seeded by the approximate solver with N_rev fixed, and the fastest that clears the case's
 // minimum altitude.
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <optional>
@@ -16,6 +18,7 @@
 #include "cr3bp/format.h"
 #include "cr3bp/input_error.h"
 #include "cr3bp/json_io.h"
+#include "shooting/revolution_continuation.h"
 #include "validation/compare.h"
 #include "validation/families.h"
 
@@ -28,6 +31,13 @@ struct Row {
   double approx_tf = 0.0;
   bool shot = false;  // the pipeline produced an extremal (converged or not)
   shooting::IndirectSolution solution;
+  std::string method;  // how the pipeline reached it: "direct" or "target continuation"
+  std::string file;
+};
+
+// A family of the range and the file it was written to.
+struct FamilyRow {
+  shooting::Family family;
   std::string file;
 };
 
@@ -37,12 +47,13 @@ std::string ApproxCell(const Row& row) {
   return Format("%.6f", row.approx_tf) + (row.approx_feasible ? "" : " (infeasible)");
 }
 
-bool ClearsAltitude(const Row& row, const std::optional<double>& min_altitude_km) {
-  const double earth = row.solution.reintegration.min_altitude.earth_km;
+bool ClearsAltitude(const shooting::IndirectSolution& s,
+                    const std::optional<double>& min_altitude_km) {
+  const double earth = s.reintegration.min_altitude.earth_km;
   return min_altitude_km ? earth >= *min_altitude_km : earth >= 0.0;
 }
 
-void PrintTable(const std::vector<Row>& rows, std::optional<int> fastest) {
+void PrintGuides(const std::vector<Row>& rows) {
   std::printf("\n%6s %21s %12s %9s %12s %12s %10s %9s\n",
               "N_rev",
               "approx tf",
@@ -73,24 +84,39 @@ void PrintTable(const std::vector<Row>& rows, std::optional<int> fastest) {
                 s.reintegration.min_altitude.earth_km,
                 s.reintegration.n_rev,
                 s.converged ? "yes" : "no",
-                fastest && *fastest == row.n_rev ? "<- fastest feasible" : "");
+                row.method.c_str());
+  }
+}
+
+void PrintFamilies(const std::vector<FamilyRow>& families, std::optional<int> fastest) {
+  std::printf("\n%6s %12s %9s %12s %10s  %s\n", "N_rev", "tf (TU)", "m_p", "Earth alt km",
+              "converged", "route");
+  for (const FamilyRow& row : families) {
+    const shooting::IndirectSolution& s = row.family.solution;
+    std::printf("%6d %12.8f %9.6f %12.1f %10s  %s%s\n",
+                row.family.n_rev,
+                s.tf,
+                s.m_p,
+                s.reintegration.min_altitude.earth_km,
+                s.converged ? "yes" : "no",
+                row.family.route.c_str(),
+                fastest && *fastest == row.family.n_rev ? "  <- fastest feasible" : "");
   }
 }
 
 // The converged extremals of the scan, once each.
-std::vector<validation::FamilyExtremal> Extremals(const std::vector<Row>& rows) {
+std::vector<validation::FamilyExtremal> Extremals(const std::vector<FamilyRow>& families) {
   std::vector<validation::FamilyExtremal> extremals;
-  for (const Row& row : rows) {
-    if (!row.solution.converged) continue;
-    const shooting::IndirectSolution& s = row.solution;
+  for (const FamilyRow& row : families) {
+    const shooting::IndirectSolution& s = row.family.solution;
     extremals.push_back({s.reintegration.n_rev, s.tf, s.m_p, s.reintegration.min_altitude});
   }
   return validation::DistinctExtremals(std::move(extremals));
 }
 
 std::vector<validation::PublishedAssessment> Assess(const cr3bp::Case& c,
-                                                    const std::vector<Row>& rows) {
-  const std::vector<validation::FamilyExtremal> extremals = Extremals(rows);
+                                                    const std::vector<FamilyRow>& families) {
+  const std::vector<validation::FamilyExtremal> extremals = Extremals(families);
   std::vector<validation::PublishedAssessment> assessments;
   const std::optional<double>& required = c.approx.min_altitude_km;
   if (c.published_approx) {
@@ -114,6 +140,7 @@ json_io::Json ToJson(const std::optional<validation::FamilyExtremal>& e) {
 
 std::string Markdown(const cr3bp::Case& c,
                      const std::vector<Row>& rows,
+                     const std::vector<FamilyRow>& families,
                      const std::vector<validation::PublishedAssessment>& assessments,
                      const std::string& altitude) {
   std::string md = "# Case " + c.name + ": one minimum-time extremal per revolution count\n\n";
@@ -121,11 +148,13 @@ std::string Markdown(const cr3bp::Case& c,
         "the shooting starts from it; `N_rev (ext.)` is the extremal's own count (METHOD.md "
         "section 3.3), which may differ; an approximate solution that misses the terminal state "
         "is marked (infeasible). An extremal is feasible when it stays above " + altitude + ".\n\n";
-  md += "| N_rev | approx tf | tf (TU) | m_p | Earth alt. km | N_rev (ext.) | converged | file |\n";
-  md += "|---|---|---|---|---|---|---|---|\n";
+  md += "## The approximate guides\n\n";
+  md += "| N_rev | approx tf | tf (TU) | m_p | Earth alt. km | N_rev (ext.) | converged | method | "
+        "file |\n";
+  md += "|---|---|---|---|---|---|---|---|---|\n";
   for (const Row& row : rows) {
     const shooting::IndirectSolution& s = row.solution;
-    md += row.shot ? Format("| %d | %s | %.8f | %.6f | %.1f | %d | %s | %s |\n",
+    md += row.shot ? Format("| %d | %s | %.8f | %.6f | %.1f | %d | %s | %s | %s |\n",
                             row.n_rev,
                             ApproxCell(row).c_str(),
                             s.tf,
@@ -133,10 +162,26 @@ std::string Markdown(const cr3bp::Case& c,
                             s.reintegration.min_altitude.earth_km,
                             s.reintegration.n_rev,
                             s.converged ? "yes" : "no",
+                            row.method.c_str(),
                             row.file.c_str())
-                   : Format("| %d | %s | - | - | - | - | no | |\n",
+                   : Format("| %d | %s | - | - | - | - | no | | |\n",
                             row.n_rev,
                             ApproxCell(row).c_str());
+  }
+  md += "\n## The families (converged extremals by their own N_rev)\n\n";
+  md += "Each count of the range that no guide reached is reached, where it can be, by rotating "
+        "the target about the Earth by a whole turn from the nearest family (pseudo-arclength "
+        "continuation, shooting/README.md).\n\n";
+  md += "| N_rev | tf (TU) | m_p | Earth alt. km | route | file |\n|---|---|---|---|---|---|\n";
+  for (const FamilyRow& row : families) {
+    const shooting::IndirectSolution& s = row.family.solution;
+    md += Format("| %d | %.8f | %.6f | %.1f | %s | %s |\n",
+                 row.family.n_rev,
+                 s.tf,
+                 s.m_p,
+                 s.reintegration.min_altitude.earth_km,
+                 row.family.route.c_str(),
+                 row.file.c_str());
   }
   for (const validation::PublishedAssessment& a : assessments) {
     md += "\n## The published " + std::string(validation::ToString(a.kind)) + " result (" +
@@ -155,6 +200,7 @@ Action AddScanCommand(CLI::App& app) {
     ShootOptions shoot;
     std::string nrev_range, out;
     std::optional<double> max_wall_s;
+    bool no_rotation = false;
   };
   auto flags = std::make_shared<Flags>();
   CLI::App* cmd = app.add_subcommand(
@@ -176,6 +222,9 @@ Action AddScanCommand(CLI::App& app) {
   AddSwarmOptions(cmd, &flags->approx);
   cmd->add_flag("--quiet", flags->approx.quiet, "no swarm progress on stderr");
   AddShootOptions(cmd, &flags->shoot);
+  cmd->add_flag("--no-rotation",
+                flags->no_rotation,
+                "do not reach the counts the guides missed by rotation from their neighbours");
   AddWallBudgetOption(cmd, &flags->max_wall_s);
 
   return [flags]() {
@@ -212,6 +261,7 @@ Action AddScanCommand(CLI::App& app) {
       const ShotExtremal shot = Shoot(judged, run.solution, shoot, approx_file);
       row.shot = shot.summary.has_solution;
       row.solution = shot.solution;
+      row.method = shot.summary.record.method;
       if (!stem.empty()) {
         row.file = stem.filename().string() + tag + "_indirect.json";
         files.emplace_back(approx_file, json_io::Dump(run.json));
@@ -220,40 +270,88 @@ Action AddScanCommand(CLI::App& app) {
       rows.push_back(std::move(row));
     }
 
+    // The families the guides reached, by their own count; of two rows on one count the first.
+    std::vector<shooting::Family> known;
+    std::vector<std::string> guide_files;
+    for (const Row& row : rows) {
+      if (!row.solution.converged) continue;
+      const int n = row.solution.reintegration.n_rev;
+      const auto same = std::find_if(
+          known.begin(), known.end(), [&](const shooting::Family& f) { return f.n_rev == n; });
+      if (same != known.end()) {
+        const double difference = row.solution.tf - same->solution.tf;
+        std::printf("N_rev %d row reached N_rev %d again: tf %.8f against %.8f (%s): %s\n",
+                    row.n_rev, n, row.solution.tf, same->solution.tf, same->route.c_str(),
+                    std::abs(difference) <= shooting::kSameFamilyTf ? "the same family"
+                                                                    : "the two routes disagree");
+        continue;
+      }
+      shooting::Family family;
+      family.n_rev = n;
+      family.solution = row.solution;
+      family.route = Format("guide %s (N_rev %d row)", row.method.c_str(), row.n_rev);
+      known.push_back(std::move(family));
+      guide_files.push_back(row.file);
+    }
+    std::vector<FamilyRow> families;
+    const shooting::ShootingProblem problem = shooting::ShootingProblem::FromCase(judged);
+    std::vector<shooting::Family> filled =
+        flags->no_rotation ? known
+                           : shooting::FillByRotation(
+                                 problem, SolverOptionsOf(flags->shoot),
+                                 shooting::RevolutionContinuationOptions{}, known, first, last,
+                                 [](const std::string& line) {
+                                   std::fprintf(stderr, "%s\n", line.c_str());
+                                 });
+    for (shooting::Family& family : filled) {
+      FamilyRow row;
+      if (family.rotated_from < 0) {
+        for (std::size_t k = 0; k < known.size(); ++k) {
+          if (known[k].n_rev == family.n_rev) row.file = guide_files[k];
+        }
+      } else if (!stem.empty()) {
+        row.file = stem.filename().string() + Format("_n%d_rotation_indirect.json", family.n_rev);
+        shooting::SolveRecord record;
+        record.method = family.route;
+        record.status = family.rotation.final_solve.status;
+        record.message = family.rotation.BriefReport();
+        record.iterations = family.rotation.final_solve.iterations;
+        record.wall_s = family.rotation.curve.wall_s + family.rotation.final_solve.wall_s;
+        record.source = guide_files.empty() ? "" : "rotation";
+        files.emplace_back((stem.parent_path() / row.file).string(),
+                           json_io::Dump(shooting::ToJson(family.solution, record, judged)));
+      }
+      row.family = std::move(family);
+      families.push_back(std::move(row));
+    }
+
     budget.Disarm();
-    // The row whose extremal is the fastest that clears the altitude; of equal extremals
-    // (SameExtremal) the first seed's.
-    std::optional<std::size_t> fastest_row;
-    for (std::size_t i = 0; i < rows.size(); ++i) {
-      const Row& row = rows[i];
-      if (row.solution.converged && ClearsAltitude(row, judged.approx.min_altitude_km) &&
-          (!fastest_row || (row.solution.tf < rows[*fastest_row].solution.tf &&
-                            !validation::SameExtremal(row.solution.tf,
-                                                      rows[*fastest_row].solution.tf)))) {
-        fastest_row = i;
+    // The fastest family that clears the altitude.
+    std::optional<int> fastest;
+    const shooting::IndirectSolution* fastest_solution = nullptr;
+    for (const FamilyRow& row : families) {
+      const shooting::IndirectSolution& s = row.family.solution;
+      if (ClearsAltitude(s, judged.approx.min_altitude_km) &&
+          (fastest_solution == nullptr || s.tf < fastest_solution->tf)) {
+        fastest = row.family.n_rev;
+        fastest_solution = &s;
       }
     }
-    std::optional<int> fastest;
-    if (fastest_row) fastest = rows[*fastest_row].n_rev;
-    PrintTable(rows, fastest);
+    PrintGuides(rows);
+    PrintFamilies(families, fastest);
     std::string altitude = "the Earth's surface";
     if (judged.approx.min_altitude_km) {
-      char text[64];
-      std::snprintf(text, sizeof text, "%g km over the Earth", *judged.approx.min_altitude_km);
-      altitude = text;
+      altitude = Format("%g km over the Earth", *judged.approx.min_altitude_km);
     }
-    if (fastest_row) {
-      const shooting::IndirectSolution& s = rows[*fastest_row].solution;
-      std::printf("fastest converged extremal that stays above %s: N_rev %d (seeded at N_rev %d), "
-                  "tf %.8f TU\n",
+    if (fastest_solution != nullptr) {
+      std::printf("fastest converged extremal that stays above %s: N_rev %d, tf %.8f TU\n",
                   altitude.c_str(),
-                  s.reintegration.n_rev,
                   *fastest,
-                  s.tf);
+                  fastest_solution->tf);
     } else {
       std::printf("no converged extremal stays above %s\n", altitude.c_str());
     }
-    const std::vector<validation::PublishedAssessment> assessments = Assess(judged, rows);
+    const std::vector<validation::PublishedAssessment> assessments = Assess(judged, families);
     for (const validation::PublishedAssessment& a : assessments) {
       std::printf("\nthe published %s result (%s):\n",
                   std::string(validation::ToString(a.kind)).c_str(),
@@ -279,13 +377,22 @@ Action AddScanCommand(CLI::App& app) {
                              {"min_altitude_km", s.reintegration.min_altitude.earth_km},
                              {"min_altitude_moon_km", s.reintegration.min_altitude.moon_km},
                              {"converged", s.converged},
+                             {"method", row.method},
                              {"file", row.file}});
       }
-      // The row's N_rev (its seed's) and its extremal's own.
+      j["families"] = json_io::Json::array();
+      for (const FamilyRow& row : families) {
+        const shooting::IndirectSolution& s = row.family.solution;
+        j["families"].push_back({{"n_rev", row.family.n_rev},
+                                 {"route", row.family.route},
+                                 {"tf", s.tf},
+                                 {"m_p", s.m_p},
+                                 {"min_altitude_km", s.reintegration.min_altitude.earth_km},
+                                 {"min_altitude_moon_km", s.reintegration.min_altitude.moon_km},
+                                 {"converged", s.converged},
+                                 {"file", row.file}});
+      }
       j["fastest_feasible_n_rev"] = fastest ? json_io::Json(*fastest) : json_io::Json(nullptr);
-      j["fastest_feasible_extremal_n_rev"] =
-          fastest_row ? json_io::Json(rows[*fastest_row].solution.reintegration.n_rev)
-                      : json_io::Json(nullptr);
       j["published"] = json_io::Json::array();
       for (const validation::PublishedAssessment& a : assessments) {
         j["published"].push_back({{"kind", validation::ToString(a.kind)},
@@ -299,7 +406,8 @@ Action AddScanCommand(CLI::App& app) {
                                   {"statements", a.statements}});
       }
       for (const auto& [path, text] : files) WriteFileAtomically(path, text);
-      WriteFileAtomically(stem.string() + ".md", Markdown(judged, rows, assessments, altitude));
+      WriteFileAtomically(stem.string() + ".md",
+                          Markdown(judged, rows, families, assessments, altitude));
       WriteFileAtomically(flags->out, json_io::Dump(j));
     }
     return fastest ? 0 : 1;

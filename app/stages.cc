@@ -140,20 +140,24 @@ void AddShootOptions(CLI::App* cmd, ShootOptions* options) {
                 "stop after the direct solve, without the target-state continuation");
 }
 
+shooting::ShootingSolver::Options SolverOptionsOf(const ShootOptions& flags) {
+  shooting::ShootingSolver::Options solver;
+  solver.max_iterations = flags.max_iterations;
+  if (flags.dogleg) solver.trust_region_strategy = ceres::DOGLEG;
+  solver.propagation = cr3bp::IntegratorOptions::WithTolerance(flags.solve_tolerance);
+  solver.reintegration = cr3bp::IntegratorOptions::WithTolerance(flags.check_tolerance);
+  return solver;
+}
+
 ShotExtremal Shoot(const cr3bp::Case& c,
                    const approx::ApproxSolution& approx,
                    const ShootOptions& flags,
                    const std::string& source) {
   shooting::PipelineOptions options;
-  options.solver.max_iterations = flags.max_iterations;
-  if (flags.dogleg) options.solver.trust_region_strategy = ceres::DOGLEG;
+  options.solver = SolverOptionsOf(flags);
   options.continuation = !flags.no_continuation;
   options.keep_family = flags.keep_family;
   options.segments = flags.segments;
-  options.solver.propagation =
-      cr3bp::IntegratorOptions::WithTolerance(flags.solve_tolerance);
-  options.solver.reintegration =
-      cr3bp::IntegratorOptions::WithTolerance(flags.check_tolerance);
   options.progress = [](const std::string& line) { std::printf("%s\n", line.c_str()); };
 
   ShotExtremal shot;

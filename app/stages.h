@@ -48,6 +48,8 @@ struct ShootOptions {
   bool keep_family = false;  // PipelineOptions::keep_family; set by scan, not a flag
 };
 void AddShootOptions(CLI::App* cmd, ShootOptions* options);
+// The solver's options that the flags set (iterations, strategy, tolerances).
+shooting::ShootingSolver::Options SolverOptionsOf(const ShootOptions& flags);
 
 struct ShotExtremal {
   shooting::PipelineSummary summary;

@@ -1,6 +1,9 @@
 #include "shooting/revolution_continuation.h"
 
 #include <cmath>
+#include <map>
+#include <optional>
+#include <set>
 #include <numbers>
 #include <utility>
 
@@ -84,6 +87,85 @@ IndirectSolution SolveByRevolutionContinuation(
       problem, options, continuation.tightening, std::move(solution), &summary->final_solve);
   summary->converged = solution.converged;
   return solution;
+}
+
+std::vector<Family> FillByRotation(const ShootingProblem& problem,
+                                   const ShootingSolver::Options& options,
+                                   const RevolutionContinuationOptions& continuation,
+                                   std::vector<Family> known,
+                                   int first,
+                                   int last,
+                                   const std::function<void(const std::string&)>& progress) {
+  std::map<int, Family> by_count;
+  for (Family& f : known) {
+    const int n = f.n_rev;
+    by_count.emplace(n, std::move(f));
+  }
+  std::set<std::pair<int, int>> tried;  // (from, direction)
+  while (true) {
+    // The missing count nearest to a known one, and that one (the lower on a tie).
+    std::optional<std::pair<int, int>> next;  // (from, direction)
+    int best_distance = 0;
+    for (int m = first; m <= last; ++m) {
+      if (by_count.count(m) != 0) continue;
+      for (const auto& [k, family] : by_count) {
+        // A start far outside the range would walk there one revolution at a time.
+        if (k < first - 1 || k > last + 1) continue;
+        const int direction = m > k ? 1 : -1;
+        if (tried.count({k, direction}) != 0 || by_count.count(k + direction) != 0) continue;
+        const int distance = std::abs(m - k);
+        if (!next || distance < best_distance) {
+          next = {k, direction};
+          best_distance = distance;
+        }
+      }
+    }
+    if (!next) break;
+    const auto [from, direction] = *next;
+    tried.insert(*next);
+    const Family& start = by_count.at(from);
+    if (progress) {
+      progress(Format("rotation from N_rev %d to %d (tf %.8f)", from, from + direction,
+                      start.solution.tf));
+    }
+    Family family;
+    family.rotated_from = from;
+    family.route = Format("rotation from N_rev %d", from);
+    int point = 0;
+    family.solution = SolveByRevolutionContinuation(
+        problem, options, continuation, start.solution.lambda0, start.solution.tf, from,
+        direction, &family.rotation, [&](const ArclengthPoint& p) {
+          if (progress) {
+            progress(Format("  rotation %d -> %d: point %d, p = %.5f, tf = %.8f, %d corrector "
+                            "iterations%s",
+                            from, from + direction, point++, p.w[p.w.size() - 1],
+                            p.w[kUnitCostateSize], p.corrector_iterations,
+                            p.turning ? ", passed a turning point" : ""));
+          }
+        });
+    if (progress) progress("  " + family.rotation.BriefReport());
+    if (!family.solution.converged) continue;
+    family.n_rev = family.solution.reintegration.n_rev;
+    if (family.n_rev != from + direction && progress) {
+      progress(Format("  the rotation landed on N_rev %d, not %d", family.n_rev, from + direction));
+    }
+    if (const auto it = by_count.find(family.n_rev); it != by_count.end()) {
+      // Two routes to one count: one family when the tf agree to kSameFamilyTf.
+      const double difference = family.solution.tf - it->second.solution.tf;
+      if (progress) {
+        progress(Format("  N_rev %d was reached by %s too: tf %.8f against %.8f: %s",
+                        family.n_rev, it->second.route.c_str(), family.solution.tf,
+                        it->second.solution.tf,
+                        std::abs(difference) <= kSameFamilyTf ? "the same family"
+                                                              : "the two routes disagree"));
+      }
+      continue;
+    }
+    by_count.emplace(family.n_rev, std::move(family));
+  }
+  std::vector<Family> out;
+  for (auto& [n, family] : by_count) out.push_back(std::move(family));
+  return out;
 }
 
 }  // namespace lt3b::shooting

@@ -14,6 +14,7 @@
 
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "shooting/arclength.h"
 #include "shooting/shooting_solver.h"
@@ -53,6 +54,32 @@ IndirectSolution SolveByRevolutionContinuation(
     int direction,
     RevolutionContinuationSummary* summary,
     const std::function<void(const ArclengthPoint&)>& progress = {});
+
+// Two converged extremals of one count are one family when their tf agree to this: both are
+// re-integrated to 1e-9, and distinct families of these cases differ by 1e-3 TU or more.
+inline constexpr double kSameFamilyTf = 1e-8;
+
+// One extremal per revolution count, and how it was reached.
+struct Family {
+  int n_rev = 0;  // the extremal's own count (METHOD.md §3.3)
+  IndirectSolution solution;
+  std::string route;  // "guide direct", "guide target continuation", "rotation from N_rev K"
+  int rotated_from = -1;  // K for a rotation, -1 for a guide
+  RevolutionContinuationSummary rotation;  // for a rotation
+};
+
+// Reaches every count of [first, last] that known (converged families) lacks by rotations from
+// the nearest known count, one revolution at a time, nearest first, as far as the range goes;
+// each new family is a start for the next. A rotation that fails is not tried again from the
+// same family in the same direction. The result holds known and the new families by count.
+// progress, when given, gets one line per rotation and per accepted curve point.
+std::vector<Family> FillByRotation(const ShootingProblem& problem,
+                                   const ShootingSolver::Options& options,
+                                   const RevolutionContinuationOptions& continuation,
+                                   std::vector<Family> known,
+                                   int first,
+                                   int last,
+                                   const std::function<void(const std::string&)>& progress = {});
 
 }  // namespace lt3b::shooting
 

@@ -5,12 +5,12 @@
 #include <cstdio>
 #include <numbers>
 #include <string>
+#include <vector>
 
 #include "cr3bp/case.h"
 #include "cr3bp/file_io.h"
 #include "cr3bp/json_io.h"
 #include "shooting/solution_io.h"
-#include "test_util.h"
 
 namespace lt3b::shooting {
 namespace {
@@ -31,41 +31,39 @@ TEST(RevolutionContinuationTest, AWholeTurnReturnsTheTarget) {
 // reaches the neighbouring families of the 10 N scan (README: N_rev 4 at 1.54475301 TU, from
 // `verify --seed 2`; N_rev 6 at 1.72469222 TU, from the scan's N_rev 6 row), each found there
 // by its own approximate guide, not by rotation.
-struct Neighbour {
-  int direction;
-  int n_rev;
-  double tf;
-};
-
-class RotationTest : public ::testing::TestWithParam<Neighbour> {};
-
-TEST_P(RotationTest, ReachesTheNeighbouringFamily) {
+TEST(RevolutionContinuationTest, FillsBothNeighboursOfTheTenNewtonExtremal) {
   const cr3bp::Case c = cr3bp::BuiltinCase("10N");
   const std::string path = std::string(LT3B_SOURCE_DIR) + "/docs/10N/indirect.json";
   const IndirectSolutionFile file =
       IndirectSolutionFromJson(json_io::Parse(ReadFile(path), path), c, path);
   ASSERT_EQ(file.n_rev, 5);
   const ShootingProblem problem = ShootingProblem::FromCase(c);
-  RevolutionContinuationSummary summary;
-  const IndirectSolution s = SolveByRevolutionContinuation(problem,
-                                                           ShootingSolver::Options{},
-                                                           RevolutionContinuationOptions{},
-                                                           file.lambda0,
-                                                           file.tf,
-                                                           file.n_rev,
-                                                           GetParam().direction,
-                                                           &summary);
-  std::printf("%s\n", summary.BriefReport().c_str());
-  ASSERT_TRUE(s.converged) << summary.BriefReport();
-  EXPECT_EQ(s.reintegration.n_rev, GetParam().n_rev);
-  // Both are converged extremals (re-integrated to 1e-9): one family, tf to 1e-8.
-  EXPECT_NEAR(s.tf, GetParam().tf, 1e-8);
+  const ShootingSolver::Options options;
+  Family guide;
+  guide.n_rev = 5;
+  guide.route = "guide";
+  ShootingSolver::Summary summary;
+  guide.solution = ShootingSolver(problem, options).Solve(file.lambda0, file.tf, &summary);
+  ASSERT_TRUE(guide.solution.converged) << summary.BriefReport();
+  const std::vector<Family> families = FillByRotation(
+      problem, options, RevolutionContinuationOptions{}, {guide}, 4, 6,
+      [](const std::string& line) { std::printf("%s\n", line.c_str()); });
+  ASSERT_EQ(families.size(), 3u);
+  const double expected_tf[3] = {1.54475301, 1.63737321, 1.72469222};
+  for (int k = 0; k < 3; ++k) {
+    const Family& f = families[k];
+    EXPECT_EQ(f.n_rev, 4 + k);
+    EXPECT_TRUE(f.solution.converged);
+    EXPECT_EQ(f.solution.reintegration.n_rev, 4 + k);
+    // Converged extremals (re-integrated to 1e-9) of one family: tf to the scan's 8 decimals.
+    EXPECT_NEAR(f.solution.tf, expected_tf[k], 5e-9) << k;
+    EXPECT_EQ(f.route, k == 1 ? "guide" : "rotation from N_rev 5") << k;
+    if (k != 1) {
+      EXPECT_TRUE(f.rotation.curve.IsSolutionUsable());
+      EXPECT_EQ(f.rotation.curve.path.back().w[kUnitCostateSize + 1], 1.0);
+    }
+  }
 }
-
-INSTANTIATE_TEST_SUITE_P(TenNewton,
-                         RotationTest,
-                         ::testing::Values(Neighbour{+1, 6, 1.72469222}, Neighbour{-1, 4, 1.54475301}),
-                         [](const auto& test) { return "To" + std::to_string(test.param.n_rev); });
 
 }  // namespace
 }  // namespace lt3b::shooting
