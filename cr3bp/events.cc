@@ -13,8 +13,7 @@ Event ApsisEvent(Primary primary, Apsis apsis, double mu, double time_tolerance)
     return (y[0] - xp) * y[3] + y[1] * y[4] + y[2] * y[5];
   };
   e.rate = [xp](double, const double* y, const double* f) {
-    return f[0] * y[3] + f[1] * y[4] + f[2] * y[5] + (y[0] - xp) * f[3] + y[1] * f[4] +
-           y[2] * f[5];
+    return f[0] * y[3] + f[1] * y[4] + f[2] * y[5] + (y[0] - xp) * f[3] + y[1] * f[4] + y[2] * f[5];
   };
   e.direction = apsis == Apsis::kPeriapsis ? EventDirection::kRising : EventDirection::kFalling;
   e.time_tolerance = time_tolerance;
@@ -33,11 +32,8 @@ Event PolarEarthApsisEvent(Apsis apsis, double time_tolerance) {
   return e;
 }
 
-Event PlaneCrossingEvent(int axis,
-                         double value,
-                         EventDirection direction,
-                         EventAction action,
-                         double time_tolerance) {
+Event PlaneCrossingEvent(
+    int axis, double value, EventDirection direction, EventAction action, double time_tolerance) {
   if (axis < 0 || axis > 2) {
     throw std::invalid_argument(Format("PlaneCrossingEvent: axis must be 0, 1 or 2, got %d", axis));
   }

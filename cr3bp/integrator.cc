@@ -17,7 +17,8 @@ bool IntegratorOptions::IsValid(std::string* error) const {
     *error = "IntegratorOptions::" + message;
     return false;
   };
-  if (!(abs_tolerance > 0.0)) return fail(Format("abs_tolerance must be > 0, got %g", abs_tolerance));
+  if (!(abs_tolerance > 0.0))
+    return fail(Format("abs_tolerance must be > 0, got %g", abs_tolerance));
   if (!(rel_tolerance >= 0.0) || !std::isfinite(rel_tolerance)) {
     return fail(Format("rel_tolerance must be finite and >= 0, got %g", rel_tolerance));
   }
@@ -56,8 +57,8 @@ bool Event::IsValid(std::string* error) const {
   if (!value) return fail("value must be set");
   if (direction != EventDirection::kRising && direction != EventDirection::kFalling &&
       direction != EventDirection::kBoth) {
-    return fail(Format("direction must be rising, falling or both, got %d",
-                       static_cast<int>(direction)));
+    return fail(
+        Format("direction must be rising, falling or both, got %d", static_cast<int>(direction)));
   }
   if (action != EventAction::kRecord && action != EventAction::kStop) {
     return fail(Format("action must be record or stop, got %d", static_cast<int>(action)));

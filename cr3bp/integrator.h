@@ -198,11 +198,7 @@ class ErrorChecker {
   }
 
   template <class Algebra, class State, class Deriv, class Err, class Time>
-  double error(Algebra& /*algebra*/,
-               const State& x,
-               const Deriv& dxdt,
-               Err& err,
-               Time dt) const {
+  double error(Algebra& /*algebra*/, const State& x, const Deriv& dxdt, Err& err, Time dt) const {
     using std::abs;
     const double adt = abs(dt);
     double worst = 0.0;
@@ -387,8 +383,7 @@ class EventLocator {
         if (j == e.scan_parts) {
           g_right = e.value(tb, yb.data());
         } else {
-          stepper_.Interpolate(
-              t_right, ta, ya, fa, tb, yb, fb, watch_.event_components, scratch_);
+          stepper_.Interpolate(t_right, ta, ya, fa, tb, yb, fb, watch_.event_components, scratch_);
           g_right = e.value(t_right, scratch_.data());
         }
         const bool rising = g_left < 0.0 && g_right >= 0.0;
@@ -420,7 +415,8 @@ class EventLocator {
 
  private:
   double StartZone(const Event& e) const {
-    const double round_off = 8.0 * std::numeric_limits<double>::epsilon() * std::max(1.0, std::abs(t0_));
+    const double round_off =
+        8.0 * std::numeric_limits<double>::epsilon() * std::max(1.0, std::abs(t0_));
     return std::isfinite(e.time_tolerance) ? std::max(round_off, e.time_tolerance) : round_off;
   }
 
@@ -457,8 +453,8 @@ class EventLocator {
       for (int it = 0; it < 200; ++it) {
         const double c = (a * fb_ - b * fa_) / (fb_ - fa_);
         const double width = std::abs(b - a);
-        if (!(width > 4.0 * std::numeric_limits<double>::epsilon() *
-                          std::max(std::abs(a), std::abs(b))) ||
+        if (!(width >
+              4.0 * std::numeric_limits<double>::epsilon() * std::max(std::abs(a), std::abs(b))) ||
             !std::isfinite(c)) {
           break;
         }
@@ -571,7 +567,8 @@ PropagationResult<Y> Run(const System& sys,
                        y0[6] / model.max_mass_rate,
                        std::abs(t1 - t0)));
   }
-  const double earth_guard2 = model.frame == Frame::kNone ? 0.0 : std::pow(model.EarthGuardLu(o), 2);
+  const double earth_guard2 =
+      model.frame == Frame::kNone ? 0.0 : std::pow(model.EarthGuardLu(o), 2);
   const double moon_guard2 = model.frame == Frame::kNone ? 0.0 : std::pow(model.MoonGuardLu(o), 2);
   // "", or the primary whose guard sphere holds the position.
   auto inside_guard = [&](const Y& y) -> const char* {
@@ -634,8 +631,9 @@ PropagationResult<Y> Run(const System& sys,
   double ta = t0;
   while (ta != t1) {
     if (out.steps >= o.max_steps) {
-      return fail(PropagationStatus::kTooManySteps,
-                  Format("%lld accepted steps by t = %.17g", static_cast<long long>(out.steps), ta));
+      return fail(
+          PropagationStatus::kTooManySteps,
+          Format("%lld accepted steps by t = %.17g", static_cast<long long>(out.steps), ta));
     }
     // The clock costs ~20 ns against a 13-stage step: read it at every step.
     if (has_deadline && Clock::now() > deadline) {
@@ -647,8 +645,8 @@ PropagationResult<Y> Run(const System& sys,
       tb = watch.grid[next_grid++];
       stepper.GridStep(sys, ya, fa, ta, tb, yb, fb);
     } else {
-      const bool stop_ahead = next_stop < stops.size() &&
-                              direction * (t1 - stops[next_stop]) >= 0.0;
+      const bool stop_ahead =
+          next_stop < stops.size() && direction * (t1 - stops[next_stop]) >= 0.0;
       const double target = stop_ahead ? stops[next_stop] : t1;
       const bool lands = direction * (target - ta) <= std::abs(dt) * (1.0 + kStretch);
       double h = lands ? target - ta : dt;

@@ -65,16 +65,17 @@ std::string_view ToString(ArclengthTermination termination) {
 
 std::string ArclengthSummary::BriefReport() const {
   const double p = path.empty() ? std::nan("") : path.back().w[path.back().w.size() - 1];
-  return Format("%s at p = %.6f: %zu points, %d turning points, %d rejected steps, %d evaluations, "
-                "%.3f s; %s",
-                std::string(ToString(termination)).c_str(),
-                p,
-                path.size(),
-                turning_points,
-                rejected_steps,
-                evaluations,
-                wall_s,
-                message.c_str());
+  return Format(
+      "%s at p = %.6f: %zu points, %d turning points, %d rejected steps, %d evaluations, "
+      "%.3f s; %s",
+      std::string(ToString(termination)).c_str(),
+      p,
+      path.size(),
+      turning_points,
+      rejected_steps,
+      evaluations,
+      wall_s,
+      message.c_str());
 }
 
 namespace {

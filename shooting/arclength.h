@@ -65,15 +65,15 @@ struct ArclengthOptions {
 };
 
 enum class ArclengthTermination {
-  kReachedTarget,      // a point at p = p_target with |F| within tolerance
-  kStepTooSmall,       // the corrector failed with steps down to min_step
-  kLeftBounds,         // p left [p_min, p_max]
-  kMaxPoints,          // max_points accepted without reaching the target
-  kTimedOut,           // max_wall_s ran out
-  kStartNotOnCurve,    // the start does not converge onto the curve (at its own p)
-  kSingularJacobian,   // the Jacobian has no one-dimensional null space at a point: no curve
-  kInvalidOptions,     // ArclengthOptions::IsValid failed, or the problem is malformed
-  kNotRun,             // Continue was not called
+  kReachedTarget,     // a point at p = p_target with |F| within tolerance
+  kStepTooSmall,      // the corrector failed with steps down to min_step
+  kLeftBounds,        // p left [p_min, p_max]
+  kMaxPoints,         // max_points accepted without reaching the target
+  kTimedOut,          // max_wall_s ran out
+  kStartNotOnCurve,   // the start does not converge onto the curve (at its own p)
+  kSingularJacobian,  // the Jacobian has no one-dimensional null space at a point: no curve
+  kInvalidOptions,    // ArclengthOptions::IsValid failed, or the problem is malformed
+  kNotRun,            // Continue was not called
 };
 std::string_view ToString(ArclengthTermination termination);
 
@@ -82,7 +82,7 @@ struct ArclengthPoint {
   Eigen::VectorXd tangent;  // unit, J tangent = 0
   double step = 0.0;        // the arclength step that reached it (0 at the start)
   int corrector_iterations = 0;
-  bool turning = false;     // a turning point of p lies between the previous point and this one
+  bool turning = false;  // a turning point of p lies between the previous point and this one
 };
 
 struct ArclengthSummary {

@@ -2,9 +2,9 @@
 
 #include <cmath>
 #include <map>
+#include <numbers>
 #include <optional>
 #include <set>
-#include <numbers>
 #include <utility>
 
 #include "cr3bp/format.h"
@@ -12,7 +12,9 @@
 namespace lt3b::shooting {
 
 std::string RevolutionContinuationSummary::BriefReport() const {
-  return Format("N_rev %d -> %d: curve %s", from_n_rev, from_n_rev + direction,
+  return Format("N_rev %d -> %d: curve %s",
+                from_n_rev,
+                from_n_rev + direction,
                 curve.BriefReport().c_str()) +
          (curve.IsSolutionUsable() ? "; final solve " + final_solve.BriefReport() : "");
 }
@@ -66,8 +68,8 @@ IndirectSolution SolveByRevolutionContinuation(
       jacobian->col(kUnitCostateSize) = jt;
       // r(tf) - target(p): the target's own derivative enters with a minus sign.
       const cr3bp::Vector6& t = p.target;
-      jacobian->col(kN).head<6>() << t[1] * turn, -(t[0] + problem.mu) * turn, 0.0,
-          t[4] * turn, -t[3] * turn, 0.0;
+      jacobian->col(kN).head<6>() << t[1] * turn, -(t[0] + problem.mu) * turn, 0.0, t[4] * turn,
+          -t[3] * turn, 0.0;
     }
     return true;
   };
@@ -125,22 +127,34 @@ std::vector<Family> FillByRotation(const ShootingProblem& problem,
     tried.insert(*next);
     const Family& start = by_count.at(from);
     if (progress) {
-      progress(Format("rotation from N_rev %d to %d (tf %.8f)", from, from + direction,
-                      start.solution.tf));
+      progress(Format(
+          "rotation from N_rev %d to %d (tf %.8f)", from, from + direction, start.solution.tf));
     }
     Family family;
     family.rotated_from = from;
     family.route = Format("rotation from N_rev %d", from);
     int point = 0;
     family.solution = SolveByRevolutionContinuation(
-        problem, options, continuation, start.solution.lambda0, start.solution.tf, from,
-        direction, &family.rotation, [&](const ArclengthPoint& p) {
+        problem,
+        options,
+        continuation,
+        start.solution.lambda0,
+        start.solution.tf,
+        from,
+        direction,
+        &family.rotation,
+        [&](const ArclengthPoint& p) {
           if (progress) {
-            progress(Format("  rotation %d -> %d: point %d, p = %.5f, tf = %.8f, %d corrector "
-                            "iterations%s",
-                            from, from + direction, point++, p.w[p.w.size() - 1],
-                            p.w[kUnitCostateSize], p.corrector_iterations,
-                            p.turning ? ", passed a turning point" : ""));
+            progress(
+                Format("  rotation %d -> %d: point %d, p = %.5f, tf = %.8f, %d corrector "
+                       "iterations%s",
+                       from,
+                       from + direction,
+                       point++,
+                       p.w[p.w.size() - 1],
+                       p.w[kUnitCostateSize],
+                       p.corrector_iterations,
+                       p.turning ? ", passed a turning point" : ""));
           }
         });
     if (progress) progress("  " + family.rotation.BriefReport());
@@ -153,11 +167,13 @@ std::vector<Family> FillByRotation(const ShootingProblem& problem,
       // Two routes to one count: one family when the tf agree to kSameFamilyTf.
       const double difference = family.solution.tf - it->second.solution.tf;
       if (progress) {
-        progress(Format("  N_rev %d was reached by %s too: tf %.8f against %.8f: %s",
-                        family.n_rev, it->second.route.c_str(), family.solution.tf,
-                        it->second.solution.tf,
-                        std::abs(difference) <= kSameFamilyTf ? "the same family"
-                                                              : "the two routes disagree"));
+        progress(Format(
+            "  N_rev %d was reached by %s too: tf %.8f against %.8f: %s",
+            family.n_rev,
+            it->second.route.c_str(),
+            family.solution.tf,
+            it->second.solution.tf,
+            std::abs(difference) <= kSameFamilyTf ? "the same family" : "the two routes disagree"));
       }
       continue;
     }

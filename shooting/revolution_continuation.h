@@ -63,7 +63,7 @@ inline constexpr double kSameFamilyTf = 1e-8;
 struct Family {
   int n_rev = 0;  // the extremal's own count (METHOD.md §3.3)
   IndirectSolution solution;
-  std::string route;  // "guide direct", "guide target continuation", "rotation from N_rev K"
+  std::string route;      // "guide direct", "guide target continuation", "rotation from N_rev K"
   int rotated_from = -1;  // K for a rotation, -1 for a guide
   RevolutionContinuationSummary rotation;  // for a rotation
 };

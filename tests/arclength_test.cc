@@ -51,7 +51,8 @@ TEST(ArclengthTest, PassesBothFoldsOfACubicAndLandsOnTheThirdBranch) {
   const ArclengthSummary s = Continue(Cubic(), start, Options(-10.0, -1.0));
   ASSERT_EQ(s.termination, ArclengthTermination::kReachedTarget) << s.BriefReport();
   EXPECT_EQ(s.turning_points, 2);
-  const double root = -std::cbrt(5.0 + 2.0 * std::sqrt(6.0)) - std::cbrt(5.0 - 2.0 * std::sqrt(6.0));
+  const double root =
+      -std::cbrt(5.0 + 2.0 * std::sqrt(6.0)) - std::cbrt(5.0 - 2.0 * std::sqrt(6.0));
   EXPECT_NEAR(s.path.back().w[0], root, 1e-11);
   EXPECT_EQ(s.path.back().w[1], -10.0);
   // The turning points fall where dp/du = 0: between the points flagged, p passes its extremum.

@@ -33,8 +33,8 @@ class CommittedExtremalTest : public ::testing::TestWithParam<Committed> {};
 TEST_P(CommittedExtremalTest, ReachesTheTargetUnderAnotherStepper) {
   const cr3bp::Case c = cr3bp::BuiltinCase(GetParam().case_name);
   const std::string path = std::string(LT3B_SOURCE_DIR) + "/" + GetParam().file;
-  const shooting::IndirectSolutionFile file = shooting::IndirectSolutionFromJson(
-      json_io::Parse(ReadFile(path), path), c, path);
+  const shooting::IndirectSolutionFile file =
+      shooting::IndirectSolutionFromJson(json_io::Parse(ReadFile(path), path), c, path);
   ASSERT_TRUE(file.converged) << path;
   cr3bp::IntegratorOptions o = cr3bp::IntegratorOptions::WithTolerance(kDopriTolerance);
   o.stepper = cr3bp::StepperKind::kDopri5;

@@ -128,8 +128,8 @@ TEST(IntegratorTest, SeveralRootsInOneStepInTimeOrder) {
   ASSERT_EQ(run.status, PropagationStatus::kReachedEnd) << run.Message();
   EXPECT_EQ(run.steps, 1);
   ASSERT_EQ(run.events.size(), 4u);
-  const double expected[4] = {1 - std::sqrt(0.8), 1 - std::sqrt(0.4), 1 + std::sqrt(0.4),
-                              1 + std::sqrt(0.8)};
+  const double expected[4] = {
+      1 - std::sqrt(0.8), 1 - std::sqrt(0.4), 1 + std::sqrt(0.4), 1 + std::sqrt(0.8)};
   const int which[4] = {1, 0, 0, 1};
   for (int j = 0; j < 4; ++j) {
     EXPECT_NEAR(run.events[j].t, expected[j], kEventTimeTolerance) << j;
@@ -148,8 +148,8 @@ TEST(IntegratorTest, DirectionFiltersTheRoots) {
     ASSERT_EQ(run.events.size(), 1u);
     const bool rising = direction == EventDirection::kRising;
     EXPECT_EQ(run.events[0].rising, rising);
-    EXPECT_NEAR(run.events[0].t, rising ? 1 - std::sqrt(0.4) : 1 + std::sqrt(0.4),
-                kEventTimeTolerance);
+    EXPECT_NEAR(
+        run.events[0].t, rising ? 1 - std::sqrt(0.4) : 1 + std::sqrt(0.4), kEventTimeTolerance);
   }
 }
 
@@ -191,8 +191,13 @@ TEST(IntegratorTest, RefinementWithoutRateUsesTheSecant) {
   const Kepler k;
   Watch<State7> watch;
   watch.events = events;
-  const auto run = Propagate(TwoBody{}, kTwoBodyModel, k.Initial(), 0.0, 1.1 * k.Period(),
-                             IntegratorOptions::WithTolerance(kPropagationTolerance), watch);
+  const auto run = Propagate(TwoBody{},
+                             kTwoBodyModel,
+                             k.Initial(),
+                             0.0,
+                             1.1 * k.Period(),
+                             IntegratorOptions::WithTolerance(kPropagationTolerance),
+                             watch);
   ASSERT_EQ(run.events.size(), 1u);
   EXPECT_NEAR(run.events[0].t, k.Periapsis(1), kEventTimeTolerance);
 }
@@ -227,7 +232,9 @@ TEST(IntegratorTest, DenseSamplesOfAParabolaAreExact) {
     double worst = 0.0;
     watch.at_sample = [&](int i, const State6& y) {
       const double t = times[i];
-      worst = std::max({worst, std::abs(y[2] - (t - 0.5 * t * t)), std::abs(y[0] - 0.5 * t),
+      worst = std::max({worst,
+                        std::abs(y[2] - (t - 0.5 * t * t)),
+                        std::abs(y[0] - 0.5 * t),
                         std::abs(y[5] - (1.0 - t))});
     };
     const auto run = Propagate(Ballistic{}, kNoModel, kThrow, 0.0, 2.0, o, watch);
