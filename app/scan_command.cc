@@ -141,6 +141,7 @@ json_io::Json ToJson(const std::optional<validation::FamilyExtremal>& e) {
 std::string Markdown(const cr3bp::Case& c,
                      const std::vector<Row>& rows,
                      const std::vector<FamilyRow>& families,
+                     const std::vector<std::string>& unreached,
                      const std::vector<validation::PublishedAssessment>& assessments,
                      const std::string& altitude) {
   std::string md = "# Case " + c.name + ": one minimum-time extremal per revolution count\n\n";
@@ -183,6 +184,8 @@ std::string Markdown(const cr3bp::Case& c,
                  row.family.route.c_str(),
                  row.file.c_str());
   }
+  if (!unreached.empty()) md += "\nNot reached:\n\n";
+  for (const std::string& line : unreached) md += "- " + line + "\n";
   for (const validation::PublishedAssessment& a : assessments) {
     md += "\n## The published " + std::string(validation::ToString(a.kind)) + " result (" +
           a.published.source + ")\n\n";
@@ -295,15 +298,34 @@ Action AddScanCommand(CLI::App& app) {
     }
     std::vector<FamilyRow> families;
     const shooting::ShootingProblem problem = shooting::ShootingProblem::FromCase(judged);
-    std::vector<shooting::Family> filled =
-        flags->no_rotation ? known
-                           : shooting::FillByRotation(
-                                 problem, SolverOptionsOf(flags->shoot),
-                                 shooting::RevolutionContinuationOptions{}, known, first, last,
-                                 [](const std::string& line) {
-                                   std::fprintf(stderr, "%s\n", line.c_str());
-                                 });
-    for (shooting::Family& family : filled) {
+    shooting::RotationFill filled;
+    if (flags->no_rotation) {
+      filled.families = known;
+    } else {
+      filled = shooting::FillByRotation(problem,
+                                        SolverOptionsOf(flags->shoot),
+                                        shooting::RevolutionContinuationOptions{},
+                                        known,
+                                        first,
+                                        last,
+                                        [](const std::string& line) {
+                                          std::fprintf(stderr, "%s\n", line.c_str());
+                                        });
+    }
+    // The counts of the range that no route reached, and why.
+    std::vector<std::string> unreached;
+    for (int n = first; n <= last; ++n) {
+      const bool found = std::any_of(filled.families.begin(),
+                                     filled.families.end(),
+                                     [&](const shooting::Family& f) { return f.n_rev == n; });
+      if (found) continue;
+      std::string why = "no guide reached it";
+      for (const shooting::Family& f : filled.failed) {
+        if (f.n_rev == n) why += "; " + f.route + ": " + f.rotation.BriefReport();
+      }
+      unreached.push_back(Format("N_rev %d: ", n) + why);
+    }
+    for (shooting::Family& family : filled.families) {
       FamilyRow row;
       if (family.rotated_from < 0) {
         for (std::size_t k = 0; k < known.size(); ++k) {
@@ -339,6 +361,7 @@ Action AddScanCommand(CLI::App& app) {
     }
     PrintGuides(rows);
     PrintFamilies(families, fastest);
+    for (const std::string& line : unreached) std::printf("not reached: %s\n", line.c_str());
     std::string altitude = "the Earth's surface";
     if (judged.approx.min_altitude_km) {
       altitude = Format("%g km over the Earth", *judged.approx.min_altitude_km);
@@ -392,6 +415,7 @@ Action AddScanCommand(CLI::App& app) {
                                  {"converged", s.converged},
                                  {"file", row.file}});
       }
+      j["unreached"] = unreached;
       j["fastest_feasible_n_rev"] = fastest ? json_io::Json(*fastest) : json_io::Json(nullptr);
       j["published"] = json_io::Json::array();
       for (const validation::PublishedAssessment& a : assessments) {
@@ -407,7 +431,7 @@ Action AddScanCommand(CLI::App& app) {
       }
       for (const auto& [path, text] : files) WriteFileAtomically(path, text);
       WriteFileAtomically(stem.string() + ".md",
-                          Markdown(judged, rows, families, assessments, altitude));
+                          Markdown(judged, rows, families, unreached, assessments, altitude));
       WriteFileAtomically(flags->out, json_io::Dump(j));
     }
     return fastest ? 0 : 1;

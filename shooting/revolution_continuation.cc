@@ -91,19 +91,20 @@ IndirectSolution SolveByRevolutionContinuation(
   return solution;
 }
 
-std::vector<Family> FillByRotation(const ShootingProblem& problem,
-                                   const ShootingSolver::Options& options,
-                                   const RevolutionContinuationOptions& continuation,
-                                   std::vector<Family> known,
-                                   int first,
-                                   int last,
-                                   const std::function<void(const std::string&)>& progress) {
+RotationFill FillByRotation(const ShootingProblem& problem,
+                            const ShootingSolver::Options& options,
+                            const RevolutionContinuationOptions& continuation,
+                            std::vector<Family> known,
+                            int first,
+                            int last,
+                            const std::function<void(const std::string&)>& progress) {
   std::map<int, Family> by_count;
   for (Family& f : known) {
     const int n = f.n_rev;
     by_count.emplace(n, std::move(f));
   }
   std::set<std::pair<int, int>> tried;  // (from, direction)
+  RotationFill fill;
   while (true) {
     // The missing count nearest to a known one, and that one (the lower on a tie).
     std::optional<std::pair<int, int>> next;  // (from, direction)
@@ -158,7 +159,11 @@ std::vector<Family> FillByRotation(const ShootingProblem& problem,
           }
         });
     if (progress) progress("  " + family.rotation.BriefReport());
-    if (!family.solution.converged) continue;
+    if (!family.solution.converged) {
+      family.n_rev = from + direction;
+      fill.failed.push_back(std::move(family));
+      continue;
+    }
     family.n_rev = family.solution.reintegration.n_rev;
     if (family.n_rev != from + direction && progress) {
       progress(Format("  the rotation landed on N_rev %d, not %d", family.n_rev, from + direction));
@@ -179,9 +184,8 @@ std::vector<Family> FillByRotation(const ShootingProblem& problem,
     }
     by_count.emplace(family.n_rev, std::move(family));
   }
-  std::vector<Family> out;
-  for (auto& [n, family] : by_count) out.push_back(std::move(family));
-  return out;
+  for (auto& [n, family] : by_count) fill.families.push_back(std::move(family));
+  return fill;
 }
 
 }  // namespace lt3b::shooting

@@ -68,18 +68,23 @@ struct Family {
   RevolutionContinuationSummary rotation;  // for a rotation
 };
 
+struct RotationFill {
+  std::vector<Family> families;  // known and the new ones, by count
+  std::vector<Family> failed;    // the rotations that did not converge, in the order tried
+};
+
 // Reaches every count of [first, last] that known (converged families) lacks by rotations from
 // the nearest known count, one revolution at a time, nearest first, as far as the range goes;
 // each new family is a start for the next. A rotation that fails is not tried again from the
-// same family in the same direction. The result holds known and the new families by count.
-// progress, when given, gets one line per rotation and per accepted curve point.
-std::vector<Family> FillByRotation(const ShootingProblem& problem,
-                                   const ShootingSolver::Options& options,
-                                   const RevolutionContinuationOptions& continuation,
-                                   std::vector<Family> known,
-                                   int first,
-                                   int last,
-                                   const std::function<void(const std::string&)>& progress = {});
+// same family in the same direction. progress, when given, gets one line per rotation and per
+// accepted curve point.
+RotationFill FillByRotation(const ShootingProblem& problem,
+                            const ShootingSolver::Options& options,
+                            const RevolutionContinuationOptions& continuation,
+                            std::vector<Family> known,
+                            int first,
+                            int last,
+                            const std::function<void(const std::string&)>& progress = {});
 
 }  // namespace lt3b::shooting
 

@@ -45,7 +45,7 @@ TEST(RevolutionContinuationTest, FillsBothNeighboursOfTheTenNewtonExtremal) {
   ShootingSolver::Summary summary;
   guide.solution = ShootingSolver(problem, options).Solve(file.lambda0, file.tf, &summary);
   ASSERT_TRUE(guide.solution.converged) << summary.BriefReport();
-  const std::vector<Family> families =
+  const RotationFill fill =
       FillByRotation(problem,
                      options,
                      RevolutionContinuationOptions{},
@@ -53,6 +53,8 @@ TEST(RevolutionContinuationTest, FillsBothNeighboursOfTheTenNewtonExtremal) {
                      4,
                      6,
                      [](const std::string& line) { std::printf("%s\n", line.c_str()); });
+  EXPECT_TRUE(fill.failed.empty());
+  const std::vector<Family>& families = fill.families;
   ASSERT_EQ(families.size(), 3u);
   const double expected_tf[3] = {1.54475301, 1.63737321, 1.72469222};
   for (int k = 0; k < 3; ++k) {
