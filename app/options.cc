@@ -65,7 +65,7 @@ std::optional<double> ParseMinAltitude(const std::string& text) {
   return value;
 }
 
-void AddCaseOptions(CLI::App* cmd, CaseOptions* options) {
+void AddCaseOptions(CLI::App* cmd, CaseOptions* options, bool with_nrev) {
   cmd->add_option("--case", options->case_name, "built-in case (10N, 5N, 2N) or TOML file")
       ->required();
   // CLI11 would read "-1" into an unsigned seed as 2^64 - 1.
@@ -77,7 +77,7 @@ void AddCaseOptions(CLI::App* cmd, CaseOptions* options) {
       },
       "UINT");
   cmd->add_option("--seed", options->seed, "swarm seed (default: the case's)")->check(digits);
-  cmd->add_option("--nrev", options->nrev, "fix the number of revolutions");
+  if (with_nrev) cmd->add_option("--nrev", options->nrev, "fix the number of revolutions");
   cmd->add_option("--order", options->order, "Fourier orders ND,NP (default: the case's)");
   cmd->add_option("--min-altitude-km",
                   options->min_altitude,

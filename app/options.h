@@ -30,8 +30,9 @@ struct CaseOptions {
   std::string order;         // "" = the case's
   std::string min_altitude;  // "" = the case's
 };
-// --case (required), --seed, --nrev, --order, --min-altitude-km.
-void AddCaseOptions(CLI::App* cmd, CaseOptions* options);
+// --case (required), --seed, --nrev (unless with_nrev is false: scan takes a range),
+// --order, --min-altitude-km.
+void AddCaseOptions(CLI::App* cmd, CaseOptions* options, bool with_nrev = true);
 // The case with the command line's overrides applied.
 cr3bp::Case ResolveCase(const CaseOptions& options);
 

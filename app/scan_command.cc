@@ -208,17 +208,11 @@ Action AddScanCommand(CLI::App& app) {
   auto flags = std::make_shared<Flags>();
   CLI::App* cmd = app.add_subcommand(
       "scan", "one extremal per revolution count, each seeded by approx with N_rev fixed");
-  cmd->add_option(
-         "--case", flags->case_options.case_name, "built-in case (10N, 5N, 2N) or TOML file")
-      ->required();
+  // The shared --case, --seed, --order and --min-altitude-km (the altitude the extremals are
+  // judged against), with their checks; --nrev is a range here.
+  AddCaseOptions(cmd, &flags->case_options, /*with_nrev=*/false);
   cmd->add_option("--nrev", flags->nrev_range, "revolution counts A..B (or one count)")
       ->required();
-  cmd->add_option("--seed", flags->case_options.seed, "swarm seed (default: the case's)");
-  cmd->add_option("--order", flags->case_options.order, "Fourier orders ND,NP (default: the case's)");
-  cmd->add_option("--min-altitude-km",
-                  flags->case_options.min_altitude,
-                  "the altitude the extremals are judged against, km or 'off' (default: the "
-                  "case's)");
   cmd->add_option("--out",
                   flags->out,
                   "write the scan JSON here and each family's approx and indirect files beside it");

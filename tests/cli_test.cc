@@ -128,6 +128,8 @@ TEST(CliTest, MalformedNrevRangeIsBadInput) {
 // CLI11 alone reads "-1" into the unsigned seed as 2^64 - 1 and runs the swarm with it.
 TEST(CliTest, NegativeSeedIsBadInput) {
   ExpectBadInput("approx --case 10N --seed -1", "--seed: must be an integer >= 0, got '-1'");
+  ExpectBadInput("scan --case 10N --nrev 4..5 --seed -1",
+                 "--seed: must be an integer >= 0, got '-1'");
 }
 
 TEST(CliTest, ThreadsOutOfRangeIsBadInput) {
