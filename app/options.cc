@@ -119,11 +119,4 @@ approx::ApproxSolutionFile ReadApproxSolution(const std::string& path, const cr3
   return approx::ApproxSolutionFromJson(json_io::Parse(ReadFile(path), path), c, path);
 }
 
-approx::ApproxSolution Reintegrate(const cr3bp::Case& c, const approx::ApproxSolutionFile& file) {
-  approx::ApproxSolver::Options options = approx::ApproxSolver::Options::FromCase(c);
-  options.order_delta = file.law.delta.order();
-  options.order_phi = file.law.phi.order();
-  return approx::ApproxSolver(c, options).Evaluate(file.n_rev, file.tf, file.law);
-}
-
 }  // namespace lt3b::app

@@ -37,8 +37,6 @@ cr3bp::Case ResolveCase(const CaseOptions& options);
 
 // An approx solution file written for case c; InputError names the file and the field.
 approx::ApproxSolutionFile ReadApproxSolution(const std::string& path, const cr3bp::Case& c);
-// The file's law re-integrated at the approx solver's polish tolerance, with its dense trajectory.
-approx::ApproxSolution Reintegrate(const cr3bp::Case& c, const approx::ApproxSolutionFile& file);
 
 }  // namespace lt3b::app
 

@@ -140,27 +140,58 @@ void AddShootOptions(CLI::App* cmd, ShootOptions* options) {
                 "stop after the direct solve, without the target-state continuation");
 }
 
+namespace {
+
+shooting::PipelineOptions PrintingPipelineOptions(const ShootOptions& flags) {
+  shooting::PipelineOptions options = flags.ToPipelineOptions();
+  options.progress = [](const std::string& line) { std::printf("%s\n", line.c_str()); };
+  return options;
+}
+
+void PrintShot(const cr3bp::Case& c, const ShotExtremal& shot);
+
+}  // namespace
+
 ShotExtremal Shoot(const cr3bp::Case& c,
                    const approx::ApproxSolution& approx,
                    const ShootOptions& flags,
                    const std::string& source) {
-  shooting::PipelineOptions options;
-  options.solver.max_iterations = flags.max_iterations;
-  if (flags.dogleg) options.solver.trust_region_strategy = ceres::DOGLEG;
-  options.continuation = !flags.no_continuation;
-  options.keep_family = flags.keep_family;
-  options.segments = flags.segments;
-  options.solver.propagation =
-      cr3bp::IntegratorOptions::WithTolerance(flags.solve_tolerance);
-  options.solver.reintegration =
-      cr3bp::IntegratorOptions::WithTolerance(flags.check_tolerance);
-  options.progress = [](const std::string& line) { std::printf("%s\n", line.c_str()); };
-
   ShotExtremal shot;
-  shot.solution = shooting::ShootFromThrustHistory(
-      shooting::ShootingProblem::FromCase(c), approx.trajectory, approx.n_rev, options,
-      &shot.summary);
+  shot.solution = shooting::ShootFromThrustHistory(shooting::ShootingProblem::FromCase(c),
+                                                   approx.trajectory,
+                                                   approx.n_rev,
+                                                   PrintingPipelineOptions(flags),
+                                                   &shot.summary);
   shot.summary.record.source = source;
+  PrintShot(c, shot);
+  shot.json = shooting::ToJson(shot.solution, shot.summary.record, c);
+  return shot;
+}
+
+ShotExtremal ShootFromGuess(const cr3bp::Case& c,
+                            const indirect::CostateGuessFile& file,
+                            const ShootOptions& flags,
+                            const std::string& source) {
+  if (flags.segments > 1) {
+    throw InputError("--segments " + std::to_string(flags.segments) +
+                     ": multiple shooting splits the approximate solution's path; give it as "
+                     "--from instead of --guess");
+  }
+  ShotExtremal shot;
+  shot.solution = shooting::ShootFromGuess(shooting::ShootingProblem::FromCase(c),
+                                           file.ToGuess(),
+                                           file.n_rev,
+                                           PrintingPipelineOptions(flags),
+                                           &shot.summary);
+  shot.summary.record.source = source;
+  PrintShot(c, shot);
+  shot.json = shooting::ToJson(shot.solution, shot.summary.record, c);
+  return shot;
+}
+
+namespace {
+
+void PrintShot(const cr3bp::Case& c, const ShotExtremal& shot) {
   const shooting::IndirectSolution& s = shot.solution;
   if (shot.summary.has_solution) {
     const shooting::Reintegration& r = s.reintegration;
@@ -186,8 +217,8 @@ ShotExtremal Shoot(const cr3bp::Case& c,
                   r.min_altitude.earth_km < 0.0 ? " (it passes below the surface)" : "");
     }
   }
-  shot.json = shooting::ToJson(s, shot.summary.record, c);
-  return shot;
 }
+
+}  // namespace
 
 }  // namespace lt3b::app

@@ -12,6 +12,7 @@
 
 #include "approx/approx_solver.h"
 #include "cr3bp/case.h"
+#include "indirect/guess_io.h"
 #include "shooting/shoot_pipeline.h"
 
 namespace lt3b::app {
@@ -38,15 +39,8 @@ struct ApproxRun {
 // the summary on stdout and the progress on stderr unless quiet.
 ApproxRun RunApprox(const cr3bp::Case& c, std::optional<int> nrev, const ApproxOptions& options);
 
-struct ShootOptions {
-  int max_iterations = shooting::ShootingSolver::Options{}.max_iterations;
-  bool dogleg = false;
-  bool no_continuation = false;
-  int segments = 1;
-  double solve_tolerance = shooting::ShootingSolver::Options{}.propagation.rel_tolerance;
-  double check_tolerance = shooting::ShootingSolver::Options{}.reintegration.rel_tolerance;
-  bool keep_family = false;  // PipelineOptions::keep_family; set by scan, not a flag
-};
+// The flags are the pipeline's settings (shooting::ShootSettings), shared with the Python module.
+using ShootOptions = shooting::ShootSettings;
 void AddShootOptions(CLI::App* cmd, ShootOptions* options);
 
 struct ShotExtremal {
@@ -60,6 +54,11 @@ ShotExtremal Shoot(const cr3bp::Case& c,
                    const approx::ApproxSolution& approx,
                    const ShootOptions& options,
                    const std::string& source);
+// The same from a costate guess file's contents (lt3b shoot --guess).
+ShotExtremal ShootFromGuess(const cr3bp::Case& c,
+                            const indirect::CostateGuessFile& guess,
+                            const ShootOptions& options,
+                            const std::string& source);
 
 }  // namespace lt3b::app
 

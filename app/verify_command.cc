@@ -19,22 +19,6 @@
 #include "validation/report_io.h"
 
 namespace lt3b::app {
-namespace {
-
-validation::IndirectFigures IndirectFiguresOf(const ShotExtremal& shot) {
-  validation::IndirectFigures figures;
-  if (shot.summary.has_solution) figures = validation::IndirectFiguresOf(shot.solution);
-  const shooting::SolveRecord& record = shot.summary.record;
-  figures.converged = shot.solution.converged;
-  figures.status = std::string(shooting::ToString(record.status));
-  figures.message = record.message;
-  figures.iterations = record.iterations;
-  figures.wall_s = record.wall_s;
-  return figures;
-}
-
-}  // namespace
-
 Action AddVerifyCommand(CLI::App& app) {
   struct Flags {
     CaseOptions case_options;
@@ -80,12 +64,8 @@ Action AddVerifyCommand(CLI::App& app) {
     const ShotExtremal shot = Shoot(c, run.solution, flags->shoot, "approx.json");
     const double shoot_s = seconds_since(shoot_start);
 
-    validation::Report report = validation::Compare(
-        c, validation::ApproxFiguresOf(run.solution), IndirectFiguresOf(shot));
-    if (shot.solution.converged) {
-      report.thrust_angle =
-          validation::CompareThrust(run.solution.trajectory, shot.solution.trajectory);
-    }
+    const validation::Report report =
+        validation::VerifyReport(c, run.solution, shot.solution, shot.summary);
     std::printf("\n%s", validation::ToText(report).c_str());
     budget.Disarm();
 

@@ -102,4 +102,11 @@ std::string TrajectoryCsv(const ApproxSolution& s, double mu) {
   return out;
 }
 
+ApproxSolution Reintegrate(const cr3bp::Case& c, const ApproxSolutionFile& file) {
+  ApproxSolver::Options options = ApproxSolver::Options::FromCase(c);
+  options.order_delta = file.law.delta.order();
+  options.order_phi = file.law.phi.order();
+  return ApproxSolver(c, options).Evaluate(file.n_rev, file.tf, file.law);
+}
+
 }  // namespace lt3b::approx

@@ -24,6 +24,10 @@ struct ApproxSolutionFile {
 ApproxSolutionFile ApproxSolutionFromJson(const nlohmann::json& j, const cr3bp::Case& c,
                                           const std::string& source);
 
+// The file's law re-integrated at the approx solver's polish tolerance for case c (its orders
+// taken from the file), with its dense trajectory: what the costate estimate and plots take.
+ApproxSolution Reintegrate(const cr3bp::Case& c, const ApproxSolutionFile& file);
+
 // t, synodic state, ECRF state, m, delta, phi and the unit thrust vector (synodic), one row per
 // trajectory sample.
 std::string TrajectoryCsv(const ApproxSolution& solution, double mu);

@@ -11,15 +11,28 @@ void Report(const PipelineOptions& options, const std::string& line) {
 
 }  // namespace
 
+PipelineOptions ShootSettings::ToPipelineOptions() const {
+  PipelineOptions options;
+  options.solver.max_iterations = max_iterations;
+  if (dogleg) options.solver.trust_region_strategy = ceres::DOGLEG;
+  options.continuation = !no_continuation;
+  options.keep_family = keep_family;
+  options.segments = segments;
+  options.solver.propagation = cr3bp::IntegratorOptions::WithTolerance(solve_tolerance);
+  options.solver.reintegration = cr3bp::IntegratorOptions::WithTolerance(check_tolerance);
+  return options;
+}
+
 IndirectSolution ShootFromThrustHistory(const ShootingProblem& problem,
                                         const cr3bp::Trajectory& guide,
                                         int n_rev,
                                         const PipelineOptions& options,
                                         PipelineSummary* summary) {
   *summary = PipelineSummary{};
-  summary->guess = indirect::EstimateCostates(guide, problem.engine, problem.mu, problem.lu_km, options.estimate);
-  const indirect::CostateGuess& guess = summary->guess;
+  const indirect::CostateGuess guess = indirect::EstimateCostates(
+      guide, problem.engine, problem.mu, problem.lu_km, options.estimate);
   if (guess.status != indirect::EstimateStatus::kSuccess) {
+    summary->guess = guess;
     summary->record.status = ShootingStatus::kInvalidGuess;
     summary->record.message = "costate estimate failed (" +
                               std::string(indirect::ToString(guess.status)) +
@@ -35,6 +48,25 @@ IndirectSolution ShootFromThrustHistory(const ShootingProblem& problem,
                 guess.extremal_fit.max_deg,
                 guess.extremal_fit.most_deg,
                 100.0 * indirect::kMostOfArc));
+  return ShootFromGuess(problem, guess, n_rev, options, summary, &guide);
+}
+
+IndirectSolution ShootFromGuess(const ShootingProblem& problem,
+                                const indirect::CostateGuess& guess,
+                                int n_rev,
+                                const PipelineOptions& options,
+                                PipelineSummary* summary,
+                                const cr3bp::Trajectory* guide) {
+  *summary = PipelineSummary{};
+  summary->guess = guess;
+  if (options.segments > 1 && guide == nullptr) {
+    summary->record.status = ShootingStatus::kInvalidOptions;
+    summary->record.message =
+        "multiple shooting (segments " + std::to_string(options.segments) +
+        ") splits an approximate solution's path, and a costate guess alone has none";
+    Report(options, summary->record.message);
+    return {};
+  }
 
   IndirectSolution solution;
   if (options.segments > 1) {
@@ -42,7 +74,8 @@ IndirectSolution ShootFromThrustHistory(const ShootingProblem& problem,
     multiple.segments = options.segments;
     multiple.shooting = options.solver;
     MultipleShootingSolver::Summary ms;
-    solution = MultipleShootingSolver(problem, multiple).Solve(guess.lambda0, guess.tf, guide, &ms);
+    solution =
+        MultipleShootingSolver(problem, multiple).Solve(guess.lambda0, guess.tf, *guide, &ms);
     Report(options, "multiple shooting: " + ms.BriefReport());
     ShootingSolver::Summary& direct = summary->direct;
     direct.status = ms.status;

@@ -38,6 +38,23 @@ struct PipelineOptions {
   std::function<void(const std::string&)> progress;
 };
 
+// The few settings a user of the pipeline chooses (`lt3b shoot`'s flags, the Python module's
+// keyword arguments), and the PipelineOptions they give: one mapping, so that every front end
+// runs the same solve from the same inputs.
+struct ShootSettings {
+  int max_iterations = ShootingSolver::Options{}.max_iterations;
+  bool dogleg = false;  // Powell's dogleg instead of Levenberg-Marquardt
+  bool no_continuation = false;
+  int segments = 1;
+  // RKF78 abs = rel tolerance of the propagations inside the solve, and of the re-integration
+  // that decides converged.
+  double solve_tolerance = ShootingSolver::Options{}.propagation.rel_tolerance;
+  double check_tolerance = ShootingSolver::Options{}.reintegration.rel_tolerance;
+  bool keep_family = false;  // PipelineOptions::keep_family; set by scan, not a flag
+
+  PipelineOptions ToPipelineOptions() const;
+};
+
 struct PipelineSummary {
   indirect::CostateGuess guess;
   ShootingSolver::Summary direct;  // the direct solve's, or the equivalent of a multiple one
@@ -55,6 +72,16 @@ IndirectSolution ShootFromThrustHistory(const ShootingProblem& problem,
                                         int n_rev,
                                         const PipelineOptions& options,
                                         PipelineSummary* summary);
+
+// The same sequence from a costate guess already estimated (a guess file's lambda0 and tf, and
+// the revolution count of the solution it came from): options.estimate is unused. Multiple
+// shooting splits a guide's path, so segments > 1 needs guide (nullptr: kInvalidOptions).
+IndirectSolution ShootFromGuess(const ShootingProblem& problem,
+                                const indirect::CostateGuess& guess,
+                                int n_rev,
+                                const PipelineOptions& options,
+                                PipelineSummary* summary,
+                                const cr3bp::Trajectory* guide = nullptr);
 
 }  // namespace lt3b::shooting
 

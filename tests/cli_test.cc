@@ -232,7 +232,7 @@ TEST(CliTest, SolutionFileThatIsADirectoryIsBadInput) {
 
 TEST(CliTest, TruncatedSolutionFileIsBadInput) {
   const std::string path = Write("lt3b_cli_truncated.json", "{\"kind\": \"approx\", \"tf\": ");
-  ExpectBadInput("shoot --case 10N --guess " + path,
+  ExpectBadInput("shoot --case 10N --from " + path,
                  path + ": not valid JSON ([json.exception.parse_error.101] parse error at line "
                         "1, column 26: syntax error while parsing value - unexpected end of "
                         "input; expected '[', '{', or a literal)");
@@ -241,7 +241,7 @@ TEST(CliTest, TruncatedSolutionFileIsBadInput) {
 // nlohmann::json throws out_of_range, not parse_error, for a number beyond a double.
 TEST(CliTest, NumberBeyondADoubleIsBadInput) {
   const std::string path = Write("lt3b_cli_overflow.json", "{\"tf\": 1e999}");
-  ExpectBadInput("shoot --case 10N --guess " + path,
+  ExpectBadInput("shoot --case 10N --from " + path,
                  path + ": not valid JSON ([json.exception.out_of_range.406] number overflow "
                         "parsing '1e999')");
 }
@@ -253,13 +253,13 @@ TEST(CliTest, SolutionFileThatIsNotAnObjectIsBadInput) {
 
 TEST(CliTest, SolutionFileOfAnotherCaseIsBadInput) {
   const std::string path = std::string(LT3B_SOURCE_DIR) + "/tests/data/5N_seed1_approx.json";
-  ExpectBadInput("shoot --case 10N --guess " + path, path + ": engine does not match case 10N");
+  ExpectBadInput("shoot --case 10N --from " + path, path + ": engine does not match case 10N");
 }
 
 TEST(CliTest, SolutionFileOfAnotherKindIsBadInput) {
   const std::string path =
       EditedApprox("lt3b_cli_kind.json", [](auto& j) { j["kind"] = "indirect"; });
-  ExpectBadInput("shoot --case 10N --guess " + path,
+  ExpectBadInput("shoot --case 10N --from " + path,
                  path + ": kind must be \"approx\", got \"indirect\"");
 }
 
@@ -287,7 +287,7 @@ TEST(CliTest, SolutionWithoutFourierTermsIsBadInput) {
 TEST(CliTest, SolutionWithWrongVectorLengthIsBadInput) {
   const std::string path =
       EditedApprox("lt3b_cli_initial.json", [](auto& j) { j["initial"].erase(5); });
-  ExpectBadInput("shoot --case 10N --guess " + path,
+  ExpectBadInput("shoot --case 10N --from " + path,
                  path + ": initial must hold 6 numbers, got 5");
 }
 
@@ -307,6 +307,63 @@ TEST(CliTest, IndirectFileWithZeroPrimerIsBadInput) {
   ExpectBadInput("plot --case 10N " + path,
                  path + ": lambda0 lv = lambda0[3:6] must not be zero: it sets the thrust "
                         "direction");
+}
+
+TEST(CliTest, ApproxFileGivenAsGuessNamesItsFlag) {
+  const std::string path = std::string(LT3B_SOURCE_DIR) + "/tests/data/10N_seed1_approx.json";
+  ExpectBadInput("shoot --case 10N --guess " + path,
+                 path + ": an approximate solution (kind approx) goes to --from, not --guess");
+}
+
+TEST(CliTest, GuessFileGivenAsApproxNamesItsFlag) {
+  const std::string path = EditedApprox("lt3b_cli_guess_kind.json",
+                                        [](auto& j) { j["kind"] = "costate_guess"; });
+  ExpectBadInput("shoot --case 10N --from " + path,
+                 path + ": a costate guess (kind costate_guess) goes to --guess, not --from");
+}
+
+TEST(CliTest, GuessFileOfAnotherCaseIsBadInput) {
+  const std::string path = EditedApprox("lt3b_cli_guess_case.json", [](auto& j) {
+    j["kind"] = "costate_guess";
+    j["engine"]["tmax"] = 1.0;
+  });
+  ExpectBadInput("shoot --case 10N --guess " + path, path + ": engine does not match case 10N");
+}
+
+TEST(CliTest, GuessFileWithoutCostatesIsBadInput) {
+  const std::string path = EditedApprox("lt3b_cli_guess_lambda.json", [](auto& j) {
+    j["kind"] = "costate_guess";
+    j["source"] = "approx.json";
+    j["lambda0"] = {1.0, 2.0};
+  });
+  ExpectBadInput("shoot --case 10N --guess " + path, path + ": lambda0 must hold 7 numbers, got 2");
+}
+
+TEST(CliTest, ShootWithoutAnInputIsBadInput) {
+  ExpectBadInput("shoot --case 10N",
+                 "shoot needs --guess (a costate guess file) or --from (an approx file)");
+}
+
+// ---- the guess file as an input ----
+
+// `guess --out` then `shoot --guess` starts the solve from the very lambda0 and tf that
+// `shoot --from` estimates (the file holds them with 17 digits), so both land on one extremal.
+TEST(CliTest, ShootFromTheGuessFileLandsOnTheExtremalOfShootFrom) {
+  // Same start, same deterministic solve: only the last digits of the file's doubles may differ.
+  constexpr double kSameExtremalTfTolerance = 1e-10;
+  const std::string approx = std::string(LT3B_SOURCE_DIR) + "/tests/data/10N_seed1_approx.json";
+  const std::string dir = testing::TempDir();
+  const std::string guess = dir + "lt3b_cli_guess.json";
+  const std::string from_guess = dir + "lt3b_cli_shot_from_guess.json";
+  const std::string from_approx = dir + "lt3b_cli_shot_from_approx.json";
+  ASSERT_EQ(RunLt3b("guess --case 10N --from " + approx + " --out " + guess).exit_code, 0);
+  ASSERT_EQ(RunLt3b("shoot --case 10N --guess " + guess + " --out " + from_guess).exit_code, 0);
+  ASSERT_EQ(RunLt3b("shoot --case 10N --from " + approx + " --out " + from_approx).exit_code, 0);
+  const nlohmann::json a = nlohmann::json::parse(ReadText(from_guess));
+  const nlohmann::json b = nlohmann::json::parse(ReadText(from_approx));
+  EXPECT_TRUE(a["converged"].get<bool>());
+  EXPECT_NEAR(a["tf"].get<double>(), b["tf"].get<double>(), kSameExtremalTfTolerance);
+  EXPECT_EQ(a["n_rev"], b["n_rev"]);
 }
 
 // ---- outputs ----

@@ -279,4 +279,28 @@ Report Compare(const cr3bp::Case& c,
   return report;
 }
 
+IndirectFigures IndirectFiguresOf(const shooting::IndirectSolution& solution,
+                                  const shooting::PipelineSummary& summary) {
+  IndirectFigures figures;
+  if (summary.has_solution) figures = IndirectFiguresOf(solution);
+  const shooting::SolveRecord& record = summary.record;
+  figures.converged = solution.converged;
+  figures.status = std::string(shooting::ToString(record.status));
+  figures.message = record.message;
+  figures.iterations = record.iterations;
+  figures.wall_s = record.wall_s;
+  return figures;
+}
+
+Report VerifyReport(const cr3bp::Case& c,
+                    const approx::ApproxSolution& approx,
+                    const shooting::IndirectSolution& solution,
+                    const shooting::PipelineSummary& summary) {
+  Report report = Compare(c, ApproxFiguresOf(approx), IndirectFiguresOf(solution, summary));
+  if (solution.converged) {
+    report.thrust_angle = CompareThrust(approx.trajectory, solution.trajectory);
+  }
+  return report;
+}
+
 }  // namespace lt3b::validation

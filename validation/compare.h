@@ -13,6 +13,7 @@
 #include "approx/approx_solver.h"
 #include "cr3bp/case.h"
 #include "cr3bp/trajectory.h"
+#include "shooting/shoot_pipeline.h"
 #include "shooting/shooting_solver.h"
 
 namespace lt3b::validation {
@@ -52,6 +53,11 @@ struct IndirectFigures {
 // Everything the solution holds. status, message, iterations and wall_s belong to the solve that
 // produced it (a direct solve or a continuation), so the caller sets them from its record.
 IndirectFigures IndirectFiguresOf(const shooting::IndirectSolution& solution);
+
+// The same for the solution of a pipeline run (shooting::ShootFromThrustHistory or
+// ShootFromGuess), with status, message, iterations and wall_s from its record.
+IndirectFigures IndirectFiguresOf(const shooting::IndirectSolution& solution,
+                                  const shooting::PipelineSummary& summary);
 
 // 100 (a - b) / b: the signed relative error of a against the reference b, in percent.
 double PercentError(double a, double b);
@@ -133,6 +139,13 @@ struct Report {
 Report Compare(const cr3bp::Case& c,
                const std::optional<ApproxFigures>& approx,
                const std::optional<IndirectFigures>& indirect);
+
+// `lt3b verify`'s report: the approximate solution, the extremal a pipeline run shot from it,
+// and, when that converged, the angle between their thrust directions.
+Report VerifyReport(const cr3bp::Case& c,
+                    const approx::ApproxSolution& approx,
+                    const shooting::IndirectSolution& solution,
+                    const shooting::PipelineSummary& summary);
 
 }  // namespace lt3b::validation
 
