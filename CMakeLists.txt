@@ -13,6 +13,7 @@ option(LT3B_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(LT3B_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(LT3B_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(LT3B_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only)" OFF)
+option(LT3B_BUILD_PYTHON "Build the pybind11 module lt3b into build/python and its pytest suite" ON)
 option(LT3B_WITH_PAGMO "Build pagmo2's optimisers for lt3b approx --optimizer (needs libpagmo-dev)" OFF)
 if(LT3B_FUZZ AND NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   message(FATAL_ERROR "LT3B_FUZZ needs clang++ (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++")
@@ -46,6 +47,12 @@ if(LT3B_FUZZ)
   target_link_options(lt3b_warnings INTERFACE -fsanitize=address,undefined)
 endif()
 
+# The Python module links the stage libraries into a shared object, so their code must be
+# position-independent; the cost on x86-64 is within the benchmarks' noise.
+if(LT3B_BUILD_PYTHON)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
+
 add_subdirectory(cr3bp)
 add_subdirectory(approx)
 add_subdirectory(indirect)
@@ -58,6 +65,13 @@ target_link_libraries(lt3b_all INTERFACE lt3b_cr3bp lt3b_approx lt3b_indirect lt
                                           lt3b_validation)
 
 add_subdirectory(app)
+
+if(LT3B_BUILD_TESTS)
+  enable_testing()
+endif()
+if(LT3B_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(LT3B_BUILD_TESTS)
   enable_testing()

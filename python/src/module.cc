@@ -1,0 +1,863 @@
+// The Python module lt3b: the C++ stages exposed as they are (python/README.md). Results are the
+// project's files: each result object holds its file's JSON document, written by the C++ writer
+// or checked by the C++ reader, and its trajectory re-integrated by the C++ code; the fields it
+// offers are read from that document, so that a result from Python and the file of the command
+// line are one thing. Nothing here decides anything the C++ API does not.
+
+#include <pybind11/eigen.h>
+#include <pybind11/functional.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <array>
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "approx/approx_solver.h"
+#include "approx/solution_io.h"
+#include "cr3bp/case.h"
+#include "cr3bp/case_toml.h"
+#include "cr3bp/dynamics.h"
+#include "cr3bp/input_error.h"
+#include "cr3bp/integrator.h"
+#include "cr3bp/json_io.h"
+#include "indirect/costate_estimate.h"
+#include "indirect/guess_io.h"
+#include "indirect/min_time_system.h"
+#include "shooting/shoot_pipeline.h"
+#include "shooting/solution_io.h"
+#include "validation/compare.h"
+#include "validation/report_io.h"
+
+namespace py = pybind11;
+
+namespace lt3b::python {
+namespace {
+
+using json_io::Json;
+using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+// ---- trajectories ----
+
+struct Trajectory {
+  Eigen::VectorXd t;
+  RowMatrix state;  // N x 6, synodic
+  Eigen::VectorXd mass;
+  RowMatrix thrust;  // N x 3, unit direction times throttle, synodic
+};
+
+Trajectory ToPython(const cr3bp::Trajectory& trajectory) {
+  const Eigen::Index n = static_cast<Eigen::Index>(trajectory.size());
+  Trajectory out{Eigen::VectorXd(n), RowMatrix(n, 6), Eigen::VectorXd(n), RowMatrix(n, 3)};
+  for (Eigen::Index k = 0; k < n; ++k) {
+    const cr3bp::TrajectorySample& s = trajectory.samples[k];
+    out.t[k] = s.t;
+    out.state.row(k) = s.state.transpose();
+    out.mass[k] = s.mass;
+    out.thrust.row(k) = s.thrust.transpose();
+  }
+  return out;
+}
+
+// ---- results: a file's document and a trajectory ----
+
+// The document's value at key, as a Python object (numbers, strings, lists, dicts, None).
+py::object FromJson(const Json& j) { return py::module_::import("json").attr("loads")(j.dump()); }
+
+struct ApproxResult {
+  Json document;  // the approximate solution file
+  std::string source;
+  approx::ApproxSolution solution;
+  bool feasible = false;
+  std::string message;
+};
+
+struct GuessResult {
+  Json document;  // the costate guess file; null when the estimate failed
+  std::string source;
+  indirect::CostateGuess guess;
+  int n_rev = 0;
+};
+
+struct IndirectResult {
+  Json document;  // the indirect solution file
+  std::string source;
+  shooting::IndirectSolution solution;
+};
+
+struct VerifyResult {
+  ApproxResult approx;
+  IndirectResult indirect;
+  validation::Report report;
+};
+
+Json Parse(const std::string& text, const std::string& source) {
+  return json_io::Parse(text, source);
+}
+
+ApproxResult ApproxFromJson(const cr3bp::Case& c,
+                            const std::string& text,
+                            const std::string& source) {
+  ApproxResult r;
+  r.document = Parse(text, source);
+  const approx::ApproxSolutionFile file = approx::ApproxSolutionFromJson(r.document, c, source);
+  r.source = source;
+  {
+    py::gil_scoped_release release;
+    r.solution = approx::Reintegrate(c, file);
+    approx::ApproxSolver::Options options = approx::ApproxSolver::Options::FromCase(c);
+    options.order_delta = file.law.delta.order();
+    options.order_phi = file.law.phi.order();
+    r.feasible = approx::ApproxSolver(c, options).IsFeasible(r.solution);
+  }
+  r.message = r.feasible ? "feasible" : "infeasible";
+  return r;
+}
+
+GuessResult GuessFromJson(const cr3bp::Case& c,
+                          const std::string& text,
+                          const std::string& source) {
+  GuessResult r;
+  r.document = Parse(text, source);
+  const indirect::CostateGuessFile file = indirect::GuessFromJson(r.document, c, source);
+  r.source = source;
+  r.guess = file.ToGuess();
+  r.n_rev = file.n_rev;
+  return r;
+}
+
+IndirectResult IndirectFromJson(const cr3bp::Case& c,
+                                const std::string& text,
+                                const std::string& source) {
+  IndirectResult r;
+  r.document = Parse(text, source);
+  const shooting::IndirectSolutionFile file =
+      shooting::IndirectSolutionFromJson(r.document, c, source);
+  r.source = source;
+  py::gil_scoped_release release;
+  const shooting::ShootingSolver solver(shooting::ShootingProblem::FromCase(c),
+                                        shooting::ShootingSolver::Options{});
+  r.solution.lambda0 = file.lambda0;
+  r.solution.tf = file.tf;
+  r.solution.converged = file.converged;
+  r.solution.reintegration = solver.Reintegrate(file.lambda0, file.tf, &r.solution.trajectory);
+  return r;
+}
+
+// ---- the stages ----
+
+ApproxResult RunApprox(cr3bp::Case c,
+                       std::optional<std::uint64_t> seed,
+                       std::optional<int> nrev,
+                       bool polish,
+                       int threads,
+                       const std::function<void(const std::string&)>& progress) {
+  if (seed) c.approx.seed = *seed;
+  if (nrev && (*nrev < 0 || *nrev > json_io::kMaxNrev)) {
+    throw InputError("nrev must be an integer in [0, " + std::to_string(json_io::kMaxNrev) +
+                     "], got " + std::to_string(*nrev));
+  }
+  approx::ApproxSolver::Options options = approx::ApproxSolver::Options::FromCase(c);
+  options.fixed_nrev = nrev;
+  options.polish = polish;
+  options.dpso.num_threads = threads;
+  std::string error;
+  if (!options.IsValid(&error)) throw InputError(error);
+  approx::ApproxSolver::Progress report;
+  if (progress) {
+    report = [&progress](const std::string& line) {
+      py::gil_scoped_acquire acquire;
+      progress(line);
+    };
+  }
+  ApproxResult r;
+  approx::ApproxSolver::Summary summary;
+  {
+    py::gil_scoped_release release;
+    const approx::ApproxSolver solver(c, options);
+    r.solution = solver.Solve(&summary, report);
+  }
+  r.feasible = summary.feasible;
+  r.message = summary.BriefReport();
+  r.document = approx::ToJson(r.solution, c, options.polish_propagation);
+  return r;
+}
+
+GuessResult RunGuess(const cr3bp::Case& c, const ApproxResult& approx, bool refine) {
+  indirect::EstimateOptions options;
+  options.refine = refine;
+  GuessResult r;
+  r.source = approx.source;
+  r.n_rev = approx.solution.n_rev;
+  {
+    py::gil_scoped_release release;
+    r.guess = indirect::EstimateCostates(
+        approx.solution.trajectory, c.engine(), c.mu, c.units.lu_km, options);
+  }
+  if (r.guess.status == indirect::EstimateStatus::kSuccess) {
+    r.document = indirect::GuessToJson(r.guess, c, r.n_rev, r.source, options);
+  }
+  return r;
+}
+
+shooting::ShootSettings Settings(int max_iterations,
+                                 bool dogleg,
+                                 bool continuation,
+                                 int segments,
+                                 std::optional<double> solve_tolerance,
+                                 std::optional<double> check_tolerance) {
+  shooting::ShootSettings s;
+  s.max_iterations = max_iterations;
+  s.dogleg = dogleg;
+  s.no_continuation = !continuation;
+  s.segments = segments;
+  if (solve_tolerance) s.solve_tolerance = *solve_tolerance;
+  if (check_tolerance) s.check_tolerance = *check_tolerance;
+  return s;
+}
+
+using GuessOrApprox = std::variant<const GuessResult*, const ApproxResult*>;
+
+IndirectResult RunShoot(const cr3bp::Case& c,
+                        const GuessOrApprox& from,
+                        const shooting::ShootSettings& settings,
+                        shooting::PipelineSummary* summary) {
+  const shooting::PipelineOptions options = settings.ToPipelineOptions();
+  std::string error;
+  if (!options.solver.IsValid(&error)) throw InputError(error);
+  IndirectResult r;
+  const shooting::ShootingProblem problem = shooting::ShootingProblem::FromCase(c);
+  if (const auto* guess = std::get_if<const GuessResult*>(&from)) {
+    if ((*guess)->guess.status != indirect::EstimateStatus::kSuccess) {
+      throw InputError("the costate guess failed (" +
+                       std::string(indirect::ToString((*guess)->guess.status)) +
+                       "): there is nothing to shoot from");
+    }
+    if (settings.segments > 1) {
+      throw InputError("segments " + std::to_string(settings.segments) +
+                       ": multiple shooting splits an approximate solution's path; shoot from "
+                       "the approximate solution instead of its guess");
+    }
+    r.source = (*guess)->source;
+    py::gil_scoped_release release;
+    r.solution =
+        shooting::ShootFromGuess(problem, (*guess)->guess, (*guess)->n_rev, options, summary);
+  } else {
+    const ApproxResult* approx = std::get<const ApproxResult*>(from);
+    r.source = approx->source;
+    py::gil_scoped_release release;
+    r.solution = shooting::ShootFromThrustHistory(
+        problem, approx->solution.trajectory, approx->solution.n_rev, options, summary);
+  }
+  summary->record.source = r.source;
+  r.document = shooting::ToJson(r.solution, summary->record, c);
+  return r;
+}
+
+// ---- dynamics ----
+
+struct Cr3bpSystem {
+  cr3bp::Engine engine;
+  double mu = 0.0;
+  double lu_km = 0.0;
+};
+
+struct PropagationOutput {
+  std::string status;
+  std::string message;
+  bool ok = false;
+  double t_end = 0.0;
+  Eigen::VectorXd y_end;
+  std::int64_t steps = 0;
+  std::int64_t rejected_steps = 0;
+  Eigen::VectorXd t;
+  RowMatrix y;
+};
+
+cr3bp::IntegratorOptions Integration(double rtol, double atol, const std::string& stepper) {
+  cr3bp::IntegratorOptions o;
+  o.rel_tolerance = rtol;
+  o.abs_tolerance = atol;
+  if (stepper == "rkf78") {
+    o.stepper = cr3bp::StepperKind::kRkf78;
+  } else if (stepper == "dopri5") {
+    o.stepper = cr3bp::StepperKind::kDopri5;
+  } else {
+    throw InputError("stepper must be 'rkf78' or 'dopri5', got '" + stepper + "'");
+  }
+  std::string error;
+  if (!o.IsValid(&error)) throw InputError(error);
+  return o;
+}
+
+template <class Y, class Run>
+PropagationOutput PropagateWith(const Y& y0,
+                                double t0,
+                                double t1,
+                                const std::optional<std::vector<double>>& t_eval,
+                                const Run& run) {
+  std::vector<double> times;
+  std::vector<Y> values;
+  cr3bp::Watch<Y> watch;
+  if (t_eval) {
+    values.resize(t_eval->size());
+    watch.sample_times = *t_eval;
+    watch.at_sample = [&values](int index, const Y& y) { values[index] = y; };
+  } else {
+    watch.observer = [&](double t, const Y& y) {
+      times.push_back(t);
+      values.push_back(y);
+    };
+  }
+  cr3bp::PropagationResult<Y> result;
+  {
+    py::gil_scoped_release release;
+    result = run(y0, t0, t1, watch);
+  }
+  PropagationOutput out;
+  out.status = std::string(cr3bp::ToString(result.status));
+  out.message = result.Message();
+  out.ok = result.ok();
+  out.t_end = result.t_end;
+  out.y_end = Eigen::Map<const Eigen::VectorXd>(result.y.data(), result.y.size());
+  out.steps = result.steps;
+  out.rejected_steps = result.rejected_steps;
+  if (t_eval) times = *t_eval;
+  // Samples past a failure were never served.
+  const std::size_t n = t_eval ? values.size() : times.size();
+  out.t = Eigen::Map<const Eigen::VectorXd>(times.data(), static_cast<Eigen::Index>(n));
+  out.y.resize(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(y0.size()));
+  for (std::size_t k = 0; k < n; ++k) {
+    for (std::size_t i = 0; i < y0.size(); ++i) out.y(k, i) = values[k][i];
+  }
+  return out;
+}
+
+void CheckSize(const Eigen::VectorXd& y, Eigen::Index n, const char* what) {
+  if (y.size() != n) {
+    throw InputError(std::string(what) + " must hold " + std::to_string(n) + " numbers, got " +
+                     std::to_string(y.size()));
+  }
+}
+
+std::optional<std::vector<double>> CheckedTimes(const std::optional<std::vector<double>>& t_eval,
+                                                double t0,
+                                                double t1) {
+  if (!t_eval) return t_eval;
+  const double sign = t1 >= t0 ? 1.0 : -1.0;
+  for (std::size_t k = 0; k < t_eval->size(); ++k) {
+    const double t = (*t_eval)[k];
+    if (!(sign * (t - t0) >= 0.0 && sign * (t1 - t) >= 0.0) ||
+        (k > 0 && !(sign * (t - (*t_eval)[k - 1]) > 0.0))) {
+      throw InputError("t_eval must run strictly monotonically from t0 to t1, got t_eval[" +
+                       std::to_string(k) + "] = " + std::to_string(t));
+    }
+  }
+  return t_eval;
+}
+
+PropagationOutput PropagateCr3bp(const Cr3bpSystem& system,
+                                 const Eigen::VectorXd& y0,
+                                 double t1,
+                                 double t0,
+                                 const Eigen::Vector3d& alpha,
+                                 double u,
+                                 const std::optional<std::vector<double>>& t_eval,
+                                 double rtol,
+                                 double atol,
+                                 const std::string& stepper) {
+  CheckSize(y0, 7, "y0 ([x, y, z, vx, vy, vz, m])");
+  const cr3bp::IntegratorOptions options = Integration(rtol, atol, stepper);
+  using Y = std::array<double, 7>;
+  Y y;
+  for (int i = 0; i < 7; ++i) y[i] = y0[i];
+  const cr3bp::Model model{
+      cr3bp::Frame::kSynodic, system.mu, system.lu_km, u * system.engine.MassFlow()};
+  const auto rhs = [&](const Y& x, Y& dx, double /*t*/) {
+    cr3bp::SynodicDerivative(x.data(), alpha.data(), u, system.engine, system.mu, dx.data());
+  };
+  return PropagateWith(y,
+                       t0,
+                       t1,
+                       CheckedTimes(t_eval, t0, t1),
+                       [&](const Y& start, double a, double b, const cr3bp::Watch<Y>& watch) {
+                         return cr3bp::Propagate(rhs, model, start, a, b, options, watch);
+                       });
+}
+
+struct MinTime {
+  indirect::MinTimeSystem system;
+  double lu_km = 0.0;
+};
+
+PropagationOutput PropagateMinTime(const MinTime& system,
+                                   const Eigen::VectorXd& y0,
+                                   double t1,
+                                   double t0,
+                                   const std::optional<std::vector<double>>& t_eval,
+                                   double rtol,
+                                   double atol,
+                                   const std::string& stepper) {
+  CheckSize(y0, indirect::kStateCostateSize, "y0 ([x, y, z, vx, vy, vz, m, lr, lv, lm])");
+  const indirect::MinTimePropagator propagator(
+      system.system, Integration(rtol, atol, stepper), system.lu_km);
+  using Y = indirect::StateCostateArray;
+  Y y;
+  for (int i = 0; i < indirect::kStateCostateSize; ++i) y[i] = y0[i];
+  return PropagateWith(y,
+                       t0,
+                       t1,
+                       CheckedTimes(t_eval, t0, t1),
+                       [&](const Y& start, double a, double b, const cr3bp::Watch<Y>& watch) {
+                         return propagator.Run(
+                             Eigen::Map<const indirect::StateCostate>(start.data()), a, b, watch);
+                       });
+}
+
+indirect::StateCostate StateCostateOf(const Eigen::VectorXd& y) {
+  CheckSize(y, indirect::kStateCostateSize, "y ([x, y, z, vx, vy, vz, m, lr, lv, lm])");
+  return y;
+}
+
+// ---- docstrings ----
+
+constexpr char kModuleDoc[] = R"doc(
+lt3b: low-thrust minimum-time transfers in the Earth-Moon CR3BP (GTO to L1 halo).
+
+The C++ stages of the command line, exposed as they are: approx (Fourier/DPSO approximate
+solution), guess (costate estimate), shoot (Ceres shooting of the minimum-time extremal) and
+verify (both, beside the published values), with the dynamics for your own solvers (the CR3BP
+and minimum-time state-costate right-hand sides, the Jacobian, and propagate on the project's
+integration core). Normalised CR3BP units throughout: LU, TU, mass fraction.
+
+Every result holds its file's JSON document (to_json() gives the bytes `lt3b ... --out` writes,
+from_json() reads such a file with the command line's checks) and its trajectory as numpy
+arrays. Bad input raises lt3b.InputError (a ValueError) with the command line's one-line
+message; numerical failure is a status on the result, never an exception.
+)doc";
+
+}  // namespace
+}  // namespace lt3b::python
+
+PYBIND11_MODULE(_lt3b, m) {
+  using namespace lt3b;
+  using namespace lt3b::python;
+  m.doc() = kModuleDoc;
+
+  py::register_exception<InputError>(m, "InputError", PyExc_ValueError).attr("__doc__") =
+      "Bad input (a case, a file, an argument): the message names the source, the field and what "
+      "is allowed, as the command line's one-line error does.";
+
+  py::class_<cr3bp::Units>(m, "Units", "Normalised CR3BP units: the LU and TU in SI.")
+      .def_readonly("lu_km", &cr3bp::Units::lu_km, "length unit, km")
+      .def_readonly("tu_s", &cr3bp::Units::tu_s, "time unit, s")
+      .def_property_readonly("velocity_unit_mps", &cr3bp::Units::VelocityUnitMps)
+      .def_property_readonly("acceleration_unit_mps2", &cr3bp::Units::AccelerationUnitMps2)
+      .def_property_readonly("time_unit_days", &cr3bp::Units::TimeUnitDays);
+  py::class_<cr3bp::Spacecraft>(m, "Spacecraft", "The spacecraft in SI units.")
+      .def_readonly("mass_kg", &cr3bp::Spacecraft::mass_kg)
+      .def_readonly("isp_s", &cr3bp::Spacecraft::isp_s)
+      .def_readonly("thrust_n", &cr3bp::Spacecraft::thrust_n);
+  py::class_<cr3bp::Engine>(
+      m, "Engine", "The engine in normalised units: m' = -u tmax / c at thrust tmax / m.")
+      .def_readonly("tmax", &cr3bp::Engine::tmax, "thrust acceleration at mass fraction 1")
+      .def_readonly("c", &cr3bp::Engine::c, "exhaust velocity")
+      .def_property_readonly("mass_flow", &cr3bp::Engine::MassFlow, "tmax / c");
+
+  py::class_<cr3bp::Case>(
+      m, "Case", "A transfer case: a built-in name (10N, 5N, 2N) or a TOML file.")
+      .def(py::init([](const std::string& name_or_path) { return cr3bp::LoadCase(name_or_path); }),
+           py::arg("name_or_path"),
+           "Load a built-in case or a case file; InputError names the field of a bad one.")
+      .def_static("builtin_names", &cr3bp::BuiltinCaseNames)
+      .def_readonly("name", &cr3bp::Case::name)
+      .def_readonly("mu", &cr3bp::Case::mu)
+      .def_readonly("units", &cr3bp::Case::units)
+      .def_readonly("spacecraft", &cr3bp::Case::spacecraft)
+      .def_property_readonly("engine", &cr3bp::Case::engine)
+      .def_property_readonly(
+          "initial",
+          [](const cr3bp::Case& c) -> Eigen::VectorXd { return c.initial; },
+          "initial synodic state [x, y, z, vx, vy, vz]")
+      .def_property_readonly(
+          "target",
+          [](const cr3bp::Case& c) -> Eigen::VectorXd { return c.target; },
+          "target synodic state [x, y, z, vx, vy, vz]")
+      .def_property_readonly(
+          "order",
+          [](const cr3bp::Case& c) { return std::pair(c.approx.order_delta, c.approx.order_phi); },
+          "Fourier orders (ND, NP) of eq. 24")
+      .def_property_readonly("min_altitude_km",
+                             [](const cr3bp::Case& c) { return c.approx.min_altitude_km; })
+      .def_property_readonly("seed", [](const cr3bp::Case& c) { return c.approx.seed; })
+      .def_property_readonly("swarm_size", [](const cr3bp::Case& c) { return c.approx.swarm_size; })
+      .def_property_readonly("iterations", [](const cr3bp::Case& c) { return c.approx.iterations; })
+      .def_property_readonly("tf_bounds", [](const cr3bp::Case& c) { return c.approx.tf_bounds; })
+      .def_property_readonly("nrev_bounds",
+                             [](const cr3bp::Case& c) { return c.approx.nrev_bounds; })
+      .def_property_readonly("published_indirect_tf",
+                             [](const cr3bp::Case& c) {
+                               return c.published_indirect
+                                          ? std::optional<double>(c.published_indirect->tf)
+                                          : std::nullopt;
+                             })
+      .def_property_readonly("published_approx_tf",
+                             [](const cr3bp::Case& c) {
+                               return c.published_approx
+                                          ? std::optional<double>(c.published_approx->tf)
+                                          : std::nullopt;
+                             })
+      .def("to_toml", &cr3bp::CaseToToml, "The case as a TOML case file.")
+      .def("__repr__", [](const cr3bp::Case& c) { return "<lt3b.Case " + c.name + ">"; });
+
+  py::class_<Trajectory>(m,
+                         "Trajectory",
+                         "Time samples of a path (normalised units): t (N,), state (N, 6) synodic, "
+                         "mass (N,) mass fraction, thrust (N, 3) unit direction times throttle.")
+      .def_readonly("t", &Trajectory::t)
+      .def_readonly("state", &Trajectory::state)
+      .def_readonly("mass", &Trajectory::mass)
+      .def_readonly("thrust", &Trajectory::thrust)
+      .def("__len__", [](const Trajectory& t) { return t.t.size(); });
+
+  const auto field = [](const Json& j, const char* key) { return FromJson(j.at(key)); };
+
+  py::class_<ApproxResult>(m,
+                           "ApproxResult",
+                           "An approximate solution: the file of `lt3b approx --out` and the law's "
+                           "re-integrated trajectory.")
+      .def_static("from_json",
+                  &ApproxFromJson,
+                  py::arg("case"),
+                  py::arg("text"),
+                  py::arg("source") = "<string>",
+                  "Read an approximate solution file's text for case (the command line's checks), "
+                  "and re-integrate its law.")
+      .def(
+          "to_json",
+          [](const ApproxResult& r) { return json_io::Dump(r.document); },
+          "The file's bytes, as `lt3b approx --out` writes them.")
+      .def("to_dict", [](const ApproxResult& r) { return FromJson(r.document); })
+      .def_property_readonly("tf",
+                             [field](const ApproxResult& r) { return field(r.document, "tf"); })
+      .def_property_readonly("n_rev",
+                             [field](const ApproxResult& r) { return field(r.document, "n_rev"); })
+      .def_property_readonly("m_p",
+                             [field](const ApproxResult& r) { return field(r.document, "m_p"); })
+      .def_property_readonly(
+          "terminal_error",
+          [field](const ApproxResult& r) { return field(r.document, "terminal_error"); })
+      .def_property_readonly(
+          "min_altitude_km",
+          [field](const ApproxResult& r) { return field(r.document, "min_altitude_km"); })
+      .def_property_readonly(
+          "fourier", [field](const ApproxResult& r) { return field(r.document, "fourier"); })
+      .def_property_readonly("seed",
+                             [field](const ApproxResult& r) { return field(r.document, "seed"); })
+      .def_property_readonly(
+          "polished", [field](const ApproxResult& r) { return field(r.document, "polished"); })
+      .def_property_readonly("max_terminal_error",
+                             [](const ApproxResult& r) { return r.solution.MaxTerminalError(); })
+      .def_readonly(
+          "feasible", &ApproxResult::feasible, "terminal errors within tolerance, altitude held")
+      .def_readonly("message", &ApproxResult::message)
+      .def_readonly("source", &ApproxResult::source)
+      .def_property_readonly("trajectory",
+                             [](const ApproxResult& r) { return ToPython(r.solution.trajectory); });
+
+  py::class_<indirect::AngleFit>(m, "AngleFit", "Time-weighted angle statistics, degrees.")
+      .def_readonly("rms_deg", &indirect::AngleFit::rms_deg)
+      .def_readonly("max_deg", &indirect::AngleFit::max_deg)
+      .def_readonly("most_deg", &indirect::AngleFit::most_deg);
+
+  py::class_<GuessResult>(m,
+                          "CostateGuess",
+                          "Initial costates [lr, lv, lm] (synodic, cost multiplier 1) and tf of "
+                          "the minimum-time problem: the file of `lt3b guess --out`.")
+      .def_static("from_json",
+                  &GuessFromJson,
+                  py::arg("case"),
+                  py::arg("text"),
+                  py::arg("source") = "<string>")
+      .def("to_json",
+           [](const GuessResult& r) {
+             if (r.document.is_null())
+               throw InputError("the costate estimate failed: it has no file");
+             return json_io::Dump(r.document);
+           })
+      .def_property_readonly(
+          "ok",
+          [](const GuessResult& r) { return r.guess.status == indirect::EstimateStatus::kSuccess; })
+      .def_property_readonly(
+          "status",
+          [](const GuessResult& r) { return std::string(indirect::ToString(r.guess.status)); })
+      .def_property_readonly("message", [](const GuessResult& r) { return r.guess.message; })
+      .def_property_readonly(
+          "lambda0",
+          [](const GuessResult& r) -> Eigen::VectorXd { return r.guess.lambda0; },
+          "[lr_x, lr_y, lr_z, lv_x, lv_y, lv_z, lm] at t = 0")
+      .def_property_readonly("tf", [](const GuessResult& r) { return r.guess.tf; })
+      .def_readonly("n_rev", &GuessResult::n_rev, "revolutions of the approximate solution")
+      .def_readonly("source", &GuessResult::source)
+      .def_property_readonly("refined", [](const GuessResult& r) { return r.guess.refined; })
+      .def_property_readonly("extremal_fit",
+                             [](const GuessResult& r) { return r.guess.extremal_fit; })
+      .def_property_readonly("path_fit", [](const GuessResult& r) { return r.guess.path_fit; });
+
+  py::class_<IndirectResult>(m,
+                             "IndirectResult",
+                             "A minimum-time extremal: the file of `lt3b shoot --out` and its "
+                             "re-integrated trajectory.")
+      .def_static("from_json",
+                  &IndirectFromJson,
+                  py::arg("case"),
+                  py::arg("text"),
+                  py::arg("source") = "<string>",
+                  "Read an indirect solution file's text for case and re-integrate the extremal.")
+      .def("to_json", [](const IndirectResult& r) { return json_io::Dump(r.document); })
+      .def("to_dict", [](const IndirectResult& r) { return FromJson(r.document); })
+      .def_property_readonly(
+          "converged", [field](const IndirectResult& r) { return field(r.document, "converged"); })
+      .def_property_readonly(
+          "status", [field](const IndirectResult& r) { return field(r.document, "status"); })
+      .def_property_readonly(
+          "message", [field](const IndirectResult& r) { return field(r.document, "message"); })
+      .def_property_readonly(
+          "method", [field](const IndirectResult& r) { return field(r.document, "method"); })
+      .def_property_readonly(
+          "iterations",
+          [field](const IndirectResult& r) { return field(r.document, "iterations"); })
+      .def_property_readonly(
+          "wall_s", [field](const IndirectResult& r) { return field(r.document, "wall_s"); })
+      .def_property_readonly("tf",
+                             [field](const IndirectResult& r) { return field(r.document, "tf"); })
+      .def_property_readonly("m_p",
+                             [field](const IndirectResult& r) { return field(r.document, "m_p"); })
+      .def_property_readonly(
+          "n_rev", [field](const IndirectResult& r) { return field(r.document, "n_rev"); })
+      .def_property_readonly(
+          "lambda0", [field](const IndirectResult& r) { return field(r.document, "lambda0"); })
+      .def_property_readonly(
+          "reintegration",
+          [field](const IndirectResult& r) { return field(r.document, "reintegration"); })
+      .def_readonly("source", &IndirectResult::source)
+      .def_property_readonly(
+          "trajectory", [](const IndirectResult& r) { return ToPython(r.solution.trajectory); });
+
+  py::class_<VerifyResult>(m,
+                           "VerifyResult",
+                           "`lt3b verify`'s result: the approximate solution, the extremal shot "
+                           "from it and the report beside the published values.")
+      .def_readonly("approx", &VerifyResult::approx)
+      .def_readonly("indirect", &VerifyResult::indirect)
+      .def(
+          "report_json",
+          [](const VerifyResult& r) { return json_io::Dump(validation::ToJson(r.report)); },
+          "report.json's bytes")
+      .def(
+          "report_text",
+          [](const VerifyResult& r) { return validation::ToText(r.report); },
+          "the table `lt3b verify` prints")
+      .def("report_markdown",
+           [](const VerifyResult& r) { return validation::ToMarkdown(r.report); });
+
+  m.def("approx",
+        &RunApprox,
+        py::arg("case"),
+        py::kw_only(),
+        py::arg("seed") = py::none(),
+        py::arg("nrev") = py::none(),
+        py::arg("polish") = true,
+        py::arg("threads") = 0,
+        py::arg("progress") = py::none(),
+        "The approximate solution by the swarm (and the polish unless polish=False): "
+        "`lt3b approx`. seed and nrev override the case's; progress(line) receives the solver's "
+        "progress lines. The GIL is released while it runs.");
+  m.def("guess",
+        &RunGuess,
+        py::arg("case"),
+        py::arg("approx"),
+        py::kw_only(),
+        py::arg("refine") = true,
+        "The costate estimate from an approximate solution's thrust history: `lt3b guess`. A "
+        "failed estimate is a status (ok False), not an exception.");
+  m.def(
+      "shoot",
+      [](const cr3bp::Case& c,
+         const std::variant<const GuessResult*, const ApproxResult*>& from,
+         int max_iterations,
+         bool dogleg,
+         bool continuation,
+         int segments,
+         std::optional<double> solve_tolerance,
+         std::optional<double> check_tolerance) {
+        shooting::PipelineSummary summary;
+        return RunShoot(
+            c,
+            from,
+            Settings(
+                max_iterations, dogleg, continuation, segments, solve_tolerance, check_tolerance),
+            &summary);
+      },
+      py::arg("case"),
+      py::arg("guess_or_approx"),
+      py::kw_only(),
+      py::arg("max_iterations") = shooting::ShootSettings{}.max_iterations,
+      py::arg("dogleg") = false,
+      py::arg("continuation") = true,
+      py::arg("segments") = 1,
+      py::arg("solve_tolerance") = py::none(),
+      py::arg("check_tolerance") = py::none(),
+      "The minimum-time extremal by Ceres shooting: `lt3b shoot --guess` from a CostateGuess, "
+      "`lt3b shoot --from` from an ApproxResult (costate estimate first). Non-convergence is "
+      "the result's status.");
+  m.def(
+      "verify",
+      [](const cr3bp::Case& c,
+         const ApproxResult* approx,
+         std::optional<std::uint64_t> seed,
+         std::optional<int> nrev,
+         int threads,
+         int max_iterations,
+         bool continuation) {
+        VerifyResult r;
+        // A given solution is taken as it is, as `verify --from` takes it (no polish).
+        r.approx = approx ? *approx : RunApprox(c, seed, nrev, true, threads, {});
+        shooting::PipelineSummary summary;
+        r.indirect =
+            RunShoot(c,
+                     &r.approx,
+                     Settings(max_iterations, false, continuation, 1, std::nullopt, std::nullopt),
+                     &summary);
+        r.report = validation::VerifyReport(c, r.approx.solution, r.indirect.solution, summary);
+        return r;
+      },
+      py::arg("case"),
+      py::arg("approx") = py::none(),
+      py::kw_only(),
+      py::arg("seed") = py::none(),
+      py::arg("nrev") = py::none(),
+      py::arg("threads") = 0,
+      py::arg("max_iterations") = shooting::ShootSettings{}.max_iterations,
+      py::arg("continuation") = true,
+      "`lt3b verify`: the approximate solution (approx, or the swarm's), the extremal shot from "
+      "it, and the report against the published values.");
+
+  py::class_<Cr3bpSystem>(m,
+                          "Cr3bpSystem",
+                          "The CR3BP with thrust (eq. 8): y = [x, y, z, vx, vy, vz, m], thrust "
+                          "acceleration u tmax / m along the unit vector alpha (synodic).")
+      .def(py::init([](const cr3bp::Case& c) {
+             return Cr3bpSystem{c.engine(), c.mu, c.units.lu_km};
+           }),
+           py::arg("case"))
+      .def_readonly("mu", &Cr3bpSystem::mu)
+      .def_readonly("engine", &Cr3bpSystem::engine)
+      .def(
+          "rhs",
+          [](const Cr3bpSystem& s,
+             const Eigen::VectorXd& y,
+             const Eigen::Vector3d& alpha,
+             double u) {
+            CheckSize(y, 7, "y ([x, y, z, vx, vy, vz, m])");
+            Eigen::VectorXd dy(7);
+            cr3bp::SynodicDerivative(y.data(), alpha.data(), u, s.engine, s.mu, dy.data());
+            return dy;
+          },
+          py::arg("y"),
+          py::arg("alpha") = Eigen::Vector3d::Zero(),
+          py::arg("u") = 0.0,
+          "dy/dt at y under throttle u in [0, 1] along alpha.")
+      .def(
+          "jacobi_constant",
+          [](const Cr3bpSystem& s, const Eigen::VectorXd& y) {
+            CheckSize(y, 6, "y ([x, y, z, vx, vy, vz])");
+            return cr3bp::JacobiConstant(y, s.mu);
+          },
+          py::arg("state"));
+
+  py::class_<MinTime>(m,
+                      "MinTimeSystem",
+                      "The minimum-time state-costate system (METHOD.md section 2), "
+                      "y = [x, y, z, vx, vy, vz, m, lr_x, lr_y, lr_z, lv_x, lv_y, lv_z, lm], under "
+                      "the optimal control u = 1, alpha = -lv/|lv| (indirect::MinTimeSystem).")
+      .def(py::init([](const cr3bp::Case& c, double lambda0) {
+             return MinTime{indirect::MinTimeSystem(c.engine(), c.mu, lambda0), c.units.lu_km};
+           }),
+           py::arg("case"),
+           py::arg("lambda0") = 1.0)
+      .def(
+          "rhs",
+          [](const MinTime& s, const Eigen::VectorXd& y) -> Eigen::VectorXd {
+            return s.system.Derivative(StateCostateOf(y));
+          },
+          py::arg("y"),
+          "dy/dt (14,)")
+      .def(
+          "jacobian",
+          [](const MinTime& s, const Eigen::VectorXd& y) -> Eigen::MatrixXd {
+            return s.system.Jacobian(StateCostateOf(y));
+          },
+          py::arg("y"),
+          "d(dy/dt)/dy (14, 14)")
+      .def(
+          "hamiltonian",
+          [](const MinTime& s, const Eigen::VectorXd& y) {
+            return s.system.Hamiltonian(StateCostateOf(y));
+          },
+          py::arg("y"),
+          "H of eq. 16; 0 along a minimum-time extremal")
+      .def(
+          "thrust_direction",
+          [](const MinTime&, const Eigen::VectorXd& y) -> Eigen::VectorXd {
+            return indirect::MinTimeSystem::ThrustDirection(StateCostateOf(y));
+          },
+          py::arg("y"));
+
+  py::class_<PropagationOutput>(m,
+                                "Propagation",
+                                "A propagation on the integration core: status (the core's "
+                                "outcome), t (N,) and y (N, n) at the accepted steps or at t_eval, "
+                                "and the end point.")
+      .def_readonly("status", &PropagationOutput::status)
+      .def_readonly("message", &PropagationOutput::message)
+      .def_readonly("ok", &PropagationOutput::ok)
+      .def_readonly("t_end", &PropagationOutput::t_end)
+      .def_readonly("y_end", &PropagationOutput::y_end)
+      .def_readonly("steps", &PropagationOutput::steps)
+      .def_readonly("rejected_steps", &PropagationOutput::rejected_steps)
+      .def_readonly("t", &PropagationOutput::t)
+      .def_readonly("y", &PropagationOutput::y);
+
+  m.def("propagate",
+        &PropagateMinTime,
+        py::arg("system"),
+        py::arg("y0"),
+        py::arg("t1"),
+        py::kw_only(),
+        py::arg("t0") = 0.0,
+        py::arg("t_eval") = py::none(),
+        py::arg("rtol") = 1e-12,
+        py::arg("atol") = 1e-12,
+        py::arg("stepper") = "rkf78",
+        "Propagate the state-costate system from y0 at t0 to t1 (cr3bp::Propagate: RKF78 "
+        "by default, guard spheres and the propellant check of the case). Failure is the status.");
+  m.def("propagate",
+        &PropagateCr3bp,
+        py::arg("system"),
+        py::arg("y0"),
+        py::arg("t1"),
+        py::kw_only(),
+        py::arg("t0") = 0.0,
+        py::arg("alpha") = Eigen::Vector3d::Zero(),
+        py::arg("u") = 0.0,
+        py::arg("t_eval") = py::none(),
+        py::arg("rtol") = 1e-12,
+        py::arg("atol") = 1e-12,
+        py::arg("stepper") = "rkf78",
+        "Propagate the CR3BP state and mass from y0 at t0 to t1 under a fixed thrust direction "
+        "alpha and throttle u (0: ballistic).");
+}
