@@ -5,8 +5,11 @@
 #include <random>
 
 #include "cr3bp/case.h"
+#include "cr3bp/file_io.h"
+#include "cr3bp/json_io.h"
 #include "indirect/min_time_system.h"
 #include "indirect/min_time_variational.h"
+#include "shooting/solution_io.h"
 
 // One 1.8 TU (the 10 N transfer's duration) state-costate propagation from the GTO perigee at
 // RKF78 1e-12, with and without the 14x14 STM: the unit of work of a shooting iteration. The
@@ -90,6 +93,58 @@ void BM_StmRightHandSide(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_StmRightHandSide)->ArgName("closed_form")->Arg(0)->Arg(1);
+
+// The committed 10 N extremal (docs/10N/indirect.json), propagated over its tf with every
+// accepted step recorded as the Python module's propagate() records it, and one Derivative and
+// one Jacobian at its start: the C++ side of bench/python_overhead.py, which does the same
+// through the module.
+struct Extremal {
+  cr3bp::Case c = cr3bp::BuiltinCase("10N");
+  MinTimeSystem system{c.engine(), c.mu};
+  MinTimePropagator propagator{system, cr3bp::IntegratorOptions{}, c.units.lu_km};
+  StateCostate y0;
+  double tf = 0.0;
+
+  Extremal() {
+    const std::string path = std::string(LT3B_SOURCE_DIR) + "/docs/10N/indirect.json";
+    const shooting::IndirectSolutionFile file =
+        shooting::IndirectSolutionFromJson(json_io::Parse(ReadFile(path), path), c, path);
+    y0 << c.initial, 1.0, file.lambda0;
+    tf = file.tf;
+  }
+};
+
+void BM_ExtremalPropagation(benchmark::State& state) {
+  static const Extremal extremal;
+  std::int64_t steps = 0;
+  for (auto _ : state) {
+    std::vector<StateCostateArray> samples;
+    cr3bp::Watch<StateCostateArray> watch;
+    watch.observer = [&samples](double, const StateCostateArray& y) { samples.push_back(y); };
+    const auto run = extremal.propagator.Run(extremal.y0, 0.0, extremal.tf, watch);
+    benchmark::DoNotOptimize(samples.data());
+    steps = run.steps;
+  }
+  state.counters["steps"] = static_cast<double>(steps);
+}
+BENCHMARK(BM_ExtremalPropagation)->Unit(benchmark::kMicrosecond);
+
+void BM_ExtremalRightHandSide(benchmark::State& state) {
+  static const Extremal extremal;
+  const bool jacobian = state.range(0) != 0;
+  StateCostate y = extremal.y0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(y.data());
+    if (jacobian) {
+      Matrix14 a = extremal.system.Jacobian(y);
+      benchmark::DoNotOptimize(a.data());
+    } else {
+      StateCostate dy = extremal.system.Derivative(y);
+      benchmark::DoNotOptimize(dy.data());
+    }
+  }
+}
+BENCHMARK(BM_ExtremalRightHandSide)->ArgName("jacobian")->Arg(0)->Arg(1);
 
 }  // namespace
 }  // namespace lt3b::indirect

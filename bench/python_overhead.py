@@ -6,6 +6,7 @@ indirect_bench (bench/README.md): one right-hand side, and one propagation of th
 """
 
 import pathlib
+import time
 import timeit
 
 import numpy as np
@@ -16,8 +17,10 @@ ROOT = pathlib.Path(__file__).resolve().parents[1]
 
 
 def best_us(statement, number):
-    """Best of 5 repeats, microseconds per call: the least disturbed by the machine's other load."""
-    return min(timeit.repeat(statement, number=number, repeat=5)) / number * 1e6
+    """Best of 5 repeats, CPU microseconds per call: on a shared machine the CPU time of this
+    process, as Google Benchmark's CPU column, is what compares with the C++ figures."""
+    timer = timeit.Timer(statement, timer=time.process_time)
+    return min(timer.repeat(number=number, repeat=5)) / number * 1e6
 
 
 def main():
