@@ -446,6 +446,16 @@ PYBIND11_MODULE(_lt3b, m) {
   using namespace lt3b;
   using namespace lt3b::python;
   m.doc() = kModuleDoc;
+  // Eigen arguments' defaults are numpy arrays made here: without numpy the import would end in
+  // pybind11's bare "initialization failed".
+  try {
+    py::module_::import("numpy");
+  } catch (py::error_already_set& e) {
+    throw py::import_error("lt3b needs numpy, which " +
+                           py::module_::import("sys").attr("executable").cast<std::string>() +
+                           " cannot import (" + e.what() +
+                           "); Debian's python3-numpy is for /usr/bin/python3");
+  }
 
   py::register_exception<InputError>(m, "InputError", PyExc_ValueError).attr("__doc__") =
       "Bad input (a case, a file, an argument): the message names the source, the field and what "
