@@ -297,7 +297,7 @@ Action AddScanCommand(CLI::App& app) {
       filled.families = known;
     } else {
       filled = shooting::FillByRotation(problem,
-                                        SolverOptionsOf(flags->shoot),
+                                        flags->shoot.ToPipelineOptions().solver,
                                         shooting::RevolutionContinuationOptions{},
                                         known,
                                         first,
