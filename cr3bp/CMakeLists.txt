@@ -4,6 +4,7 @@ add_library(lt3b_cr3bp STATIC
   dynamics.cc
   events.cc
   file_io.cc
+  halo.cc
   integrator.cc
   json_io.cc
   lagrange.cc

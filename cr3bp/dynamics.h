@@ -31,6 +31,32 @@ void EffectiveGravity(const T* r, double mu, T* g) {
   g[2] = -(k1 + k2) * r[2];
 }
 
+// G = dg/dr of EffectiveGravity (symmetric, row-major 3x3), in closed form so that the
+// costate equation lr' = -G lv stays a first-derivative expression that Jets can differentiate.
+template <typename T>
+void EffectiveGravityGradient(const T* r, double mu, T* gradient) {
+  using std::sqrt;
+  const T d1[3] = {r[0] + mu, r[1], r[2]};
+  const T d2[3] = {r[0] - (1.0 - mu), r[1], r[2]};
+  const T s1 = d1[0] * d1[0] + d1[1] * d1[1] + d1[2] * d1[2];
+  const T s2 = d2[0] * d2[0] + d2[1] * d2[1] + d2[2] * d2[2];
+  const T inv3_1 = 1.0 / (s1 * sqrt(s1));
+  const T inv3_2 = 1.0 / (s2 * sqrt(s2));
+  // d/dr of -k d / |d|^3 is -k (I / |d|^3 - 3 d d^T / |d|^5).
+  const T k1 = (1.0 - mu) * inv3_1;
+  const T k2 = mu * inv3_2;
+  const T q1 = 3.0 * k1 / s1;
+  const T q2 = 3.0 * k2 / s2;
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      T value = q1 * d1[i] * d1[j] + q2 * d2[i] * d2[j];
+      if (i == j) value -= k1 + k2;
+      if (i == j && i < 2) value += 1.0;  // centrifugal term (x, y)
+      gradient[3 * i + j] = value;
+    }
+  }
+}
+
 // Eq. 8 with throttle u and unit thrust direction alpha (synodic axes).
 template <typename T>
 void SynodicDerivative(const T* x, const T* alpha, const T& u, const Engine& engine, double mu,
