@@ -24,6 +24,7 @@ Action AddShootCommand(CLI::App& app);
 Action AddScanCommand(CLI::App& app);
 Action AddVerifyCommand(CLI::App& app);
 Action AddPlotCommand(CLI::App& app);
+Action AddHaloCommand(CLI::App& app);
 
 }  // namespace lt3b::app
 
