@@ -8,6 +8,7 @@
 #include <string_view>
 #include <vector>
 
+#include "cr3bp/lagrange.h"
 #include "cr3bp/state.h"
 #include "cr3bp/units.h"
 
@@ -59,6 +60,15 @@ struct PublishedErrors {
   int n_rev = 0;
 };
 
+// A target named as a point of a halo orbit rather than by its state (a case file's
+// [target] halo = {...}, cr3bp/case_toml.h): Case::target is then that point (HaloTargetState).
+struct HaloTarget {
+  LagrangePoint lagrange = LagrangePoint::kL1;
+  HaloBranch branch = HaloBranch::kSouthern;
+  double az_km = 0.0;  // out-of-plane amplitude of Richardson's guess
+  double phase = 0.0;  // fraction of the period from the reference crossing, in [0, 1)
+};
+
 struct Case {
   std::string name;
   double mu = 0.0;
@@ -66,6 +76,7 @@ struct Case {
   Spacecraft spacecraft;
   Vector6 initial = Vector6::Zero();  // synodic
   Vector6 target = Vector6::Zero();   // synodic
+  std::optional<HaloTarget> target_halo;  // how the file named the target, if as a halo
   ApproxSettings approx;
   std::optional<PublishedResult> published_approx;
   std::optional<PublishedResult> published_indirect;

@@ -13,10 +13,13 @@
 #include <sstream>
 #include <string>
 #include <string_view>
+#include <tuple>
 #include <utility>
 #include <vector>
 
 #include "cr3bp/file_io.h"
+#include "cr3bp/format.h"
+#include "cr3bp/halo.h"
 #include "cr3bp/input_error.h"
 #include "cr3bp/json_io.h"
 
@@ -243,6 +246,10 @@ class TableReader {
     Mismatch(node, Path(key), otherwise + " or \"" + std::string(word) + "\"");
   }
 
+  bool Has(std::string_view key) const { return Get(key) != nullptr; }
+  // "source: path.key", for messages built elsewhere.
+  std::string Name(std::string_view key) const { return source_ + ": " + Path(key); }
+
   // Throws "source: path.key what".
   [[noreturn]] void Fail(std::string_view key, const std::string& what) const {
     Throw(Path(key) + " " + what);
@@ -349,6 +356,32 @@ void RequireOutsidePrimaries(const TableReader& boundary,
                         " km from its centre");
     }
   }
+}
+
+// [target] halo = { lagrange, branch, az_km, phase }: the target as a point of a halo orbit,
+// corrected under the case's mu (cr3bp/halo.h).
+std::pair<HaloTarget, Vector6> ReadHaloTarget(const TableReader& target, const Case& c) {
+  const TableReader halo = target.Table("halo", {"lagrange", "branch", "az_km", "phase"});
+  HaloTarget h;
+  h.lagrange = ParseLagrangePoint(halo.String("lagrange"), halo.Name("lagrange"));
+  h.branch = ParseHaloBranch(halo.String("branch"), halo.Name("branch"));
+  h.az_km = halo.Number("az_km", kPositive);
+  const AmplitudeRange range = RichardsonAmplitudeRange(c.mu, h.lagrange);
+  const double az = h.az_km / c.units.lu_km;
+  if (!(az >= range.lo && az <= range.hi)) {
+    halo.Fail("az_km",
+              Format("must be in [%.1f, %.1f] km for %s (Richardson's guess: Az / gamma in "
+                     "[0.02, 0.4]), got %s",
+                     range.lo * c.units.lu_km,
+                     range.hi * c.units.lu_km,
+                     std::string(ToString(h.lagrange)).c_str(),
+                     ShortestDecimal(h.az_km).c_str()));
+  }
+  h.phase = halo.Number("phase", {.lo = 0.0, .hi = 1.0, .hi_open = true});
+  std::string error;
+  const std::optional<Vector6> state = HaloTargetState(h, c.mu, c.units.lu_km, &error);
+  if (!state) halo.Fail("az_km", "gives no halo orbit: " + error);
+  return {h, *state};
 }
 
 // engine is the case's: the swarm's times must end before its propellant does.
@@ -470,7 +503,14 @@ Case ParseCaseToml(std::string_view text, const std::string& source) {
   const TableReader root(document,
                          "",
                          source,
-                         {"name", "mu", "units", "spacecraft", "boundary", "approx", "published"});
+                         {"name",
+                          "mu",
+                          "units",
+                          "spacecraft",
+                          "boundary",
+                          "target",
+                          "approx",
+                          "published"});
   Case c;
   c.name = root.String("name");
   c.mu = root.Number("mu", {.lo = 0.0, .lo_open = true, .hi = 0.5});
@@ -487,8 +527,15 @@ Case ParseCaseToml(std::string_view text, const std::string& source) {
   const TableReader boundary = root.Table("boundary", {"initial", "target"});
   c.initial = State(boundary, "initial");
   RequireOutsidePrimaries(boundary, "initial", c.initial, c.mu, c.units);
-  c.target = State(boundary, "target");
-  RequireOutsidePrimaries(boundary, "target", c.target, c.mu, c.units);
+  if (const std::optional<TableReader> target = root.OptionalTable("target", {"halo"})) {
+    if (boundary.Has("target")) {
+      boundary.Fail("target", "and target.halo both name the target: give one of them");
+    }
+    std::tie(c.target_halo, c.target) = ReadHaloTarget(*target, c);
+  } else {
+    c.target = State(boundary, "target");
+    RequireOutsidePrimaries(boundary, "target", c.target, c.mu, c.units);
+  }
 
   c.approx = ReadApprox(root.Table("approx",
                                    {"order",
@@ -534,7 +581,15 @@ std::string CaseToToml(const Case& c) {
 
   out << "\n[boundary]\n";
   out << "initial = " << TomlArray(c.initial, TomlFloat) << "\n";
-  out << "target = " << TomlArray(c.target, TomlFloat) << "\n";
+  if (c.target_halo) {
+    const HaloTarget& h = *c.target_halo;
+    out << "\n[target]\n";
+    out << "halo = { lagrange = " << TomlString(ToString(h.lagrange))
+        << ", branch = " << TomlString(ToString(h.branch)) << ", az_km = " << TomlFloat(h.az_km)
+        << ", phase = " << TomlFloat(h.phase) << " }\n";
+  } else {
+    out << "target = " << TomlArray(c.target, TomlFloat) << "\n";
+  }
 
   out << "\n[approx]\n";
   out << "order = " << TomlArray(std::array{a.order_delta, a.order_phi}, IntegerText) << "\n";

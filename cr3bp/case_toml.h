@@ -25,7 +25,15 @@ namespace lt3b::cr3bp {
 //   thrust_n = 10.0                    > 0
 //   [boundary]                         synodic [x, y, z, vx, vy, vz] in LU and LU/TU; neither
 //   initial = [6 numbers]              position may lie inside the Earth at (-mu, 0, 0) or the Moon
-//   target = [6 numbers]               at (1 - mu, 0, 0) (mean radii of cr3bp/units.h)
+//   target = [6 numbers]               at (1 - mu, 0, 0) (mean radii of cr3bp/units.h);
+//                                      target is left out when [target] names a halo
+//   [target]                           optional: the target as a point of a halo orbit
+//   halo = { lagrange = "L1", branch = "south", az_km = 8000.0, phase = 0.0 }
+//                                      HaloTarget: "L1" or "L2", "north" or "south", az_km the
+//                                      amplitude of Richardson's guess (in the range of
+//                                      cr3bp/halo.h), phase in [0, 1) of the period from the
+//                                      reference crossing; the guess is corrected (z0 held)
+//                                      under mu, and boundary.target must then be absent
 //   [approx]                           ApproxSettings
 //   order = [5, 8]                     [Nd, Np], integers in [0, 30]
 //   tf_bounds = [1.2, 2.4]             TU, 0 < lo < hi < c/tmax, or "spiral" (from the thrust level,

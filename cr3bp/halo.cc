@@ -83,28 +83,7 @@ void BallisticStmSystem::operator()(const BallisticStmState& y,
   dphi.row(4) -= 2.0 * phi.row(3);
 }
 
-std::string_view ToString(LagrangePoint point) { return point == LagrangePoint::kL1 ? "L1" : "L2"; }
-
-std::string_view ToString(HaloBranch branch) {
-  return branch == HaloBranch::kNorthern ? "north" : "south";
-}
-
 std::string_view ToString(HaloHold hold) { return hold == HaloHold::kZ0 ? "z0" : "x0"; }
-
-LagrangePoint ParseLagrangePoint(std::string_view text, const std::string& field) {
-  if (text == "L1") return LagrangePoint::kL1;
-  if (text == "L2") return LagrangePoint::kL2;
-  throw InputError(field +
-                   " must be L1 or L2 (the collinear points with halo families that lt3b builds), "
-                   "got '" +
-                   std::string(text) + "'");
-}
-
-HaloBranch ParseHaloBranch(std::string_view text, const std::string& field) {
-  if (text == "north") return HaloBranch::kNorthern;
-  if (text == "south") return HaloBranch::kSouthern;
-  throw InputError(field + " must be north or south, got '" + std::string(text) + "'");
-}
 
 double LagrangeX(double mu, LagrangePoint point) {
   return point == LagrangePoint::kL1 ? LagrangeL1(mu) : LagrangeL2(mu);
@@ -487,6 +466,22 @@ HaloCorrection CorrectHalo(const Vector6& guess, double mu, const HaloCorrectorO
                     Format("non-finite start at iteration %d", iteration));
     }
   }
+}
+
+std::optional<Vector6> HaloTargetState(const HaloTarget& target,
+                                       double mu,
+                                       double lu_km,
+                                       std::string* error) {
+  const RichardsonHalo guess =
+      RichardsonGuess(mu, target.lagrange, target.branch, target.az_km / lu_km);
+  HaloCorrectorOptions options;
+  options.lu_km = lu_km;
+  const HaloCorrection c = CorrectHalo(guess.initial, mu, options);
+  if (!c.summary.IsSolutionUsable()) {
+    if (error != nullptr) *error = c.summary.BriefReport();
+    return std::nullopt;
+  }
+  return c.orbit.StateAt(target.phase * c.orbit.period(), error);
 }
 
 }  // namespace lt3b::cr3bp

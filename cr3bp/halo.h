@@ -17,7 +17,9 @@
 #include <string_view>
 #include <vector>
 
+#include "cr3bp/case.h"
 #include "cr3bp/integrator.h"
+#include "cr3bp/lagrange.h"
 #include "cr3bp/state.h"
 
 namespace lt3b::cr3bp {
@@ -43,19 +45,6 @@ struct BallisticStmSystem {
   double mu = 0.0;
   void operator()(const BallisticStmState& y, BallisticStmState& dy, double t) const;
 };
-
-enum class LagrangePoint { kL1, kL2 };
-// Northern halos have their largest excursion from z = 0 above it, southern ones below (the
-// family's mirror images in z = 0; the convention of Howell 1984 and of the L2 "southern" NRHOs).
-// The largest |z| falls at the reference crossing about L1 and half a period later about L2.
-enum class HaloBranch { kNorthern, kSouthern };
-std::string_view ToString(LagrangePoint point);  // "L1", "L2"
-std::string_view ToString(HaloBranch branch);    // "north", "south"
-// "L1" or "L2"; otherwise an InputError "<field> must be L1 or L2 (the collinear points with halo
-// families that lt3b builds), got '<text>'".
-LagrangePoint ParseLagrangePoint(std::string_view text, const std::string& field);
-// "north" or "south"; otherwise an InputError naming field.
-HaloBranch ParseHaloBranch(std::string_view text, const std::string& field);
 
 // x of the point and gamma, its distance from the Moon, both in LU.
 double LagrangeX(double mu, LagrangePoint point);
@@ -211,6 +200,15 @@ std::optional<HalfPeriodCrossing> NextCrossing(const Vector6& start,
                                                const IntegratorOptions& integrator,
                                                double lu_km,
                                                std::string* error);
+
+// The target a case file names as a halo (HaloTarget, cr3bp/case.h): Richardson's guess for its
+// point, branch and amplitude, corrected with z0 held under mu, at phase * period from the
+// reference crossing. Throws std::invalid_argument for an amplitude outside the range; nullopt
+// (with the corrector's report) when the correction fails.
+std::optional<Vector6> HaloTargetState(const HaloTarget& target,
+                                       double mu,
+                                       double lu_km,
+                                       std::string* error);
 
 }  // namespace lt3b::cr3bp
 

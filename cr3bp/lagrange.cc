@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "cr3bp/input_error.h"
+
 namespace lt3b::cr3bp {
 namespace {
 
@@ -33,5 +35,26 @@ double MoonDistanceOfCollinearPoint(double mu, double s) {
 double LagrangeL1(double mu) { return 1.0 - mu - MoonDistanceOfCollinearPoint(mu, -1.0); }
 
 double LagrangeL2(double mu) { return 1.0 - mu + MoonDistanceOfCollinearPoint(mu, +1.0); }
+
+std::string_view ToString(LagrangePoint point) { return point == LagrangePoint::kL1 ? "L1" : "L2"; }
+
+std::string_view ToString(HaloBranch branch) {
+  return branch == HaloBranch::kNorthern ? "north" : "south";
+}
+
+LagrangePoint ParseLagrangePoint(std::string_view text, const std::string& field) {
+  if (text == "L1") return LagrangePoint::kL1;
+  if (text == "L2") return LagrangePoint::kL2;
+  throw InputError(field +
+                   " must be L1 or L2 (the collinear points with halo families that lt3b builds), "
+                   "got '" +
+                   std::string(text) + "'");
+}
+
+HaloBranch ParseHaloBranch(std::string_view text, const std::string& field) {
+  if (text == "north") return HaloBranch::kNorthern;
+  if (text == "south") return HaloBranch::kSouthern;
+  throw InputError(field + " must be north or south, got '" + std::string(text) + "'");
+}
 
 }  // namespace lt3b::cr3bp

@@ -9,6 +9,8 @@
 #include <string_view>
 
 #include "cr3bp/case.h"
+#include "cr3bp/dynamics.h"
+#include "cr3bp/halo.h"
 #include "cr3bp/input_error.h"
 
 namespace lt3b::cr3bp {
@@ -273,7 +275,7 @@ TEST(CaseTomlTest, InfInAnUnboundedArrayIsRejected) {
 TEST(CaseTomlTest, UnknownTopLevelKeyIsRejected) {
   ExpectRejected(Edited("name = \"test\"", "name = \"test\"\ntitle = \"x\""),
                  "bad.toml: unknown key 'title' (known keys: name, mu, units, spacecraft, "
-                 "boundary, approx, published)");
+                 "boundary, target, approx, published)");
 }
 
 // The misspelt key is reported, not the required key it hides.
@@ -523,6 +525,93 @@ TEST(CaseTomlTest, NameEndingInTomlIsAPath) {
   } catch (const InputError& e) {
     EXPECT_STREQ(e.what(), "cannot read 10N.toml: No such file or directory");
   }
+}
+
+// ---- a target named as a halo ----
+
+constexpr std::string_view kStateTarget =
+    "target = [0.823385182067467, 0, -0.0222775562732323, 0, 0.134184170262437, 0]\n";
+
+// kValid with its target state replaced by a [target] halo table.
+std::string WithHaloTarget(std::string_view halo) {
+  std::string text = Edited(kStateTarget, "");
+  return text + "[target]\nhalo = { " + std::string(halo) + " }\n";
+}
+
+TEST(CaseTomlTest, TargetNamedAsAHaloIsAPointOfThatHalo) {
+  // The corrector's own tolerance (|(vx, vz)| <= 1e-11 at the half period) and RKF78 at 1e-13
+  // over half a period amplified ~30-fold.
+  constexpr double kOnTheSymmetryPlane = 1e-10;
+  constexpr double kJacobiAlongTheOrbit = 1e-11;
+  const Case start = ParseCaseToml(
+      WithHaloTarget("lagrange = \"L1\", branch = \"south\", az_km = 8000, phase = 0"), "h.toml");
+  ASSERT_TRUE(start.target_halo.has_value());
+  EXPECT_EQ(start.target_halo->lagrange, LagrangePoint::kL1);
+  EXPECT_EQ(start.target_halo->branch, HaloBranch::kSouthern);
+  EXPECT_EQ(start.target_halo->az_km, 8000.0);
+  // Phase 0 is the reference crossing: z0 of Richardson's guess, held by the correction, and a
+  // perpendicular crossing of y = 0 on the Earth's side of L1, below the plane.
+  const RichardsonHalo guess = RichardsonGuess(
+      start.mu, LagrangePoint::kL1, HaloBranch::kSouthern, 8000.0 / start.units.lu_km);
+  EXPECT_EQ(start.target[2], guess.initial[2]);
+  EXPECT_LT(start.target[2], 0.0);
+  EXPECT_EQ(start.target[1], 0.0);
+  EXPECT_EQ(start.target[3], 0.0);
+  EXPECT_LT(start.target[0], LagrangeL1(start.mu));
+  // Half a period on: the other perpendicular crossing, beyond L1, on the same Jacobi level.
+  const Case half = ParseCaseToml(
+      WithHaloTarget("lagrange = \"L1\", branch = \"south\", az_km = 8000, phase = 0.5"), "h.toml");
+  EXPECT_NEAR(half.target[1], 0.0, kOnTheSymmetryPlane);
+  EXPECT_NEAR(half.target[3], 0.0, kOnTheSymmetryPlane);
+  EXPECT_NEAR(half.target[5], 0.0, kOnTheSymmetryPlane);
+  EXPECT_GT(half.target[0], LagrangeL1(start.mu));
+  EXPECT_NEAR(JacobiConstant(half.target, half.mu),
+              JacobiConstant(start.target, start.mu),
+              kJacobiAlongTheOrbit);
+}
+
+TEST(CaseTomlTest, HaloTargetSurvivesARoundTrip) {
+  const Case c = ParseCaseToml(
+      WithHaloTarget("lagrange = \"L2\", branch = \"north\", az_km = 12000.5, phase = 0.25"),
+      "h.toml");
+  const std::string text = CaseToToml(c);
+  EXPECT_NE(text.find("[target]\nhalo = { lagrange = \"L2\", branch = \"north\", az_km = 12000.5, "
+                      "phase = 0.25 }\n"),
+            std::string::npos)
+      << text;
+  const Case back = ParseCaseToml(text, "round-trip.toml");
+  ExpectSameCase(c, back);
+  ASSERT_TRUE(back.target_halo.has_value());
+  EXPECT_EQ(back.target_halo->phase, 0.25);
+  EXPECT_EQ(back.target_halo->branch, HaloBranch::kNorthern);
+}
+
+TEST(CaseTomlTest, TargetThatIsBothAStateAndAHaloIsRejected) {
+  ExpectRejected(std::string(kValid) +
+                     "[target]\nhalo = { lagrange = \"L1\", branch = \"south\", az_km = 8000, "
+                     "phase = 0 }\n",
+                 "bad.toml: boundary.target and target.halo both name the target: give one of "
+                 "them");
+}
+
+TEST(CaseTomlTest, HaloTargetAboutAnotherPointIsRejected) {
+  ExpectRejected(
+      WithHaloTarget("lagrange = \"L3\", branch = \"south\", az_km = 8000, phase = 0"),
+      "bad.toml: target.halo.lagrange must be L1 or L2 (the collinear points with halo families "
+      "that lt3b builds), got 'L3'");
+  ExpectRejected(WithHaloTarget("lagrange = \"L1\", branch = \"up\", az_km = 8000, phase = 0"),
+                 "bad.toml: target.halo.branch must be north or south, got 'up'");
+}
+
+TEST(CaseTomlTest, HaloTargetOutsideTheFamilysRangeIsRejected) {
+  ExpectRejected(
+      WithHaloTarget("lagrange = \"L1\", branch = \"south\", az_km = 40000, phase = 0"),
+      "bad.toml: target.halo.az_km must be in [1160.4, 23208.0] km for L1 (Richardson's guess: "
+      "Az / gamma in [0.02, 0.4]), got 40000");
+  ExpectRejected(WithHaloTarget("lagrange = \"L1\", branch = \"south\", az_km = 8000, phase = 1"),
+                 "bad.toml: target.halo.phase must be a finite number in [0, 1), got 1");
+  ExpectRejected(WithHaloTarget("lagrange = \"L1\", branch = \"south\", az_km = 8000"),
+                 "bad.toml: missing key 'target.halo.phase' (must be a finite number in [0, 1))");
 }
 
 }  // namespace

@@ -158,4 +158,13 @@ TEST(HaloCommandTest, CorrectionThatDoesNotConvergeExitsOneAndWritesNothing) {
       << run.stdout_text;
 }
 
+TEST(HaloCommandTest, CaseTargetThatIsBothAStateAndAHaloIsBadInput) {
+  const std::string path = TempPath(".toml");
+  std::ofstream(path, std::ios::binary)
+      << ReadText(std::string(LT3B_SOURCE_DIR) + "/cases/10N.toml")
+      << "\n[target]\nhalo = { lagrange = \"L1\", branch = \"south\", az_km = 8000, phase = 0 }\n";
+  ExpectBadInput("halo --case " + path,
+                 path + ": boundary.target and target.halo both name the target: give one of them");
+}
+
 }  // namespace
