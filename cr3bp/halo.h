@@ -82,7 +82,7 @@ struct RichardsonHalo {
   double az = 0.0;      // out-of-plane amplitude, LU
   double ax = 0.0;      // in-plane amplitude that the constraint ties to it, LU
   double period = 0.0;  // third-order period, TU
-  // Synodic state at t = 0 (the reference crossing) when t is not given.
+  // Synodic state at the reference crossing (t = 0).
   Vector6 initial = Vector6::Zero();
 };
 // Throws std::invalid_argument naming "az" when az is outside RichardsonAmplitudeRange, and "mu"
@@ -149,8 +149,8 @@ class HaloOrbit {
   const Vector6& initial() const { return initial_; }
   double period() const { return period_; }
   double jacobi() const;
-  // The STM over one period from the reference crossing, and the largest |z| and x range on the
-  // orbit; filled by Characterize().
+  // The STM over one period from the reference crossing; this and the three below are filled by
+  // Characterize().
   const Matrix6& monodromy() const { return monodromy_; }
   // (|lambda_max| + 1 / |lambda_max|) / 2 of the monodromy's eigenvalues: 1 for a stable orbit.
   double stability_index() const { return stability_index_; }
