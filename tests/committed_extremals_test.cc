@@ -63,7 +63,7 @@ INSTANTIATE_TEST_SUITE_P(Docs,
                          ::testing::Values(Committed{"10N", "docs/10N/indirect.json"},
                                            Committed{"5N", "docs/5N/indirect.json"},
                                            Committed{"2N", "docs/2N/indirect.json"}),
-                         [](const auto& info) { return std::string(info.param.case_name); });
+                         [](const auto& test) { return std::string(test.param.case_name); });
 
 }  // namespace
 }  // namespace lt3b
