@@ -1,6 +1,7 @@
 #include "app/stages.h"
 
 #include <cstdio>
+#include <utility>
 
 #include "app/options.h"
 #include "approx/solution_io.h"
@@ -150,6 +151,14 @@ shooting::PipelineOptions PrintingPipelineOptions(const ShootOptions& flags) {
 
 void PrintShot(const cr3bp::Case& c, const ShotExtremal& shot);
 
+// What both routes into the pipeline end with: the source named, the result printed, the file.
+ShotExtremal Recorded(const cr3bp::Case& c, const std::string& source, ShotExtremal shot) {
+  shot.summary.record.source = source;
+  PrintShot(c, shot);
+  shot.json = shooting::ToJson(shot.solution, shot.summary.record, c);
+  return shot;
+}
+
 }  // namespace
 
 ShotExtremal Shoot(const cr3bp::Case& c,
@@ -162,10 +171,7 @@ ShotExtremal Shoot(const cr3bp::Case& c,
                                                    approx.n_rev,
                                                    PrintingPipelineOptions(flags),
                                                    &shot.summary);
-  shot.summary.record.source = source;
-  PrintShot(c, shot);
-  shot.json = shooting::ToJson(shot.solution, shot.summary.record, c);
-  return shot;
+  return Recorded(c, source, std::move(shot));
 }
 
 ShotExtremal ShootFromGuess(const cr3bp::Case& c,
@@ -183,10 +189,7 @@ ShotExtremal ShootFromGuess(const cr3bp::Case& c,
                                            file.n_rev,
                                            PrintingPipelineOptions(flags),
                                            &shot.summary);
-  shot.summary.record.source = source;
-  PrintShot(c, shot);
-  shot.json = shooting::ToJson(shot.solution, shot.summary.record, c);
-  return shot;
+  return Recorded(c, source, std::move(shot));
 }
 
 namespace {
