@@ -1,6 +1,7 @@
 add_library(lt3b_indirect STATIC
   costate_estimate.cc
   guess_io.cc
+  altitude_bound.cc
   min_time_system.cc
   min_time_variational.cc
 )

@@ -1,4 +1,5 @@
 add_library(lt3b_shooting STATIC
+  altitude_continuation.cc
   arclength.cc
   multiple_shooting.cc
   revolution_continuation.cc

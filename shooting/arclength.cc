@@ -57,6 +57,8 @@ std::string_view ToString(ArclengthTermination termination) {
       return "singular Jacobian";
     case ArclengthTermination::kInvalidOptions:
       return "invalid options";
+    case ArclengthTermination::kStopped:
+      return "stopped";
     case ArclengthTermination::kNotRun:
       return "not run";
   }
@@ -130,7 +132,8 @@ std::optional<Eigen::VectorXd> Tangent(const Eigen::MatrixXd& jacobian) {
 ArclengthSummary Continue(const ArclengthProblem& problem,
                           const Eigen::VectorXd& start,
                           const ArclengthOptions& o,
-                          const std::function<void(const ArclengthPoint&)>& progress) {
+                          const std::function<void(const ArclengthPoint&)>& progress,
+                          const std::function<bool(const ArclengthPoint&)>& stop) {
   const auto clock_start = std::chrono::steady_clock::now();
   auto elapsed_s = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
@@ -222,12 +225,18 @@ ArclengthSummary Continue(const ArclengthProblem& problem,
       summary.path.push_back(
           {landed->w, *landed_tangent, (landed->w - last.w).norm(), landed->iterations, turning});
       if (progress) progress(summary.path.back());
+      if (stop && stop(summary.path.back())) {
+        return finish(ArclengthTermination::kStopped, "stopped by the caller at p_target");
+      }
       return finish(ArclengthTermination::kReachedTarget, "landed at p_target");
     }
     const bool turning = (*t)[n] * last.tangent[n] < 0.0;
     summary.turning_points += turning;
     summary.path.push_back({next->w, *t, ds, next->iterations, turning});
     if (progress) progress(summary.path.back());
+    if (stop && stop(summary.path.back())) {
+      return finish(ArclengthTermination::kStopped, Format("stopped by the caller at p = %.6g", next->w[n]));
+    }
     if (next->w[n] < o.p_min || next->w[n] > o.p_max) {
       return finish(ArclengthTermination::kLeftBounds,
                     Format("p = %.6g outside [%g, %g]", next->w[n], o.p_min, o.p_max));

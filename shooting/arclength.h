@@ -73,6 +73,7 @@ enum class ArclengthTermination {
   kStartNotOnCurve,   // the start does not converge onto the curve (at its own p)
   kSingularJacobian,  // the Jacobian has no one-dimensional null space at a point: no curve
   kInvalidOptions,    // ArclengthOptions::IsValid failed, or the problem is malformed
+  kStopped,           // the caller's stop predicate ended it at the last point
   kNotRun,            // Continue was not called
 };
 std::string_view ToString(ArclengthTermination termination);
@@ -99,11 +100,15 @@ struct ArclengthSummary {
 };
 
 // Follows the curve through start (corrected onto it at its own p first) until p = p_target.
-// progress, when given, sees every accepted point.
+// progress, when given, sees every accepted point; stop, when given, is asked at every accepted
+// point after the start and ends the continuation there (kStopped) when it returns true: the
+// caller's own events along the curve (a constraint that becomes active, a multiplier that
+// changes sign).
 ArclengthSummary Continue(const ArclengthProblem& problem,
                           const Eigen::VectorXd& start,
                           const ArclengthOptions& options,
-                          const std::function<void(const ArclengthPoint&)>& progress = {});
+                          const std::function<void(const ArclengthPoint&)>& progress = {},
+                          const std::function<bool(const ArclengthPoint&)>& stop = {});
 
 }  // namespace lt3b::shooting
 

@@ -33,6 +33,7 @@ ShootingProblem ShootingProblem::FromCase(const cr3bp::Case& c) {
   p.initial = c.initial;
   p.target = c.target;
   p.lu_km = c.units.lu_km;
+  p.min_altitude_km = c.approx.min_altitude_km;
   return p;
 }
 
@@ -70,21 +71,41 @@ std::string_view ToString(ShootingStatus status) {
   return "unknown";
 }
 
+indirect::AltitudeBound ShootingProblem::Bound() const {
+  return indirect::AltitudeBound(mu, (cr3bp::kEarthRadiusKm + min_altitude_km.value()) / lu_km);
+}
+
 ShootingCostFunction::ShootingCostFunction(const ShootingProblem& problem,
                                            const cr3bp::IntegratorOptions& propagation,
-                                           Clock::time_point deadline)
+                                           Clock::time_point deadline,
+                                           int touches)
     : problem_(problem),
       propagator_(indirect::MinTimeSystem(problem.engine, problem.mu, 0.0), propagation, problem.lu_km),
-      deadline_(deadline) {}
+      deadline_(deadline),
+      touches_(touches) {
+  set_num_residuals(kResidualSize + 2 * touches);
+  mutable_parameter_block_sizes()->push_back(kUnitCostateSize);
+  mutable_parameter_block_sizes()->push_back(1);
+  if (touches > 0) mutable_parameter_block_sizes()->push_back(2 * touches);
+}
 
 bool ShootingCostFunction::Evaluate(double const* const* parameters,
                                     double* residuals,
                                     double** jacobians) const {
   const Eigen::Map<const UnitCostate> z(parameters[0]);
   const double tf = parameters[1][0];
+  const int k_touches = touches_;
+  const double* touch = k_touches > 0 ? parameters[2] : nullptr;
   if (!(tf > 0.0) || !z.allFinite() || z.segment<3>(4).norm() == 0.0) return false;
-  StateCostate y0;
-  y0 << problem_.initial, 1.0, z.tail<7>();
+  for (int k = 0; k < k_touches; ++k) {
+    const double previous = k == 0 ? 0.0 : touch[2 * (k - 1)];
+    if (!(touch[2 * k] > previous) || !(touch[2 * k] < tf) || !std::isfinite(touch[2 * k + 1])) {
+      return false;
+    }
+  }
+  StateCostate y;
+  y << problem_.initial, 1.0, z.tail<7>();
+  const StateCostate y0 = y;
   const bool want_stm = jacobians != nullptr;
   cr3bp::IntegratorOptions options = propagator_.options();
   if (deadline_ != Clock::time_point::max()) {
@@ -93,15 +114,55 @@ bool ShootingCostFunction::Evaluate(double const* const* parameters,
     options.max_wall_s = std::min(options.max_wall_s, remaining_s);
   }
   const indirect::MinTimePropagator propagator(propagator_.system(), options, problem_.lu_km);
-  const indirect::Propagation run =
-      want_stm ? propagator.PropagateWithStm(y0, 0.0, tf) : propagator.Propagate(y0, 0.0, tf);
-  if (run.status != indirect::PropagationStatus::kReachedEnd) return false;
-  const StateCostate& yf = run.final_state;
   const indirect::MinTimeSystem& system = propagator_.system();
+  const int n_params = 7 + 2 * k_touches;
+  // d y / d [costates(0), t_1, nu_1, ...] at the current time, and the touch rows' gradients.
+  Eigen::Matrix<double, indirect::kStateCostateSize, Eigen::Dynamic> sensitivity;
+  Eigen::MatrixXd touch_rows = Eigen::MatrixXd::Zero(2 * k_touches, n_params);
+  Eigen::Map<Eigen::VectorXd> r(residuals, kResidualSize + 2 * k_touches);
+  std::optional<indirect::AltitudeBound> bound;
+  if (k_touches > 0) bound = problem_.Bound();
+  double t = 0.0;
+  for (int k = 0; k <= k_touches; ++k) {
+    const double t_end = k < k_touches ? touch[2 * k] : tf;
+    const indirect::Propagation run =
+        want_stm ? propagator.PropagateWithStm(y, t, t_end) : propagator.Propagate(y, t, t_end);
+    if (run.status != indirect::PropagationStatus::kReachedEnd) return false;
+    y = run.final_state;
+    t = t_end;
+    if (want_stm) {
+      if (k == 0) {
+        sensitivity.setZero(indirect::kStateCostateSize, n_params);
+        sensitivity.leftCols<7>() = run.stm.middleCols<7>(kLr);
+      } else {
+        sensitivity = run.stm * sensitivity;
+      }
+    }
+    if (k == k_touches) break;
+    // The touch conditions at t_k-, and the jump to t_k+.
+    r[kResidualSize + 2 * k] = bound->Gap(y) * problem_.lu_km / kTouchGapUnitKm;
+    r[kResidualSize + 2 * k + 1] = bound->RadialSpeed(y);
+    const double nu = touch[2 * k + 1];
+    const StateCostate y_plus = bound->Apply(y, nu);
+    if (want_stm) {
+      const StateCostate f_minus = system.Derivative(y);
+      const StateCostate gradients[2] = {bound->GapGradient(y) * problem_.lu_km / kTouchGapUnitKm,
+                                         bound->RadialSpeedGradient(y)};
+      for (int i = 0; i < 2; ++i) {
+        touch_rows.row(2 * k + i) = gradients[i].transpose() * sensitivity;
+        touch_rows(2 * k + i, 7 + 2 * k) = gradients[i].dot(f_minus);
+      }
+      const indirect::Matrix14 jump = bound->ApplyJacobian(nu);
+      sensitivity = jump * sensitivity;
+      sensitivity.col(7 + 2 * k) = jump * f_minus - system.Derivative(y_plus);
+      sensitivity.col(7 + 2 * k + 1) = bound->ApplyNuDerivative(y);
+    }
+    y = y_plus;
+  }
+  const StateCostate& yf = y;
   // The multiplier-0 system's H is H without lambda0; H is linear in lambda0.
   const double h0 = system.Hamiltonian(y0) + z[0];
 
-  Eigen::Map<Residuals> r(residuals);
   r.head<6>() = yf.head<6>() - problem_.target;
   r[6] = yf[kLm];
   r[7] = h0;
@@ -109,24 +170,40 @@ bool ShootingCostFunction::Evaluate(double const* const* parameters,
   if (!r.allFinite()) return false;
   if (jacobians == nullptr) return true;
 
+  const int rows = kResidualSize + 2 * k_touches;
+  // The rows of r(tf) - rf, v(tf) - vf and lm(tf) in y.
+  auto end_rows = [&](const Eigen::MatrixXd& of_y, auto&& out) {
+    out.template topRows<6>() = of_y.topRows<6>();
+    out.row(6) = of_y.row(kLm);
+  };
   if (jacobians[0] != nullptr) {
-    Eigen::Map<JacobianZ> jz(jacobians[0]);
+    Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, kUnitCostateSize, Eigen::RowMajor>> jz(
+        jacobians[0], rows, kUnitCostateSize);
     jz.setZero();
     // Column 0 is lambda0, which enters H alone; columns 1..7 are the costates y0[7..13].
-    jz.block<6, 7>(0, 1) = run.stm.block<6, 7>(0, kLr);
-    jz.block<1, 7>(6, 1) = run.stm.block<1, 7>(kLm, kLr);
+    auto costate_columns = jz.block(0, 1, 7, 7);
+    end_rows(sensitivity.leftCols<7>(), costate_columns);
     // dH/dlambda = dx/dt at the optimal control (the envelope theorem: alpha minimises H).
     const StateCostate f0 = system.Derivative(y0);
     jz(7, 0) = 1.0;
     jz.block<1, 7>(7, 1) = f0.head<7>().transpose();
     jz.row(8) = 2.0 * z.transpose();
+    jz.block(kResidualSize, 1, 2 * k_touches, 7) = touch_rows.leftCols<7>();
   }
   if (jacobians[1] != nullptr) {
-    Eigen::Map<JacobianTf> jt(jacobians[1]);
+    Eigen::Map<Eigen::VectorXd> jt(jacobians[1], rows);
     const StateCostate ff = system.Derivative(yf);
     jt.setZero();
     jt.head<6>() = ff.head<6>();
     jt[6] = ff[kLm];
+  }
+  if (k_touches > 0 && jacobians[2] != nullptr) {
+    Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> jk(
+        jacobians[2], rows, 2 * k_touches);
+    jk.setZero();
+    auto touch_columns = jk.topRows(7);
+    end_rows(sensitivity.rightCols(2 * k_touches), touch_columns);
+    jk.bottomRows(2 * k_touches) = touch_rows.rightCols(2 * k_touches);
   }
   return true;
 }
@@ -141,6 +218,7 @@ bool ShootingSolver::Options::IsValid(std::string* error) const {
   if (!reintegration.IsValid(&inner)) return fail("reintegration: " + inner);
   if (!(position_tolerance > 0.0)) return fail("position_tolerance must be > 0");
   if (!(velocity_tolerance > 0.0)) return fail("velocity_tolerance must be > 0");
+  if (!(touch_altitude_tolerance_km > 0.0)) return fail("touch_altitude_tolerance_km must be > 0");
   if (!(residual_tolerance > 0.0)) return fail("residual_tolerance must be > 0");
   if (!(initial_trust_region_radius > 0.0)) return fail("initial_trust_region_radius must be > 0");
   if (!(max_wall_s > 0.0)) return fail("max_wall_s must be > 0");
@@ -176,13 +254,15 @@ ShootingSolver::ShootingSolver(const ShootingProblem& problem, const Options& op
 
 IndirectSolution ShootingSolver::Solve(const indirect::Costate& lambda,
                                        double tf_guess,
-                                       Summary* summary) const {
-  return Solve(ToUnitForm(lambda), tf_guess, summary);
+                                       Summary* summary,
+                                       std::span<const Touch> touches) const {
+  return Solve(ToUnitForm(lambda), tf_guess, summary, touches);
 }
 
 IndirectSolution ShootingSolver::Solve(const UnitCostate& z_guess,
                                        double tf_guess,
-                                       Summary* summary) const {
+                                       Summary* summary,
+                                       std::span<const Touch> touches) const {
   const auto start = std::chrono::steady_clock::now();
   *summary = Summary{};
   IndirectSolution solution;
@@ -192,8 +272,20 @@ IndirectSolution ShootingSolver::Solve(const UnitCostate& z_guess,
     summary->message = error;
     return solution;
   }
+  if (!touches.empty() && !problem_.min_altitude_km) {
+    summary->status = ShootingStatus::kInvalidOptions;
+    summary->message = "touches of the altitude bound given to a problem without one";
+    return solution;
+  }
   UnitCostate z = z_guess.normalized();
   double tf = tf_guess;
+  const int k_touches = static_cast<int>(touches.size());
+  // [t_1, nu_1, ...] with nu in z's scale.
+  std::vector<double> touch_parameters;
+  for (const Touch& touch : touches) {
+    touch_parameters.push_back(touch.t);
+    touch_parameters.push_back(touch.nu * z[0]);
+  }
   const bool has_deadline = std::isfinite(options_.max_wall_s);
   const auto allowance = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
       std::chrono::duration<double>(has_deadline ? options_.max_wall_s : 0.0));
@@ -209,9 +301,9 @@ IndirectSolution ShootingSolver::Solve(const UnitCostate& z_guess,
                   options_.max_wall_s);
     return std::string(line);
   };
-  const ShootingCostFunction evaluate(problem_, options_.propagation, deadline);
-  Residuals r;
-  const double* parameters[] = {z.data(), &tf};
+  const ShootingCostFunction evaluate(problem_, options_.propagation, deadline, k_touches);
+  Eigen::VectorXd r(kResidualSize + 2 * k_touches);
+  const double* parameters[] = {z.data(), &tf, touch_parameters.data()};
   if (!evaluate.Evaluate(parameters, r.data(), nullptr)) {
     summary->status = timed_out() ? ShootingStatus::kTimedOut : ShootingStatus::kInvalidGuess;
     summary->message =
@@ -225,8 +317,10 @@ IndirectSolution ShootingSolver::Solve(const UnitCostate& z_guess,
 
   ceres::Problem problem;
   // The problem owns the cost function.
+  std::vector<double*> blocks = {z.data(), &tf};
+  if (k_touches > 0) blocks.push_back(touch_parameters.data());
   problem.AddResidualBlock(
-      new ShootingCostFunction(problem_, options_.propagation, deadline), nullptr, z.data(), &tf);
+      new ShootingCostFunction(problem_, options_.propagation, deadline, k_touches), nullptr, blocks);
   ceres::Solver::Options ceres_options;
   ceres_options.trust_region_strategy_type = options_.trust_region_strategy;
   ceres_options.linear_solver_type = ceres::DENSE_QR;
@@ -252,15 +346,17 @@ IndirectSolution ShootingSolver::Solve(const UnitCostate& z_guess,
 
   // With the STM, as Ceres evaluated its iterates: the STM's error control changes the steps, and
   // on a multi-revolution arc that moves the end point by more than residual_tolerance.
-  JacobianZ unused_z;
-  JacobianTf unused_tf;
-  double* jacobians[] = {unused_z.data(), unused_tf.data()};
+  const int rows = kResidualSize + 2 * k_touches;
+  std::vector<double> unused_z(rows * kUnitCostateSize), unused_tf(rows),
+      unused_touches(rows * 2 * k_touches);
+  double* jacobians[] = {unused_z.data(), unused_tf.data(), unused_touches.data()};
   const bool solve_timed_out = timed_out();
   // A fresh allowance: past the solve's deadline this evaluation would be refused.
   const ShootingCostFunction final_evaluate(
       problem_,
       options_.propagation,
-      has_deadline ? std::chrono::steady_clock::now() + allowance : no_deadline);
+      has_deadline ? std::chrono::steady_clock::now() + allowance : no_deadline,
+      k_touches);
   if (!final_evaluate.Evaluate(parameters, r.data(), jacobians)) {
     r.setConstant(std::numeric_limits<double>::quiet_NaN());
   }
@@ -276,27 +372,45 @@ IndirectSolution ShootingSolver::Solve(const UnitCostate& z_guess,
     return solution;
   }
   solution.lambda0 = ToMultiplierOne(solution.unit);
+  for (int k = 0; k < k_touches; ++k) {
+    solution.touches.push_back(
+        {touch_parameters[2 * k], touch_parameters[2 * k + 1] / solution.unit[0]});
+  }
 
   const auto check_start = std::chrono::steady_clock::now();
-  solution.reintegration = Reintegrate(solution.lambda0, tf, &solution.trajectory);
+  solution.reintegration =
+      Reintegrate(solution.lambda0, tf, &solution.trajectory, solution.touches);
   summary->reintegration_wall_s = Seconds(check_start);
   const Reintegration& check = solution.reintegration;
+  // The touch conditions on the re-integration: the altitude's distance from the bound (km) and
+  // the radial speed d.v / |d| = (dS/dt) / (2 |d|) (VU).
+  double touch_gap = 0.0, touch_speed = 0.0;
+  for (const Reintegration::TouchCheck& t : check.touches) {
+    touch_gap = std::max(touch_gap, std::abs(t.altitude_km - problem_.min_altitude_km.value()));
+    touch_speed = std::max(touch_speed, std::abs(t.ds_dt) / (2.0 * problem_.Bound().radius()));
+  }
   solution.converged = check.status == indirect::PropagationStatus::kReachedEnd &&
                        check.pos_err < options_.position_tolerance &&
-                       check.vel_err < options_.velocity_tolerance;
-  char line[256];
-  std::snprintf(line,
-                sizeof line,
-                "re-integration: %s, pos_err %.3e LU, vel_err %.3e VU (tolerances %.1e, %.1e)",
-                std::string(indirect::ToString(check.status)).c_str(),
-                check.pos_err,
-                check.vel_err,
-                options_.position_tolerance,
-                options_.velocity_tolerance);
+                       check.vel_err < options_.velocity_tolerance &&
+                       touch_gap < options_.touch_altitude_tolerance_km &&
+                       touch_speed < options_.velocity_tolerance;
+  std::string line = Format(
+      "re-integration: %s, pos_err %.3e LU, vel_err %.3e VU (tolerances %.1e, %.1e)",
+      std::string(indirect::ToString(check.status)).c_str(),
+      check.pos_err,
+      check.vel_err,
+      options_.position_tolerance,
+      options_.velocity_tolerance);
+  if (k_touches > 0) {
+    line += Format(", %d touches: |altitude - bound| <= %.3e km, |radial speed| <= %.3e VU",
+                   k_touches,
+                   touch_gap,
+                   touch_speed);
+  }
   summary->status = solution.converged  ? ShootingStatus::kConverged
                     : solve_timed_out ? ShootingStatus::kTimedOut
                                       : ShootingStatus::kNotConverged;
-  summary->message = std::string(line) + "; " +
+  summary->message = line + "; " +
                      (solve_timed_out && !solution.converged ? guard_message() + "; " : "") +
                      "Ceres: " + ceres_summary.message;
   summary->wall_s = Seconds(start);
@@ -305,15 +419,16 @@ IndirectSolution ShootingSolver::Solve(const UnitCostate& z_guess,
 
 Reintegration ShootingSolver::Reintegrate(const indirect::Costate& lambda,
                                           double tf,
-                                          cr3bp::Trajectory* samples) const {
+                                          cr3bp::Trajectory* samples,
+                                          std::span<const Touch> touches) const {
   const indirect::MinTimeSystem system(problem_.engine, problem_.mu, 1.0);
   cr3bp::IntegratorOptions propagation = options_.reintegration;
   propagation.max_wall_s = std::min(propagation.max_wall_s, options_.max_wall_s);
   const indirect::MinTimePropagator propagator(system, propagation, problem_.lu_km);
-  StateCostate y0;
-  y0 << problem_.initial, 1.0, lambda;
+  StateCostate y;
+  y << problem_.initial, 1.0, lambda;
   Reintegration out;
-  out.h0 = system.Hamiltonian(y0);
+  out.h0 = system.Hamiltonian(y);
   cr3bp::Trajectory local;
   cr3bp::Trajectory& path = samples != nullptr ? *samples : local;
   path.samples.clear();
@@ -327,29 +442,61 @@ Reintegration ShootingSolver::Reintegrate(const indirect::Costate& lambda,
   watch.event_components = indirect::kStateCostateSize;
   double earth_lu = std::numeric_limits<double>::infinity();
   double moon_lu = earth_lu;
-  auto note_distances = [&](const double* y) {
-    const cr3bp::Vector3 r(y[0], y[1], y[2]);
+  auto note_distances = [&](const StateCostate& state) {
+    const cr3bp::Vector3 r = state.head<3>();
     earth_lu = std::min(earth_lu, cr3bp::EarthDistance(r, problem_.mu));
     moon_lu = std::min(moon_lu, cr3bp::MoonDistance(r, problem_.mu));
   };
-  watch.observer = [&](double t, const indirect::StateCostateArray& y) {
-    const Eigen::Map<const StateCostate> state(y.data());
+  watch.observer = [&](double t, const indirect::StateCostateArray& y_t) {
+    const Eigen::Map<const StateCostate> state(y_t.data());
     out.h_drift = std::max(out.h_drift, std::abs(system.Hamiltonian(state) - out.h0));
+    // An arc's first point is the previous arc's last (after its jump): one sample per time.
+    if (!path.samples.empty() && path.samples.back().t == t) path.samples.pop_back();
     path.samples.push_back({t,
                             state.head<6>(),
-                            y[6],
+                            y_t[6],
                             indirect::MinTimeSystem::ThrustDirection(state)});
-    if (t == 0.0) note_distances(y.data());
   };
-  const auto run = propagator.Run(y0, 0.0, tf, watch);
-  note_distances(run.y.data());
-  for (const auto& hit : run.events) {
-    const cr3bp::Vector3 r(hit.y[0], hit.y[1], hit.y[2]);
-    if (hit.event == 0) earth_lu = std::min(earth_lu, cr3bp::EarthDistance(r, problem_.mu));
-    if (hit.event == 1) moon_lu = std::min(moon_lu, cr3bp::MoonDistance(r, problem_.mu));
+  note_distances(y);
+  // The arcs between the touches; each touch's jump is applied at the end of its arc.
+  double t = 0.0;
+  out.status = indirect::PropagationStatus::kReachedEnd;
+  for (std::size_t k = 0; k <= touches.size(); ++k) {
+    const double t_end = k < touches.size() ? touches[k].t : tf;
+    const auto run = propagator.Run(y, t, t_end, watch);
+    for (const auto& hit : run.events) {
+      const cr3bp::Vector3 r(hit.y[0], hit.y[1], hit.y[2]);
+      if (hit.event == 0) {
+        const double d = cr3bp::EarthDistance(r, problem_.mu);
+        earth_lu = std::min(earth_lu, d);
+        out.perigee_t.push_back(hit.t);
+        out.perigee_km.push_back(d * problem_.lu_km - cr3bp::kEarthRadiusKm);
+      }
+      if (hit.event == 1) moon_lu = std::min(moon_lu, cr3bp::MoonDistance(r, problem_.mu));
+    }
+    y = Eigen::Map<const StateCostate>(run.y.data());
+    note_distances(y);
+    if (run.status != indirect::PropagationStatus::kReachedEnd) {
+      out.status = run.status;
+      break;
+    }
+    t = t_end;
+    if (k == touches.size()) break;
+    const indirect::AltitudeBound bound = problem_.Bound();
+    const StateCostate y_plus = bound.Apply(y, touches[k].nu);
+    const double d = bound.FromEarth(y).norm();
+    out.touches.push_back({d * problem_.lu_km - cr3bp::kEarthRadiusKm,
+                           2.0 * bound.FromEarth(y).dot(y.segment<3>(3)),
+                           system.Hamiltonian(y_plus) - system.Hamiltonian(y)});
+    // The touch is a perigee at the arc's end, where the event (a sign change inside a step)
+    // may or may not see it: it is listed here once.
+    if (out.perigee_t.empty() || std::abs(out.perigee_t.back() - t) > 1e-9) {
+      out.perigee_t.push_back(t);
+      out.perigee_km.push_back(out.touches.back().altitude_km);
+    }
+    y = y_plus;
   }
-  out.status = run.status;
-  const Eigen::Map<const StateCostate> yf(run.y.data());
+  const StateCostate& yf = y;
   out.pos_err = (yf.head<3>() - problem_.target.head<3>()).norm();
   out.vel_err = (yf.segment<3>(3) - problem_.target.tail<3>()).norm();
   out.lm_tf = yf[kLm];
@@ -377,7 +524,8 @@ IndirectSolution SolveTighter(const ShootingProblem& problem,
     tight.reintegration = cr3bp::IntegratorOptions::WithTolerance(
         std::min(tight.reintegration.rel_tolerance, solve_tolerance / 10.0));
     ShootingSolver::Summary again;
-    solution = ShootingSolver(problem, tight).Solve(solution.unit, solution.tf, &again);
+    solution =
+        ShootingSolver(problem, tight).Solve(solution.unit, solution.tf, &again, solution.touches);
     if (report) {
       report(Format("solve again with the integration at %.0e (check at %.0e): ",
                     solve_tolerance,

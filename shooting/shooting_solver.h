@@ -6,18 +6,25 @@
 //
 // Unknowns: the unit costate z = [lambda0, lr(0), lv(0), lm(0)] / |.| (8, lambda0 the cost
 // multiplier) and tf. Residuals (9): r(tf) - rf (3), v(tf) - vf (3), lm(tf), H(0), |z|^2 - 1.
+// With an altitude bound and K active touch points (indirect/altitude_bound.h), a multi-arc
+// problem: 2K more unknowns (t_k, nu_k) and 2K more residuals at each t_k-: the altitude's gap
+// to the bound, |d| - R in units of kTouchGapUnitKm, and the radial speed d.v / |d| (VU).
 
 #include <ceres/ceres.h>
 
 #include <Eigen/Core>
 #include <chrono>
 #include <functional>
+#include <span>
+#include <vector>
+#include <optional>
 #include <string>
 #include <string_view>
 
 #include "cr3bp/case.h"
 #include "cr3bp/trajectory.h"
 #include "cr3bp/units.h"
+#include "indirect/altitude_bound.h"
 #include "indirect/min_time_system.h"
 
 namespace lt3b::shooting {
@@ -26,6 +33,12 @@ inline constexpr int kUnitCostateSize = 8;
 inline constexpr int kResidualSize = 9;
 // The physical residuals, without the norm: the "residual" of a solution file.
 inline constexpr int kPhysicalResidualSize = 8;
+// The unit of a touch's gap row: 1000 km weighs that row ~384 times an LU row, so that the one
+// residual tolerance (1e-10) holds a touch to 1e-7 km, ten times inside the 1e-6 km the touches
+// are judged by, as it holds the end point ten times inside its 1e-9 LU. (In km the rows would
+// differ by 4e5 and the solve stalls on the end point at ~1e-9; in LU a touch ends ~1.5e-6 km
+// off, measured on the 10 N N_rev 5 touch.)
+inline constexpr double kTouchGapUnitKm = 1000.0;
 
 using UnitCostate = Eigen::Matrix<double, kUnitCostateSize, 1>;
 using Residuals = Eigen::Matrix<double, kResidualSize, 1>;
@@ -39,8 +52,20 @@ struct ShootingProblem {
   cr3bp::Vector6 initial = cr3bp::Vector6::Zero();
   cr3bp::Vector6 target = cr3bp::Vector6::Zero();
   double lu_km = cr3bp::Units{}.lu_km;  // for altitudes and the guard spheres
+  // The minimum altitude over the Earth, km; none is the paper's unconstrained problem. Only
+  // the touches a solve is given make it part of that solve's conditions.
+  std::optional<double> min_altitude_km;
 
   static ShootingProblem FromCase(const cr3bp::Case& c);
+  // The bound's S(x) >= 0 for min_altitude_km (which must be set).
+  indirect::AltitudeBound Bound() const;
+};
+
+// An active touch of the altitude bound: its time and multiplier (the costate's scale: unit form
+// inside the solve, cost multiplier 1 in a solution).
+struct Touch {
+  double t = 0.0;
+  double nu = 0.0;
 };
 
 // The unwrapped ECRF angle at the end of a trajectory, from atan2 of its first sample
@@ -51,26 +76,35 @@ double UnwrappedFinalAngle(const cr3bp::Trajectory& trajectory, double mu);
 UnitCostate ToUnitForm(const indirect::Costate& lambda);
 indirect::Costate ToMultiplierOne(const UnitCostate& z);
 
-// The residuals of (z, tf) and their exact Jacobian: the STM for d y(tf) / d z and the flow
-// d y(tf) / d tf = f(y(tf)); H(0) is linear in z with gradient [1, x'(0)] (dH/dlambda = x' at
-// the optimal control) and the norm row is 2 z^T. Evaluate returns false, as Ceres expects of an
-// infeasible point, when tf <= 0, |lv(0)| = 0, the propagation does not reach tf or the deadline
-// has passed (each propagation is cut off at the deadline, so one evaluation cannot outlast it).
-class ShootingCostFunction : public ceres::SizedCostFunction<kResidualSize, kUnitCostateSize, 1> {
+// The residuals of (z, tf[, touches]) and their exact Jacobian: the STM for d y(tf) / d z and
+// the flow d y(tf) / d tf = f(y(tf)); H(0) is linear in z with gradient [1, x'(0)] (dH/dlambda =
+// x' at the optimal control) and the norm row is 2 z^T. With touches (the third parameter block,
+// [t_1, nu_1, ..., t_K, nu_K], t_k increasing in (0, tf), nu_k in z's scale), the arcs between
+// them chain their STMs through each jump's Jacobian J = d y+ / d y-, and a touch time enters the
+// next arc as d y(t) / d t_k = Phi(t, t_k) (J f(y-) - f(y+)) (shooting/README.md). Evaluate
+// returns false, as Ceres expects of an infeasible point, when tf <= 0, |lv(0)| = 0, the touch
+// times are out of order, a propagation does not reach its end or the deadline has passed (each
+// propagation is cut off at the deadline, so one evaluation cannot outlast it).
+class ShootingCostFunction : public ceres::CostFunction {
  public:
   using Clock = std::chrono::steady_clock;
+  // touches > 0 needs problem.min_altitude_km.
   ShootingCostFunction(const ShootingProblem& problem,
                        const cr3bp::IntegratorOptions& propagation,
-                       Clock::time_point deadline = Clock::time_point::max());
+                       Clock::time_point deadline = Clock::time_point::max(),
+                       int touches = 0);
 
   bool Evaluate(double const* const* parameters,
                 double* residuals,
                 double** jacobians) const override;
 
+  int touches() const { return touches_; }
+
  private:
   ShootingProblem problem_;
   indirect::MinTimePropagator propagator_;  // multiplier 0: H is completed by z[0]
   Clock::time_point deadline_;
+  int touches_;
 };
 
 // After the solve: the extremal from the solution integrated again, at a tighter tolerance, all
@@ -85,6 +119,16 @@ struct Reintegration {
   // Over the located perigees and perilunes (and the end points), km.
   cr3bp::Altitudes min_altitude;
   int n_rev = 0;                  // METHOD.md §3.3
+  // The located perigees (times and altitudes, km), the touches' own among them.
+  std::vector<double> perigee_t;
+  std::vector<double> perigee_km;
+  // At each touch t_k-: the altitude (km), dS/dt = 2 d.v (LU^2/TU), and H(t_k+) - H(t_k-).
+  struct TouchCheck {
+    double altitude_km = 0.0;
+    double ds_dt = 0.0;
+    double h_jump = 0.0;
+  };
+  std::vector<TouchCheck> touches;
 };
 
 enum class ShootingStatus {
@@ -109,6 +153,9 @@ struct IndirectSolution {
       Eigen::Matrix<double, kPhysicalResidualSize, 1>::Zero();
   Reintegration reintegration;
   cr3bp::Trajectory trajectory;  // of the re-integration, its accepted steps
+  // The active touches of the altitude bound (nu with the cost multiplier 1), in time order;
+  // empty for the unconstrained problem.
+  std::vector<Touch> touches;
   bool converged = false;
 };
 
@@ -126,6 +173,10 @@ class ShootingSolver {
     // (VU) on the re-integration (issue 4).
     double position_tolerance = 1e-9;
     double velocity_tolerance = 1e-9;
+    // ... and, at each touch of the altitude bound, |altitude - bound| < this (km; 1e-6 km is
+    // 2.6e-12 LU, below the end point's tolerance: the bound is a hard line) and the radial speed
+    // below velocity_tolerance.
+    double touch_altitude_tolerance_km = 1e-6;
     // Ceres stops successfully once |residual| = sqrt(2 cost) <= residual_tolerance: a margin
     // of 10 below position_tolerance for the difference between the two integrations, and above
     // the residuals' own integration noise on multi-revolution arcs (~1e-11).
@@ -170,14 +221,25 @@ class ShootingSolver {
 
   ShootingSolver(const ShootingProblem& problem, const Options& options);
 
-  // Solves from lambda (cost multiplier 1) and tf_guess. Failure is a status in summary.
-  IndirectSolution Solve(const indirect::Costate& lambda, double tf_guess, Summary* summary) const;
-  IndirectSolution Solve(const UnitCostate& z, double tf_guess, Summary* summary) const;
+  // Solves from lambda (cost multiplier 1) and tf_guess, with the given touches of the altitude
+  // bound active (their nu with the cost multiplier 1; none: the unconstrained problem; some:
+  // the problem must have a bound). Failure is a status in summary. Converged needs the touch
+  // conditions too: at each touch |altitude - bound| and |d.v| / |d| within the tolerances.
+  IndirectSolution Solve(const indirect::Costate& lambda,
+                         double tf_guess,
+                         Summary* summary,
+                         std::span<const Touch> touches = {}) const;
+  IndirectSolution Solve(const UnitCostate& z,
+                         double tf_guess,
+                         Summary* summary,
+                         std::span<const Touch> touches = {}) const;
 
-  // The re-integration check of the extremal from lambda (multiplier 1) over [0, tf].
+  // The re-integration check of the extremal from lambda (multiplier 1) over [0, tf], the
+  // touches' jumps applied at their times.
   Reintegration Reintegrate(const indirect::Costate& lambda,
                             double tf,
-                            cr3bp::Trajectory* samples) const;
+                            cr3bp::Trajectory* samples,
+                            std::span<const Touch> touches = {}) const;
 
  private:
   ShootingProblem problem_;
