@@ -29,13 +29,13 @@ std::string Describe(const std::string& path, const char* kind, double tf, int n
 validation::PlotSeries IndirectSeries(const std::string& path,
                                       const json_io::Json& document,
                                       const cr3bp::Case& c) {
-  const shooting::IndirectSolutionFile file =
-      shooting::IndirectSolutionFromJson(document, c, path);
+  const shooting::IndirectSolutionFile file = shooting::IndirectSolutionFromJson(document, c, path);
   const double tf = file.tf;
   const shooting::ShootingSolver solver(shooting::ShootingProblem::FromCase(c),
                                         shooting::ShootingSolver::Options{});
   validation::PlotSeries series;
-  const shooting::Reintegration r = solver.Reintegrate(file.lambda0, tf, &series.trajectory);
+  const shooting::Reintegration r =
+      solver.Reintegrate(file.lambda0, tf, &series.trajectory, file.touches);
   if (r.status != cr3bp::PropagationStatus::kReachedEnd) {
     std::printf(
         "warning: %s: the re-integration stopped before tf (%s); plotting what it reached\n",

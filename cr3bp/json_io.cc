@@ -39,6 +39,16 @@ Reader Reader::Object(const std::string& key) const {
   return Reader(j, source_, Name(key));
 }
 
+std::vector<Reader> Reader::Objects(const std::string& key) const {
+  const Json& j = Field(key);
+  if (!j.is_array()) Fail(key, "must be an array of objects");
+  std::vector<Reader> out;
+  for (std::size_t k = 0; k < j.size(); ++k) {
+    out.emplace_back(j[k], source_, Name(key) + "[" + std::to_string(k) + "]");
+  }
+  return out;
+}
+
 double Reader::Number(const std::string& key) const {
   const Json& j = Field(key);
   if (!j.is_number()) Fail(key, "must be a number");
@@ -127,7 +137,9 @@ void CheckSolutionHeader(const Reader& file, const std::string& kind, const cr3b
   const std::string found = file.String("kind");
   if (found != kind) file.Fail("kind", "must be \"" + kind + "\", got \"" + found + "\"");
   // Relative agreement to 1e-12: the numbers were written with 17 digits from the same data.
-  auto same = [](double a, double b) { return std::abs(a - b) <= 1e-12 * std::max(1.0, std::abs(b)); };
+  auto same = [](double a, double b) {
+    return std::abs(a - b) <= 1e-12 * std::max(1.0, std::abs(b));
+  };
   if (!same(file.Number("mu"), c.mu)) file.Fail("mu", "does not match case " + c.name);
   const cr3bp::Engine engine = c.engine();
   const Reader e = file.Object("engine");

@@ -25,6 +25,7 @@ class Reader {
   const Json& Field(const std::string& key) const;  // must exist
   bool Has(const std::string& key) const;
   Reader Object(const std::string& key) const;
+  std::vector<Reader> Objects(const std::string& key) const;  // an array of objects
   double Number(const std::string& key) const;  // finite
   int Integer(const std::string& key) const;  // fits an int
   int Integer(const std::string& key, int lo, int hi) const;  // in [lo, hi]

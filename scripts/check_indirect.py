@@ -3,7 +3,10 @@
 # its extremal again from "initial", "lambda0" (multiplier 1) and m(0) = 1 over [0, "tf"] with a
 # Dormand-Prince 5(4) of its own and the equations of METHOD.md section 2 written out from the
 # text, sharing no code with lt3b, and prints the distance from "target", m(tf) against 1 - m_p,
-# lm(tf), H and the lowest altitude over the Earth. Pure Python, no packages.
+# lm(tf), H and the lowest altitude over the Earth. With "touches" (the altitude bound's), the
+# integration lands on each touch time t and adds 2 nu (r(t) - r_E) to [lr_x, lr_y, lr_z] there
+# (r_E = [-mu, 0, 0]), computed here from nu and the state, and prints each touch's altitude,
+# dS/dt = 2 (r - r_E).v and the jump's distance from the file's. Pure Python, no packages.
 #
 #     scripts/check_indirect.py docs/2N/indirect.json [rtol, default 1e-12]
 import json, math, sys
@@ -44,8 +47,10 @@ B = [35/384, 0, 500/1113, 125/192, -2187/6784, 11/84, 0]
 E = [71/57600, 0, -71/16695, 71/1920, -17253/339200, 22/525, -1/40]
 y = list(x0) + [1.0] + list(lam); t = 0.0; h = 1e-4; H0 = ham(y); hmax = 0; steps = 0
 rmin = 1e9
+touches = j.get('touches', []); nxt = 0; touch_lines = []
 while t < tf:
-    h = min(h, tf - t)
+    stop = touches[nxt]['t'] if nxt < len(touches) else tf
+    h = min(h, stop - t)
     k = []
     for s in range(7):
         ys = [y[i] + h * sum(A[s][q] * k[q][i] for q in range(s)) for i in range(14)]
@@ -56,6 +61,18 @@ while t < tf:
         t += h; y = yn; steps += 1
         hmax = max(hmax, abs(ham(y) - H0))
         rmin = min(rmin, math.sqrt((y[0] + mu)**2 + y[1]**2 + y[2]**2))
+        if nxt < len(touches) and t == stop:
+            d = [y[0] + mu, y[1], y[2]]; nu = touches[nxt]['nu']
+            jump = [2 * nu * di for di in d]
+            h_before = ham(y)
+            for i in range(3): y[7 + i] += jump[i]
+            alt = math.sqrt(sum(di * di for di in d)) * j['units']['lu_km'] - 6378.137
+            sdot = 2 * sum(d[i] * y[3 + i] for i in range(3))
+            dj = math.sqrt(sum((jump[i] - touches[nxt]['jump'][i])**2 for i in range(3)))
+            touch_lines.append(f"touch {nxt} at t {t:.12f}: altitude {alt:.9f} km, dS/dt {sdot:.2e}, "
+                               f"H jump {ham(y) - h_before:.2e}, |jump - file's| {dj:.1e}")
+            nxt += 1
     h *= min(5, max(0.2, 0.9 * err ** (-0.2))) if err > 0 else 5
 pos = math.sqrt(sum((y[i] - tgt[i])**2 for i in range(3))); vel = math.sqrt(sum((y[i] - tgt[i])**2 for i in range(3, 6)))
 print(f"{sys.argv[1]} rtol {rtol:g}: steps {steps}, |r - rf| {pos:.2e} LU, |v - vf| {vel:.2e} VU, m(tf) {y[6]:.15f} (1 - m_p {1 - j['m_p']:.15f}), lm(tf) {y[13]:.2e}, H(0) {H0:.2e}, H drift {hmax:.2e}, min alt {(rmin * j['units']['lu_km'] - 6378.137):.1f} km")
+for line in touch_lines: print(line)

@@ -235,7 +235,8 @@ ArclengthSummary Continue(const ArclengthProblem& problem,
     summary.path.push_back({next->w, *t, ds, next->iterations, turning});
     if (progress) progress(summary.path.back());
     if (stop && stop(summary.path.back())) {
-      return finish(ArclengthTermination::kStopped, Format("stopped by the caller at p = %.6g", next->w[n]));
+      return finish(ArclengthTermination::kStopped,
+                    Format("stopped by the caller at p = %.6g", next->w[n]));
     }
     if (next->w[n] < o.p_min || next->w[n] > o.p_max) {
       return finish(ArclengthTermination::kLeftBounds,

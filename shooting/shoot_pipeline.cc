@@ -35,8 +35,7 @@ IndirectSolution ShootFromThrustHistory(const ShootingProblem& problem,
     summary->guess = guess;
     summary->record.status = ShootingStatus::kInvalidGuess;
     summary->record.message = "costate estimate failed (" +
-                              std::string(indirect::ToString(guess.status)) +
-                              "): " + guess.message;
+                              std::string(indirect::ToString(guess.status)) + "): " + guess.message;
     Report(options, summary->record.message);
     return {};
   }
@@ -88,8 +87,8 @@ IndirectSolution ShootFromGuess(const ShootingProblem& problem,
     direct.solve_wall_s = ms.solve_wall_s;
     direct.wall_s = ms.wall_s;
   } else {
-    solution = ShootingSolver(problem, options.solver)
-                   .Solve(guess.lambda0, guess.tf, &summary->direct);
+    solution =
+        ShootingSolver(problem, options.solver).Solve(guess.lambda0, guess.tf, &summary->direct);
     Report(options, "direct solve: " + summary->direct.BriefReport());
   }
   if (options.segments <= 1) {
@@ -155,6 +154,36 @@ IndirectSolution ShootFromGuess(const ShootingProblem& problem,
     }
   }
   summary->has_solution = can_continue && record.status != ShootingStatus::kBadMultiplier;
+  if (options.altitude_bound && problem.min_altitude_km && solution.converged) {
+    AltitudeContinuationSummary& a = summary->altitude;
+    IndirectSolution constrained =
+        SolveWithAltitudeBound(problem,
+                               options.solver,
+                               options.tightening,
+                               options.altitude_continuation,
+                               solution,
+                               &a,
+                               [&](const std::string& line) { Report(options, line); });
+    if (a.termination != AltitudeContinuationTermination::kNotNeeded) {
+      Report(options, a.BriefReport());
+      summary->unconstrained = std::move(solution);
+      solution = std::move(constrained);
+      record.method += " + altitude-bound continuation";
+      record.status = a.termination == AltitudeContinuationTermination::kReachedBound
+                          ? a.final_solve.status
+                          : ShootingStatus::kNotConverged;
+      record.message = a.termination == AltitudeContinuationTermination::kReachedBound
+                           ? a.final_solve.message
+                           : a.message;
+      record.iterations += a.final_solve.iterations;
+      record.wall_s += a.wall_s;
+      record.altitude = SolveRecord::Altitude{std::string(ToString(a.termination)),
+                                              a.start_bound_km,
+                                              a.reached_bound_km,
+                                              a.changes,
+                                              a.path};
+    }
+  }
   return solution;
 }
 

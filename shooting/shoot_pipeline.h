@@ -12,6 +12,7 @@
 
 #include "cr3bp/trajectory.h"
 #include "indirect/costate_estimate.h"
+#include "shooting/altitude_continuation.h"
 #include "shooting/multiple_shooting.h"
 #include "shooting/shooting_solver.h"
 #include "shooting/solution_io.h"
@@ -34,6 +35,11 @@ struct PipelineOptions {
   // (on 5 N the N_rev 9 and 10 guides both solve directly to the N_rev 8 extremal).
   bool keep_family = false;
   ContinuationOptions continuation_options;
+  // When the problem has a minimum altitude and the extremal found passes below it, the
+  // continuation on the bound (shooting/altitude_continuation.h) returns the extremal with its
+  // touches; the unconstrained one is kept in the summary.
+  bool altitude_bound = true;
+  AltitudeContinuationOptions altitude_continuation;
   // Called with one line of text as each stage ends: the progress of a long run.
   std::function<void(const std::string&)> progress;
 };
@@ -59,6 +65,10 @@ struct PipelineSummary {
   indirect::CostateGuess guess;
   ShootingSolver::Summary direct;  // the direct solve's, or the equivalent of a multiple one
   std::vector<ContinuationSummary> continuations;  // those tried, in order
+  // The extremal of the problem without the altitude bound, when the bound made a difference
+  // (the returned solution is then the constrained one).
+  std::optional<IndirectSolution> unconstrained;
+  AltitudeContinuationSummary altitude;
   SolveRecord record;  // the method that produced the returned solution, totals over all solves
   // The estimate succeeded and some solve produced an extremal to report (converged or not).
   bool has_solution = false;

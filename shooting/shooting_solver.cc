@@ -80,7 +80,8 @@ ShootingCostFunction::ShootingCostFunction(const ShootingProblem& problem,
                                            Clock::time_point deadline,
                                            int touches)
     : problem_(problem),
-      propagator_(indirect::MinTimeSystem(problem.engine, problem.mu, 0.0), propagation, problem.lu_km),
+      propagator_(
+          indirect::MinTimeSystem(problem.engine, problem.mu, 0.0), propagation, problem.lu_km),
       deadline_(deadline),
       touches_(touches) {
   set_num_residuals(kResidualSize + 2 * touches);
@@ -306,10 +307,9 @@ IndirectSolution ShootingSolver::Solve(const UnitCostate& z_guess,
   const double* parameters[] = {z.data(), &tf, touch_parameters.data()};
   if (!evaluate.Evaluate(parameters, r.data(), nullptr)) {
     summary->status = timed_out() ? ShootingStatus::kTimedOut : ShootingStatus::kInvalidGuess;
-    summary->message =
-        timed_out()
-            ? guard_message() + " in the guess's first propagation"
-            : "the guess does not propagate to tf: tf <= 0, |lv(0)| = 0, non-finite or a primary hit";
+    summary->message = timed_out() ? guard_message() + " in the guess's first propagation"
+                                   : "the guess does not propagate to tf: tf <= 0, |lv(0)| = 0, "
+                                     "non-finite or a primary hit";
     summary->wall_s = Seconds(start);
     return solution;
   }
@@ -320,7 +320,9 @@ IndirectSolution ShootingSolver::Solve(const UnitCostate& z_guess,
   std::vector<double*> blocks = {z.data(), &tf};
   if (k_touches > 0) blocks.push_back(touch_parameters.data());
   problem.AddResidualBlock(
-      new ShootingCostFunction(problem_, options_.propagation, deadline, k_touches), nullptr, blocks);
+      new ShootingCostFunction(problem_, options_.propagation, deadline, k_touches),
+      nullptr,
+      blocks);
   ceres::Solver::Options ceres_options;
   ceres_options.trust_region_strategy_type = options_.trust_region_strategy;
   ceres_options.linear_solver_type = ceres::DENSE_QR;
@@ -389,27 +391,26 @@ IndirectSolution ShootingSolver::Solve(const UnitCostate& z_guess,
     touch_gap = std::max(touch_gap, std::abs(t.altitude_km - problem_.min_altitude_km.value()));
     touch_speed = std::max(touch_speed, std::abs(t.ds_dt) / (2.0 * problem_.Bound().radius()));
   }
-  solution.converged = check.status == indirect::PropagationStatus::kReachedEnd &&
-                       check.pos_err < options_.position_tolerance &&
-                       check.vel_err < options_.velocity_tolerance &&
-                       touch_gap < options_.touch_altitude_tolerance_km &&
-                       touch_speed < options_.velocity_tolerance;
-  std::string line = Format(
-      "re-integration: %s, pos_err %.3e LU, vel_err %.3e VU (tolerances %.1e, %.1e)",
-      std::string(indirect::ToString(check.status)).c_str(),
-      check.pos_err,
-      check.vel_err,
-      options_.position_tolerance,
-      options_.velocity_tolerance);
+  solution.converged =
+      check.status == indirect::PropagationStatus::kReachedEnd &&
+      check.pos_err < options_.position_tolerance && check.vel_err < options_.velocity_tolerance &&
+      touch_gap < options_.touch_altitude_tolerance_km && touch_speed < options_.velocity_tolerance;
+  std::string line =
+      Format("re-integration: %s, pos_err %.3e LU, vel_err %.3e VU (tolerances %.1e, %.1e)",
+             std::string(indirect::ToString(check.status)).c_str(),
+             check.pos_err,
+             check.vel_err,
+             options_.position_tolerance,
+             options_.velocity_tolerance);
   if (k_touches > 0) {
     line += Format(", %d touches: |altitude - bound| <= %.3e km, |radial speed| <= %.3e VU",
                    k_touches,
                    touch_gap,
                    touch_speed);
   }
-  summary->status = solution.converged  ? ShootingStatus::kConverged
-                    : solve_timed_out ? ShootingStatus::kTimedOut
-                                      : ShootingStatus::kNotConverged;
+  summary->status = solution.converged ? ShootingStatus::kConverged
+                    : solve_timed_out  ? ShootingStatus::kTimedOut
+                                       : ShootingStatus::kNotConverged;
   summary->message = line + "; " +
                      (solve_timed_out && !solution.converged ? guard_message() + "; " : "") +
                      "Ceres: " + ceres_summary.message;
@@ -452,10 +453,8 @@ Reintegration ShootingSolver::Reintegrate(const indirect::Costate& lambda,
     out.h_drift = std::max(out.h_drift, std::abs(system.Hamiltonian(state) - out.h0));
     // An arc's first point is the previous arc's last (after its jump): one sample per time.
     if (!path.samples.empty() && path.samples.back().t == t) path.samples.pop_back();
-    path.samples.push_back({t,
-                            state.head<6>(),
-                            y_t[6],
-                            indirect::MinTimeSystem::ThrustDirection(state)});
+    path.samples.push_back(
+        {t, state.head<6>(), y_t[6], indirect::MinTimeSystem::ThrustDirection(state)});
   };
   note_distances(y);
   // The arcs between the touches; each touch's jump is applied at the end of its arc.
@@ -487,7 +486,8 @@ Reintegration ShootingSolver::Reintegrate(const indirect::Costate& lambda,
     const double d = bound.FromEarth(y).norm();
     out.touches.push_back({d * problem_.lu_km - cr3bp::kEarthRadiusKm,
                            2.0 * bound.FromEarth(y).dot(y.segment<3>(3)),
-                           system.Hamiltonian(y_plus) - system.Hamiltonian(y)});
+                           system.Hamiltonian(y_plus) - system.Hamiltonian(y),
+                           bound.Jump(y, touches[k].nu)});
     // The touch is a perigee at the arc's end, where the event (a sign change inside a step)
     // may or may not see it: it is listed here once.
     if (out.perigee_t.empty() || std::abs(out.perigee_t.back() - t) > 1e-9) {

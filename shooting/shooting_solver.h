@@ -15,11 +15,11 @@
 #include <Eigen/Core>
 #include <chrono>
 #include <functional>
-#include <span>
-#include <vector>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "cr3bp/case.h"
 #include "cr3bp/trajectory.h"
@@ -111,14 +111,14 @@ class ShootingCostFunction : public ceres::CostFunction {
 // numbers with the cost multiplier 1.
 struct Reintegration {
   indirect::PropagationStatus status = indirect::PropagationStatus::kReachedEnd;
-  double pos_err = 0.0;           // |r(tf) - rf|, LU
-  double vel_err = 0.0;           // |v(tf) - vf|, VU
-  double lm_tf = 0.0;             // lm(tf), 0 by transversality
-  double h0 = 0.0;                // H(0), 0 by transversality
+  double pos_err = 0.0;  // |r(tf) - rf|, LU
+  double vel_err = 0.0;  // |v(tf) - vf|, VU
+  double lm_tf = 0.0;    // lm(tf), 0 by transversality
+  double h0 = 0.0;       // H(0), 0 by transversality
   double h_drift = 0.0;  // max |H(t) - H(0)| over the accepted steps, integration error only
   // Over the located perigees and perilunes (and the end points), km.
   cr3bp::Altitudes min_altitude;
-  int n_rev = 0;                  // METHOD.md §3.3
+  int n_rev = 0;  // METHOD.md §3.3
   // The located perigees (times and altitudes, km), the touches' own among them.
   std::vector<double> perigee_t;
   std::vector<double> perigee_km;
@@ -127,6 +127,7 @@ struct Reintegration {
     double altitude_km = 0.0;
     double ds_dt = 0.0;
     double h_jump = 0.0;
+    cr3bp::Vector3 jump = cr3bp::Vector3::Zero();  // the jump of lr applied, 2 nu d
   };
   std::vector<TouchCheck> touches;
 };

@@ -27,8 +27,39 @@ Json ToJson(const IndirectSolution& s, const SolveRecord& record, const cr3bp::C
       "v(tf) - vf (3), lm(tf), H(0)] at the solver's last point, in its unit-norm form. "
       "reintegration: the extremal integrated again from lambda0 over [0, tf] at a tighter "
       "tolerance; converged means pos_err < 1e-9 LU and vel_err < 1e-9 VU there. "
-      "min_altitude_km at the located periapses over each primary (negative: below the surface). n_rev "
-      "counted as in METHOD.md section 3.3.";
+      "min_altitude_km at the located periapses over each primary (negative: below the surface). "
+      "n_rev "
+      "counted as in METHOD.md section 3.3. min_altitude_bound_km: the bound h_min over the Earth "
+      "(null: none). touches: the points where the extremal meets the bound (a perigee at "
+      "R = 6378.137 km + h_min, in the case's LU), in time order; integrate from lambda0 to each "
+      "touch t, add jump = 2 nu (r(t) - r_E) (r_E = [-mu, 0, 0], nu with the cost multiplier 1) "
+      "to [lr_x, lr_y, lr_z] there, every other component continuous, and go on to the next "
+      "(shooting/README.md, 'The altitude bound').";
+  j["min_altitude_bound_km"] = c.approx.min_altitude_km ? Json(*c.approx.min_altitude_km) : Json();
+  Json touches = Json::array();
+  for (std::size_t k = 0; k < s.touches.size(); ++k) {
+    Json touch = {{"t", s.touches[k].t}, {"nu", s.touches[k].nu}, {"body", "earth"}};
+    if (k < s.reintegration.touches.size()) {
+      touch["jump"] = Array(s.reintegration.touches[k].jump);
+      touch["altitude_km"] = s.reintegration.touches[k].altitude_km;
+    }
+    touches.push_back(touch);
+  }
+  j["touches"] = touches;
+  if (record.altitude) {
+    const SolveRecord::Altitude& a = *record.altitude;
+    Json path = Json::array();
+    for (const AltitudePathPoint& point : a.path) {
+      Json point_touches = Json::array();
+      for (const Touch& t : point.touches) point_touches.push_back({{"t", t.t}, {"nu", t.nu}});
+      path.push_back({{"bound_km", point.bound_km}, {"tf", point.tf}, {"touches", point_touches}});
+    }
+    j["altitude_continuation"] = {{"termination", a.termination},
+                                  {"start_bound_km", a.start_bound_km},
+                                  {"reached_bound_km", a.reached_bound_km},
+                                  {"changes", a.changes},
+                                  {"path", path}};
+  }
   j["source"] = record.source;
   j["method"] = record.method;
   j["converged"] = s.converged;
@@ -51,7 +82,8 @@ Json ToJson(const IndirectSolution& s, const SolveRecord& record, const cr3bp::C
   return j;
 }
 
-IndirectSolutionFile IndirectSolutionFromJson(const Json& j, const cr3bp::Case& c,
+IndirectSolutionFile IndirectSolutionFromJson(const Json& j,
+                                              const cr3bp::Case& c,
                                               const std::string& source) {
   const json_io::Reader file(j, source);
   json_io::CheckSolutionHeader(file, "indirect", c);
@@ -64,6 +96,17 @@ IndirectSolutionFile IndirectSolutionFromJson(const Json& j, const cr3bp::Case& 
   out.lambda0 = Eigen::Map<const indirect::Costate>(lambda.data());
   if (out.lambda0.segment<3>(3).norm() == 0.0) {
     file.Fail("lambda0", "lv = lambda0[3:6] must not be zero: it sets the thrust direction");
+  }
+  // Files of the unconstrained problem written before the bound existed have no touches.
+  if (file.Has("touches")) {
+    double previous = 0.0;
+    for (const json_io::Reader& touch : file.Objects("touches")) {
+      const Touch t{touch.Number("t"), touch.Number("nu")};
+      if (!(t.t > previous && t.t < out.tf)) touch.Fail("t", "must increase within (0, tf)");
+      if (touch.String("body") != "earth") touch.Fail("body", "must be \"earth\"");
+      previous = t.t;
+      out.touches.push_back(t);
+    }
   }
   return out;
 }

@@ -3,12 +3,14 @@
 
 // The indirect solution file (shooting/README.md, "The solution file") and the extremal's CSV.
 
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
 
 #include "cr3bp/case.h"
 #include "cr3bp/trajectory.h"
+#include "shooting/altitude_continuation.h"
 #include "shooting/shooting_solver.h"
 
 namespace lt3b::shooting {
@@ -22,9 +24,20 @@ struct SolveRecord {
   int iterations = 0;
   double wall_s = 0.0;
   std::string source;
+  // The continuation on the altitude bound that produced the solution, when one ran: its end,
+  // the bounds it ran between (km), the active-set changes and the accepted points.
+  struct Altitude {
+    std::string termination;
+    double start_bound_km = 0.0;
+    double reached_bound_km = 0.0;
+    std::vector<std::string> changes;
+    std::vector<AltitudePathPoint> path;
+  };
+  std::optional<Altitude> altitude;
 };
 
-nlohmann::json ToJson(const IndirectSolution& solution, const SolveRecord& record,
+nlohmann::json ToJson(const IndirectSolution& solution,
+                      const SolveRecord& record,
                       const cr3bp::Case& c);
 
 // What an indirect file says, read back strictly; InputError names the file and the field of
@@ -34,8 +47,10 @@ struct IndirectSolutionFile {
   double tf = 0.0;
   int n_rev = 0;
   bool converged = false;
+  std::vector<Touch> touches;  // of the altitude bound, nu with the cost multiplier 1
 };
-IndirectSolutionFile IndirectSolutionFromJson(const nlohmann::json& j, const cr3bp::Case& c,
+IndirectSolutionFile IndirectSolutionFromJson(const nlohmann::json& j,
+                                              const cr3bp::Case& c,
                                               const std::string& source);
 
 // t, synodic state, m and the unit thrust vector (synodic), one row per sample.

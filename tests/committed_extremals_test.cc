@@ -1,9 +1,12 @@
 // The committed extremals of docs/ re-integrated from their files' numbers alone (lambda0, tf,
-// the case) with the integration core's Dormand-Prince 5(4), a stepper that shares no stages or
-// error estimate with the RKF78 that solved them: what scripts/check_indirect.py does in Python.
+// the touches' nu, the case) with the integration core's Dormand-Prince 5(4), a stepper that shares
+// no stages or error estimate with the RKF78 that solved them: what scripts/check_indirect.py does
+// in Python.
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <string>
 
@@ -40,22 +43,40 @@ TEST_P(CommittedExtremalTest, ReachesTheTargetUnderAnotherStepper) {
   o.stepper = cr3bp::StepperKind::kDopri5;
   const indirect::MinTimeSystem system(c.engine(), c.mu, 1.0);
   const indirect::MinTimePropagator propagator(system, o, c.units.lu_km);
-  indirect::StateCostate y0;
-  y0 << c.initial, 1.0, file.lambda0;
-  const indirect::Propagation run = propagator.Propagate(y0, 0.0, file.tf);
-  ASSERT_EQ(run.status, cr3bp::PropagationStatus::kReachedEnd) << ToString(run.status);
-  const double pos_err = (run.final_state.head<3>() - c.target.head<3>()).norm();
-  const double vel_err = (run.final_state.segment<3>(3) - c.target.tail<3>()).norm();
-  std::printf("%s: DOPRI5 at %.0e, %lld steps: |r - rf| %.2e LU, |v - vf| %.2e VU\n",
+  indirect::StateCostate y;
+  y << c.initial, 1.0, file.lambda0;
+  // The touches of the altitude bound: lr jumps by 2 nu (r - r_E) at each, from the file's nu
+  // and the state reached (shooting/README.md, "The altitude bound").
+  std::int64_t steps = 0;
+  double t = 0.0;
+  for (std::size_t k = 0; k <= file.touches.size(); ++k) {
+    const double t_end = k < file.touches.size() ? file.touches[k].t : file.tf;
+    const indirect::Propagation run = propagator.Propagate(y, t, t_end);
+    ASSERT_EQ(run.status, cr3bp::PropagationStatus::kReachedEnd) << ToString(run.status);
+    steps += run.steps;
+    y = run.final_state;
+    t = t_end;
+    if (k == file.touches.size()) break;
+    const cr3bp::Vector3 d(y[0] + c.mu, y[1], y[2]);
+    // The touch is a perigee at the bound: altitude to 1e-6 km, dS/dt = 2 d.v to 1e-9.
+    EXPECT_NEAR(d.norm() * c.units.lu_km - cr3bp::kEarthRadiusKm, *c.approx.min_altitude_km, 1e-6);
+    EXPECT_LT(std::abs(2.0 * d.dot(y.segment<3>(3))), 1e-9);
+    EXPECT_GT(file.touches[k].nu, 0.0);
+    y.segment<3>(indirect::kLr) += 2.0 * file.touches[k].nu * d;
+  }
+  const double pos_err = (y.head<3>() - c.target.head<3>()).norm();
+  const double vel_err = (y.segment<3>(3) - c.target.tail<3>()).norm();
+  std::printf("%s: DOPRI5 at %.0e, %lld steps, %zu touches: |r - rf| %.2e LU, |v - vf| %.2e VU\n",
               GetParam().file,
               kDopriTolerance,
-              static_cast<long long>(run.steps),
+              static_cast<long long>(steps),
+              file.touches.size(),
               pos_err,
               vel_err);
   EXPECT_LT(pos_err, kConverged);
   EXPECT_LT(vel_err, kConverged);
   // m' is constant: only the round-off of the steps' sums accumulates (1e-16 a step).
-  EXPECT_NEAR(run.final_state[6], 1.0 - c.engine().MassFlow() * file.tf, 1e-16 * run.steps);
+  EXPECT_NEAR(y[6], 1.0 - c.engine().MassFlow() * file.tf, 1e-16 * steps);
 }
 
 INSTANTIATE_TEST_SUITE_P(Docs,

@@ -1,5 +1,7 @@
 // The shoot pipeline (estimate, solve, continuation) and the indirect solution file.
 
+#include "shooting/shoot_pipeline.h"
+
 #include <gtest/gtest.h>
 
 #include <optional>
@@ -12,7 +14,6 @@
 #include "cr3bp/file_io.h"
 #include "cr3bp/input_error.h"
 #include "cr3bp/json_io.h"
-#include "shooting/shoot_pipeline.h"
 #include "shooting/solution_io.h"
 #include "tests/shooting_extremal.h"
 #include "tests/test_util.h"
@@ -94,10 +95,21 @@ TEST(ShootPipelineTest, TheFiveNewtonSpiralConvergesOnceTheIntegrationIsTightene
   ASSERT_TRUE(s.converged) << summary.record.message;
   ASSERT_EQ(lines.size(), 3u);
   EXPECT_EQ(lines[1].rfind("direct solve: not converged", 0), 0u);
-  EXPECT_EQ(lines[2].rfind("solve again with the integration at 1e-14 (check at 1e-15): converged",
-                           0),
-            0u);
+  EXPECT_EQ(
+      lines[2].rfind("solve again with the integration at 1e-14 (check at 1e-15): converged", 0),
+      0u);
   EXPECT_LT(s.reintegration.pos_err, 1e-9);
+  // Issue 16: this extremal's perigees are all above the case's 200 km (its lowest, 400 km, is
+  // the GTO perigee at t = 0), so no touch is active and the result is the unconstrained one.
+  EXPECT_EQ(summary.altitude.termination, AltitudeContinuationTermination::kNotNeeded);
+  EXPECT_FALSE(summary.unconstrained.has_value());
+  EXPECT_TRUE(s.touches.empty());
+  options.altitude_bound = false;
+  PipelineSummary free_summary;
+  const IndirectSolution free = ShootFromThrustHistory(
+      ShootingProblem::FromCase(c), guide.trajectory, guide.n_rev, options, &free_summary);
+  ASSERT_TRUE(free.converged);
+  EXPECT_NEAR(s.tf, free.tf, 1e-10);
   EXPECT_LT(s.reintegration.vel_err, 1e-9);
   // Transversality and H on the check, relative to |lambda| (the multiplier-1 form).
   EXPECT_LT(std::abs(s.reintegration.lm_tf), 1e-8 * s.lambda0.norm());

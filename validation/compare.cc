@@ -112,11 +112,15 @@ IndirectFigures IndirectFiguresOf(const shooting::IndirectSolution& solution) {
   f.h0 = r.h0;
   f.h_drift = r.h_drift;
   f.min_altitude = r.min_altitude;
+  for (std::size_t k = 0; k < solution.touches.size(); ++k) {
+    f.touches.push_back({solution.touches[k].t,
+                         solution.touches[k].nu,
+                         k < r.touches.size() ? r.touches[k].altitude_km : std::nan("")});
+  }
   return f;
 }
 
-std::optional<ThrustAngle> CompareThrust(const cr3bp::Trajectory& a,
-                                         const cr3bp::Trajectory& b) {
+std::optional<ThrustAngle> CompareThrust(const cr3bp::Trajectory& a, const cr3bp::Trajectory& b) {
   if (a.size() < 2 || b.size() < 2) return std::nullopt;
   const double ta = a.back().t - a.front().t;
   const double tb = b.back().t - b.front().t;
@@ -212,15 +216,15 @@ Report Compare(const cr3bp::Case& c,
                             b));
     } else {
       published_offset = a.n_rev - b.n_rev;
-      notes.push_back(Format(
-          "our indirect extremal reproduces the published one (%s): tf %.8f TU against %.4f "
-          "(%+.4f %%); the paper gives it N_rev = %d, METHOD.md section 3.3 counts %d",
-          c.published_indirect->source.c_str(),
-          a.tf,
-          b.tf,
-          PercentError(a.tf, b.tf),
-          b.n_rev,
-          a.n_rev));
+      notes.push_back(
+          Format("our indirect extremal reproduces the published one (%s): tf %.8f TU against %.4f "
+                 "(%+.4f %%); the paper gives it N_rev = %d, METHOD.md section 3.3 counts %d",
+                 c.published_indirect->source.c_str(),
+                 a.tf,
+                 b.tf,
+                 PercentError(a.tf, b.tf),
+                 b.n_rev,
+                 a.n_rev));
     }
   }
   if (approx && c.published_approx) {
@@ -244,10 +248,11 @@ Report Compare(const cr3bp::Case& c,
           "(lt3b scan finds the family that reproduces it)",
           c.published_approx->n_rev));
     } else if (*published_offset != 0) {
-      notes.push_back(Format("the published approximate solution's N_rev = %d reads as %d in our "
-                             "counting, by the offset of the reproduced indirect extremal",
-                             c.published_approx->n_rev,
-                             b.n_rev));
+      notes.push_back(
+          Format("the published approximate solution's N_rev = %d reads as %d in our "
+                 "counting, by the offset of the reproduced indirect extremal",
+                 c.published_approx->n_rev,
+                 b.n_rev));
     }
     if (a.n_rev != b.n_rev) {
       notes.push_back(
@@ -297,6 +302,12 @@ Report VerifyReport(const cr3bp::Case& c,
                     const shooting::IndirectSolution& solution,
                     const shooting::PipelineSummary& summary) {
   Report report = Compare(c, ApproxFiguresOf(approx), IndirectFiguresOf(solution, summary));
+  if (summary.unconstrained) {
+    report.unconstrained = IndirectFiguresOf(*summary.unconstrained);
+    report.unconstrained->status =
+        std::string(shooting::ToString(shooting::ShootingStatus::kConverged));
+    report.unconstrained->message = "the extremal before the continuation on the bound";
+  }
   if (solution.converged) {
     report.thrust_angle = CompareThrust(approx.trajectory, solution.trajectory);
   }

@@ -49,6 +49,14 @@ struct IndirectFigures {
   cr3bp::Altitudes min_altitude;
   int iterations = 0;
   double wall_s = 0.0;
+  // The active touches of the altitude bound: time (TU), multiplier (cost multiplier 1, d tf /
+  // d(R^2)) and the altitude reached there (km).
+  struct Touch {
+    double t = 0.0;
+    double nu = 0.0;
+    double altitude_km = 0.0;
+  };
+  std::vector<Touch> touches;
 };
 // Everything the solution holds. status, message, iterations and wall_s belong to the solve that
 // produced it (a direct solve or a continuation), so the caller sets them from its record.
@@ -119,6 +127,9 @@ struct Report {
   // The four columns of the table. Published m_p is absent where the paper printed none.
   std::optional<ApproxFigures> approx;
   std::optional<IndirectFigures> indirect;
+  // The extremal of the same family without the altitude bound, when the bound changed it (the
+  // indirect column is then the constrained one).
+  std::optional<IndirectFigures> unconstrained;
   std::optional<cr3bp::PublishedResult> published_approx;
   std::optional<cr3bp::PublishedResult> published_indirect;
   Errors errors;

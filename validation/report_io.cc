@@ -50,6 +50,14 @@ Json ApproxJson(const ApproxFigures& f, const Report& r) {
           {"wall_s", f.wall_s}};
 }
 
+Json TouchesJson(const std::vector<IndirectFigures::Touch>& touches) {
+  Json out = Json::array();
+  for (const IndirectFigures::Touch& t : touches) {
+    out.push_back({{"t", t.t}, {"nu", t.nu}, {"altitude_km", t.altitude_km}});
+  }
+  return out;
+}
+
 Json IndirectJson(const IndirectFigures& f, const Report& r) {
   return {{"tf", f.tf},
           {"tf_days", r.Days(f.tf)},
@@ -64,6 +72,7 @@ Json IndirectJson(const IndirectFigures& f, const Report& r) {
           {"h0", f.h0},
           {"h_drift", f.h_drift},
           {"min_altitude_km", AltitudesJson(f.min_altitude)},
+          {"touches", TouchesJson(f.touches)},
           {"iterations", f.iterations},
           {"wall_s", f.wall_s}};
 }
@@ -158,6 +167,12 @@ IndirectFigures ReadIndirect(const Reader& r, const Report& report) {
   f.h0 = r.Number("h0");
   f.h_drift = r.Number("h_drift");
   f.min_altitude = ReadAltitudes(r);
+  // Reports of the unconstrained problem written before the bound existed have no touches.
+  if (r.Has("touches")) {
+    for (const Reader& t : r.Objects("touches")) {
+      f.touches.push_back({t.Number("t"), t.Number("nu"), t.Number("altitude_km")});
+    }
+  }
   f.iterations = NonNegativeInteger(r, "iterations");
   f.wall_s = r.Number("wall_s");
   return f;
@@ -238,6 +253,15 @@ Table FiguresTable(const Report& r) {
                     i ? std::to_string(i->n_rev) : "-",
                     published(pa, published_n_rev),
                     published(pi, published_n_rev)});
+  // The same family without the bound, beside the constrained extremal.
+  if (const auto& u = r.unconstrained) {
+    t.header.insert(t.header.begin() + 3, "indirect, no altitude bound (ours)");
+    const std::string cells[] = {
+        Ours(u->m_p), Ours(u->tf), Format("%.3f", r.Days(u->tf)), std::to_string(u->n_rev)};
+    for (std::size_t row = 0; row < t.rows.size(); ++row) {
+      t.rows[row].insert(t.rows[row].begin() + 3, cells[row]);
+    }
+  }
   return t;
 }
 
@@ -318,14 +342,37 @@ std::vector<std::string> Details(const Report& r) {
                i->h0,
                i->h_drift,
                AltitudeText(i->min_altitude, r.required_min_altitude_km).c_str()));
+    for (const IndirectFigures::Touch& t : i->touches) {
+      lines.push_back(
+          Format("indirect (ours) touches the altitude bound at t = %.9f TU, altitude "
+                 "%.9f km, nu = %.6e (d tf / d(R^2), LU^-2 TU)",
+                 t.t,
+                 t.altitude_km,
+                 t.nu));
+    }
+  }
+  if (const auto& u = r.unconstrained) {
+    std::string cost;
+    if (r.indirect) {
+      const double dt = r.indirect->tf - u->tf;
+      cost = Format("; the bound costs %+.6e TU (%+.1f s)", dt, dt * r.tu_s);
+    }
+    lines.push_back(
+        Format("indirect without the altitude bound (the extremal the continuation on "
+               "the bound started from): tf %.9f TU, N_rev %d, %s%s",
+               u->tf,
+               u->n_rev,
+               AltitudeText(u->min_altitude, r.required_min_altitude_km).c_str(),
+               cost.c_str()));
   }
   if (const auto& a = r.thrust_angle) {
-    lines.push_back(Format("thrust direction, approximate vs indirect (ours) at equal t / tf: "
-                           "%.1f deg RMS, %.1f deg max, within %.1f deg for %.0f %% of the time",
-                           a->rms_deg,
-                           a->max_deg,
-                           a->most_deg,
-                           100.0 * indirect::kMostOfArc));
+    lines.push_back(
+        Format("thrust direction, approximate vs indirect (ours) at equal t / tf: "
+               "%.1f deg RMS, %.1f deg max, within %.1f deg for %.0f %% of the time",
+               a->rms_deg,
+               a->max_deg,
+               a->most_deg,
+               100.0 * indirect::kMostOfArc));
   }
   if (r.published_approx) lines.push_back("published approximate: " + r.published_approx->source);
   if (r.published_indirect) lines.push_back("published indirect: " + r.published_indirect->source);
@@ -378,6 +425,8 @@ Json ToJson(const Report& r) {
   j["required_min_altitude_km"] = OrNull(r.required_min_altitude_km, Number);
   j["approx"] = OrNull(r.approx, [&r](const ApproxFigures& f) { return ApproxJson(f, r); });
   j["indirect"] = OrNull(r.indirect, [&r](const IndirectFigures& f) { return IndirectJson(f, r); });
+  j["indirect_unconstrained"] =
+      OrNull(r.unconstrained, [&r](const IndirectFigures& f) { return IndirectJson(f, r); });
   auto published = [&r](const cr3bp::PublishedResult& p) { return PublishedJson(p, r); };
   j["published"] = {{"approx", OrNull(r.published_approx, published)},
                     {"indirect", OrNull(r.published_indirect, published)}};
@@ -408,6 +457,10 @@ Report ReportFromJson(const Json& j, const std::string& source) {
       Optional<ApproxFigures>(file, "approx", [&r](const Reader& o) { return ReadApprox(o, r); });
   r.indirect = Optional<IndirectFigures>(
       file, "indirect", [&r](const Reader& o) { return ReadIndirect(o, r); });
+  if (file.Has("indirect_unconstrained")) {
+    r.unconstrained = Optional<IndirectFigures>(
+        file, "indirect_unconstrained", [&r](const Reader& o) { return ReadIndirect(o, r); });
+  }
   const Reader published = file.Object("published");
   const std::function<cr3bp::PublishedResult(const Reader&)> read_published =
       [&r](const Reader& o) { return ReadPublished(o, r); };

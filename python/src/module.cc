@@ -143,7 +143,9 @@ IndirectResult IndirectFromJson(const cr3bp::Case& c,
   r.solution.lambda0 = file.lambda0;
   r.solution.tf = file.tf;
   r.solution.converged = file.converged;
-  r.solution.reintegration = solver.Reintegrate(file.lambda0, file.tf, &r.solution.trajectory);
+  r.solution.touches = file.touches;
+  r.solution.reintegration =
+      solver.Reintegrate(file.lambda0, file.tf, &r.solution.trajectory, file.touches);
   return r;
 }
 

@@ -29,7 +29,8 @@ PROPAGATION_TOLERANCE = 1e-13
 
 
 def test_scipy_shooting_from_the_guess_converges_to_lt3bs_extremal(case10, stored_guess,
-                                                                  extremal):
+                                                                  unconstrained_extremal):
+    extremal = unconstrained_extremal
     x0 = np.concatenate([case10.initial, [1.0]])
     rf = case10.target
 
