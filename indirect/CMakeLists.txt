@@ -1,5 +1,6 @@
 add_library(lt3b_indirect STATIC
   costate_estimate.cc
+  fuel_system.cc
   guess_io.cc
   min_time_system.cc
   min_time_variational.cc
