@@ -1,5 +1,6 @@
 add_library(lt3b_shooting STATIC
   arclength.cc
+  fuel_shooting.cc
   multiple_shooting.cc
   revolution_continuation.cc
   shoot_pipeline.cc

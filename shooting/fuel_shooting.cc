@@ -1,0 +1,588 @@
+#include "shooting/fuel_shooting.h"
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+
+#include "cr3bp/events.h"
+#include "cr3bp/format.h"
+#include "cr3bp/state.h"
+
+namespace lt3b::shooting {
+
+namespace {
+
+using indirect::Costate;
+using indirect::FuelPropagation;
+using indirect::FuelPropagator;
+using indirect::FuelSystem;
+using indirect::StateCostate;
+using Clock = std::chrono::steady_clock;
+
+constexpr int kRows[7] = {0, 1, 2, 3, 4, 5, indirect::kLm};
+
+double Seconds(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+FuelVector Rows(const StateCostate& v) {
+  FuelVector out;
+  for (int i = 0; i < 7; ++i) out[i] = v[kRows[i]];
+  return out;
+}
+
+StateCostate Start(const ShootingProblem& problem, const Costate& lambda) {
+  StateCostate y0;
+  y0 << problem.initial, 1.0, lambda;
+  return y0;
+}
+
+}  // namespace
+
+FuelEvaluation EvaluateFuel(const ShootingProblem& problem,
+                            const cr3bp::IntegratorOptions& propagation,
+                            const Costate& lambda,
+                            double tf,
+                            double eps,
+                            bool with_jacobian) {
+  FuelEvaluation out;
+  if (!(tf > 0.0) || !lambda.allFinite() || !(eps >= 0.0) ||
+      lambda.segment<3>(3).norm() == 0.0) {
+    out.detail = "tf <= 0, eps < 0, a non-finite costate or lv(0) = 0";
+    return out;
+  }
+  const FuelSystem system(problem.engine, problem.mu, eps);
+  const FuelPropagator propagator(system, propagation, problem.lu_km);
+  const FuelPropagation run = propagator.Propagate(Start(problem, lambda), 0.0, tf, with_jacobian);
+  if (!run.ok()) {
+    out.detail = std::string(cr3bp::ToString(run.status)) + ": " + run.detail;
+    return out;
+  }
+  StateCostate target = StateCostate::Zero();
+  target.head<6>() = problem.target;
+  out.residual = Rows(run.final_state - target);
+  out.residual[6] = run.final_state[indirect::kLm];
+  out.switches = static_cast<int>(run.switches.size());
+  if (with_jacobian) {
+    for (int i = 0; i < 7; ++i) {
+      out.d_lambda.row(i) = run.stm.row(kRows[i]).segment<7>(indirect::kLr);
+    }
+    out.d_tf = Rows(system.Derivative(run.final_state));
+    out.d_eps = Rows(run.d_eps);
+  }
+  out.ok = out.residual.allFinite();
+  return out;
+}
+
+FuelReintegration ReintegrateFuel(const ShootingProblem& problem,
+                                  const cr3bp::IntegratorOptions& propagation,
+                                  const Costate& lambda,
+                                  double tf,
+                                  double eps) {
+  FuelReintegration out;
+  const FuelSystem system(problem.engine, problem.mu, eps);
+  const FuelPropagator propagator(system, propagation, problem.lu_km);
+  const std::vector<cr3bp::Event> events = {
+      cr3bp::ApsisEvent(cr3bp::Primary::kEarth, cr3bp::Apsis::kPeriapsis, problem.mu),
+      cr3bp::ApsisEvent(cr3bp::Primary::kMoon, cr3bp::Apsis::kPeriapsis, problem.mu)};
+  const StateCostate y0 = Start(problem, lambda);
+  const FuelPropagation run =
+      propagator.Propagate(y0, 0.0, tf, false, &out.samples, std::span<const cr3bp::Event>(events));
+  out.status = run.status;
+  out.switches = run.switches;
+  double earth_lu = std::numeric_limits<double>::infinity();
+  double moon_lu = earth_lu;
+  auto note = [&](const StateCostate& y, int which) {
+    const cr3bp::Vector3 r = y.head<3>();
+    if (which != 1) earth_lu = std::min(earth_lu, cr3bp::EarthDistance(r, problem.mu));
+    if (which != 0) moon_lu = std::min(moon_lu, cr3bp::MoonDistance(r, problem.mu));
+  };
+  note(y0, -1);
+  note(run.final_state, -1);
+  for (const auto& [which, y] : run.recorded) note(y, which);
+  out.min_altitude = {earth_lu * problem.lu_km - cr3bp::kEarthRadiusKm,
+                      moon_lu * problem.lu_km - cr3bp::kMoonRadiusKm};
+  const StateCostate& yf = run.final_state;
+  out.pos_err = (yf.head<3>() - problem.target.head<3>()).norm();
+  out.vel_err = (yf.segment<3>(3) - problem.target.tail<3>()).norm();
+  out.lm_tf = yf[indirect::kLm];
+  out.m_final = yf[6];
+  for (const indirect::FuelSwitch& s : run.switches) {
+    out.max_switch_s = std::max(out.max_switch_s, std::abs(s.s));
+  }
+  const double h0 = system.Hamiltonian(y0);
+  cr3bp::Trajectory path;
+  for (const indirect::FuelSample& s : out.samples) {
+    out.h_drift = std::max(out.h_drift, std::abs(system.Hamiltonian(s.y) - h0));
+    path.samples.push_back({s.t, s.y.head<6>(), s.y[6],
+                            s.u * indirect::MinTimeSystem::ThrustDirection(s.y)});
+  }
+  if (!path.empty()) {
+    out.n_rev = static_cast<int>(
+        std::lround(UnwrappedFinalAngle(path, problem.mu) / (2.0 * std::numbers::pi)));
+  }
+  return out;
+}
+
+bool FuelOptions::IsValid(std::string* error) const {
+  auto fail = [&](std::string message) {
+    if (error != nullptr) *error = std::move(message);
+    return false;
+  };
+  if (!propagation.IsValid(error) || !reintegration.IsValid(error)) return false;
+  if (!(position_tolerance > 0.0) || !(velocity_tolerance > 0.0) || !(lm_tolerance > 0.0)) {
+    return fail("FuelOptions: the tolerances must be > 0");
+  }
+  if (!(start_scale > 1.0)) {
+    return fail(Format("FuelOptions::start_scale must be > 1, got %g", start_scale));
+  }
+  if (scale_points < 1) {
+    return fail(Format("FuelOptions::scale_points must be >= 1, got %d", scale_points));
+  }
+  if (!(eps_min > 0.0 && eps_min < 1.0)) {
+    return fail(Format("FuelOptions::eps_min must be in (0, 1), got %g", eps_min));
+  }
+  if (max_newton_iterations < 0) {
+    return fail("FuelOptions::max_newton_iterations must be >= 0");
+  }
+  if (!(newton_tolerance > 0.0)) return fail("FuelOptions::newton_tolerance must be > 0");
+  if (!(max_wall_s > 0.0)) {
+    return fail(Format("FuelOptions::max_wall_s must be > 0, got %g", max_wall_s));
+  }
+  return arclength.IsValid(error);
+}
+
+std::string_view ToString(FuelTermination termination) {
+  switch (termination) {
+    case FuelTermination::kConverged:
+      return "converged";
+    case FuelTermination::kNotConverged:
+      return "not converged";
+    case FuelTermination::kInvalidInput:
+      return "invalid input";
+    case FuelTermination::kNotRun:
+      return "not run";
+  }
+  return "unknown";
+}
+
+std::string FuelSummary::BriefReport() const {
+  std::string out = Format("Fuel homotopy: %s (%s); last tf %.8f, eps %.3g; %.2f s",
+                                  std::string(ToString(termination)).c_str(),
+                                  message.c_str(),
+                                  last_tf,
+                                  last_eps,
+                                  wall_s);
+  for (const FuelStage& s : stages) {
+    out += Format("\n  %-9s %-28s %3d points, %4d evaluations, %.2f s",
+                         s.name.c_str(),
+                         s.termination.c_str(),
+                         s.points,
+                         s.evaluations,
+                         s.wall_s);
+  }
+  return out;
+}
+
+double MinimumTimeScale(const ShootingProblem& problem,
+                        const cr3bp::IntegratorOptions& propagation,
+                        const Costate& lambda,
+                        double tf_min) {
+  // With the cost multiplier 0, S = -c |lv| / m - lm < 0 throughout (lm >= 0 on a min-time
+  // extremal): the bang-bang flow is the min-time flow, and its samples carry the costates.
+  const FuelSystem system(problem.engine, problem.mu, 0.0, 0.0);
+  const FuelPropagator propagator(system, propagation, problem.lu_km);
+  std::vector<indirect::FuelSample> samples;
+  const FuelPropagation run =
+      propagator.Propagate(Start(problem, lambda), 0.0, tf_min, false, &samples);
+  if (!run.ok() || !run.switches.empty()) return std::numeric_limits<double>::quiet_NaN();
+  double q_min = std::numeric_limits<double>::infinity();
+  for (const indirect::FuelSample& s : samples) {
+    q_min = std::min(q_min,
+                     problem.engine.c * s.y.segment<3>(indirect::kLv).norm() / s.y[6] +
+                         s.y[indirect::kLm]);
+  }
+  return q_min > 0.0 ? 2.0 / q_min : std::numeric_limits<double>::quiet_NaN();
+}
+
+namespace {
+
+struct StageResult {
+  bool ok = false;
+  Eigen::VectorXd w;
+};
+
+// Runs one continuation stage and records it.
+StageResult RunStage(const std::string& name,
+                     const ArclengthProblem& problem,
+                     const Eigen::VectorXd& start,
+                     ArclengthOptions o,
+                     bool accept_max_points,
+                     Clock::time_point deadline,
+                     FuelSummary* summary) {
+  o.max_wall_s = std::max(1e-3, std::chrono::duration<double>(deadline - Clock::now()).count());
+  const ArclengthSummary s = Continue(problem, start, o);
+  FuelStage stage;
+  stage.name = name;
+  stage.termination = std::string(ToString(s.termination));
+  stage.points = static_cast<int>(s.path.size());
+  stage.evaluations = s.evaluations;
+  stage.wall_s = s.wall_s;
+  summary->stages.push_back(stage);
+  StageResult out;
+  if (!s.path.empty()) out.w = s.path.back().w;
+  out.ok = s.IsSolutionUsable() ||
+           (accept_max_points && s.termination == ArclengthTermination::kMaxPoints);
+  if (!out.ok && !s.path.empty() && s.path.size() > 1) out.w = s.path.back().w;
+  return out;
+}
+
+// Stage B: lambda / s and tf, at eps from lambda at tf0 to tf1.
+StageResult ContinueOnTf(const ShootingProblem& problem,
+                         const FuelOptions& options,
+                         const Costate& lambda,
+                         double tf0,
+                         double tf1,
+                         double eps,
+                         double scale,
+                         Clock::time_point deadline,
+                         FuelSummary* summary) {
+  ArclengthProblem p;
+  p.unknowns = 7;
+  p.evaluate = [&](const Eigen::VectorXd& w, Eigen::VectorXd* f, Eigen::MatrixXd* j) {
+    const Costate l = scale * w.head<7>();
+    const FuelEvaluation e = EvaluateFuel(problem, options.propagation, l, w[7], eps, j != nullptr);
+    if (!e.ok) return false;
+    *f = e.residual;
+    if (j != nullptr) {
+      j->resize(7, 8);
+      j->leftCols<7>() = e.d_lambda * scale;
+      j->col(7) = e.d_tf;
+    }
+    return true;
+  };
+  Eigen::VectorXd start(8);
+  start << lambda / scale, tf0;
+  ArclengthOptions o = options.arclength;
+  o.direction = tf1 >= tf0 ? 1.0 : -1.0;
+  o.p_target = tf1;
+  o.p_min = 0.5 * std::min(tf0, tf1);
+  o.p_max = 2.0 * std::max(tf0, tf1);
+  return RunStage("tf", p, start, o, false, deadline, summary);
+}
+
+// Stage C: lambda / s and p = log10(eps) at tf, from eps = 1 to eps_min.
+StageResult ContinueOnEps(const ShootingProblem& problem,
+                          const FuelOptions& options,
+                          const Costate& lambda,
+                          double tf,
+                          double scale,
+                          Clock::time_point deadline,
+                          FuelSummary* summary) {
+  ArclengthProblem p;
+  p.unknowns = 7;
+  p.evaluate = [&](const Eigen::VectorXd& w, Eigen::VectorXd* f, Eigen::MatrixXd* j) {
+    const Costate l = scale * w.head<7>();
+    const double eps = std::pow(10.0, w[7]);
+    const FuelEvaluation e = EvaluateFuel(problem, options.propagation, l, tf, eps, j != nullptr);
+    if (!e.ok) return false;
+    *f = e.residual;
+    if (j != nullptr) {
+      j->resize(7, 8);
+      j->leftCols<7>() = e.d_lambda * scale;
+      j->col(7) = e.d_eps * eps * std::numbers::ln10;
+    }
+    return true;
+  };
+  Eigen::VectorXd start(8);
+  start << lambda / scale, 0.0;
+  ArclengthOptions o = options.arclength;
+  o.direction = -1.0;
+  o.p_target = std::log10(options.eps_min);
+  o.p_min = o.p_target - 1.0;
+  o.p_max = 0.5;
+  return RunStage("eps", p, start, o, false, deadline, summary);
+}
+
+FuelSolution Finish(const ShootingProblem& problem,
+                    const FuelOptions& options,
+                    const Costate& lambda,
+                    double tf,
+                    double eps,
+                    FuelSolution out) {
+  out.lambda0 = lambda;
+  out.tf = tf;
+  out.eps = eps;
+  out.reintegration = ReintegrateFuel(problem, options.reintegration, lambda, tf, eps);
+  const FuelReintegration& r = out.reintegration;
+  out.converged = eps == 0.0 && r.status == indirect::PropagationStatus::kReachedEnd &&
+                  r.pos_err <= options.position_tolerance &&
+                  r.vel_err <= options.velocity_tolerance &&
+                  std::abs(r.lm_tf) <= options.lm_tolerance;
+  return out;
+}
+
+// Newton on F(lambda, tf, 0) with a backtracking line search on |F|.
+bool BangBangNewton(const ShootingProblem& problem,
+                    const FuelOptions& options,
+                    Costate* lambda,
+                    double tf,
+                    Clock::time_point deadline,
+                    FuelSummary* summary) {
+  const auto start = Clock::now();
+  FuelStage stage;
+  stage.name = "bang-bang";
+  bool ok = false;
+  FuelEvaluation e = EvaluateFuel(problem, options.propagation, *lambda, tf, 0.0, true);
+  ++stage.evaluations;
+  if (!e.ok) {
+    stage.termination = "does not propagate";
+  } else {
+    for (int it = 0;; ++it) {
+      const double norm = e.residual.norm();
+      if (norm <= options.newton_tolerance) {
+        ok = true;
+        stage.termination = Format("|F| %.1e", norm);
+        break;
+      }
+      if (it >= options.max_newton_iterations || Clock::now() > deadline) {
+        stage.termination = Format("stalled at |F| %.1e", norm);
+        break;
+      }
+      const Costate step = e.d_lambda.fullPivLu().solve(-e.residual);
+      double alpha = 1.0;
+      bool improved = false;
+      for (int ls = 0; ls < 12; ++ls, alpha *= 0.5) {
+        FuelEvaluation trial =
+            EvaluateFuel(problem, options.propagation, *lambda + alpha * step, tf, 0.0, true);
+        ++stage.evaluations;
+        if (trial.ok && trial.residual.norm() < norm) {
+          *lambda += alpha * step;
+          e = std::move(trial);
+          improved = true;
+          break;
+        }
+      }
+      stage.points = it + 1;
+      if (!improved) {
+        stage.termination = Format("line search failed at |F| %.1e", norm);
+        break;
+      }
+    }
+  }
+  stage.wall_s = Seconds(start);
+  summary->stages.push_back(stage);
+  return ok;
+}
+
+// C then D at tf from the eps = 1 point lambda.
+FuelSolution EpsThenBangBang(const ShootingProblem& problem,
+                             const FuelOptions& options,
+                             const Costate& lambda_smooth,
+                             double tf,
+                             double scale,
+                             Clock::time_point deadline,
+                             FuelSolution out,
+                             FuelSummary* summary) {
+  out.lambda_smooth = lambda_smooth;
+  summary->last_tf = tf;
+  summary->last_eps = 1.0;
+  const StageResult c =
+      ContinueOnEps(problem, options, lambda_smooth, tf, scale, deadline, summary);
+  if (!c.ok) {
+    if (c.w.size() == 8) summary->last_eps = std::pow(10.0, c.w[7]);
+    summary->termination = FuelTermination::kNotConverged;
+    summary->message = "the continuation on eps stalled";
+    const Costate l = c.w.size() == 8 ? Costate(scale * c.w.head<7>()) : lambda_smooth;
+    return Finish(problem, options, l, tf, summary->last_eps, out);
+  }
+  summary->last_eps = options.eps_min;
+  Costate lambda = scale * c.w.head<7>();
+  const bool newton = BangBangNewton(problem, options, &lambda, tf, deadline, summary);
+  summary->last_eps = 0.0;
+  out = Finish(problem, options, lambda, tf, 0.0, out);
+  if (out.converged) {
+    summary->termination = FuelTermination::kConverged;
+    summary->message = Format("%zu switches", out.reintegration.switches.size());
+  } else {
+    summary->termination = FuelTermination::kNotConverged;
+    summary->message = newton ? "the bang-bang re-integration misses the target"
+                              : "the bang-bang Newton stalled";
+  }
+  return out;
+}
+
+bool CheckInput(const FuelOptions& options, double tf, double tf_min, FuelSummary* summary) {
+  std::string error;
+  if (!options.IsValid(&error)) {
+    summary->termination = FuelTermination::kInvalidInput;
+    summary->message = error;
+    return false;
+  }
+  if (!std::isfinite(tf) || !std::isfinite(tf_min) || !(tf_min > 0.0) || tf < tf_min) {
+    summary->termination = FuelTermination::kInvalidInput;
+    summary->message = Format(
+        "tf must be finite and >= the family's minimum time %.8g, got %.8g", tf_min, tf);
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+FuelSolution SolveFuelFromMinimumTime(const ShootingProblem& problem,
+                                      const Costate& lambda_min_time,
+                                      double tf_min,
+                                      double tf,
+                                      const FuelOptions& options,
+                                      FuelSummary* summary) {
+  const auto start = Clock::now();
+  const auto deadline = start + std::chrono::duration_cast<Clock::duration>(
+                                    std::chrono::duration<double>(options.max_wall_s));
+  *summary = FuelSummary();
+  FuelSolution out;
+  out.family_tf_min = tf_min;
+  out.tf = tf;
+  if (!CheckInput(options, tf, tf_min, summary) || !lambda_min_time.allFinite()) {
+    if (summary->termination != FuelTermination::kInvalidInput) {
+      summary->termination = FuelTermination::kInvalidInput;
+      summary->message = "the minimum-time costates are not finite";
+    }
+    return out;
+  }
+  const double k_star = MinimumTimeScale(problem, options.propagation, lambda_min_time, tf_min);
+  if (!std::isfinite(k_star)) {
+    summary->termination = FuelTermination::kInvalidInput;
+    summary->message = "the minimum-time extremal does not propagate with u = 1 (not an extremal?)";
+    return out;
+  }
+  // The coordinates of stage A: lambda = s (p lhat + Q a), p = k / k*, with lhat the min-time
+  // costate's direction and Q an orthonormal basis of its complement; unknowns [a, tf].
+  const double s = k_star * lambda_min_time.norm();
+  const Costate lhat = lambda_min_time.normalized();
+  const Eigen::Matrix<double, 7, 7> full =
+      Eigen::HouseholderQR<Eigen::Matrix<double, 7, 1>>(lhat).householderQ() *
+      Eigen::Matrix<double, 7, 7>::Identity();
+  const Eigen::Matrix<double, 7, 6> q = full.rightCols<6>();
+  summary->last_tf = tf_min;
+  summary->last_eps = 1.0;
+
+  const Costate on_ray = options.start_scale * k_star * lambda_min_time;
+  if (tf == tf_min) {
+    // The min-time extremal itself: u = 1 throughout, no switch.
+    out = Finish(problem, options, on_ray, tf, 0.0, out);
+    out.lambda_smooth = on_ray;
+    summary->termination =
+        out.converged ? FuelTermination::kConverged : FuelTermination::kNotConverged;
+    summary->message = "tf = tf_min: the minimum-time extremal (u = 1 throughout)";
+    summary->last_eps = 0.0;
+    summary->wall_s = Seconds(start);
+    return out;
+  }
+
+  ArclengthProblem a;
+  a.unknowns = 7;
+  a.evaluate = [&](const Eigen::VectorXd& w, Eigen::VectorXd* f, Eigen::MatrixXd* j) {
+    const Costate l = s * (w[7] * lhat + q * w.head<6>());
+    const FuelEvaluation e = EvaluateFuel(problem, options.propagation, l, w[6], 1.0, j != nullptr);
+    if (!e.ok) return false;
+    *f = e.residual;
+    if (j != nullptr) {
+      j->resize(7, 8);
+      j->leftCols<6>() = e.d_lambda * s * q;
+      j->col(6) = e.d_tf;
+      j->col(7) = e.d_lambda * s * lhat;
+    }
+    return true;
+  };
+  Eigen::VectorXd wa(8);
+  wa << Eigen::VectorXd::Zero(6), tf_min, options.start_scale;
+  ArclengthOptions oa = options.arclength;
+  oa.direction = -1.0;
+  oa.p_target = 0.0;
+  oa.p_min = 0.01;
+  oa.p_max = 2.0 * options.start_scale;
+  oa.max_points = options.scale_points + 1;
+  const StageResult ra = RunStage("scale", a, wa, oa, true, deadline, summary);
+  if (!ra.ok || ra.w.size() != 8 || !(ra.w[6] > tf_min)) {
+    summary->termination = FuelTermination::kNotConverged;
+    summary->message = "the continuation down the costate scale did not leave tf_min";
+    summary->wall_s = Seconds(start);
+    return out;
+  }
+  const Costate la = s * (ra.w[7] * lhat + q * ra.w.head<6>());
+  summary->last_tf = ra.w[6];
+  const StageResult rb =
+      ContinueOnTf(problem, options, la, ra.w[6], tf, 1.0, s, deadline, summary);
+  if (!rb.ok) {
+    if (rb.w.size() == 8) summary->last_tf = rb.w[7];
+    summary->termination = FuelTermination::kNotConverged;
+    summary->message = "the continuation on tf at eps = 1 stalled";
+    summary->wall_s = Seconds(start);
+    out.tf = summary->last_tf;
+    if (rb.w.size() == 8) {
+      out = Finish(problem, options, Costate(s * rb.w.head<7>()), rb.w[7], 1.0, out);
+    }
+    return out;
+  }
+  out = EpsThenBangBang(
+      problem, options, Costate(s * rb.w.head<7>()), tf, s, deadline, out, summary);
+  summary->wall_s = Seconds(start);
+  return out;
+}
+
+FuelSolution SolveFuelFromFuel(const ShootingProblem& problem,
+                               const FuelSolution& previous,
+                               double tf,
+                               const FuelOptions& options,
+                               FuelSummary* summary) {
+  const auto start = Clock::now();
+  const auto deadline = start + std::chrono::duration_cast<Clock::duration>(
+                                    std::chrono::duration<double>(options.max_wall_s));
+  *summary = FuelSummary();
+  FuelSolution out;
+  out.family_tf_min = previous.family_tf_min;
+  out.tf = tf;
+  if (!CheckInput(options, tf, previous.family_tf_min, summary)) return out;
+  const double s = previous.lambda_smooth.norm();
+  summary->last_tf = previous.tf;
+  const StageResult rb = ContinueOnTf(
+      problem, options, previous.lambda_smooth, previous.tf, tf, 1.0, s, deadline, summary);
+  if (!rb.ok) {
+    if (rb.w.size() == 8) summary->last_tf = rb.w[7];
+    summary->termination = FuelTermination::kNotConverged;
+    summary->message = "the continuation on tf at eps = 1 stalled";
+    summary->wall_s = Seconds(start);
+    return out;
+  }
+  out = EpsThenBangBang(
+      problem, options, Costate(s * rb.w.head<7>()), tf, s, deadline, out, summary);
+  summary->wall_s = Seconds(start);
+  return out;
+}
+
+FuelSolution SolveBangBang(const ShootingProblem& problem,
+                           const Costate& lambda,
+                           double tf,
+                           const FuelOptions& options,
+                           FuelSummary* summary) {
+  const auto start = Clock::now();
+  const auto deadline = start + std::chrono::duration_cast<Clock::duration>(
+                                    std::chrono::duration<double>(options.max_wall_s));
+  *summary = FuelSummary();
+  Costate l = lambda;
+  const bool newton = BangBangNewton(problem, options, &l, tf, deadline, summary);
+  FuelSolution out = Finish(problem, options, l, tf, 0.0, FuelSolution());
+  summary->termination =
+      out.converged ? FuelTermination::kConverged : FuelTermination::kNotConverged;
+  summary->message = newton ? "Newton converged" : "Newton stalled";
+  summary->last_tf = tf;
+  summary->last_eps = 0.0;
+  summary->wall_s = Seconds(start);
+  return out;
+}
+
+}  // namespace lt3b::shooting

@@ -1,0 +1,176 @@
+#ifndef LT3B_SHOOTING_FUEL_SHOOTING_H_
+#define LT3B_SHOOTING_FUEL_SHOOTING_H_
+
+// Shooting of the minimum-fuel problem (indirect/fuel_system.h) at a fixed tf, and the homotopy
+// from a minimum-time extremal to the bang-bang solution (issue 18; shooting/README.md, "Minimum
+// fuel").
+//
+// Unknowns: lambda(0) = [lr, lv, lm] (7), cost multiplier 1, the layout of the min-time files.
+// Residuals (7): r(tf) - rf, v(tf) - vf, lm(tf) (free final mass; tf fixed: no H condition).
+// Jacobian: rows [r, v, lm] of the STM's costate columns, d/dtf = f(y(tf)), d/deps from the
+// propagated d y / d eps, all exact (the bang-bang STM across switches by saltation).
+//
+// The homotopy, as METHOD.md §5 measured it:
+//   A. at tf = tf_min and eps = 1 the min-time costates times k >= k* = 2 / min_t (c |lv|/m + lm)
+//      are solutions (u = 1 throughout), a ray in the costate scale; the continuation starts
+//      on it and follows the scale down (the continuation parameter is the scale k / k*) until
+//      a coast opens and tf leaves tf_min;
+//   B. arclength continuation on tf at eps = 1 to the asked tf;
+//   C. arclength continuation on log10(eps) at that tf down to eps_min;
+//   D. Newton on the exact bang-bang problem (eps = 0) from there.
+// Every continuation is shooting/arclength.h's.
+
+#include <Eigen/Core>
+
+#include <limits>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "cr3bp/integrator.h"
+#include "cr3bp/trajectory.h"
+#include "indirect/fuel_system.h"
+#include "shooting/arclength.h"
+#include "shooting/shooting_solver.h"
+
+namespace lt3b::shooting {
+
+using FuelVector = Eigen::Matrix<double, 7, 1>;
+using FuelJacobian = Eigen::Matrix<double, 7, 7>;
+
+// F(lambda; tf, eps) and its derivatives.
+struct FuelEvaluation {
+  bool ok = false;
+  std::string detail;  // why not ok
+  FuelVector residual = FuelVector::Zero();
+  FuelJacobian d_lambda = FuelJacobian::Zero();
+  FuelVector d_tf = FuelVector::Zero();
+  FuelVector d_eps = FuelVector::Zero();
+  int switches = 0;
+};
+FuelEvaluation EvaluateFuel(const ShootingProblem& problem,
+                            const cr3bp::IntegratorOptions& propagation,
+                            const indirect::Costate& lambda,
+                            double tf,
+                            double eps,
+                            bool with_jacobian);
+
+// The re-integration that judges a fuel solution: bang-bang (eps = 0) or smoothed, tighter than
+// the solve, multiplier 1.
+struct FuelReintegration {
+  indirect::PropagationStatus status = indirect::PropagationStatus::kReachedEnd;
+  double pos_err = 0.0;  // |r(tf) - rf|, LU
+  double vel_err = 0.0;  // |v(tf) - vf|, VU
+  double lm_tf = 0.0;    // lm(tf), 0 by transversality
+  double max_switch_s = 0.0;  // max |S| at the located switches
+  double h_drift = 0.0;       // max |H(t) - H(0)| over the accepted steps
+  double m_final = 0.0;       // mass fraction at tf
+  cr3bp::Altitudes min_altitude;  // over the located periapses and the end points, km
+  int n_rev = 0;
+  std::vector<indirect::FuelSwitch> switches;
+  std::vector<indirect::FuelSample> samples;  // accepted steps
+};
+FuelReintegration ReintegrateFuel(const ShootingProblem& problem,
+                                  const cr3bp::IntegratorOptions& propagation,
+                                  const indirect::Costate& lambda,
+                                  double tf,
+                                  double eps);
+
+struct FuelOptions {
+  // Inside the solves (residuals and STM) and in the re-integration that judges the result.
+  cr3bp::IntegratorOptions propagation = cr3bp::IntegratorOptions::WithTolerance(1e-13);
+  cr3bp::IntegratorOptions reintegration = cr3bp::IntegratorOptions::WithTolerance(1e-14);
+  // Converged: the bang-bang re-integration within these of the target (LU, VU) and of lm(tf) = 0.
+  double position_tolerance = 1e-8;
+  double velocity_tolerance = 1e-8;
+  double lm_tolerance = 1e-8;
+  // Stage A: the start on the ray, k / k* (> 1), and the number of continuation points taken
+  // down the scale before the continuation on tf takes over.
+  double start_scale = 1.02;
+  int scale_points = 4;
+  // Stage C: eps from 1 down to this (> 0), then the bang-bang Newton.
+  double eps_min = 1e-3;
+  // The continuations' settings (their p_target, direction and bounds are set per stage).
+  ArclengthOptions arclength;
+  // Stage D: Newton iterations with a backtracking line search on |F|.
+  int max_newton_iterations = 20;
+  double newton_tolerance = 1e-10;
+  // Wall clock for the whole homotopy, seconds.
+  double max_wall_s = 300.0;
+
+  bool IsValid(std::string* error) const;
+};
+
+enum class FuelTermination {
+  kConverged,          // the bang-bang re-integration meets the tolerances
+  kNotConverged,       // a stage stalled or the last solve misses the target: see message
+  kInvalidInput,       // options, tf below tf_min, a non-finite guess
+  kNotRun,
+};
+std::string_view ToString(FuelTermination termination);
+
+struct FuelStage {
+  std::string name;          // "scale", "tf", "eps", "bang-bang"
+  std::string termination;   // the continuation's or Newton's
+  int points = 0;            // continuation points, or Newton iterations
+  int evaluations = 0;
+  double wall_s = 0.0;
+};
+
+struct FuelSummary {
+  FuelTermination termination = FuelTermination::kNotRun;
+  std::string message = "SolveFuel was not called";
+  std::vector<FuelStage> stages;
+  double last_tf = 0.0;   // the last tf and eps the homotopy reached
+  double last_eps = 1.0;
+  double wall_s = 0.0;
+
+  bool IsSolutionUsable() const { return termination == FuelTermination::kConverged; }
+  std::string BriefReport() const;
+};
+
+struct FuelSolution {
+  indirect::Costate lambda0 = indirect::Costate::Zero();  // multiplier 1
+  double tf = 0.0;
+  double eps = 0.0;
+  double family_tf_min = 0.0;
+  // The eps = 1 solution at tf that the homotopy passed through: the next tf's start in a sweep.
+  indirect::Costate lambda_smooth = indirect::Costate::Zero();
+  FuelReintegration reintegration;
+  bool converged = false;
+};
+
+// k* of a minimum-time extremal: 2 / min_t (c |lv| / m + lm) over its accepted steps (with
+// lambda multiplier 1).
+double MinimumTimeScale(const ShootingProblem& problem,
+                        const cr3bp::IntegratorOptions& propagation,
+                        const indirect::Costate& lambda,
+                        double tf_min);
+
+// The homotopy A-D from the minimum-time extremal (lambda multiplier 1, tf_min) to the bang-bang
+// solution at tf (>= tf_min).
+FuelSolution SolveFuelFromMinimumTime(const ShootingProblem& problem,
+                                      const indirect::Costate& lambda_min_time,
+                                      double tf_min,
+                                      double tf,
+                                      const FuelOptions& options,
+                                      FuelSummary* summary);
+
+// From a fuel solution at another tf: B from its eps = 1 point (lambda_smooth) to tf, then C and
+// D. For the propellant-versus-tf sweep.
+FuelSolution SolveFuelFromFuel(const ShootingProblem& problem,
+                               const FuelSolution& previous,
+                               double tf,
+                               const FuelOptions& options,
+                               FuelSummary* summary);
+
+// Newton on the bang-bang problem at tf from lambda (stage D alone).
+FuelSolution SolveBangBang(const ShootingProblem& problem,
+                           const indirect::Costate& lambda,
+                           double tf,
+                           const FuelOptions& options,
+                           FuelSummary* summary);
+
+}  // namespace lt3b::shooting
+
+#endif  // LT3B_SHOOTING_FUEL_SHOOTING_H_
