@@ -280,6 +280,8 @@ StageResult ContinueOnEps(const ShootingProblem& problem,
                           const Costate& lambda,
                           double tf,
                           double scale,
+                          double eps_from,
+                          double eps_to,
                           Clock::time_point deadline,
                           FuelSummary* summary) {
   ArclengthProblem p;
@@ -298,10 +300,10 @@ StageResult ContinueOnEps(const ShootingProblem& problem,
     return true;
   };
   Eigen::VectorXd start(8);
-  start << lambda / scale, 0.0;
+  start << lambda / scale, std::log10(eps_from);
   ArclengthOptions o = options.arclength;
   o.direction = -1.0;
-  o.p_target = std::log10(options.eps_min);
+  o.p_target = std::log10(eps_to);
   o.p_min = o.p_target - 1.0;
   o.p_max = 0.5;
   return RunStage("eps", p, start, o, false, deadline, summary);
@@ -390,29 +392,42 @@ FuelSolution EpsThenBangBang(const ShootingProblem& problem,
   out.lambda_smooth = lambda_smooth;
   summary->last_tf = tf;
   summary->last_eps = 1.0;
-  const StageResult c =
-      ContinueOnEps(problem, options, lambda_smooth, tf, scale, deadline, summary);
-  if (!c.ok) {
-    if (c.w.size() == 8) summary->last_eps = std::pow(10.0, c.w[7]);
-    summary->termination = FuelTermination::kNotConverged;
-    summary->message = "the continuation on eps stalled";
-    const Costate l = c.w.size() == 8 ? Costate(scale * c.w.head<7>()) : lambda_smooth;
-    return Finish(problem, options, l, tf, summary->last_eps, out);
+  // eps down a decade at a time from 1e-2 to eps_min, with a bang-bang Newton tried at each
+  // checkpoint (and from wherever a stalled continuation ended, once eps < 0.05): near eps = 0
+  // the continuation's steps shrink as the throttle's ramps sharpen (at 1.4 tf_min on N_rev 5:
+  // 426 points from 1 to 2e-3 in 300 s), while Newton from eps = 1e-2 often lands already.
+  std::vector<double> checkpoints;
+  for (double e = 1e-2; e > options.eps_min * (1.0 + 1e-12); e *= 0.1) checkpoints.push_back(e);
+  checkpoints.push_back(options.eps_min);
+  Costate lambda = lambda_smooth;
+  double eps = 1.0;
+  bool newton = false;
+  for (double target : checkpoints) {
+    const StageResult c =
+        ContinueOnEps(problem, options, lambda, tf, scale, eps, target, deadline, summary);
+    if (c.w.size() == 8) {
+      lambda = scale * c.w.head<7>();
+      eps = std::pow(10.0, c.w[7]);
+    }
+    summary->last_eps = eps;
+    if (!c.ok && !(eps < 0.05)) break;
+    Costate trial = lambda;
+    if (BangBangNewton(problem, options, &trial, tf, deadline, summary)) {
+      out = Finish(problem, options, trial, tf, 0.0, out);
+      if (out.converged) {
+        summary->last_eps = 0.0;
+        summary->termination = FuelTermination::kConverged;
+        summary->message = Format("%zu switches", out.reintegration.switches.size());
+        return out;
+      }
+      newton = true;
+    }
+    if (!c.ok || Clock::now() > deadline) break;
   }
-  summary->last_eps = options.eps_min;
-  Costate lambda = scale * c.w.head<7>();
-  const bool newton = BangBangNewton(problem, options, &lambda, tf, deadline, summary);
-  summary->last_eps = 0.0;
-  out = Finish(problem, options, lambda, tf, 0.0, out);
-  if (out.converged) {
-    summary->termination = FuelTermination::kConverged;
-    summary->message = Format("%zu switches", out.reintegration.switches.size());
-  } else {
-    summary->termination = FuelTermination::kNotConverged;
-    summary->message = newton ? "the bang-bang re-integration misses the target"
-                              : "the bang-bang Newton stalled";
-  }
-  return out;
+  summary->termination = FuelTermination::kNotConverged;
+  summary->message = newton ? "the bang-bang re-integration misses the target"
+                            : "the continuation on eps or the bang-bang Newton stalled";
+  return Finish(problem, options, lambda, tf, eps, out);
 }
 
 bool CheckInput(const FuelOptions& options, double tf, double tf_min, FuelSummary* summary) {

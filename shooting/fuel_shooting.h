@@ -16,8 +16,10 @@
 //      on it and follows the scale down (the continuation parameter is the scale k / k*) until
 //      a coast opens and tf leaves tf_min;
 //   B. arclength continuation on tf at eps = 1 to the asked tf;
-//   C. arclength continuation on log10(eps) at that tf down to eps_min;
-//   D. Newton on the exact bang-bang problem (eps = 0) from there.
+//   C. arclength continuation on log10(eps) at that tf down to 1e-2, then a decade at a time
+//      down to eps_min;
+//   D. Newton on the exact bang-bang problem (eps = 0) from each checkpoint of C until one
+//      converges.
 // Every continuation is shooting/arclength.h's.
 
 #include <Eigen/Core>
@@ -88,8 +90,9 @@ struct FuelOptions {
   // down the scale before the continuation on tf takes over.
   double start_scale = 1.02;
   int scale_points = 4;
-  // Stage C: eps from 1 down to this (> 0), then the bang-bang Newton.
-  double eps_min = 1e-3;
+  // Stage C: eps from 1 down to 1e-2, then a decade at a time to this (> 0), the bang-bang
+  // Newton (stage D) tried at each checkpoint.
+  double eps_min = 1e-4;
   // The continuations' settings (their p_target, direction and bounds are set per stage).
   ArclengthOptions arclength;
   // Stage D: Newton iterations with a backtracking line search on |F|.

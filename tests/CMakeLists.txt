@@ -11,7 +11,8 @@ foreach(source ${test_sources})
   target_compile_definitions(${name} PRIVATE LT3B_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              LT3B_BINARY_DIR="${PROJECT_BINARY_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
-  if(name STREQUAL "cli_test" OR name STREQUAL "verify_test" OR name STREQUAL "halo_command_test")
+  if(name STREQUAL "cli_test" OR name STREQUAL "verify_test" OR name STREQUAL "halo_command_test"
+     OR name STREQUAL "fuel_cli_test")
     add_dependencies(${name} lt3b)  # runs the executable
   endif()
 endforeach()

@@ -1,0 +1,73 @@
+// lt3b fuel's bad input (issue 18): one line on stderr naming the field, exit 2, nothing written.
+
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+namespace {
+
+struct Run {
+  int exit_code = -1;
+  std::string stderr_text;
+};
+
+Run RunLt3b(const std::string& arguments) {
+  const std::string err = testing::TempDir() + "lt3b_fuel_cli_stderr_" +
+                          testing::UnitTest::GetInstance()->current_test_info()->name() + ".txt";
+  const std::string command =
+      std::string(LT3B_BINARY_DIR) + "/app/lt3b " + arguments + " > /dev/null 2> " + err;
+  const int status = std::system(command.c_str());
+  Run run;
+  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::ifstream in(err);
+  run.stderr_text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  return run;
+}
+
+const std::string kFrom = std::string(LT3B_SOURCE_DIR) + "/docs/10N/indirect.json";
+
+void ExpectBadInput(const std::string& arguments, const std::string& message) {
+  const std::string out = testing::TempDir() + "lt3b_fuel_cli_out_" +
+                          testing::UnitTest::GetInstance()->current_test_info()->name();
+  std::filesystem::remove_all(out);
+  const Run run = RunLt3b("fuel --case 10N " + arguments + " --out " + out);
+  EXPECT_EQ(run.exit_code, 2) << arguments;
+  EXPECT_EQ(run.stderr_text, "lt3b: error: " + message + "\n") << arguments;
+  EXPECT_FALSE(std::filesystem::exists(out)) << arguments;
+}
+
+TEST(FuelCliTest, TfRatioBelowOneIsBadInput) {
+  ExpectBadInput("--from " + kFrom + " --tf-ratio 0.9",
+                 "--tf-ratio must be >= 1 (no transfer is faster than the minimum time), got 0.9");
+}
+
+TEST(FuelCliTest, NonFiniteTfRatioIsBadInput) {
+  ExpectBadInput("--from " + kFrom + " --tf-ratio nan",
+                 "--tf-ratio must be a finite number, got 'nan'");
+  ExpectBadInput("--from " + kFrom + " --tf-ratio inf",
+                 "--tf-ratio must be a finite number, got 'inf'");
+}
+
+TEST(FuelCliTest, AFileOfAnotherCaseIsBadInput) {
+  const std::string other = std::string(LT3B_SOURCE_DIR) + "/docs/5N/indirect.json";
+  ExpectBadInput("--from " + other + " --tf-ratio 1.1",
+                 other + ": engine does not match case 10N");
+}
+
+TEST(FuelCliTest, TfBelowTheMinimumTimeIsBadInput) {
+  ExpectBadInput("--from " + kFrom + " --tf 1.6",
+                 "--tf must be >= the family's minimum time 1.63737321 TU, got 1.6");
+}
+
+TEST(FuelCliTest, ExactlyOneFlightTimeIsAsked) {
+  ExpectBadInput("--from " + kFrom, "fuel needs exactly one of --tf-ratio, --tf and --sweep");
+  ExpectBadInput("--from " + kFrom + " --sweep 1.2..1.1",
+                 "--sweep must be A..B with 1 <= A < B, got 1.2..1.1");
+}
+
+}  // namespace
