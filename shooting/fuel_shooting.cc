@@ -412,15 +412,15 @@ FuelSolution EpsThenBangBang(const ShootingProblem& problem,
     summary->last_eps = eps;
     if (!c.ok && !(eps < 0.05)) break;
     Costate trial = lambda;
-    if (BangBangNewton(problem, options, &trial, tf, deadline, summary)) {
-      out = Finish(problem, options, trial, tf, 0.0, out);
-      if (out.converged) {
-        summary->last_eps = 0.0;
-        summary->termination = FuelTermination::kConverged;
-        summary->message = Format("%zu switches", out.reintegration.switches.size());
-        return out;
-      }
-      newton = true;
+    newton = BangBangNewton(problem, options, &trial, tf, deadline, summary);
+    // The re-integration judges, not Newton's own |F| <= newton_tolerance: at 1.4 tf_min on
+    // N_rev 5 the line search stopped at |F| 2.1e-10, an end point the check accepts.
+    FuelSolution checked = Finish(problem, options, trial, tf, 0.0, out);
+    if (checked.converged) {
+      summary->last_eps = 0.0;
+      summary->termination = FuelTermination::kConverged;
+      summary->message = Format("%zu switches", checked.reintegration.switches.size());
+      return checked;
     }
     if (!c.ok || Clock::now() > deadline) break;
   }
