@@ -364,7 +364,7 @@ Action AddFuelCommand(CLI::App& app) {
         WriteFileAtomically(
             (dir / "fuel_sweep.gp").string(),
             "set terminal pngcairo size 800,500\nset output 'fuel_sweep.png'\n"
-            "set xlabel 'tf / tf_min'\nset ylabel 'propellant mass fraction m_p'\n"
+            "set xlabel 'tf / tf_{min}'\nset ylabel 'propellant mass fraction m_p'\n"
             "plot 'fuel_sweep.dat' using 1:2 with linespoints pt 7 title '" + c.name + "'\n");
         const std::string command =
             "cd '" + dir.string() + "' && gnuplot fuel_sweep.gp > /dev/null 2>&1";

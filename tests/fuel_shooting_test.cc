@@ -138,6 +138,22 @@ TEST(FuelShootingTest, TfBelowTheMinimumTimeIsInvalidInput) {
       << summary.message;
 }
 
+// A homotopy that runs out of time is a status with the last eps and tf reached, not an
+// exception; its solution says converged: false.
+TEST(FuelShootingTest, AStalledHomotopyIsNotConvergedWithTheLastEpsAndTf) {
+  const Extremal e = TenNRev5();
+  FuelOptions o;
+  o.max_wall_s = 0.3;  // stage A and part of B on this extremal (~2 s in all for A and B)
+  FuelSummary summary;
+  const FuelSolution s =
+      SolveFuelFromMinimumTime(e.problem, e.lambda, e.tf, 1.1 * e.tf, o, &summary);
+  EXPECT_FALSE(s.converged);
+  EXPECT_EQ(summary.termination, FuelTermination::kNotConverged) << summary.BriefReport();
+  EXPECT_GE(summary.last_tf, e.tf);
+  EXPECT_LT(summary.last_tf, 1.1 * e.tf);
+  EXPECT_EQ(summary.last_eps, 1.0);
+}
+
 // The committed fuel extremal (docs/10N/fuel/fuel.json, N_rev 5 at 1.1 tf_min) from its numbers
 // alone, and Newton on the bang-bang problem back to it from a perturbed start.
 TEST(FuelShootingTest, TheCommittedFuelExtremalReintegratesAndResolves) {
