@@ -1,6 +1,7 @@
 add_library(lt3b_shooting STATIC
   altitude_continuation.cc
   arclength.cc
+  fuel_shooting.cc
   multiple_shooting.cc
   revolution_continuation.cc
   shoot_pipeline.cc
