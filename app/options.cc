@@ -82,10 +82,14 @@ void AddCaseOptions(CLI::App* cmd, CaseOptions* options, bool with_nrev) {
   cmd->add_option("--min-altitude-km",
                   options->min_altitude,
                   "minimum altitude over the Earth in km, or 'off'");
+  cmd->add_option("--thrust-n",
+                  options->thrust_n,
+                  "thrust in N, (0.5, 50]: the case at that level, its search box from the spiral");
 }
 
 cr3bp::Case ResolveCase(const CaseOptions& options) {
   cr3bp::Case c = cr3bp::LoadCase(options.case_name);
+  if (options.thrust_n) c = cr3bp::CaseAtThrust(c, *options.thrust_n, "--thrust-n");
   if (options.seed) c.approx.seed = *options.seed;
   if (!options.order.empty()) {
     const auto [nd, np] = ParseOrder(options.order);

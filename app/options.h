@@ -29,9 +29,10 @@ struct CaseOptions {
   std::optional<int> nrev;
   std::string order;         // "" = the case's
   std::string min_altitude;  // "" = the case's
+  std::optional<double> thrust_n;  // cr3bp::CaseAtThrust; nullopt = the case's level as it is
 };
 // --case (required), --seed, --nrev (unless with_nrev is false: scan takes a range),
-// --order, --min-altitude-km.
+// --order, --min-altitude-km, --thrust-n.
 void AddCaseOptions(CLI::App* cmd, CaseOptions* options, bool with_nrev = true);
 // The case with the command line's overrides applied.
 cr3bp::Case ResolveCase(const CaseOptions& options);

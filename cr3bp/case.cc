@@ -1,5 +1,8 @@
 #include "cr3bp/case.h"
 
+#include <cmath>
+#include <cstdio>
+
 #include "cr3bp/input_error.h"
 
 namespace lt3b::cr3bp {
@@ -31,6 +34,39 @@ Case PaperCase(std::string name, double thrust_n) {
 }
 
 }  // namespace
+
+std::string ThrustCaseName(double thrust_n) {
+  char name[64];
+  std::snprintf(name, sizeof name, "%gN", thrust_n);
+  return name;
+}
+
+Case CaseAtThrust(const Case& c, double thrust_n, const std::string& field) {
+  if (!std::isfinite(thrust_n) || thrust_n <= kMinThrustN || thrust_n > kMaxThrustN) {
+    char message[200];
+    std::snprintf(message,
+                  sizeof message,
+                  "%s must be a thrust in (%g, %g] N, got %g",
+                  field.c_str(),
+                  kMinThrustN,
+                  kMaxThrustN,
+                  thrust_n);
+    throw InputError(message);
+  }
+  Case out = c;
+  out.name = ThrustCaseName(thrust_n);
+  out.spacecraft.thrust_n = thrust_n;
+  // Always from the spiral, also at c's own level: one rule across a sweep (at 10 N the spiral's
+  // box, [1.19, 2.38] TU and N_rev [4, 6], is the built-in hand-set one to 1 %).
+  out.approx.tf_bounds.reset();
+  out.approx.nrev_bounds.reset();
+  if (thrust_n != c.spacecraft.thrust_n) {
+    out.published_approx.reset();
+    out.published_indirect.reset();
+    out.published_errors.reset();
+  }
+  return out;
+}
 
 std::vector<std::string> BuiltinCaseNames() { return {"10N", "5N", "2N"}; }
 

@@ -86,6 +86,23 @@ struct Case {
   Engine engine() const { return MakeEngine(spacecraft, units); }
 };
 
+// The thrust levels a case can be derived at, in N: (kMinThrustN, kMaxThrustN]. The issue that
+// asked for them (21) sets the range; below 0.5 N a transfer takes hours per solve here and
+// hundreds of revolutions, above 50 N the spiral of the search box turns less than once.
+inline constexpr double kMinThrustN = 0.5;  // excluded
+inline constexpr double kMaxThrustN = 50.0;
+
+// The name of the case derived at thrust_n: "%gN" ("7N", "2.5N"), as the built-in names read.
+std::string ThrustCaseName(double thrust_n);
+
+// The case c at another thrust level, with nothing set by hand that belongs to the old one: the
+// thrust (so Engine's tmax), the name (ThrustCaseName), the swarm's tf and N_rev boxes derived
+// from the transverse spiral of the new level (approx::ResolveSearchBounds), and the published
+// results dropped unless thrust_n is c's own. Orders, swarm and tolerances stay c's
+// (approx/README.md says why they carry over). field names the input in the InputError thrown for
+// a thrust outside (kMinThrustN, kMaxThrustN] ("--thrust-n", "plan.toml: axes.thrust_n").
+Case CaseAtThrust(const Case& c, double thrust_n, const std::string& field);
+
 // The paper's cases "10N", "5N", "2N" (METHOD.md §1 and §4).
 std::vector<std::string> BuiltinCaseNames();
 // Throws InputError naming the known cases for an unknown name.
