@@ -39,11 +39,6 @@ struct Figure {
   std::string commands;
 };
 
-struct Format {
-  const char* extension;
-  const char* terminal;
-};
-
 // The absolute path of program (searched on PATH when it has no slash), or "" if there is no
 // executable file of that name.
 std::string FindProgram(const std::string& program) {
@@ -70,13 +65,6 @@ std::string FindProgram(const std::string& program) {
 std::string ShellQuoted(const std::string& s) {
   std::string out = "'";
   for (char ch : s) out += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
-  return out + "'";
-}
-
-// A gnuplot single-quoted string: only the quote itself needs escaping, by doubling.
-std::string GnuplotQuoted(const std::string& s) {
-  std::string out = "'";
-  for (char ch : s) out += ch == '\'' ? std::string("''") : std::string(1, ch);
   return out + "'";
 }
 
@@ -244,10 +232,57 @@ std::string TempName(const std::string& file) { return file + ".tmp"; }
 
 }  // namespace
 
+// A gnuplot single-quoted string: only the quote itself needs escaping, by doubling.
+std::string GnuplotQuoted(const std::string& s) {
+  std::string out = "'";
+  for (char ch : s) out += ch == '\'' ? std::string("''") : std::string(1, ch);
+  return out + "'";
+}
+
+std::vector<std::pair<std::string, std::string>> ImageTerminals(const PlotOptions& options) {
+  std::vector<std::pair<std::string, std::string>> formats;
+  if (options.png) formats.emplace_back("png", "pngcairo enhanced font 'Sans,12'");
+  if (options.svg) formats.emplace_back("svg", "svg enhanced font 'Sans,12' background '#ffffff'");
+  return formats;
+}
+
 PlotResult PlotSolutions(const cr3bp::Case& c,
                          const std::vector<PlotSeries>& series,
                          const std::string& out_dir,
                          const PlotOptions& options) {
+  PlotResult result;
+  std::vector<const PlotSeries*> drawn;
+  for (const PlotSeries& s : series) {
+    if (!s.trajectory.empty()) drawn.push_back(&s);
+  }
+  result.gnuplot_found = !FindProgram(options.gnuplot).empty();
+  if (!result.gnuplot_found) {
+    result.message = "gnuplot not found: plots skipped";
+    return result;
+  }
+  if (drawn.empty()) {
+    result.message = "no trajectory samples: plots skipped";
+    return result;
+  }
+  std::string script = "# lt3b plots of case " + c.name + ", run in this directory as gnuplot " +
+                       kScriptFile + ". Each image is written as NAME.tmp, which lt3b renames\n" +
+                       "# once gnuplot has succeeded.\nset encoding utf8\n";
+  GnuplotJob job;
+  for (const Figure& figure : Figures(c, drawn)) {
+    for (const auto& [extension, terminal] : ImageTerminals(options)) {
+      const std::string file = std::string(figure.name) + "." + extension;
+      job.images.push_back(file);
+      script += "\nreset\nset terminal " + terminal +
+                Printf(" size %d,%d", figure.width, figure.height) + "\nset output " +
+                GnuplotQuoted(TempName(file)) + "\n" + figure.commands + "unset output\n";
+    }
+  }
+  job.files = {{kDataFile, DataFile(c, drawn)}, {kScriptFile, script}};
+  job.script_file = kScriptFile;
+  return RunGnuplot(job, out_dir, options);
+}
+
+PlotResult RunGnuplot(const GnuplotJob& job, const std::string& out_dir, const PlotOptions& options) {
   PlotResult result;
   const std::string gnuplot = FindProgram(options.gnuplot);
   result.gnuplot_found = !gnuplot.empty();
@@ -255,49 +290,20 @@ PlotResult PlotSolutions(const cr3bp::Case& c,
     result.message = "gnuplot not found: plots skipped";
     return result;
   }
-  std::vector<const PlotSeries*> drawn;
-  for (const PlotSeries& s : series) {
-    if (!s.trajectory.empty()) drawn.push_back(&s);
-  }
-  if (drawn.empty()) {
-    result.message = "no trajectory samples: plots skipped";
-    return result;
-  }
-  std::vector<Format> formats;
-  if (options.png) {
-    formats.push_back({"png", "pngcairo enhanced font 'Sans,12'"});
-  }
-  if (options.svg) {
-    formats.push_back({"svg", "svg enhanced font 'Sans,12' background '#ffffff'"});
-  }
-
   std::error_code ec;
   fs::create_directories(out_dir, ec);
   if (ec) throw InputError(out_dir + ": cannot create the plot directory: " + ec.message());
   const fs::path dir(out_dir);
   auto in_dir = [&](const std::string& file) { return (dir / file).string(); };
-
-  std::string script = "# lt3b plots of case " + c.name + ", run in this directory as gnuplot " +
-                       kScriptFile + ". Each image is written as NAME.tmp, which lt3b renames\n" +
-                       "# once gnuplot has succeeded.\nset encoding utf8\n";
-  std::vector<std::string> images;
-  for (const Figure& figure : Figures(c, drawn)) {
-    for (const Format& format : formats) {
-      const std::string file = std::string(figure.name) + "." + format.extension;
-      images.push_back(file);
-      script += "\nreset\nset terminal " + std::string(format.terminal) +
-                Printf(" size %d,%d", figure.width, figure.height) + "\nset output " +
-                GnuplotQuoted(TempName(file)) + "\n" + figure.commands + "unset output\n";
-    }
+  for (const auto& [name, content] : job.files) {
+    WriteFileAtomically(in_dir(name), content);
+    result.files.push_back(in_dir(name));
   }
-  WriteFileAtomically(in_dir(kDataFile), DataFile(c, drawn));
-  result.files.push_back(in_dir(kDataFile));
-  WriteFileAtomically(in_dir(kScriptFile), script);
-  result.files.push_back(in_dir(kScriptFile));
+  const std::vector<std::string>& images = job.images;
 
   // gnuplot writes each image under a temporary name; only a run that succeeded renames them.
-  const std::string command =
-      "cd -- " + ShellQuoted(out_dir) + " && " + ShellQuoted(gnuplot) + " " + kScriptFile + " 2>&1";
+  const std::string command = "cd -- " + ShellQuoted(out_dir) + " && " + ShellQuoted(gnuplot) +
+                              " " + ShellQuoted(job.script_file) + " 2>&1";
   std::string output;
   int status = -1;
   if (FILE* pipe = ::popen(command.c_str(), "r")) {

@@ -2,6 +2,7 @@
 #define LT3B_VALIDATION_PLOT_H_
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "cr3bp/case.h"
@@ -41,6 +42,27 @@ PlotResult PlotSolutions(const cr3bp::Case& c,
                          const std::vector<PlotSeries>& series,
                          const std::string& out_dir,
                          const PlotOptions& options = {});
+
+// The pieces PlotSolutions is made of, for other figures (sweep/collect.h's trade plots).
+
+// A gnuplot single-quoted string.
+std::string GnuplotQuoted(const std::string& s);
+
+// The image formats options ask for, as {extension, gnuplot terminal}.
+std::vector<std::pair<std::string, std::string>> ImageTerminals(const PlotOptions& options);
+
+// A script to run in a directory, the files it reads and the images it writes (each under the
+// name NAME.tmp, which RunGnuplot renames to NAME once gnuplot has exited with 0).
+struct GnuplotJob {
+  std::vector<std::pair<std::string, std::string>> files;  // {name, content}, the script included
+  std::string script_file;                                 // the one of files gnuplot runs
+  std::vector<std::string> images;
+};
+// Finds gnuplot (options.gnuplot), writes the files into out_dir atomically and runs the script
+// there; the result as PlotSolutions describes it (nothing is written without gnuplot).
+PlotResult RunGnuplot(const GnuplotJob& job,
+                      const std::string& out_dir,
+                      const PlotOptions& options = {});
 
 }  // namespace lt3b::validation
 
