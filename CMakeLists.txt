@@ -58,11 +58,12 @@ add_subdirectory(approx)
 add_subdirectory(indirect)
 add_subdirectory(shooting)
 add_subdirectory(validation)
+add_subdirectory(sweep)
 
 # Everything the executable, the tests and the benchmarks link against.
 add_library(lt3b_all INTERFACE)
 target_link_libraries(lt3b_all INTERFACE lt3b_cr3bp lt3b_approx lt3b_indirect lt3b_shooting
-                                          lt3b_validation)
+                                          lt3b_validation lt3b_sweep)
 
 add_subdirectory(app)
 

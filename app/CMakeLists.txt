@@ -8,6 +8,7 @@ add_executable(lt3b
   plot_command.cc
   options.cc
   stages.cc
+  sweep_command.cc
   verify_command.cc
   wall_budget.cc
 )

@@ -25,6 +25,7 @@ Action AddScanCommand(CLI::App& app);
 Action AddVerifyCommand(CLI::App& app);
 Action AddPlotCommand(CLI::App& app);
 Action AddHaloCommand(CLI::App& app);
+Action AddSweepCommand(CLI::App& app);
 
 }  // namespace lt3b::app
 

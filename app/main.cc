@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   add(lt3b::app::AddVerifyCommand(app));
   add(lt3b::app::AddPlotCommand(app));
   add(lt3b::app::AddHaloCommand(app));
+  add(lt3b::app::AddSweepCommand(app));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
