@@ -36,14 +36,6 @@ std::pair<int, int> ParseShard(const std::string& text) {
   return {static_cast<int>(index), static_cast<int>(count)};
 }
 
-// The lt3b program running now, which the tasks run again with their command's arguments.
-std::string SelfExecutable() {
-  std::error_code ec;
-  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
-  if (ec) throw std::runtime_error("cannot read /proc/self/exe: " + ec.message());
-  return self.string();
-}
-
 }  // namespace
 
 Action AddSweepCommand(CLI::App& app) {
@@ -140,7 +132,7 @@ Action AddSweepCommand(CLI::App& app) {
     sweep::PrepareOutDir(plan, tasks, flags->out);
 
     sweep::RunOptions options;
-    options.executable = SelfExecutable();
+    options.executable = "/proc/self/exe";  // sweep::RunOptions says why
     options.jobs = flags->jobs;
     options.retry_failed = flags->retry_failed;
     options.threads = flags->threads;

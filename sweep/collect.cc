@@ -145,7 +145,9 @@ std::string ToCsv(const Collection& c) {
   for (const Row& r : c.rows) {
     out += std::to_string(r.id) + Printf(",%.17g", r.thrust_n);
     for (const auto& [name, value] : r.axes) {
-      if (name != "thrust_n") out += "," + CsvField(value);
+      if (name == "thrust_n") continue;
+      out += ',';
+      out += CsvField(value);
     }
     out += "," + CsvField(r.case_name) + "," + StatusText(r.status) +
            "," + Or(r.approx_tf, "%.17g", "") + "," + Or(r.approx_n_rev, "%d", "") + "," +
@@ -188,7 +190,10 @@ std::string ToMarkdown(const Collection& c) {
   for (const Row& r : c.rows) {
     out += "| " + std::to_string(r.id) + Printf(" | %g |", r.thrust_n);
     for (const auto& [name, value] : r.axes) {
-      if (name != "thrust_n") out += " " + MarkdownCell(value) + " |";
+      if (name == "thrust_n") continue;
+      out += ' ';
+      out += MarkdownCell(value);
+      out += " |";
     }
     out += " " + MarkdownCell(r.case_name) + " | " + StatusText(r.status) + " | " +
            Or(r.approx_tf, "%.6f", "-") + " | " + Or(r.approx_n_rev, "%d", "-") + " | " +
@@ -239,6 +244,9 @@ validation::PlotResult PlotTrades(const Collection& c, const validation::PlotOpt
   // One line per task with figures, then (index 1) the fastest feasible per level; NaN is
   // gnuplot's missing point.
   auto value = [](const auto& v) { return v ? Printf("%.10g", static_cast<double>(*v)) : "NaN"; };
+  auto product = [](double thrust, const std::optional<double>& tf) {
+    return tf ? Printf("%.10g", thrust * *tf) : std::string("NaN");
+  };
   std::string data =
       "# lt3b sweep trade data: thrust [N], approx tf [TU], extremal tf [TU], T*approx tf, "
       "T*tf [N TU], approx m_p, m_p, N_rev, task id\n";
@@ -246,12 +254,9 @@ validation::PlotResult PlotTrades(const Collection& c, const validation::PlotOpt
   for (const Row& r : c.rows) {
     if (!r.approx_tf && !r.tf) continue;
     ++points;
-    const std::optional<double> approx_product =
-        r.approx_tf ? std::optional<double>(r.thrust_n * *r.approx_tf) : std::nullopt;
-    const std::optional<double> product =
-        r.tf ? std::optional<double>(r.thrust_n * *r.tf) : std::nullopt;
     data += Printf("%.10g ", r.thrust_n) + value(r.approx_tf) + " " + value(r.tf) + " " +
-            value(approx_product) + " " + value(product) + " " + value(r.approx_m_p) + " " +
+            product(r.thrust_n, r.approx_tf) + " " + product(r.thrust_n, r.tf) + " " +
+            value(r.approx_m_p) + " " +
             value(r.m_p) + " " + value(r.n_rev) + " " + std::to_string(r.id) + "\n";
   }
   validation::PlotResult result;

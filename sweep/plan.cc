@@ -95,6 +95,7 @@ class PlanReader {
 
  private:
   static std::string Text(const toml::node& node) {
+    if (const auto* s = node.as_string()) return "\"" + s->get() + "\"";  // as it was written
     std::ostringstream out;
     node.visit([&](const auto& v) { out << v; });
     return out.str();

@@ -65,17 +65,19 @@ std::string Trimmed(std::string s) {
 }
 
 // The line of the log that says why the command failed: its last "lt3b: " line (the one-line
-// error of app/main.cc), else its last non-empty line.
+// error of app/main.cc), else its last line that says "NOT converged" (verify's and scan's
+// verdict on the shooting, which ends with exit 1 and no error line), else its last line.
 std::string FailureLine(const fs::path& log) {
   std::ifstream in(log);
-  std::string line, last, last_error;
+  std::string line, last, last_error, last_verdict;
   while (std::getline(in, line)) {
     line = Trimmed(line);
     if (line.empty()) continue;
     last = line;
     if (line.rfind("lt3b: ", 0) == 0) last_error = line;
+    if (line.find("NOT converged") != std::string::npos) last_verdict = line;
   }
-  return last_error.empty() ? last : last_error;
+  return !last_error.empty() ? last_error : !last_verdict.empty() ? last_verdict : last;
 }
 
 std::string ExitMeaning(int code) {

@@ -47,7 +47,10 @@ struct TaskState {
 TaskState ReadTaskState(const std::string& dir, int id);
 
 struct RunOptions {
-  std::string executable;  // the lt3b program the tasks run (the app passes /proc/self/exe)
+  // The lt3b program the tasks run. The app passes "/proc/self/exe": a forked child execs the
+  // image its parent runs, so a rebuild of lt3b during a sweep cannot change (or, half linked,
+  // break) the program of its later tasks.
+  std::string executable;
   int jobs = 1;            // tasks at a time, >= 1
   bool retry_failed = false;
   // Passed to the command as --threads unless the plan's options set it (Slurm: CPUs per task).

@@ -11,7 +11,14 @@ foreach(source ${test_sources})
   target_compile_definitions(${name} PRIVATE LT3B_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              LT3B_BINARY_DIR="${PROJECT_BINARY_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
-  if(name STREQUAL "cli_test" OR name STREQUAL "verify_test" OR name STREQUAL "halo_command_test")
+  if(name STREQUAL "cli_test" OR name STREQUAL "verify_test" OR name STREQUAL "halo_command_test"
+     OR name STREQUAL "sweep_cli_test")
     add_dependencies(${name} lt3b)  # runs the executable
   endif()
 endforeach()
+
+# A real single-node Slurm cluster on localhost (tests/sweep_slurm_test.sh): needs root and the
+# packages scripts/bootstrap installs; it fails, never skips, without them.
+add_test(NAME sweep_slurm_test
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_slurm_test.sh $<TARGET_FILE:lt3b> ${PROJECT_SOURCE_DIR})
+set_tests_properties(sweep_slurm_test PROPERTIES LABELS slurm TIMEOUT 300)

@@ -1,0 +1,165 @@
+// `lt3b sweep` end to end with the real executable: the bad inputs of issue 21 (one line, exit
+// 2, nothing written), a local run of real verify tasks with --jobs 2, its rerun (nothing runs
+// again) and `sweep collect`.
+
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "sweep/plan.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CliRun {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+};
+
+std::string ReadText(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+class SweepCliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    root_ = fs::path(::testing::TempDir()) /
+            ("lt3b_sweep_cli_" +
+             std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(root_);
+    fs::create_directories(root_);
+    out_ = (root_ / "out").string();
+  }
+  void TearDown() override { fs::remove_all(root_); }
+
+  std::string WritePlan(const std::string& text) {
+    const std::string path = (root_ / "plan.toml").string();
+    std::ofstream(path) << text;
+    return path;
+  }
+  CliRun Lt3b(const std::string& arguments) {
+    const std::string out = (root_ / "stdout").string(), err = (root_ / "stderr").string();
+    const int status = std::system((std::string(LT3B_BINARY_DIR) + "/app/lt3b " + arguments +
+                                    " > " + out + " 2> " + err)
+                                       .c_str());
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, ReadText(out), ReadText(err)};
+  }
+  void ExpectBadInput(const std::string& arguments, const std::string& message) {
+    const CliRun run = Lt3b(arguments);
+    EXPECT_EQ(run.exit_code, 2) << arguments;
+    EXPECT_EQ(run.err, "lt3b: error: " + message + "\n") << arguments;
+  }
+
+  fs::path root_;
+  std::string out_;
+};
+
+const std::string kHead = "command = \"verify\"\ncase = \"10N\"\n";
+
+TEST_F(SweepCliTest, BadPlansWriteNothing) {
+  std::string plan = WritePlan(kHead + "[axes]\nspeed = [1]\n");
+  ExpectBadInput("sweep " + plan + " --out " + out_,
+                 plan + ": axes.speed is not an axis (axes: thrust_n, seed, nrev, min_altitude_km)");
+  plan = WritePlan(kHead + "[axes]\nseed = []\n");
+  ExpectBadInput("sweep " + plan + " --out " + out_,
+                 plan + ": axes.seed is empty: an axis needs at least one value");
+  plan = WritePlan(kHead + "[axes]\nthrust_n = [10, 50.5]\n");
+  ExpectBadInput("sweep " + plan + " --out " + out_,
+                 plan + ": axes.thrust_n[1] must be a thrust in (0.5, 50] N, got 50.5");
+  EXPECT_FALSE(fs::exists(out_));
+}
+
+TEST_F(SweepCliTest, BadSelectionsWriteNothing) {
+  const std::string plan = WritePlan(kHead + "[axes]\nseed = [1, 2]\n");
+  ExpectBadInput("sweep " + plan + " --out " + out_ + " --task 2",
+                 "--task must be a task id in [0, 1] (the plan has 2 tasks), got 2");
+  ExpectBadInput("sweep " + plan + " --out " + out_ + " --task -1",
+                 "--task must be a task id in [0, 1] (the plan has 2 tasks), got -1");
+  ExpectBadInput("sweep " + plan + " --out " + out_ + " --shard 3/2",
+                 "--shard must be I/N with integers 0 <= I < N, got '3/2'");
+  ExpectBadInput("sweep " + plan + " --out " + out_ + " --shard 1/0",
+                 "--shard must be I/N with integers 0 <= I < N, got '1/0'");
+  ExpectBadInput("sweep " + plan + " --out " + out_ + " --jobs 0",
+                 "--jobs must be an integer >= 1, got 0");
+  ExpectBadInput("sweep " + plan, "--out DIR is required to run a plan's tasks");
+  EXPECT_FALSE(fs::exists(out_));
+}
+
+TEST_F(SweepCliTest, AnotherPlansDirectoryIsRefusedUnchanged) {
+  const std::string plan = WritePlan(kHead + "[axes]\nseed = [1, 2]\n");
+  fs::create_directories(out_ + "/tasks");
+  const std::string other = R"({"kind": "sweep_plan", "hash": "0123456789abcdef"})";
+  std::ofstream(out_ + "/plan.json") << other;
+  const std::string hash = lt3b::sweep::LoadPlan(plan).hash;
+  ExpectBadInput("sweep " + plan + " --out " + out_,
+                 "--out: " + out_ + " holds the tasks of another plan (its plan.json has hash " +
+                     "0123456789abcdef, " + plan + " is " + hash + ")");
+  ExpectBadInput("sweep " + plan + " --out " + out_ + " --list",
+                 "--out: " + out_ + " holds the tasks of another plan (its plan.json has hash " +
+                     "0123456789abcdef, " + plan + " is " + hash + ")");
+  EXPECT_EQ(ReadText(out_ + "/plan.json"), other);
+  EXPECT_TRUE(fs::is_empty(out_ + "/tasks"));
+}
+
+TEST_F(SweepCliTest, ThrustOutsideTheRangeIsBadInput) {
+  ExpectBadInput("verify --case 10N --thrust-n 60 --out " + out_,
+                 "--thrust-n must be a thrust in (0.5, 50] N, got 60");
+  ExpectBadInput("approx --case 10N --thrust-n 0.5", "--thrust-n must be a thrust in (0.5, 50] N, got 0.5");
+  EXPECT_FALSE(fs::exists(out_));
+}
+
+TEST_F(SweepCliTest, ListPrintsOneLinePerTaskWithStableIds) {
+  const std::string plan = WritePlan(kHead + "[axes]\nthrust_n = [5, 20]\nseed = [3, 4]\n");
+  const CliRun run = Lt3b("sweep " + plan + " --list");
+  EXPECT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_EQ(run.out,
+            "0  thrust_n=5 seed=3  lt3b verify --case 10N --thrust-n 5 --seed 3\n"
+            "1  thrust_n=5 seed=4  lt3b verify --case 10N --thrust-n 5 --seed 4\n"
+            "2  thrust_n=20 seed=3  lt3b verify --case 10N --thrust-n 20 --seed 3\n"
+            "3  thrust_n=20 seed=4  lt3b verify --case 10N --thrust-n 20 --seed 4\n");
+}
+
+TEST_F(SweepCliTest, LocalRunRerunAndCollect) {
+  // Two real verify tasks from the stored 10 N approximate solution (shooting only, ~1 s each).
+  const std::string plan = WritePlan(kHead + "[axes]\nseed = [1, 2]\n[options]\nno_plots = true\n" +
+                                     "from = \"" LT3B_SOURCE_DIR "/tests/data/10N_seed1_approx.json\"\n");
+  const CliRun first = Lt3b("sweep " + plan + " --out " + out_ + " --jobs 2");
+  ASSERT_EQ(first.exit_code, 0) << first.err;
+  EXPECT_NE(first.err.find("sweep: task 0: == approximate solution =="), std::string::npos)
+      << first.err;
+  EXPECT_NE(first.err.find("sweep: done 2, running 0, failed 0, left 0"), std::string::npos);
+  for (const char* id : {"0", "1"}) {
+    EXPECT_EQ(ReadText(out_ + "/tasks/" + id + "/status"), "done\n");
+    EXPECT_TRUE(fs::exists(out_ + "/tasks/" + id + "/indirect.json"));
+  }
+  const auto status_time = fs::last_write_time(out_ + "/tasks/0/status");
+
+  const CliRun again = Lt3b("sweep " + plan + " --out " + out_);
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_NE(again.out.find("0 done now, 0 failed now, 2 complete before"), std::string::npos)
+      << again.out;
+  EXPECT_EQ(fs::last_write_time(out_ + "/tasks/0/status"), status_time);
+
+  const CliRun collect = Lt3b("sweep collect " + out_ + " --no-plots");
+  ASSERT_EQ(collect.exit_code, 0) << collect.err;
+  const std::string csv = ReadText(out_ + "/sweep.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 3) << csv;
+  // The extremal the stored solution leads to, as the task's own indirect.json holds it.
+  const double tf = nlohmann::json::parse(ReadText(out_ + "/tasks/1/indirect.json"))["tf"];
+  char expected[64];
+  std::snprintf(expected, sizeof expected, ",%.17g,5,", tf);
+  EXPECT_NE(csv.find(expected), std::string::npos) << csv;
+  EXPECT_NE(ReadText(out_ + "/sweep.md").find("2 tasks: 2 done, 0 failed, 0 missing"),
+            std::string::npos);
+}
+
+}  // namespace

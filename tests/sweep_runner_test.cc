@@ -1,0 +1,230 @@
+// The sweep's task runner (sweep/runner.h) and collection (sweep/collect.h) on a stand-in for
+// lt3b: a shell script whose behaviour the task's --seed chooses (done, a numerical failure, a
+// long run to interrupt, a kill from outside, a crash), so that every path of the runner is
+// exercised in milliseconds. tests/sweep_cli_test.cc runs the real lt3b.
+
+#include <signal.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "cr3bp/input_error.h"
+#include "sweep/collect.h"
+#include "sweep/plan.h"
+#include "sweep/runner.h"
+
+namespace lt3b::sweep {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string ReadText(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+class SweepRunnerTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    root_ = fs::path(::testing::TempDir()) /
+            ("lt3b_sweep_runner_" +
+             std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(root_);
+    fs::create_directories(root_);
+    dir_ = (root_ / "out").string();
+    counter_ = root_ / "invocations";
+    // seed 1: done; 2: a numerical failure; 3: a long run; 4: killed from outside; 5: a crash.
+    // --thrust-n T copies the committed docs/<T>N/report.json, as verify would write it.
+    script_ = (root_ / "fake_lt3b").string();
+    std::ofstream(script_) << "#!/bin/sh\n"
+                              "out=; seed=; thrust=\n"
+                              "while [ $# -gt 0 ]; do\n"
+                              "  case \"$1\" in --out) out=$2; shift;; --seed) seed=$2; shift;;\n"
+                              "  --thrust-n) thrust=$2; shift;; esac; shift\n"
+                              "done\n"
+                              "echo \"$seed\" >> '" + counter_.string() + "'\n"
+                              "echo '== stage one =='\n"
+                              "[ -n \"$thrust\" ] && cp '" LT3B_SOURCE_DIR "/docs/'\"$thrust\"N/report.json \"$out/\"\n"
+                              "case $seed in\n"
+                              "  1) echo result > \"$out/result.txt\"; exit 0;;\n"
+                              "  2) echo 'lt3b: error: no convergence' >&2; exit 1;;\n"
+                              "  3) exec sleep 30;;\n"
+                              "  4) kill -9 $$;;\n"
+                              "  5) kill -SEGV $$;;\n"
+                              "esac\n";
+    fs::permissions(script_, fs::perms::owner_all);
+  }
+  void TearDown() override { fs::remove_all(root_); }
+
+  Plan MakePlan(const std::string& axes) {
+    return ParsePlan("command = \"verify\"\ncase = \"10N\"\n[axes]\n" + axes, "plan.toml", ".");
+  }
+  RunSummary Run(const Plan& plan, bool retry_failed = false) {
+    const std::vector<Task> tasks = Tasks(plan);
+    std::vector<int> ids;
+    for (const Task& t : tasks) ids.push_back(t.id);
+    PrepareOutDir(plan, tasks, dir_);
+    RunOptions options;
+    options.executable = script_;
+    options.jobs = 2;
+    options.retry_failed = retry_failed;
+    options.progress = nullptr;
+    return RunTasks(plan, tasks, ids, dir_, options);
+  }
+  std::string Invocations() { return ReadText(counter_); }
+  int Temporaries() {
+    int n = 0;
+    for (const auto& e : fs::directory_iterator(fs::path(dir_) / "tasks")) {
+      n += e.path().filename().string()[0] == '.';
+    }
+    return n;
+  }
+
+  fs::path root_;
+  std::string dir_;
+  fs::path counter_;
+  std::string script_;
+};
+
+TEST_F(SweepRunnerTest, DoneAndFailedAreCompleteAndSkippedOnRerun) {
+  const Plan plan = MakePlan("seed = [1, 2]\n");
+  const RunSummary first = Run(plan);
+  EXPECT_EQ(first.done, 1);
+  EXPECT_EQ(first.failed, 1);
+  EXPECT_EQ(ReadText(fs::path(dir_) / "tasks/0/status"), "done\n");
+  EXPECT_EQ(ReadText(fs::path(dir_) / "tasks/0/result.txt"), "result\n");
+  EXPECT_NE(ReadText(fs::path(dir_) / "tasks/0/log").find("== stage one =="), std::string::npos);
+  EXPECT_EQ(ReadText(fs::path(dir_) / "tasks/1/status"),
+            "failed: a numerical failure: lt3b: error: no convergence\n");
+  const nlohmann::json record = nlohmann::json::parse(ReadText(fs::path(dir_) / "tasks/1/task.json"));
+  EXPECT_EQ(record["exit_code"], 1);
+  EXPECT_EQ(record["axes"]["seed"], "2");
+  EXPECT_EQ(Temporaries(), 0);
+
+  const RunSummary again = Run(plan);
+  EXPECT_EQ(again.skipped, 2);
+  EXPECT_EQ(again.done + again.failed, 0);
+  EXPECT_EQ(Invocations().size(), 4u);  // "1\n2\n" in either order: nothing ran again
+
+  const RunSummary retry = Run(plan, /*retry_failed=*/true);
+  EXPECT_EQ(retry.skipped, 1);
+  EXPECT_EQ(retry.failed, 1);
+  EXPECT_EQ(Invocations().size(), 6u);  // the failed one only
+  EXPECT_EQ(Temporaries(), 0);
+}
+
+TEST_F(SweepRunnerTest, KilledFromOutsideIsLeftMissingACrashFails) {
+  const Plan plan = MakePlan("seed = [4, 5]\n");
+  const RunSummary s = Run(plan);
+  EXPECT_EQ(s.done, 0);
+  EXPECT_EQ(s.failed, 1);
+  EXPECT_FALSE(fs::exists(fs::path(dir_) / "tasks/0"));
+  EXPECT_EQ(ReadTaskState(dir_, 0).status, TaskStatus::kMissing);
+  EXPECT_EQ(ReadTaskState(dir_, 1).status, TaskStatus::kFailed);
+  EXPECT_EQ(ReadTaskState(dir_, 1).reason, "killed by signal 11 (Segmentation fault)");
+  EXPECT_EQ(Temporaries(), 0);
+}
+
+TEST_F(SweepRunnerTest, SigtermStopsTheRunAndLeavesTheTaskToRunAgain) {
+  const Plan plan = MakePlan("seed = [3]\n");
+  // SIGTERM to this process once the task's temporary exists: RunTasks's handler is installed
+  // before any task starts and removed after the last ends, so the signal cannot reach gtest.
+  std::thread killer([this] {
+    for (int i = 0; i < 500; ++i) {
+      if (fs::exists(counter_)) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    ::kill(::getpid(), SIGTERM);
+  });
+  const auto start = std::chrono::steady_clock::now();
+  const RunSummary s = Run(plan);
+  killer.join();
+  EXPECT_EQ(s.interrupted_by, SIGTERM);
+  // The sleep of 30 s was stopped, not waited for.
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 10.0);
+  EXPECT_EQ(ReadTaskState(dir_, 0).status, TaskStatus::kMissing);
+  EXPECT_EQ(Temporaries(), 0);
+}
+
+TEST_F(SweepRunnerTest, StaleTemporaryOfAKilledRunnerIsReplaced) {
+  const Plan plan = MakePlan("seed = [1]\n");
+  PrepareOutDir(plan, Tasks(plan), dir_);
+  // What a runner killed with SIGKILL leaves: a temporary named for a process that is gone.
+  char host[256] = {};
+  ::gethostname(host, sizeof host - 1);
+  const fs::path stale = fs::path(dir_) / "tasks" / (".0.tmp." + std::string(host) + ".999999999");
+  fs::create_directories(stale);
+  std::ofstream(stale / "log") << "half\n";
+  EXPECT_EQ(ReadTaskState(dir_, 0).status, TaskStatus::kMissing);
+  EXPECT_EQ(Run(plan).done, 1);
+  EXPECT_FALSE(fs::exists(stale));
+  EXPECT_EQ(Temporaries(), 0);
+}
+
+TEST_F(SweepRunnerTest, AnotherPlansDirectoryIsRefusedUnchanged) {
+  const Plan plan = MakePlan("seed = [1]\n");
+  Run(plan);
+  const std::string before = ReadText(fs::path(dir_) / "plan.json");
+  const Plan other = MakePlan("seed = [1, 2]\n");
+  try {
+    CheckOutDir(other, dir_, "--out");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "--out: " + dir_ + " holds the tasks of another plan (its plan.json has hash " +
+                  plan.hash + ", plan.toml is " + other.hash + ")");
+  }
+  EXPECT_EQ(ReadText(fs::path(dir_) / "plan.json"), before);
+  EXPECT_NO_THROW(CheckOutDir(plan, dir_, "--out"));
+}
+
+TEST_F(SweepRunnerTest, CollectTabulatesTheReportsAndTheFailures) {
+  // Task 0: 5 N done, 1: 5 N failed, 2: 10 N done, 3: 10 N failed.
+  const Plan plan = MakePlan("thrust_n = [5, 10]\nseed = [1, 2]\n");
+  Run(plan);
+  const Collection c = Collect(dir_);
+  ASSERT_EQ(c.rows.size(), 4u);
+  // The figures as the committed reports hold them, read here without validation/report_io.
+  const nlohmann::json five =
+      nlohmann::json::parse(ReadText(LT3B_SOURCE_DIR "/docs/5N/report.json"));
+  const nlohmann::json ten =
+      nlohmann::json::parse(ReadText(LT3B_SOURCE_DIR "/docs/10N/report.json"));
+  EXPECT_EQ(c.rows[0].status, TaskStatus::kDone);
+  EXPECT_EQ(*c.rows[0].tf, five["indirect"]["tf"].get<double>());
+  EXPECT_EQ(*c.rows[0].approx_tf, five["approx"]["tf"].get<double>());
+  EXPECT_EQ(*c.rows[2].tf, ten["indirect"]["tf"].get<double>());
+  EXPECT_EQ(*c.rows[2].n_rev, ten["indirect"]["n_rev"].get<int>());
+  // 5 N's extremal keeps 400 km; 10 N's passes 30 km below the surface (docs/10N/report.md).
+  EXPECT_TRUE(c.rows[0].feasible);
+  EXPECT_FALSE(c.rows[2].feasible);
+  EXPECT_EQ(c.rows[1].status, TaskStatus::kFailed);
+  EXPECT_EQ(c.rows[1].reason, "a numerical failure: lt3b: error: no convergence");
+
+  const std::string csv = ToCsv(c);
+  EXPECT_EQ(csv.substr(0, csv.find('\n')),
+            "id,thrust_n,seed,case,status,approx_tf,approx_n_rev,approx_m_p,tf,n_rev,m_p,"
+            "min_altitude_earth_km,converged,feasible,wall_s,reason");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 5);
+  const std::string md = ToMarkdown(c);
+  EXPECT_NE(md.find("4 tasks: 2 done, 2 failed, 0 missing"), std::string::npos);
+  EXPECT_NE(md.find("- task 1 (5N): failed: a numerical failure"), std::string::npos);
+  // The only feasible level is 5 N's, with its N_rev 8 extremal (README, docs/5N).
+  EXPECT_NE(md.find("| 5 | 2.88379674 | 8 |"), std::string::npos) << md;
+
+  const validation::PlotResult plots = PlotTrades(c);
+  if (plots.gnuplot_found) {
+    EXPECT_TRUE(fs::exists(fs::path(dir_) / "trade_tf.png")) << plots.message;
+    EXPECT_TRUE(fs::exists(fs::path(dir_) / "trade_propellant.svg")) << plots.message;
+    EXPECT_TRUE(fs::exists(fs::path(dir_) / "trade_fastest.png")) << plots.message;
+  }
+}
+
+}  // namespace
+}  // namespace lt3b::sweep
