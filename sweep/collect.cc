@@ -62,6 +62,57 @@ std::vector<const Row*> FastestFeasible(const Collection& c) {
   return out;
 }
 
+// The figures of a task's report.json. A report the strict reader refuses is read for the
+// approximate figures alone, and the refusal becomes part of the row's reason, so that one odd
+// file cannot hide the rest of the table: verify writes indirect.tf = 0 when the costate
+// estimate fails, which ReportFromJson rejects (tf must be > 0).
+void ReadReport(const std::string& path, const TaskState& state, Row* row) {
+  const json_io::Json j = json_io::Parse(ReadFile(path), path);
+  validation::Report report;
+  try {
+    report = validation::ReportFromJson(j, path);
+  } catch (const InputError& e) {
+    const auto field = [](const json_io::Json& object, const char* key) -> const json_io::Json* {
+      if (!object.is_object()) return nullptr;
+      const auto it = object.find(key);
+      return it == object.end() ? nullptr : &*it;
+    };
+    const json_io::Json* approx = field(j, "approx");
+    const json_io::Json* tf = approx ? field(*approx, "tf") : nullptr;
+    const json_io::Json* n_rev = approx ? field(*approx, "n_rev") : nullptr;
+    const json_io::Json* m_p = approx ? field(*approx, "m_p") : nullptr;
+    if (tf && tf->is_number() && n_rev && n_rev->is_number_integer() && m_p && m_p->is_number()) {
+      row->approx_tf = tf->get<double>();
+      row->approx_n_rev = n_rev->get<int>();
+      row->approx_m_p = m_p->get<double>();
+    }
+    const json_io::Json* indirect = field(j, "indirect");
+    const json_io::Json* converged = indirect ? field(*indirect, "converged") : nullptr;
+    if (converged && converged->is_boolean()) row->converged = converged->get<bool>();
+    row->reason += std::string(row->reason.empty() ? "" : "; ") + "report.json not readable as a " +
+                   "whole (" + e.what() + ")";
+    return;
+  }
+  if (report.approx) {
+    row->approx_tf = report.approx->tf;
+    row->approx_n_rev = report.approx->n_rev;
+    row->approx_m_p = report.approx->m_p;
+  }
+  if (!report.indirect) return;
+  row->converged = report.indirect->converged;
+  if (report.indirect->converged) {
+    row->tf = report.indirect->tf;
+    row->n_rev = report.indirect->n_rev;
+    row->m_p = report.indirect->m_p;
+    row->min_altitude_earth_km = report.indirect->min_altitude.earth_km;
+    row->feasible = validation::CheckAltitudes(report.indirect->min_altitude,
+                                              report.required_min_altitude_km) ==
+                    validation::AltitudeStatus::kHeld;
+  } else if (state.status == TaskStatus::kFailed) {
+    row->reason += " (shooting: " + report.indirect->status + ")";
+  }
+}
+
 }  // namespace
 
 Collection Collect(const std::string& dir) {
@@ -97,31 +148,7 @@ Collection Collect(const std::string& dir) {
       row.wall_s = json_io::Reader(record, task_source).Number("wall_s");
       const fs::path report_path = task_dir / "report.json";
       std::error_code ec;
-      if (fs::exists(report_path, ec)) {
-        const validation::Report report = validation::ReportFromJson(
-            json_io::Parse(ReadFile(report_path.string()), report_path.string()),
-            report_path.string());
-        if (report.approx) {
-          row.approx_tf = report.approx->tf;
-          row.approx_n_rev = report.approx->n_rev;
-          row.approx_m_p = report.approx->m_p;
-        }
-        if (report.indirect) {
-          row.converged = report.indirect->converged;
-          if (report.indirect->converged) {
-            row.tf = report.indirect->tf;
-            row.n_rev = report.indirect->n_rev;
-            row.m_p = report.indirect->m_p;
-            row.min_altitude_earth_km = report.indirect->min_altitude.earth_km;
-            row.feasible = validation::CheckAltitudes(report.indirect->min_altitude,
-                                                      report.required_min_altitude_km) ==
-                           validation::AltitudeStatus::kHeld;
-          }
-          if (!report.indirect->converged && state.status == TaskStatus::kFailed) {
-            row.reason += " (shooting: " + report.indirect->status + ")";
-          }
-        }
-      }
+      if (fs::exists(report_path, ec)) ReadReport(report_path.string(), state, &row);
     }
     c.rows.push_back(std::move(row));
   }
