@@ -299,6 +299,11 @@ validation::PlotResult PlotTrades(const Collection& c, const validation::PlotOpt
   if (fastest.empty()) data += "NaN NaN NaN NaN\n";
 
   const std::string file = GnuplotQuoted("trade.dat");
+  // Labelled tics over the thrust range (0.5, 50] N and the flight times it gives: a log axis
+  // spanning less than a decade would otherwise label one value.
+  const std::string kThrustTics = "set xtics (0.5, 1, 2, 3, 5, 7, 10, 15, 20, 30, 50)\n";
+  const std::string kLogTics =
+      kThrustTics + "set ytics (0.2, 0.3, 0.5, 0.7, 1, 1.5, 2, 3, 5, 7, 10, 15, 20, 30, 50)\n";
   const std::string extremal = "lt 1 pt 7 ps 1.3 title 'extremal (converged)'";
   const std::string approx = "lt 2 pt 6 ps 1.3 title 'approximate'";
   struct Figure {
@@ -312,11 +317,13 @@ validation::PlotResult PlotTrades(const Collection& c, const validation::PlotOpt
        600,
        "set multiplot layout 1,2 title 'lt3b sweep: flight time against thrust'\n"
        "set grid\nset logscale xy\nset key top right box opaque\n"
+       // Tight to the data with a margin: a log axis otherwise widens to whole decades.
+       "set autoscale fix\nset offsets graph 0.05, graph 0.05, graph 0.1, graph 0.1\n" + kLogTics +
        "set xlabel 'thrust T [N]'\nset ylabel 't_f [TU]'\n"
        "plot " + file + " index 0 using 1:3 with points " + extremal + ", " + file +
            " index 0 using 1:2 with points " + approx + ", " + file +
            " index 1 using 1:2 with linespoints lt 3 pt 5 title 'fastest feasible'\n"
-           "unset logscale y\nset ylabel 'T t_f [N TU]'\n"
+           "unset logscale y\nset ytics autofreq\nset ylabel 'T t_f [N TU]'\n"
            "plot " + file + " index 0 using 1:5 with points " + extremal + ", " + file +
            " index 0 using 1:4 with points " + approx + ", " + file +
            " index 1 using 1:4 with linespoints lt 3 pt 5 title 'fastest feasible'\n"
@@ -324,7 +331,8 @@ validation::PlotResult PlotTrades(const Collection& c, const validation::PlotOpt
       {"trade_propellant",
        1000,
        600,
-       "set title 'lt3b sweep: propellant against thrust'\nset grid\nset logscale x\n"
+       "set title 'lt3b sweep: propellant against thrust'\nset grid\nset logscale x\n" +
+           kThrustTics + "set autoscale xfix\nset offsets graph 0.05, graph 0.05, 0, 0\n" +
        "set key top left box opaque\nset xlabel 'thrust T [N]'\n"
        "set ylabel 'propellant m_p (fraction of the initial mass)'\n"
        "plot " + file + " index 0 using 1:7 with points " + extremal + ", " + file +
@@ -334,7 +342,8 @@ validation::PlotResult PlotTrades(const Collection& c, const validation::PlotOpt
        600,
        "set title 'lt3b sweep: the fastest feasible extremal per thrust level'\nset grid\n"
        "set logscale xy\nset key top right box opaque\nset xlabel 'thrust T [N]'\n"
-       "set ylabel 't_f [TU]'\nset offsets graph 0.05, graph 0.1, graph 0.1, graph 0.05\n"
+       "set ylabel 't_f [TU]'\nset autoscale fix\n" + kLogTics +
+       "set offsets graph 0.05, graph 0.1, graph 0.2, graph 0.05\n"
        "plot " + file + " index 1 using 1:2 with linespoints lt 3 pt 5 ps 1.3 title "
        "'fastest feasible extremal', " + file +
            " index 1 using 1:2:(sprintf('N_{rev} %d', $3)) with labels offset 0,1.2 notitle\n"}};
