@@ -230,7 +230,7 @@ std::string ToMarkdown(const Collection& c) {
            (r.feasible ? "yes" : "no") + " | " + Or(r.wall_s, "%.1f", "-") + " |\n";
   }
   if (failed + missing > 0) {
-    out += "\n## Not done\n\n";
+    out += "\n## Failed and missing tasks\n\n";
     for (const Row& r : c.rows) {
       if (r.status == TaskStatus::kDone) continue;
       out += "- task " + std::to_string(r.id) + " (" + r.case_name + "): " + StatusText(r.status) +
