@@ -26,6 +26,7 @@ Action AddVerifyCommand(CLI::App& app);
 Action AddPlotCommand(CLI::App& app);
 Action AddHaloCommand(CLI::App& app);
 Action AddFuelCommand(CLI::App& app);
+Action AddSweepCommand(CLI::App& app);
 
 }  // namespace lt3b::app
 
