@@ -280,6 +280,12 @@ Action AddFuelCommand(CLI::App& app) {
       if (!file.converged) {
         throw InputError(flags->from + ": converged: the minimum-time extremal did not converge");
       }
+      if (!file.touches.empty()) {
+        throw InputError(flags->from + ": touches: the minimum-time extremal touches the altitude "
+                         "bound, and the fuel problem has no bound; give the family's "
+                         "unconstrained extremal (verify's indirect_unconstrained.json, or shoot "
+                         "--min-altitude-km off)");
+      }
       lambda = file.lambda0;
       tf_min = file.tf;
       source = flags->from;
@@ -293,8 +299,11 @@ Action AddFuelCommand(CLI::App& app) {
         std::printf("not converged: no minimum-time extremal to start from\n");
         return kExitRunFailed;
       }
-      lambda = shot.solution.lambda0;
-      tf_min = shot.solution.tf;
+      // The fuel problem knows no altitude bound: it starts from the unconstrained extremal.
+      const shooting::IndirectSolution& start =
+          shot.summary.unconstrained ? *shot.summary.unconstrained : shot.solution;
+      lambda = start.lambda0;
+      tf_min = start.tf;
       source = "lt3b shoot";
     }
     if (!flags->tf.empty()) {

@@ -43,6 +43,9 @@ validation::PlotSeries IndirectSeries(const std::string& path,
         std::string(cr3bp::ToString(r.status)).c_str());
   }
   series.label = Describe(path, "indirect", tf, r.n_rev);
+  std::vector<double> touch_times;
+  for (const shooting::Touch& t : file.touches) touch_times.push_back(t.t);
+  series.touches = validation::SamplesAt(series.trajectory, touch_times);
   return series;
 }
 

@@ -73,6 +73,19 @@ Action AddVerifyCommand(CLI::App& app) {
     WriteFileAtomically((dir / "approx.csv").string(),
                         approx::TrajectoryCsv(run.solution, c.mu));
     WriteFileAtomically((dir / "indirect.json").string(), json_io::Dump(shot.json));
+    if (shot.summary.unconstrained) {
+      // The family's extremal without the bound, the report's column beside it: the start of
+      // the continuation on the bound, and of problems that know no bound (lt3b fuel).
+      shooting::SolveRecord record = shot.summary.record;
+      record.method = "unconstrained, before the continuation on the altitude bound";
+      record.status = shooting::ShootingStatus::kConverged;
+      record.altitude.reset();
+      cr3bp::Case free_case = c;
+      free_case.approx.min_altitude_km.reset();
+      WriteFileAtomically(
+          (dir / "indirect_unconstrained.json").string(),
+          json_io::Dump(shooting::ToJson(*shot.summary.unconstrained, record, free_case)));
+    }
     if (shot.summary.has_solution) {
       WriteFileAtomically((dir / "indirect.csv").string(),
                           shooting::TrajectoryCsv(shot.solution.trajectory));
@@ -80,12 +93,19 @@ Action AddVerifyCommand(CLI::App& app) {
     WriteFileAtomically((dir / "report.json").string(),
                         json_io::Dump(validation::ToJson(report)));
     WriteFileAtomically((dir / "report.md").string(), validation::ToMarkdown(report));
-    std::printf("\nwrote approx.json, approx.csv, indirect.json%s, report.json, report.md in %s\n",
+    std::printf("\nwrote approx.json, approx.csv, indirect.json%s%s, report.json, report.md in %s\n",
+                shot.summary.unconstrained ? ", indirect_unconstrained.json" : "",
                 shot.summary.has_solution ? ", indirect.csv" : "",
                 dir.string().c_str());
     if (!flags->no_plots) {
       std::vector<validation::PlotSeries> series{{"approximate", run.solution.trajectory}};
-      if (shot.summary.has_solution) series.push_back({"indirect", shot.solution.trajectory});
+      if (shot.summary.has_solution) {
+        std::vector<double> touch_times;
+        for (const shooting::Touch& t : shot.solution.touches) touch_times.push_back(t.t);
+        series.push_back({"indirect",
+                          shot.solution.trajectory,
+                          validation::SamplesAt(shot.solution.trajectory, touch_times)});
+      }
       const validation::PlotResult plots = validation::PlotSolutions(c, series, dir.string());
       std::printf("%s\n", plots.message.c_str());
     }

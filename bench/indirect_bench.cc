@@ -94,7 +94,7 @@ void BM_StmRightHandSide(benchmark::State& state) {
 }
 BENCHMARK(BM_StmRightHandSide)->ArgName("closed_form")->Arg(0)->Arg(1);
 
-// The committed 10 N extremal (docs/10N/indirect.json), propagated over its tf with every
+// The committed 10 N extremal (docs/10N/indirect_unconstrained.json), propagated over its tf with every
 // accepted step recorded as the Python module's propagate() records it, and one Derivative and
 // one Jacobian at its start: the C++ side of bench/python_overhead.py, which does the same
 // through the module.
@@ -106,7 +106,7 @@ struct Extremal {
   double tf = 0.0;
 
   Extremal() {
-    const std::string path = std::string(LT3B_SOURCE_DIR) + "/docs/10N/indirect.json";
+    const std::string path = std::string(LT3B_SOURCE_DIR) + "/docs/10N/indirect_unconstrained.json";
     const shooting::IndirectSolutionFile file =
         shooting::IndirectSolutionFromJson(json_io::Parse(ReadFile(path), path), c, path);
     y0 << c.initial, 1.0, file.lambda0;

@@ -2,7 +2,7 @@
 // and its continuation on the bound (shooting/altitude_continuation.h).
 //
 // A constructed problem whose touch solution is known: the committed 10 N extremal
-// (docs/10N/indirect.json) is propagated to its lowest perigee t_p, at radius r_p; there its lr
+// (docs/10N/indirect_unconstrained.json) is propagated to its lowest perigee t_p, at radius r_p; there its lr
 // jumps by 2 nu d (nu chosen, d = r - r_E), and the propagation goes on to tf. lm(0) is then
 // shifted so that lm(tf) = 0 (lm enters no other equation, so the path does not move) and the
 // whole costate, nu with it, scaled so that H(0) = 0 with the cost multiplier 1 (the path does
@@ -40,7 +40,7 @@ using shooting::Touch;
 cr3bp::Case Case10N() { return cr3bp::BuiltinCase("10N"); }
 
 shooting::IndirectSolutionFile Committed10N(const cr3bp::Case& c) {
-  const std::string path = std::string(LT3B_SOURCE_DIR) + "/docs/10N/indirect.json";
+  const std::string path = std::string(LT3B_SOURCE_DIR) + "/docs/10N/indirect_unconstrained.json";
   return shooting::IndirectSolutionFromJson(json_io::Parse(ReadFile(path), path), c, path);
 }
 

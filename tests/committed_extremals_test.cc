@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -82,9 +83,17 @@ TEST_P(CommittedExtremalTest, ReachesTheTargetUnderAnotherStepper) {
 INSTANTIATE_TEST_SUITE_P(Docs,
                          CommittedExtremalTest,
                          ::testing::Values(Committed{"10N", "docs/10N/indirect.json"},
+                                           Committed{"10N", "docs/10N/indirect_unconstrained.json"},
                                            Committed{"5N", "docs/5N/indirect.json"},
                                            Committed{"2N", "docs/2N/indirect.json"}),
-                         [](const auto& test) { return std::string(test.param.case_name); });
+                         [](const auto& test) {
+                           // docs/10N/indirect.json -> docs_10N_indirect_json
+                           std::string name = test.param.file;
+                           for (char& ch : name) {
+                             if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+                           }
+                           return name;
+                         });
 
 }  // namespace
 }  // namespace lt3b

@@ -29,7 +29,7 @@ Run RunLt3b(const std::string& arguments) {
   return run;
 }
 
-const std::string kFrom = std::string(LT3B_SOURCE_DIR) + "/docs/10N/indirect.json";
+const std::string kFrom = std::string(LT3B_SOURCE_DIR) + "/docs/10N/indirect_unconstrained.json";
 
 void ExpectBadInput(const std::string& arguments, const std::string& message) {
   const std::string out = testing::TempDir() + "lt3b_fuel_cli_out_" +

@@ -81,14 +81,14 @@ TEST_F(PlotTest, WritesValidPngAndSvgFiles) {
                                           {"indirect_two", Ellipse(c, 200, 0.07, 0.4, 3.0)}};
   const PlotResult result = PlotSolutions(c, series, dir_.string());
   ASSERT_TRUE(result.gnuplot_found);
-  EXPECT_EQ(result.message, "8 plots in " + dir_.string());
-  EXPECT_EQ(result.files.size(), 10u);  // data, script and 4 figures in 2 formats
+  EXPECT_EQ(result.message, "10 plots in " + dir_.string());
+  EXPECT_EQ(result.files.size(), 12u);  // data, script and 5 figures in 2 formats
 
   // These figures are 35-95 kB as PNG (measured with gnuplot 5.4); 1 kB is far
   // below any drawn figure and above an empty or truncated file.
   constexpr std::uintmax_t kMinImageBytes = 1024;
   const std::string png_magic = "\x89PNG\r\n\x1a\n";
-  for (const char* name : {"trajectory_xy", "trajectory_3d", "thrust", "mass"}) {
+  for (const char* name : {"trajectory_xy", "trajectory_3d", "thrust", "mass", "altitude"}) {
     SCOPED_TRACE(name);
     const fs::path png = dir_ / (std::string(name) + ".png");
     const fs::path svg = dir_ / (std::string(name) + ".svg");
@@ -120,7 +120,7 @@ TEST_F(PlotTest, DataHoldsThrustAccelerationInEcrfAxes) {
   constexpr double kPrinted = 1e-5;
   for (std::size_t i = 0; i < rows.size(); ++i) {
     SCOPED_TRACE(i);
-    ASSERT_EQ(rows[i].size(), 8u);
+    ASSERT_EQ(rows[i].size(), 9u);
     const double expected = c.engine().tmax / t.samples[i].mass * to_mm_s2;
     EXPECT_NEAR(rows[i][0], t.samples[i].t, 1e-9);
     EXPECT_NEAR(rows[i][1], t.samples[i].state[0] + c.mu, 1e-9);  // ECRF x
@@ -128,6 +128,10 @@ TEST_F(PlotTest, DataHoldsThrustAccelerationInEcrfAxes) {
     EXPECT_NEAR(rows[i][5], expected, kPrinted * expected);
     EXPECT_NEAR(rows[i][6], 0.0, kPrinted * expected);
     EXPECT_NEAR(rows[i][7], t.samples[i].mass, 1e-9);
+    // The altitude over the Earth, km, from the ECRF position (9 significant digits).
+    const double altitude_km =
+        std::hypot(rows[i][1], rows[i][2], rows[i][3]) * c.units.lu_km - cr3bp::kEarthRadiusKm;
+    EXPECT_NEAR(rows[i][8], altitude_km, 1e-8 * c.units.lu_km);
   }
 }
 

@@ -201,9 +201,10 @@ TEST_F(SweepRunnerTest, CollectTabulatesTheReportsAndTheFailures) {
   EXPECT_EQ(*c.rows[0].approx_tf, five["approx"]["tf"].get<double>());
   EXPECT_EQ(*c.rows[2].tf, ten["indirect"]["tf"].get<double>());
   EXPECT_EQ(*c.rows[2].n_rev, ten["indirect"]["n_rev"].get<int>());
-  // 5 N's extremal keeps 400 km; 10 N's passes 30 km below the surface (docs/10N/report.md).
+  // 5 N's extremal keeps 400 km; 10 N's touches the case's 200 km bound (docs/10N/report.md;
+  // its unconstrained extremal passes 30 km below the surface).
   EXPECT_TRUE(c.rows[0].feasible);
-  EXPECT_FALSE(c.rows[2].feasible);
+  EXPECT_TRUE(c.rows[2].feasible);
   EXPECT_EQ(c.rows[1].status, TaskStatus::kFailed);
   EXPECT_EQ(c.rows[1].reason, "a numerical failure: lt3b: error: no convergence");
 

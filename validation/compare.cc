@@ -164,7 +164,11 @@ std::string_view ToString(AltitudeStatus status) {
 AltitudeStatus CheckAltitudes(const cr3bp::Altitudes& altitudes,
                               const std::optional<double>& required_km) {
   if (altitudes.earth_km < 0.0 || altitudes.moon_km < 0.0) return AltitudeStatus::kBelowSurface;
-  if (required_km && altitudes.earth_km < *required_km) return AltitudeStatus::kBelowRequired;
+  // An extremal that touches the bound sits on it to the touch tolerance, not above it.
+  const double touch_km = shooting::ShootingSolver::Options{}.touch_altitude_tolerance_km;
+  if (required_km && altitudes.earth_km < *required_km - touch_km) {
+    return AltitudeStatus::kBelowRequired;
+  }
   return AltitudeStatus::kHeld;
 }
 

@@ -3,6 +3,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -113,7 +114,8 @@ std::string DataFile(const cr3bp::Case& c, const std::vector<const PlotSeries*>&
   const double to_mm_s2 = 1e3 * c.units.AccelerationUnitMps2();
   std::string out =
       "# lt3b plot data, case " + c.name +
-      ": t [TU], x_E y z [LU] (Earth-centred rotating frame), a_r a_theta a_z [mm/s^2], m\n";
+      ": t [TU], x_E y z [LU] (Earth-centred rotating frame), a_r a_theta a_z [mm/s^2], m, "
+      "altitude over the Earth [km]\n";
   for (std::size_t k = 0; k < series.size(); ++k) {
     const cr3bp::Trajectory& trajectory = series[k]->trajectory;
     if (k > 0) out += "\n\n";  // gnuplot's index separator
@@ -123,7 +125,9 @@ std::string DataFile(const cr3bp::Case& c, const std::vector<const PlotSeries*>&
       const double xe = p.state[0] + c.mu;
       const double theta = std::atan2(p.state[1], xe);
       const cr3bp::Vector3 a = (engine.tmax / p.mass * to_mm_s2) * p.thrust;
-      out += Printf("%.9g %.9g %.9g %.9g %.6g %.6g %.6g %.9g\n",
+      const double altitude_km =
+          cr3bp::EarthDistance(p.state.head<3>(), c.mu) * c.units.lu_km - cr3bp::kEarthRadiusKm;
+      out += Printf("%.9g %.9g %.9g %.9g %.6g %.6g %.6g %.9g %.9g\n",
                     p.t,
                     xe,
                     p.state[1],
@@ -131,7 +135,8 @@ std::string DataFile(const cr3bp::Case& c, const std::vector<const PlotSeries*>&
                     a.dot(cr3bp::RadialAxis(theta)),
                     a.dot(cr3bp::TransverseAxis(theta)),
                     a[2],
-                    p.mass);
+                    p.mass,
+                    altitude_km);
     }
   }
   return out;
@@ -172,6 +177,23 @@ std::vector<Figure> Figures(const cr3bp::Case& c, const std::vector<const PlotSe
   const std::string l1_style = "points pt 2 ps 2 lw 2 lc rgb 'black' title 'L1'";
   const std::string target_style = "points pt 7 ps 1.5 lc rgb 'red' title 'target'";
 
+  // The touches of every series, in its colour: on the trajectory at (x_E, y), on the altitude
+  // figure at (t, altitude).
+  std::vector<std::string> touches_xy, touches_altitude;
+  for (std::size_t k = 0; k < series.size(); ++k) {
+    for (std::size_t i = 0; i < series[k]->touches.size(); ++i) {
+      const cr3bp::TrajectorySample& p = series[k]->touches[i];
+      const std::string title =
+          i == 0 ? "title " + GnuplotQuoted(series[k]->label + ": touches of the bound") +
+                       " noenhanced"
+                 : std::string("notitle");
+      const std::string style = Printf("points pt 9 ps 2 lc %zu ", k + 1) + title;
+      touches_xy.push_back(marker(Printf("(%.9g):(%.9g)", p.state[0] + c.mu, p.state[1]), style));
+      const double altitude_km =
+          cr3bp::EarthDistance(p.state.head<3>(), c.mu) * c.units.lu_km - cr3bp::kEarthRadiusKm;
+      touches_altitude.push_back(marker(Printf("(%.9g):(%.9g)", p.t, altitude_km), style));
+    }
+  }
   std::vector<Figure> figures;
   figures.push_back(
       {"trajectory_xy",
@@ -183,7 +205,7 @@ std::vector<Figure> Figures(const cr3bp::Case& c, const std::vector<const PlotSe
            Printf("set label 'target' at %.9g,%.9g offset 0.6,-0.8 front\n", target[0], target[1]) +
            PlotCommand(
                "plot",
-               with(curves("2:3"),
+               with(with(curves("2:3"),
                     {marker(Printf("(0):(0):(%.9g)", earth_radius),
                             "circles fs solid 0.8 lc rgb '#2a6fbf' title 'Earth (true size)'"),
                      marker(Printf("(1):(0):(%.9g)", moon_radius),
@@ -191,7 +213,8 @@ std::vector<Figure> Figures(const cr3bp::Case& c, const std::vector<const PlotSe
                      // The Moon is 4 pixels wide at this scale: a ring shows where it is.
                      marker("(1):(0)", "points pt 6 ps 1.5 lc rgb '#777777' notitle"),
                      marker(Printf("(%.9g):(0)", l1), l1_style),
-                     marker(Printf("(%.9g):(%.9g)", target[0], target[1]), target_style)}))});
+                     marker(Printf("(%.9g):(%.9g)", target[0], target[1]), target_style)}),
+                   touches_xy))});
   figures.push_back(
       {"trajectory_3d",
        1100,
@@ -225,12 +248,42 @@ std::vector<Figure> Figures(const cr3bp::Case& c, const std::vector<const PlotSe
                      "set title " + title + "\n" + common + time_axis +
                          "set key top right box opaque\nset ylabel 'mass fraction m'\n" +
                          PlotCommand("plot", curves("1:8"))});
+  // Altitudes below 1 km (a path through the Earth, without the bound) have no place on the log
+  // scale and are left out.
+  std::vector<std::string> bound;
+  if (c.approx.min_altitude_km && *c.approx.min_altitude_km >= 1.0) {
+    bound.push_back(Printf("%.9g with lines dt 2 lw 2 lc rgb 'black' title %s",
+                           *c.approx.min_altitude_km,
+                           GnuplotQuoted(Printf("bound, %g km", *c.approx.min_altitude_km)).c_str()));
+  }
+  figures.push_back({"altitude",
+                     1100,
+                     600,
+                     "set title " + title + "\n" + common + time_axis +
+                         "set key top left box opaque\nset logscale y\n"
+                         "set ylabel 'altitude over the Earth [km]'\n" +
+                         PlotCommand("plot",
+                                     with(with(curves("1:($9 >= 1 ? $9 : 1/0)"), bound),
+                                          touches_altitude))});
   return figures;
 }
 
 std::string TempName(const std::string& file) { return file + ".tmp"; }
 
 }  // namespace
+
+std::vector<cr3bp::TrajectorySample> SamplesAt(const cr3bp::Trajectory& trajectory,
+                                               const std::vector<double>& times) {
+  std::vector<cr3bp::TrajectorySample> out;
+  for (double t : times) {
+    const auto at = std::min_element(
+        trajectory.samples.begin(), trajectory.samples.end(), [t](const auto& a, const auto& b) {
+          return std::abs(a.t - t) < std::abs(b.t - t);
+        });
+    if (at != trajectory.samples.end()) out.push_back(*at);
+  }
+  return out;
+}
 
 // A gnuplot single-quoted string: only the quote itself needs escaping, by doubling.
 std::string GnuplotQuoted(const std::string& s) {

@@ -14,7 +14,15 @@ namespace lt3b::validation {
 struct PlotSeries {
   std::string label;
   cr3bp::Trajectory trajectory;
+  // Where the series touches the altitude bound (an extremal's touches), marked on the
+  // trajectory and altitude figures.
+  std::vector<cr3bp::TrajectorySample> touches;
 };
+
+// The samples of trajectory at the given times (the re-integration of an extremal has one at each
+// touch), for PlotSeries::touches.
+std::vector<cr3bp::TrajectorySample> SamplesAt(const cr3bp::Trajectory& trajectory,
+                                               const std::vector<double>& times);
 
 struct PlotOptions {
   // The gnuplot program, looked up on PATH when it has no slash. png and svg choose the formats.
@@ -31,8 +39,9 @@ struct PlotResult {
 
 // The paper's figures 3-11 for every series overlaid, in the Earth-centred rotating frame (ECRF,
 // x_E = x + mu): trajectory_xy (Earth and Moon at true size, L1, the target), trajectory_3d,
-// thrust (the thrust acceleration Tmax/m along the ECRF radial, transverse and z axes, mm/s^2)
-// and mass (the mass fraction), against time in TU; each as .png and/or .svg in out_dir, beside
+// thrust (the thrust acceleration Tmax/m along the ECRF radial, transverse and z axes, mm/s^2),
+// mass (the mass fraction) and altitude (over the Earth, km, log scale, with the case's bound and
+// the touches), against time in TU; each as .png and/or .svg in out_dir, beside
 // the gnuplot data (plots.dat, long trajectories thinned) and script (plots.gp). Images appear
 // only whole: gnuplot writes temporary names that are renamed once it has exited with 0.
 // Without gnuplot nothing is written and the result says "gnuplot not found: plots skipped"; a

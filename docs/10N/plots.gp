@@ -13,7 +13,7 @@ set xlabel 'x_E [LU]'
 set ylabel 'y [LU]'
 set label 'L1' at 0.849065726,0 offset 0.6,0.8 front
 set label 'target' at 0.835535764,0 offset 0.6,-0.8 front
-plot 'plots.dat' index 0 using 2:3 with lines lt 1 lw 1.5 title 'approximate' noenhanced, 'plots.dat' index 1 using 2:3 with lines lt 2 lw 1.5 title 'indirect' noenhanced, '+' using (0):(0):(0.0165922322) every ::0::0 with circles fs solid 0.8 lc rgb '#2a6fbf' title 'Earth (true size)', '+' using (1):(0):(0.00451971228) every ::0::0 with circles fs solid 0.8 lc rgb '#777777' title 'Moon (true size)', '+' using (1):(0) every ::0::0 with points pt 6 ps 1.5 lc rgb '#777777' notitle, '+' using (0.849065726):(0) every ::0::0 with points pt 2 ps 2 lw 2 lc rgb 'black' title 'L1', '+' using (0.835535764):(0) every ::0::0 with points pt 7 ps 1.5 lc rgb 'red' title 'target'
+plot 'plots.dat' index 0 using 2:3 with lines lt 1 lw 1.5 title 'approximate' noenhanced, 'plots.dat' index 1 using 2:3 with lines lt 2 lw 1.5 title 'indirect' noenhanced, '+' using (0):(0):(0.0165922322) every ::0::0 with circles fs solid 0.8 lc rgb '#2a6fbf' title 'Earth (true size)', '+' using (1):(0):(0.00451971228) every ::0::0 with circles fs solid 0.8 lc rgb '#777777' title 'Moon (true size)', '+' using (1):(0) every ::0::0 with points pt 6 ps 1.5 lc rgb '#777777' notitle, '+' using (0.849065726):(0) every ::0::0 with points pt 2 ps 2 lw 2 lc rgb 'black' title 'L1', '+' using (0.835535764):(0) every ::0::0 with points pt 7 ps 1.5 lc rgb 'red' title 'target', '+' using (-0.00891998318):(-0.0146035713) every ::0::0 with points pt 9 ps 2 lc 2 title 'indirect: touches of the bound' noenhanced
 unset output
 
 reset
@@ -27,7 +27,7 @@ set xlabel 'x_E [LU]'
 set ylabel 'y [LU]'
 set label 'L1' at 0.849065726,0 offset 0.6,0.8 front
 set label 'target' at 0.835535764,0 offset 0.6,-0.8 front
-plot 'plots.dat' index 0 using 2:3 with lines lt 1 lw 1.5 title 'approximate' noenhanced, 'plots.dat' index 1 using 2:3 with lines lt 2 lw 1.5 title 'indirect' noenhanced, '+' using (0):(0):(0.0165922322) every ::0::0 with circles fs solid 0.8 lc rgb '#2a6fbf' title 'Earth (true size)', '+' using (1):(0):(0.00451971228) every ::0::0 with circles fs solid 0.8 lc rgb '#777777' title 'Moon (true size)', '+' using (1):(0) every ::0::0 with points pt 6 ps 1.5 lc rgb '#777777' notitle, '+' using (0.849065726):(0) every ::0::0 with points pt 2 ps 2 lw 2 lc rgb 'black' title 'L1', '+' using (0.835535764):(0) every ::0::0 with points pt 7 ps 1.5 lc rgb 'red' title 'target'
+plot 'plots.dat' index 0 using 2:3 with lines lt 1 lw 1.5 title 'approximate' noenhanced, 'plots.dat' index 1 using 2:3 with lines lt 2 lw 1.5 title 'indirect' noenhanced, '+' using (0):(0):(0.0165922322) every ::0::0 with circles fs solid 0.8 lc rgb '#2a6fbf' title 'Earth (true size)', '+' using (1):(0):(0.00451971228) every ::0::0 with circles fs solid 0.8 lc rgb '#777777' title 'Moon (true size)', '+' using (1):(0) every ::0::0 with points pt 6 ps 1.5 lc rgb '#777777' notitle, '+' using (0.849065726):(0) every ::0::0 with points pt 2 ps 2 lw 2 lc rgb 'black' title 'L1', '+' using (0.835535764):(0) every ::0::0 with points pt 7 ps 1.5 lc rgb 'red' title 'target', '+' using (-0.00891998318):(-0.0146035713) every ::0::0 with points pt 9 ps 2 lc 2 title 'indirect: touches of the bound' noenhanced
 unset output
 
 reset
@@ -112,4 +112,28 @@ set xlabel 'time [TU]   (1 TU = 4.3481 days)'
 set key top right box opaque
 set ylabel 'mass fraction m'
 plot 'plots.dat' index 0 using 1:8 with lines lt 1 lw 1.5 title 'approximate' noenhanced, 'plots.dat' index 1 using 1:8 with lines lt 2 lw 1.5 title 'indirect' noenhanced
+unset output
+
+reset
+set terminal pngcairo enhanced font 'Sans,12' size 1100,600
+set output 'altitude.png.tmp'
+set title 'lt3b case 10N' noenhanced
+set grid
+set xlabel 'time [TU]   (1 TU = 4.3481 days)'
+set key top left box opaque
+set logscale y
+set ylabel 'altitude over the Earth [km]'
+plot 'plots.dat' index 0 using 1:($9 >= 1 ? $9 : 1/0) with lines lt 1 lw 1.5 title 'approximate' noenhanced, 'plots.dat' index 1 using 1:($9 >= 1 ? $9 : 1/0) with lines lt 2 lw 1.5 title 'indirect' noenhanced, 200 with lines dt 2 lw 2 lc rgb 'black' title 'bound, 200 km', '+' using (0.0953802905):(200) every ::0::0 with points pt 9 ps 2 lc 2 title 'indirect: touches of the bound' noenhanced
+unset output
+
+reset
+set terminal svg enhanced font 'Sans,12' background '#ffffff' size 1100,600
+set output 'altitude.svg.tmp'
+set title 'lt3b case 10N' noenhanced
+set grid
+set xlabel 'time [TU]   (1 TU = 4.3481 days)'
+set key top left box opaque
+set logscale y
+set ylabel 'altitude over the Earth [km]'
+plot 'plots.dat' index 0 using 1:($9 >= 1 ? $9 : 1/0) with lines lt 1 lw 1.5 title 'approximate' noenhanced, 'plots.dat' index 1 using 1:($9 >= 1 ? $9 : 1/0) with lines lt 2 lw 1.5 title 'indirect' noenhanced, 200 with lines dt 2 lw 2 lc rgb 'black' title 'bound, 200 km', '+' using (0.0953802905):(200) every ::0::0 with points pt 9 ps 2 lc 2 title 'indirect: touches of the bound' noenhanced
 unset output
