@@ -11,6 +11,7 @@
 #include "cr3bp/json_io.h"
 #include "indirect/costate_estimate.h"
 #include "shooting/multiple_shooting.h"
+#include "shooting/shoot_pipeline.h"
 #include "shooting/shooting_solver.h"
 
 // The shoot from an approximate solution (issue 4's target: 10 N under 2 s of wall time): the
@@ -116,6 +117,33 @@ BENCHMARK(BM_MultipleShoot)
     ->Iterations(1)
     ->UseRealTime()
     ->Unit(benchmark::kSecond);
+
+// Issue 16's cost: `lt3b shoot --case 10N --from approx.json` (the stored seed-1 solution, the
+// one docs/10N/approx.json holds) through the pipeline, with the case's 200 km bound (Arg 1: the
+// unconstrained solve, then the continuation on the bound to its touch) and without it (Arg 0).
+// Compare the two in one run; the target is at most three times the unconstrained wall time.
+void BM_PipelineShoot10N(benchmark::State& state) {
+  const Setup& setup = Load("10N");
+  PipelineOptions options;
+  options.altitude_bound = state.range(0) == 1;
+  for (auto _ : state) {
+    PipelineSummary summary;
+    const IndirectSolution s = ShootFromThrustHistory(ShootingProblem::FromCase(setup.c),
+                                                      setup.approx.trajectory,
+                                                      setup.approx.n_rev,
+                                                      options,
+                                                      &summary);
+    state.counters["touches"] = static_cast<double>(s.touches.size());
+    Report(state, s, summary.record.iterations, summary.record.wall_s, summary.record.message);
+  }
+}
+BENCHMARK(BM_PipelineShoot10N)
+    ->ArgName("bound")
+    ->Arg(0)
+    ->Arg(1)
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
 
 }  // namespace
 }  // namespace lt3b::shooting

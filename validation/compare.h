@@ -100,7 +100,8 @@ struct Errors {
 };
 
 // Where a solution's minimum altitudes stand against the case's limit (over the Earth) and the
-// surfaces of both primaries.
+// surfaces of both primaries; within the touch tolerance under the limit (1e-6 km,
+// ShootingSolver::Options) is on it, as an extremal that touches the bound is.
 enum class AltitudeStatus {
   kHeld,           // above the required altitude, or no requirement, and outside both primaries
   kBelowRequired,  // outside the Earth but below the case's min_altitude_km
