@@ -309,6 +309,14 @@ StageResult ContinueOnEps(const ShootingProblem& problem,
   return RunStage("eps", p, start, o, false, deadline, summary);
 }
 
+// The end of a homotopy whose continuation on tf at eps = 1 stalled: the last tf it reached.
+void StalledOnTf(const StageResult& rb, Clock::time_point start, FuelSummary* summary) {
+  if (rb.w.size() == 8) summary->last_tf = rb.w[7];
+  summary->termination = FuelTermination::kNotConverged;
+  summary->message = "the continuation on tf at eps = 1 stalled";
+  summary->wall_s = Seconds(start);
+}
+
 FuelSolution Finish(const ShootingProblem& problem,
                     const FuelOptions& options,
                     const Costate& lambda,
@@ -533,10 +541,7 @@ FuelSolution SolveFuelFromMinimumTime(const ShootingProblem& problem,
   const StageResult rb =
       ContinueOnTf(problem, options, la, ra.w[6], tf, 1.0, s, deadline, summary);
   if (!rb.ok) {
-    if (rb.w.size() == 8) summary->last_tf = rb.w[7];
-    summary->termination = FuelTermination::kNotConverged;
-    summary->message = "the continuation on tf at eps = 1 stalled";
-    summary->wall_s = Seconds(start);
+    StalledOnTf(rb, start, summary);
     out.tf = summary->last_tf;
     if (rb.w.size() == 8) {
       out = Finish(problem, options, Costate(s * rb.w.head<7>()), rb.w[7], 1.0, out);
@@ -567,10 +572,7 @@ FuelSolution SolveFuelFromFuel(const ShootingProblem& problem,
   const StageResult rb = ContinueOnTf(
       problem, options, previous.lambda_smooth, previous.tf, tf, 1.0, s, deadline, summary);
   if (!rb.ok) {
-    if (rb.w.size() == 8) summary->last_tf = rb.w[7];
-    summary->termination = FuelTermination::kNotConverged;
-    summary->message = "the continuation on tf at eps = 1 stalled";
-    summary->wall_s = Seconds(start);
+    StalledOnTf(rb, start, summary);
     return out;
   }
   out = EpsThenBangBang(

@@ -15,26 +15,12 @@
 
 #include "approx/optimizer.h"
 
+#include "tests/run_lt3b.h"
+
 namespace {
 
-struct Run {
-  int exit_code = -1;
-  std::string stderr_text;
-};
-
-Run RunLt3b(const std::string& arguments) {
-  // One file per test: ctest -j runs the tests side by side.
-  const std::string err = testing::TempDir() + "lt3b_cli_stderr_" +
-                          testing::UnitTest::GetInstance()->current_test_info()->name() + ".txt";
-  const std::string command =
-      std::string(LT3B_BINARY_DIR) + "/app/lt3b " + arguments + " > /dev/null 2> " + err;
-  const int status = std::system(command.c_str());
-  Run run;
-  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream in(err);
-  run.stderr_text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  return run;
-}
+using Run = lt3b::testing::Lt3bRun;
+using lt3b::testing::RunLt3b;
 
 void ExpectBadInput(const std::string& arguments, const std::string& message) {
   const Run run = RunLt3b(arguments);

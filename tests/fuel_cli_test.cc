@@ -9,25 +9,12 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/run_lt3b.h"
+
 namespace {
 
-struct Run {
-  int exit_code = -1;
-  std::string stderr_text;
-};
-
-Run RunLt3b(const std::string& arguments) {
-  const std::string err = testing::TempDir() + "lt3b_fuel_cli_stderr_" +
-                          testing::UnitTest::GetInstance()->current_test_info()->name() + ".txt";
-  const std::string command =
-      std::string(LT3B_BINARY_DIR) + "/app/lt3b " + arguments + " > /dev/null 2> " + err;
-  const int status = std::system(command.c_str());
-  Run run;
-  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream in(err);
-  run.stderr_text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  return run;
-}
+using Run = lt3b::testing::Lt3bRun;
+using lt3b::testing::RunLt3b;
 
 const std::string kFrom = std::string(LT3B_SOURCE_DIR) + "/docs/10N/indirect_unconstrained.json";
 
@@ -57,6 +44,16 @@ TEST(FuelCliTest, AFileOfAnotherCaseIsBadInput) {
   const std::string other = std::string(LT3B_SOURCE_DIR) + "/docs/5N/indirect.json";
   ExpectBadInput("--from " + other + " --tf-ratio 1.1",
                  other + ": engine does not match case 10N");
+}
+
+// The fuel problem has no altitude bound: an extremal with touches is not its start.
+TEST(FuelCliTest, AnExtremalWithTouchesOfTheBoundIsBadInput) {
+  const std::string constrained = std::string(LT3B_SOURCE_DIR) + "/docs/10N/indirect.json";
+  ExpectBadInput("--from " + constrained + " --tf-ratio 1.1",
+                 constrained +
+                     ": touches: the minimum-time extremal touches the altitude bound, and the "
+                     "fuel problem has no bound; give the family's unconstrained extremal "
+                     "(verify's indirect_unconstrained.json, or shoot --min-altitude-km off)");
 }
 
 TEST(FuelCliTest, TfBelowTheMinimumTimeIsBadInput) {
