@@ -93,22 +93,7 @@ class FuelSystem {
   // dy/dt at a given throttle u.
   template <typename T>
   void DerivativeAt(const T* y, const T& u, T* dy) const {
-    using std::sqrt;
-    const T* lr = y + kLr;
-    const T* lv = y + kLv;
-    const T lv_norm = sqrt(lv[0] * lv[0] + lv[1] * lv[1] + lv[2] * lv[2]);
-    const T alpha[3] = {-lv[0] / lv_norm, -lv[1] / lv_norm, -lv[2] / lv_norm};
-    cr3bp::SynodicDerivative(y, alpha, u, engine_, mu_, dy);
-    T gradient[9];
-    EffectiveGravityGradient(y, mu_, gradient);
-    for (int i = 0; i < 3; ++i) {
-      dy[kLr + i] =
-          -(gradient[3 * i] * lv[0] + gradient[3 * i + 1] * lv[1] + gradient[3 * i + 2] * lv[2]);
-    }
-    dy[kLv] = -lr[0] + 2.0 * lv[1];
-    dy[kLv + 1] = -lr[1] - 2.0 * lv[0];
-    dy[kLv + 2] = -lr[2];
-    dy[kLm] = -u * engine_.tmax * lv_norm / (y[6] * y[6]);
+    ThrottledDerivative(y, u, engine_, mu_, dy);
   }
   // dy/dt under the smoothed throttle at smoothing eps (> 0), for Jets in y and eps.
   template <typename T>

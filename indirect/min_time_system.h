@@ -42,6 +42,30 @@ using Matrix14 = Eigen::Matrix<double, kStateCostateSize, kStateCostateSize>;
 // the halo corrector needs it too.
 using cr3bp::EffectiveGravityGradient;
 
+// dy/dt of eqs. 8 and 17-19 with the thrust along -lv/|lv| at throttle u: u = 1 is the
+// minimum-time system's optimal control, the fuel system's throttle (indirect/fuel_system.h)
+// takes any u in [0, 1]. Templated so that Ceres Jets can run it.
+template <typename T>
+void ThrottledDerivative(const T* y, const T& u, const cr3bp::Engine& engine, double mu, T* dy) {
+  using std::sqrt;
+  const T* lr = y + kLr;
+  const T* lv = y + kLv;
+  const T lv_norm = sqrt(lv[0] * lv[0] + lv[1] * lv[1] + lv[2] * lv[2]);
+  const T alpha[3] = {-lv[0] / lv_norm, -lv[1] / lv_norm, -lv[2] / lv_norm};
+  cr3bp::SynodicDerivative(y, alpha, u, engine, mu, dy);
+  T gradient[9];
+  EffectiveGravityGradient(y, mu, gradient);
+  for (int i = 0; i < 3; ++i) {
+    dy[kLr + i] =
+        -(gradient[3 * i] * lv[0] + gradient[3 * i + 1] * lv[1] + gradient[3 * i + 2] * lv[2]);
+  }
+  // lv' = -lr - Hv^T lv with Hv^T lv = [-2 lv_y, 2 lv_x, 0].
+  dy[kLv] = -lr[0] + 2.0 * lv[1];
+  dy[kLv + 1] = -lr[1] - 2.0 * lv[0];
+  dy[kLv + 2] = -lr[2];
+  dy[kLm] = -u * engine.tmax * lv_norm / (y[6] * y[6]);
+}
+
 class MinTimeSystem {
  public:
   // lambda0 is the cost multiplier of eq. 16: 1 in files, free when costates are normalised.
@@ -61,23 +85,7 @@ class MinTimeSystem {
   // on Jets.
   template <typename T>
   void Derivative(const T* y, T* dy) const {
-    using std::sqrt;
-    const T* lr = y + kLr;
-    const T* lv = y + kLv;
-    const T lv_norm = sqrt(lv[0] * lv[0] + lv[1] * lv[1] + lv[2] * lv[2]);
-    const T alpha[3] = {-lv[0] / lv_norm, -lv[1] / lv_norm, -lv[2] / lv_norm};
-    cr3bp::SynodicDerivative(y, alpha, T(1.0), engine_, mu_, dy);
-    T gradient[9];
-    EffectiveGravityGradient(y, mu_, gradient);
-    for (int i = 0; i < 3; ++i) {
-      dy[kLr + i] =
-          -(gradient[3 * i] * lv[0] + gradient[3 * i + 1] * lv[1] + gradient[3 * i + 2] * lv[2]);
-    }
-    // lv' = -lr - Hv^T lv with Hv^T lv = [-2 lv_y, 2 lv_x, 0].
-    dy[kLv] = -lr[0] + 2.0 * lv[1];
-    dy[kLv + 1] = -lr[1] - 2.0 * lv[0];
-    dy[kLv + 2] = -lr[2];
-    dy[kLm] = -engine_.tmax * lv_norm / (y[6] * y[6]);
+    ThrottledDerivative(y, T(1.0), engine_, mu_, dy);
   }
   StateCostate Derivative(const StateCostate& y) const;
 
