@@ -325,5 +325,47 @@ TEST(AltitudeContinuationTest, RaisesThe10NExtremalToTheBound) {
   EXPECT_LT(s.reintegration.h_drift, 1e-10);
 }
 
+// The N_rev 7 family (the published extremal's, docs/10N-nrev7/indirect.json, unconstrained):
+// its lowest perigee (t = 0.18, 781 km below the surface) touches first, and on the way up the
+// first perigee (t = 0.09) falls below the bound and is added as a second touch (shooting/
+// README.md's table). With no active-set change allowed the same continuation stalls where the
+// second perigee meets the bound, and says so: not converged, the last bound below 200 km.
+TEST(AltitudeContinuationTest, AddsATouchOnTheWayAndStallsWithoutTheChange) {
+  const cr3bp::Case c = Case10N();
+  const std::string path = std::string(LT3B_SOURCE_DIR) + "/docs/10N-nrev7/indirect.json";
+  const shooting::IndirectSolutionFile file =
+      shooting::IndirectSolutionFromJson(json_io::Parse(ReadFile(path), path), c, path);
+  const shooting::ShootingProblem problem = shooting::ShootingProblem::FromCase(c);
+  const shooting::ShootingSolver::Options options;
+  shooting::ShootingSolver::Summary free_summary;
+  const shooting::IndirectSolution free =
+      shooting::ShootingSolver(problem, options).Solve(file.lambda0, file.tf, &free_summary);
+  ASSERT_TRUE(free.converged) << free_summary.BriefReport();
+
+  shooting::AltitudeContinuationSummary summary;
+  const shooting::IndirectSolution s =
+      shooting::SolveWithAltitudeBound(problem, options, {}, {}, free, &summary);
+  std::printf("%s\n", summary.BriefReport().c_str());
+  ASSERT_TRUE(summary.IsSolutionUsable()) << summary.BriefReport();
+  ASSERT_EQ(summary.changes.size(), 1u);
+  EXPECT_EQ(summary.changes[0].rfind("added a touch", 0), 0u) << summary.changes[0];
+  ASSERT_EQ(s.touches.size(), 2u);
+  EXPECT_LT(s.touches[0].t, 0.1);  // the first perigee, added
+  EXPECT_GT(s.touches[1].t, 0.17);  // the lowest, where the continuation started
+  for (const Touch& t : s.touches) EXPECT_GT(t.nu, 0.0);
+  for (double km : s.reintegration.perigee_km) EXPECT_GT(km, *c.approx.min_altitude_km - 1e-6);
+
+  shooting::AltitudeContinuationOptions no_change;
+  no_change.max_changes = 0;
+  shooting::AltitudeContinuationSummary stalled;
+  const shooting::IndirectSolution last =
+      shooting::SolveWithAltitudeBound(problem, options, {}, no_change, free, &stalled);
+  EXPECT_EQ(stalled.termination, shooting::AltitudeContinuationTermination::kStalled);
+  EXPECT_FALSE(stalled.IsSolutionUsable());
+  EXPECT_FALSE(last.converged);
+  EXPECT_LT(stalled.reached_bound_km, *c.approx.min_altitude_km);
+  EXPECT_GT(stalled.reached_bound_km, summary.start_bound_km);
+}
+
 }  // namespace
 }  // namespace lt3b
