@@ -309,6 +309,12 @@ StageResult ContinueOnEps(const ShootingProblem& problem,
   return RunStage("eps", p, start, o, false, deadline, summary);
 }
 
+// The wall-clock guard of a solve that started at start.
+Clock::time_point DeadlineAfter(Clock::time_point start, double max_wall_s) {
+  return start + std::chrono::duration_cast<Clock::duration>(
+                     std::chrono::duration<double>(max_wall_s));
+}
+
 // The end of a homotopy whose continuation on tf at eps = 1 stalled: the last tf it reached.
 void StalledOnTf(const StageResult& rb, Clock::time_point start, FuelSummary* summary) {
   if (rb.w.size() == 8) summary->last_tf = rb.w[7];
@@ -463,8 +469,7 @@ FuelSolution SolveFuelFromMinimumTime(const ShootingProblem& problem,
                                       const FuelOptions& options,
                                       FuelSummary* summary) {
   const auto start = Clock::now();
-  const auto deadline = start + std::chrono::duration_cast<Clock::duration>(
-                                    std::chrono::duration<double>(options.max_wall_s));
+  const Clock::time_point deadline = DeadlineAfter(start, options.max_wall_s);
   *summary = FuelSummary();
   FuelSolution out;
   out.family_tf_min = tf_min;
@@ -560,8 +565,7 @@ FuelSolution SolveFuelFromFuel(const ShootingProblem& problem,
                                const FuelOptions& options,
                                FuelSummary* summary) {
   const auto start = Clock::now();
-  const auto deadline = start + std::chrono::duration_cast<Clock::duration>(
-                                    std::chrono::duration<double>(options.max_wall_s));
+  const Clock::time_point deadline = DeadlineAfter(start, options.max_wall_s);
   *summary = FuelSummary();
   FuelSolution out;
   out.family_tf_min = previous.family_tf_min;
@@ -587,8 +591,7 @@ FuelSolution SolveBangBang(const ShootingProblem& problem,
                            const FuelOptions& options,
                            FuelSummary* summary) {
   const auto start = Clock::now();
-  const auto deadline = start + std::chrono::duration_cast<Clock::duration>(
-                                    std::chrono::duration<double>(options.max_wall_s));
+  const Clock::time_point deadline = DeadlineAfter(start, options.max_wall_s);
   *summary = FuelSummary();
   Costate l = lambda;
   const bool newton = BangBangNewton(problem, options, &l, tf, deadline, summary);

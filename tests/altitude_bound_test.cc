@@ -39,9 +39,14 @@ using shooting::Touch;
 
 cr3bp::Case Case10N() { return cr3bp::BuiltinCase("10N"); }
 
-shooting::IndirectSolutionFile Committed10N(const cr3bp::Case& c) {
-  const std::string path = std::string(LT3B_SOURCE_DIR) + "/docs/10N/indirect_unconstrained.json";
+// A committed indirect file, by its path in the repository.
+shooting::IndirectSolutionFile ReadCommitted(const cr3bp::Case& c, const std::string& file) {
+  const std::string path = std::string(LT3B_SOURCE_DIR) + "/" + file;
   return shooting::IndirectSolutionFromJson(json_io::Parse(ReadFile(path), path), c, path);
+}
+
+shooting::IndirectSolutionFile Committed10N(const cr3bp::Case& c) {
+  return ReadCommitted(c, "docs/10N/indirect_unconstrained.json");
 }
 
 struct Constructed {
@@ -332,9 +337,7 @@ TEST(AltitudeContinuationTest, RaisesThe10NExtremalToTheBound) {
 // second perigee meets the bound, and says so: not converged, the last bound below 200 km.
 TEST(AltitudeContinuationTest, AddsATouchOnTheWayAndStallsWithoutTheChange) {
   const cr3bp::Case c = Case10N();
-  const std::string path = std::string(LT3B_SOURCE_DIR) + "/docs/10N-nrev7/indirect.json";
-  const shooting::IndirectSolutionFile file =
-      shooting::IndirectSolutionFromJson(json_io::Parse(ReadFile(path), path), c, path);
+  const shooting::IndirectSolutionFile file = ReadCommitted(c, "docs/10N-nrev7/indirect.json");
   const shooting::ShootingProblem problem = shooting::ShootingProblem::FromCase(c);
   const shooting::ShootingSolver::Options options;
   shooting::ShootingSolver::Summary free_summary;
