@@ -24,7 +24,6 @@
 
 namespace lt3b::cr3bp {
 
-using Matrix6 = Eigen::Matrix<double, 6, 6>;
 using BallisticState = std::array<double, 6>;
 // [x(6), Phi(36) column-major]: the state and its state transition matrix.
 using BallisticStmState = std::array<double, 42>;

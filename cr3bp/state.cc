@@ -38,6 +38,30 @@ Vector6 PolarToSynodic(const Vector6& polar, double mu) {
   return synodic;
 }
 
+Matrix6 PolarToSynodicJacobian(const Vector6& polar) {
+  const double r = polar[0];
+  const double c = std::cos(polar[1]);
+  const double s = std::sin(polar[1]);
+  const double rdot = polar[3];
+  const double thdot = polar[4];
+  Matrix6 j = Matrix6::Zero();
+  j(0, 0) = c;
+  j(0, 1) = -r * s;
+  j(1, 0) = s;
+  j(1, 1) = r * c;
+  j(2, 2) = 1.0;
+  j(3, 0) = -thdot * s;
+  j(3, 1) = -rdot * s - r * thdot * c;
+  j(3, 3) = c;
+  j(3, 4) = -r * s;
+  j(4, 0) = thdot * c;
+  j(4, 1) = rdot * c - r * thdot * s;
+  j(4, 3) = s;
+  j(4, 4) = r * c;
+  j(5, 5) = 1.0;
+  return j;
+}
+
 Vector3 RadialAxis(double theta) { return {std::cos(theta), std::sin(theta), 0.0}; }
 
 Vector3 TransverseAxis(double theta) { return {-std::sin(theta), std::cos(theta), 0.0}; }

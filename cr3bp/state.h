@@ -7,6 +7,7 @@ namespace lt3b::cr3bp {
 
 using Vector3 = Eigen::Vector3d;
 using Vector6 = Eigen::Matrix<double, 6, 1>;
+using Matrix6 = Eigen::Matrix<double, 6, 6>;
 
 // A synodic state is [x, y, z, vx, vy, vz] in the barycentric rotating frame (Earth at (-mu, 0, 0)).
 // A polar state is the Earth-centred rotating polar (ECRF) state [rE, thE, z, rE', thE', z'] of
@@ -19,6 +20,8 @@ double UnwrapNear(double angle, double reference);
 // theta_reference picks the branch of the polar angle (see UnwrapNear); 0 gives atan2's (-pi, pi].
 Vector6 SynodicToPolar(const Vector6& synodic, double mu, double theta_reference = 0.0);
 Vector6 PolarToSynodic(const Vector6& polar, double mu);
+// d PolarToSynodic / d polar at polar (independent of mu).
+Matrix6 PolarToSynodicJacobian(const Vector6& polar);
 
 // Unit vectors of the ECRF at polar angle theta, expressed in synodic axes.
 Vector3 RadialAxis(double theta);

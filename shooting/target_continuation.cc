@@ -3,47 +3,26 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <numbers>
 
+#include "cr3bp/format.h"
 #include "cr3bp/state.h"
 
 namespace lt3b::shooting {
 
 bool ContinuationOptions::IsValid(std::string* error) const {
-  auto fail = [&](const std::string& message) {
-    *error = "ContinuationOptions::" + message;
-    return false;
-  };
-  if (!(min_step > 0.0)) return fail("min_step must be > 0");
-  if (!(initial_step >= min_step && initial_step <= 1.0)) {
-    return fail("initial_step must be in [min_step, 1]");
-  }
-  if (!(max_step >= initial_step && max_step <= 1.0)) {
-    return fail("max_step must be in [initial_step, 1]");
-  }
-  if (!(intermediate_tolerance > 0.0)) return fail("intermediate_tolerance must be > 0");
-  if (!(max_wall_s > 0.0)) return fail("max_wall_s must be > 0");
-  if (max_solves < 1) return fail("max_solves must be >= 1, got " + std::to_string(max_solves));
-  if (max_iterations_per_solve < 1) {
-    return fail("max_iterations_per_solve must be >= 1, got " +
-                std::to_string(max_iterations_per_solve));
-  }
-  return true;
+  if (arclength.IsValid(error)) return true;
+  *error = "ContinuationOptions::arclength: " + *error;
+  return false;
 }
 
 std::string ContinuationSummary::BriefReport() const {
-  char line[256];
-  std::snprintf(line,
-                sizeof line,
-                "%s at s = %.4f: %d solves (%d failed), %d Ceres iterations, %.3f s; ",
+  return Format("%s at s = %.4f: %d Ceres iterations, %.3f s; ",
                 reached_target ? "reached the target" : "stopped",
                 s,
-                solves,
-                failed_solves,
                 iterations,
-                wall_s);
-  return line + message;
+                wall_s) +
+         message;
 }
 
 IndirectSolution SolveByTargetContinuation(const ShootingProblem& problem,
@@ -63,9 +42,10 @@ IndirectSolution SolveByTargetContinuation(const ShootingProblem& problem,
     summary->message = error;
     return {};
   }
+  const double max_wall_s = continuation.arclength.max_wall_s;
   // The guess's own end point, in the polar state with its angle unwrapped.
   cr3bp::IntegratorOptions propagation = options.propagation;
-  propagation.max_wall_s = std::min(propagation.max_wall_s, continuation.max_wall_s);
+  propagation.max_wall_s = std::min(propagation.max_wall_s, max_wall_s);
   const indirect::MinTimePropagator propagator(
       indirect::MinTimeSystem(problem.engine, problem.mu, 1.0), propagation, problem.lu_km);
   indirect::StateCostate y0;
@@ -85,87 +65,89 @@ IndirectSolution SolveByTargetContinuation(const ShootingProblem& problem,
   to[1] = cr3bp::UnwrapNear(to[1], n_rev ? kTwoPi * *n_rev : theta_end);
   // N_rev as METHOD.md §3.3 counts it, from theta_f = 0 (the paper's targets lie on y = 0).
   summary->target_n_rev = static_cast<int>(std::lround(to[1] / kTwoPi));
+  const auto target_at = [&](double s) {
+    return cr3bp::PolarToSynodic(from + s * (to - from), problem.mu);
+  };
+  const auto finish = [&](IndirectSolution solution, const std::string& message) {
+    summary->message = message;
+    summary->wall_s = elapsed_s();
+    return solution;
+  };
 
-  ShootingSolver::Options step_options = options;
-  step_options.max_iterations = continuation.max_iterations_per_solve;
-  step_options.position_tolerance = continuation.intermediate_tolerance;
-  step_options.velocity_tolerance = continuation.intermediate_tolerance;
-  IndirectSolution best;
-  indirect::Costate current = lambda;
-  double current_tf = tf;
-  double s = 0.0;
-  double step = 0.0;  // the first solve is at s = 0: it sets H(0) = 0 and lm(tf) = 0 exactly
-  bool have_solution = false;
-  while (summary->solves < continuation.max_solves) {
-    const double remaining_s = continuation.max_wall_s - elapsed_s();
-    if (!(remaining_s > 0.0)) {
-      char line[160];
-      std::snprintf(line,
-                    sizeof line,
-                    "wall-clock guard: stopped after %.1f s (max_wall_s %.1f s) at s = %.4f",
-                    elapsed_s(),
-                    continuation.max_wall_s,
-                    s);
-      summary->message = line;
-      break;
-    }
-    const double next = std::min(1.0, s + step);
+  // On the curve at s = 0 first, by Ceres from the estimate: Newton alone (the arclength
+  // corrector) rarely converges from an estimated costate, and this solve also sets H(0) = 0 and
+  // lm(tf) = 0 exactly.
+  ShootingProblem at_start = problem;
+  at_start.target = target_at(0.0);
+  ShootingSolver::Options start_options = options;
+  start_options.max_wall_s = std::min(start_options.max_wall_s, max_wall_s);
+  const IndirectSolution first =
+      ShootingSolver(at_start, start_options).Solve(lambda, tf, &summary->last);
+  summary->iterations += summary->last.iterations;
+  if (!first.converged) {
+    return finish({}, "the solve at the guess's own end point failed: " + summary->last.message);
+  }
+
+  constexpr int kN = kUnitCostateSize + 1;  // z, tf
+  const cr3bp::Vector6 line = to - from;
+  ArclengthProblem curve;
+  curve.unknowns = kN;
+  curve.evaluate = [&](const Eigen::VectorXd& w, Eigen::VectorXd* f, Eigen::MatrixXd* jacobian) {
     ShootingProblem p = problem;
-    p.target = cr3bp::PolarToSynodic(from + next * (to - from), problem.mu);
-    // The final step is judged with the caller's own options. The first has no step to halve, and
-    // its failure ends the continuation: it gets the caller's iteration cap.
-    ShootingSolver::Options o = next == 1.0 ? options : step_options;
-    if (!have_solution) o.max_iterations = options.max_iterations;
-    o.max_wall_s = std::min(o.max_wall_s, remaining_s);
-    ShootingSolver::Summary solve_summary;
-    IndirectSolution solution = ShootingSolver(p, o).Solve(current, current_tf, &solve_summary);
-    if (next == 1.0) {
-      solution =
-          SolveTighter(p, o, continuation.tightening, std::move(solution), &solve_summary);
+    p.target = target_at(w[kN]);
+    const ShootingCostFunction cost(p, options.propagation);
+    const UnitCostate z = w.head<kUnitCostateSize>();
+    const double tf_w = w[kUnitCostateSize];
+    const double* parameters[2] = {z.data(), &tf_w};
+    Residuals r;
+    JacobianZ jz;
+    JacobianTf jt;
+    double* jacobians[2] = {jz.data(), jt.data()};
+    if (!cost.Evaluate(parameters, r.data(), jacobian != nullptr ? jacobians : nullptr)) {
+      return false;
     }
-    ++summary->solves;
-    summary->iterations += solve_summary.iterations;
-    if (solution.converged) {
-      best = solution;
-      have_solution = true;
-      summary->last = solve_summary;
-      current = solution.lambda0;
-      current_tf = solution.tf;
-      s = next;
-      summary->s = s;
-      if (s == 1.0) {
-        summary->reached_target = true;
-        summary->message = "converged at the target";
-        break;
-      }
-      step = step == 0.0 ? continuation.initial_step : std::min(2.0 * step, continuation.max_step);
-    } else {
-      ++summary->failed_solves;
-      if (!have_solution) {
-        summary->message =
-            "the solve at the guess's own end point failed: " + solve_summary.message;
-        break;
-      }
-      step *= 0.5;
-      if (step < continuation.min_step) {
-        char line[160];
-        std::snprintf(line,
-                      sizeof line,
-                      "the step fell below %.1e after s = %.4f (tf %.6f): ",
-                      continuation.min_step,
-                      s,
-                      current_tf);
-        summary->message = line + solve_summary.message;
-        break;
-      }
+    *f = r;
+    if (jacobian != nullptr) {
+      jacobian->setZero(kResidualSize, kN + 1);
+      jacobian->leftCols<kUnitCostateSize>() = jz;
+      jacobian->col(kUnitCostateSize) = jt;
+      jacobian->col(kN).head<6>() =
+          -cr3bp::PolarToSynodicJacobian(from + w[kN] * line) * line;
     }
+    return true;
+  };
+  Eigen::VectorXd w0(kN + 1);
+  w0 << ToUnitForm(first.lambda0), first.tf, 0.0;
+  ArclengthOptions arclength = continuation.arclength;
+  arclength.p_target = 1.0;
+  arclength.direction = 1.0;
+  arclength.p_min = std::min(arclength.p_min, -1.0);
+  arclength.max_wall_s = max_wall_s - elapsed_s();
+  if (!(arclength.max_wall_s > 0.0)) {
+    return finish({}, Format("wall-clock guard: %.1f s spent at the start (max_wall_s %.1f s)",
+                             elapsed_s(), max_wall_s));
   }
-  if (!summary->reached_target && summary->solves >= continuation.max_solves &&
-      summary->message == ContinuationSummary{}.message) {
-    summary->message = "max_solves reached";
-  }
-  summary->wall_s = elapsed_s();
-  return best;
+  summary->curve = Continue(curve, w0, arclength);
+  const ArclengthSummary& c = summary->curve;
+  if (!c.path.empty()) summary->s = c.path.back().w[kN];
+  if (!c.IsSolutionUsable()) return finish({}, "the curve " + c.BriefReport());
+
+  // The curve's end is at s = 1 to the corrector's tolerance; the caller's options judge it.
+  const Eigen::VectorXd& end = c.path.back().w;
+  ShootingSolver::Options final_options = options;
+  final_options.max_wall_s = std::min(final_options.max_wall_s, max_wall_s - elapsed_s());
+  const UnitCostate z = end.head<kUnitCostateSize>();
+  IndirectSolution solution =
+      ShootingSolver(problem, final_options).Solve(z, end[kUnitCostateSize], &summary->last);
+  solution = SolveTighter(
+      problem, final_options, continuation.tightening, std::move(solution), &summary->last);
+  summary->iterations += summary->last.iterations;
+  summary->reached_target = solution.converged;
+  return finish(std::move(solution),
+                Format("curve: %zu points, %d turning points; final solve: ",
+                       c.path.size(),
+                       c.turning_points) +
+                    summary->last.BriefReport());
 }
 
 }  // namespace lt3b::shooting

@@ -2,37 +2,40 @@
 #define LT3B_SHOOTING_TARGET_CONTINUATION_H_
 
 // Continuation on the target state (METHOD.md §5: more robust than continuation on thrust): from
-// the end point of the guess's own extremal to the real target, each step shot from the last
-// solution. The targets run along a straight line in the ECRF polar state, with the angle
-// unwrapped, so that the intermediate targets keep the revolution count instead of cutting
-// through the Earth as a Cartesian line between two far points could.
+// the end point of the guess's own extremal to the real target. The targets run along a straight
+// line in the ECRF polar state, with the angle unwrapped, so that the intermediate targets keep
+// the revolution count instead of cutting through the Earth as a Cartesian line between two far
+// points could:
+//   target(s) = P(q_0 + s (q_1 - q_0)),  s in [0, 1],
+// P the polar-to-synodic map (cr3bp/state.h), q_0 the guess's end point and q_1 the target in
+// polar form. The curve of the shooting residuals in (z, tf, s) is followed by the one
+// pseudo-arclength continuation (shooting/arclength.h), through turning points of s, with
+// dF/ds = -[dP/dq (q_1 - q_0); 0] (the residuals are y(tf) - target).
 
 #include <optional>
 #include <string>
 
 #include "indirect/min_time_system.h"
+#include "shooting/arclength.h"
 #include "shooting/shooting_solver.h"
 
 namespace lt3b::shooting {
 
 struct ContinuationOptions {
-  // Step in the homotopy parameter s in [0, 1]: starts here, doubles after a converged solve up
-  // to max_step, halves after a failed one; below min_step the continuation gives up.
-  double initial_step = 0.05;
-  double max_step = 0.25;
-  double min_step = 1e-3;
-  int max_solves = 100;
-  // Each intermediate solve's iteration cap: a step that needs more is better halved.
-  int max_iterations_per_solve = 15;
-  // An intermediate solve is accepted when its re-integration meets its own target within this
-  // (LU and VU): it only seeds the next one. The final solve is judged by the solver's options.
-  double intermediate_tolerance = 1e-7;
-  // Wall-clock guard over the whole continuation, seconds (> 0, infinite for none); each solve
-  // is also held to what remains of it. From a wild guess the steps can keep halving for
-  // max_solves solves of minutes each.
-  double max_wall_s = 600.0;
-  // The last step, to the real target, tightened as a direct solve is (on 5 N it ends at
-  // ~1.2e-9 VU at the solve's 1e-13 and converges at 1e-14).
+  // The curve in w = [z, tf, s] (z the unit costate), from s = 0 (the guess's own end point,
+  // solved there first by Ceres) to s = 1 (the real target); p_target, direction and p_min are
+  // set by SolveByTargetContinuation. max_wall_s guards the whole continuation: from a wild guess
+  // the curve can wander for minutes.
+  ArclengthOptions arclength = [] {
+    ArclengthOptions o;
+    o.initial_step = 0.05;
+    o.max_step = 0.25;
+    o.max_points = 200;
+    o.max_wall_s = 600.0;
+    return o;
+  }();
+  // The solve at the real target from the curve's end, tightened as a direct solve is (on 5 N it
+  // ends at ~1.2e-9 VU at the solve's 1e-13 and converges at 1e-14).
   Tightening tightening;
 
   bool IsValid(std::string* error) const;
@@ -40,22 +43,22 @@ struct ContinuationOptions {
 
 struct ContinuationSummary {
   bool reached_target = false;
-  double s = 0.0;  // the last homotopy parameter solved (1 at the target)
+  double s = 0.0;  // the curve's last homotopy parameter (1 at the target)
   int target_n_rev = 0;  // the revolution count the targets were unwrapped to
-  int solves = 0;
-  int failed_solves = 0;
-  int iterations = 0;  // Ceres iterations over all solves
+  int iterations = 0;  // Ceres iterations of the solves at the two ends
   double wall_s = 0.0;
   std::string message = "SolveByTargetContinuation was not called";
-  ShootingSolver::Summary last;  // of the last converged solve (at s)
+  ArclengthSummary curve;
+  ShootingSolver::Summary last;  // of the last solve: at the target, or at the start if it failed
 
   std::string BriefReport() const;
 };
 
 // From lambda (multiplier 1) and tf, whose extremal ends at its own point, to problem.target
 // reached with n_rev revolutions, or without n_rev with the count nearest that end point's
-// unwrapped angle (the line then turns the angle by less than half a revolution). The solution is
-// the last converged one: at the target only if summary->reached_target.
+// unwrapped angle (the line then turns the angle by less than half a revolution). Returns the
+// final solve's extremal when the curve reached s = 1 (converged only if
+// summary->reached_target), an empty one otherwise; summary says where the curve stopped.
 IndirectSolution SolveByTargetContinuation(const ShootingProblem& problem,
                                            const ShootingSolver::Options& options,
                                            const ContinuationOptions& continuation,

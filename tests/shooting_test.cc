@@ -246,9 +246,11 @@ TEST(TargetContinuationTest, DefaultsAreValid) {
   std::string error;
   EXPECT_TRUE(ContinuationOptions{}.IsValid(&error)) << error;
   ContinuationOptions bad;
-  bad.max_step = 0.01;
+  bad.arclength.max_step = 0.01;
   EXPECT_FALSE(bad.IsValid(&error));
-  EXPECT_EQ(error, "ContinuationOptions::max_step must be in [initial_step, 1]");
+  EXPECT_EQ(error,
+            "ContinuationOptions::arclength: ArclengthOptions::initial_step must be in "
+            "[min_step, max_step], got 0.05");
 }
 
 TEST(ShootingSolverTest, InvalidGuessIsAStatus) {

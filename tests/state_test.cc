@@ -33,6 +33,23 @@ TEST(StateTest, PolarSynodicRoundTripKeepsTheUnwrappedAngle) {
   EXPECT_LT((back - p).cwiseAbs().maxCoeff(), kRoundTrip) << back.transpose();
 }
 
+// Central differences of the map itself, step 1e-6: truncation h^2/6 |f'''| ~ 1e-12 here, but
+// round-off eps |theta| / h ~ 7e-9 with the angle unwrapped to 32 rad dominates.
+TEST(StateTest, PolarToSynodicJacobianMatchesCentralDifferences) {
+  constexpr double kStep = 1e-6;
+  constexpr double kDifference = 2e-8;
+  Vector6 p;
+  p << 0.3, 2.0 * std::numbers::pi * 5 + 1.0, 0.01, 0.2, 3.0, -0.1;
+  const Matrix6 jacobian = PolarToSynodicJacobian(p);
+  for (int k = 0; k < 6; ++k) {
+    Vector6 plus = p, minus = p;
+    plus[k] += kStep;
+    minus[k] -= kStep;
+    const Vector6 column = (PolarToSynodic(plus, kMu) - PolarToSynodic(minus, kMu)) / (2 * kStep);
+    EXPECT_LT((jacobian.col(k) - column).cwiseAbs().maxCoeff(), kDifference) << k;
+  }
+}
+
 TEST(StateTest, UnwrapNearPicksTheClosestBranch) {
   const double two_pi = 2.0 * std::numbers::pi;
   EXPECT_DOUBLE_EQ(UnwrapNear(0.1, 3 * two_pi), 3 * two_pi + 0.1);
