@@ -19,6 +19,7 @@
 #include "cr3bp/input_error.h"
 #include "cr3bp/json_io.h"
 #include "shooting/revolution_continuation.h"
+#include "shooting/solution_io.h"
 #include "validation/compare.h"
 #include "validation/families.h"
 
@@ -30,27 +31,45 @@ struct Row {
   bool approx_feasible = false;
   double approx_tf = 0.0;
   bool shot = false;  // the pipeline produced an extremal (converged or not)
-  shooting::IndirectSolution solution;
+  shooting::IndirectSolution solution;  // under the case's bound when it has one
+  // The family's extremal that knows no bound, when the bound made a difference.
+  std::optional<shooting::IndirectSolution> unconstrained;
   std::string method;  // how the pipeline reached it: "direct" or "target continuation"
   std::string file;
 };
 
-// A family of the range and the file it was written to.
+// A family of the range: family.solution is its extremal as the family knows it (no bound: the
+// rotations follow those), bounded the one under the case's bound, the same one when no perigee
+// passes below the bound or the case has none. file holds bounded.
 struct FamilyRow {
   shooting::Family family;
+  shooting::IndirectSolution bounded;
+  bool bound_active = false;  // bounded has touches and differs from family.solution
   std::string file;
+  std::string unconstrained_file;  // family.solution's, when bound_active
 };
+
+// "..._indirect.json" -> "..._indirect_unconstrained.json", as verify names the pair.
+std::string UnconstrainedFile(const std::string& file) {
+  const std::string suffix = ".json";
+  return file.substr(0, file.size() - suffix.size()) + "_unconstrained.json";
+}
+
+// The extremal a row's family is followed by: the one without the bound.
+const shooting::IndirectSolution& FamilyMember(const Row& row) {
+  return row.unconstrained ? *row.unconstrained : row.solution;
+}
+
+bool Feasible(const shooting::IndirectSolution& s, const std::optional<double>& min_altitude_km) {
+  return s.converged && validation::CheckAltitudes(s.reintegration.min_altitude,
+                                                   min_altitude_km) ==
+                            validation::AltitudeStatus::kHeld;
+}
 
 // The approximate tf, marked when that solution misses the terminal state: the shooting starts
 // from it all the same, but its tf is not a transfer time.
 std::string ApproxCell(const Row& row) {
   return Format("%.6f", row.approx_tf) + (row.approx_feasible ? "" : " (infeasible)");
-}
-
-bool ClearsAltitude(const shooting::IndirectSolution& s,
-                    const std::optional<double>& min_altitude_km) {
-  const double earth = s.reintegration.min_altitude.earth_km;
-  return min_altitude_km ? earth >= *min_altitude_km : earth >= 0.0;
 }
 
 void PrintGuides(const std::vector<Row>& rows) {
@@ -88,17 +107,33 @@ void PrintGuides(const std::vector<Row>& rows) {
   }
 }
 
-void PrintFamilies(const std::vector<FamilyRow>& families, std::optional<int> fastest) {
-  std::printf("\n%6s %12s %9s %12s %10s  %s\n", "N_rev", "tf (TU)", "m_p", "Earth alt km",
-              "converged", "route");
+void PrintFamilies(const std::vector<FamilyRow>& families,
+                   std::optional<int> fastest,
+                   bool bounded,
+                   double tu_s) {
+  std::printf("\n%6s %12s %9s %12s %10s", "N_rev", "tf (TU)", "m_p", "Earth alt km", "converged");
+  if (bounded) std::printf(" %12s %7s %10s %9s", "bounded tf", "touches", "cost (s)", "conv.");
+  std::printf("  %s\n", "route");
   for (const FamilyRow& row : families) {
     const shooting::IndirectSolution& s = row.family.solution;
-    std::printf("%6d %12.8f %9.6f %12.1f %10s  %s%s\n",
+    std::printf("%6d %12.8f %9.6f %12.1f %10s",
                 row.family.n_rev,
                 s.tf,
                 s.m_p,
                 s.reintegration.min_altitude.earth_km,
-                s.converged ? "yes" : "no",
+                s.converged ? "yes" : "no");
+    if (bounded) {
+      if (row.bound_active) {
+        std::printf(" %12.8f %7zu %10.1f %9s",
+                    row.bounded.tf,
+                    row.bounded.touches.size(),
+                    (row.bounded.tf - s.tf) * tu_s,
+                    row.bounded.converged ? "yes" : "no");
+      } else {
+        std::printf(" %12s %7s %10s %9s", "(same)", "0", "0", "yes");
+      }
+    }
+    std::printf("  %s%s\n",
                 row.family.route.c_str(),
                 fastest && *fastest == row.family.n_rev ? "  <- fastest feasible" : "");
   }
@@ -107,9 +142,14 @@ void PrintFamilies(const std::vector<FamilyRow>& families, std::optional<int> fa
 // The converged extremals of the scan, once each.
 std::vector<validation::FamilyExtremal> Extremals(const std::vector<FamilyRow>& families) {
   std::vector<validation::FamilyExtremal> extremals;
-  for (const FamilyRow& row : families) {
-    const shooting::IndirectSolution& s = row.family.solution;
+  const auto add = [&](const shooting::IndirectSolution& s) {
     extremals.push_back({s.reintegration.n_rev, s.tf, s.m_p, s.reintegration.min_altitude});
+  };
+  // The family's own extremal is what a published extremal is compared with; the bounded one is
+  // what a spacecraft can fly, and so a candidate for the fastest feasible.
+  for (const FamilyRow& row : families) {
+    add(row.family.solution);
+    if (row.bound_active && row.bounded.converged) add(row.bounded);
   }
   return validation::DistinctExtremals(std::move(extremals));
 }
@@ -173,16 +213,37 @@ std::string Markdown(const cr3bp::Case& c,
   md += "Each count of the range that no guide reached is reached, where it can be, by rotating "
         "the target about the Earth by a whole turn from the nearest family (pseudo-arclength "
         "continuation, shooting/README.md).\n\n";
-  md += "| N_rev | tf (TU) | m_p | Earth alt. km | route | file |\n|---|---|---|---|---|---|\n";
+  const bool bounded = c.approx.min_altitude_km.has_value();
+  if (bounded) {
+    md += "The first columns are each family's extremal as it knows itself, without the "
+          "bound; the next are the extremal of the same family under the bound (" + altitude +
+          "), reached by continuation on the bound with touch points (shooting/README.md, "
+          "\"The altitude bound\"): its tf, its touches and what the bound costs. \"same\" "
+          "means no perigee passes below the bound. The file is the bounded one; a family "
+          "with touches has its unconstrained file beside it.\n\n";
+    md += "| N_rev | tf (TU) | m_p | Earth alt. km | bounded tf (TU) | touches | cost (s) | "
+          "bounded m_p | converged | route | file |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
+  } else {
+    md += "| N_rev | tf (TU) | m_p | Earth alt. km | route | file |\n|---|---|---|---|---|---|\n";
+  }
   for (const FamilyRow& row : families) {
     const shooting::IndirectSolution& s = row.family.solution;
-    md += Format("| %d | %.8f | %.6f | %.1f | %s | %s |\n",
+    md += Format("| %d | %.8f | %.6f | %.1f | ",
                  row.family.n_rev,
                  s.tf,
                  s.m_p,
-                 s.reintegration.min_altitude.earth_km,
-                 row.family.route.c_str(),
-                 row.file.c_str());
+                 s.reintegration.min_altitude.earth_km);
+    if (bounded && row.bound_active) {
+      md += Format("%.8f | %zu | %+.1f | %.6f | %s | ",
+                   row.bounded.tf,
+                   row.bounded.touches.size(),
+                   (row.bounded.tf - s.tf) * c.units.tu_s,
+                   row.bounded.m_p,
+                   row.bounded.converged ? "yes" : "no");
+    } else if (bounded) {
+      md += "same | 0 | 0 | same | yes | ";
+    }
+    md += row.family.route + " | " + row.file + " |\n";
   }
   if (!unreached.empty()) md += "\nNot reached:\n\n";
   for (const std::string& line : unreached) md += "- " + line + "\n";
@@ -258,53 +319,60 @@ Action AddScanCommand(CLI::App& app) {
       const ShotExtremal shot = Shoot(judged, run.solution, shoot, approx_file);
       row.shot = shot.summary.has_solution;
       row.solution = shot.solution;
+      row.unconstrained = shot.summary.unconstrained;
       row.method = shot.summary.record.method;
       if (!stem.empty()) {
         row.file = stem.filename().string() + tag + "_indirect.json";
         files.emplace_back(approx_file, json_io::Dump(run.json));
         files.emplace_back((stem.parent_path() / row.file).string(), json_io::Dump(shot.json));
+        if (row.unconstrained) {
+          files.emplace_back(
+              (stem.parent_path() / UnconstrainedFile(row.file)).string(),
+              json_io::Dump(shooting::UnconstrainedToJson(
+                  *row.unconstrained, shot.summary.record, judged)));
+        }
       }
       rows.push_back(std::move(row));
     }
 
     // The families the guides reached, by their own count; of two rows on one count the first.
     std::vector<shooting::Family> known;
-    std::vector<std::string> guide_files;
+    std::vector<const Row*> guide_rows;  // the row of each of known
     for (const Row& row : rows) {
-      if (!row.solution.converged) continue;
-      const int n = row.solution.reintegration.n_rev;
+      const shooting::IndirectSolution& member = FamilyMember(row);
+      if (!member.converged) continue;
+      const int n = member.reintegration.n_rev;
       const auto same = std::find_if(
           known.begin(), known.end(), [&](const shooting::Family& f) { return f.n_rev == n; });
       if (same != known.end()) {
-        const double difference = row.solution.tf - same->solution.tf;
+        const double difference = member.tf - same->solution.tf;
         std::printf("N_rev %d row reached N_rev %d again: tf %.8f against %.8f (%s): %s\n",
-                    row.n_rev, n, row.solution.tf, same->solution.tf, same->route.c_str(),
+                    row.n_rev, n, member.tf, same->solution.tf, same->route.c_str(),
                     std::abs(difference) <= shooting::kSameFamilyTf ? "the same family"
                                                                     : "the two routes disagree");
         continue;
       }
       shooting::Family family;
       family.n_rev = n;
-      family.solution = row.solution;
+      family.solution = member;
       family.route = Format("guide %s (N_rev %d row)", row.method.c_str(), row.n_rev);
       known.push_back(std::move(family));
-      guide_files.push_back(row.file);
+      guide_rows.push_back(&row);
     }
-    std::vector<FamilyRow> families;
     const shooting::ShootingProblem problem = shooting::ShootingProblem::FromCase(judged);
+    shooting::PipelineOptions pipeline = flags->shoot.ToPipelineOptions();
+    pipeline.progress = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
     shooting::RotationFill filled;
     if (flags->no_rotation) {
       filled.families = known;
     } else {
       filled = shooting::FillByRotation(problem,
-                                        flags->shoot.ToPipelineOptions().solver,
+                                        pipeline.solver,
                                         shooting::RevolutionContinuationOptions{},
                                         known,
                                         first,
                                         last,
-                                        [](const std::string& line) {
-                                          std::fprintf(stderr, "%s\n", line.c_str());
-                                        });
+                                        pipeline.progress);
     }
     // The counts of the range that no route reached, and why.
     std::vector<std::string> unreached;
@@ -319,24 +387,48 @@ Action AddScanCommand(CLI::App& app) {
       }
       unreached.push_back(Format("N_rev %d: ", n) + why);
     }
+    std::vector<FamilyRow> families;
     for (shooting::Family& family : filled.families) {
       FamilyRow row;
       if (family.rotated_from < 0) {
         for (std::size_t k = 0; k < known.size(); ++k) {
-          if (known[k].n_rev == family.n_rev) row.file = guide_files[k];
+          if (known[k].n_rev != family.n_rev) continue;
+          row.file = guide_rows[k]->file;
+          row.bounded = guide_rows[k]->solution;
+          row.bound_active = guide_rows[k]->unconstrained.has_value();
         }
-      } else if (!stem.empty()) {
-        row.file = stem.filename().string() + Format("_n%d_rotation_indirect.json", family.n_rev);
+      } else {
+        // The rotation follows the family without the bound; the bound is then the pipeline's
+        // last stage, as for a guide.
         shooting::SolveRecord record;
         record.method = family.route;
         record.status = family.rotation.final_solve.status;
         record.message = family.rotation.BriefReport();
         record.iterations = family.rotation.final_solve.iterations;
         record.wall_s = family.rotation.curve.wall_s + family.rotation.final_solve.wall_s;
-        record.source = guide_files.empty() ? "" : "rotation";
-        files.emplace_back((stem.parent_path() / row.file).string(),
-                           json_io::Dump(shooting::ToJson(family.solution, record, judged)));
+        record.source = "rotation";
+        const shooting::SolveRecord unbounded_record = record;
+        std::optional<shooting::IndirectSolution> unconstrained;
+        shooting::AltitudeContinuationSummary altitude;
+        if (problem.min_altitude_km) {
+          std::fprintf(stderr, "N_rev %d: the altitude bound\n", family.n_rev);
+        }
+        row.bounded = shooting::RespectAltitudeBound(
+            problem, pipeline, family.solution, &unconstrained, &altitude, &record);
+        row.bound_active = unconstrained.has_value();
+        if (!stem.empty()) {
+          row.file =
+              stem.filename().string() + Format("_n%d_rotation_indirect.json", family.n_rev);
+          files.emplace_back((stem.parent_path() / row.file).string(),
+                             json_io::Dump(shooting::ToJson(row.bounded, record, judged)));
+          if (row.bound_active) {
+            files.emplace_back((stem.parent_path() / UnconstrainedFile(row.file)).string(),
+                               json_io::Dump(shooting::UnconstrainedToJson(
+                                   family.solution, unbounded_record, judged)));
+          }
+        }
       }
+      if (row.bound_active) row.unconstrained_file = UnconstrainedFile(row.file);
       row.family = std::move(family);
       families.push_back(std::move(row));
     }
@@ -346,25 +438,30 @@ Action AddScanCommand(CLI::App& app) {
     std::optional<int> fastest;
     const shooting::IndirectSolution* fastest_solution = nullptr;
     for (const FamilyRow& row : families) {
-      const shooting::IndirectSolution& s = row.family.solution;
-      if (ClearsAltitude(s, judged.approx.min_altitude_km) &&
-          (fastest_solution == nullptr || s.tf < fastest_solution->tf)) {
-        fastest = row.family.n_rev;
-        fastest_solution = &s;
+      for (const shooting::IndirectSolution* s : {&row.family.solution, &row.bounded}) {
+        if (Feasible(*s, judged.approx.min_altitude_km) &&
+            (fastest_solution == nullptr || s->tf < fastest_solution->tf)) {
+          fastest = row.family.n_rev;
+          fastest_solution = s;
+        }
       }
     }
     PrintGuides(rows);
-    PrintFamilies(families, fastest);
+    PrintFamilies(families, fastest, problem.min_altitude_km.has_value(), judged.units.tu_s);
     for (const std::string& line : unreached) std::printf("not reached: %s\n", line.c_str());
     std::string altitude = "the Earth's surface";
     if (judged.approx.min_altitude_km) {
       altitude = Format("%g km over the Earth", *judged.approx.min_altitude_km);
     }
     if (fastest_solution != nullptr) {
-      std::printf("fastest converged extremal that stays above %s: N_rev %d, tf %.8f TU\n",
+      std::printf("fastest converged extremal that stays above %s: N_rev %d, tf %.8f TU%s\n",
                   altitude.c_str(),
                   *fastest,
-                  fastest_solution->tf);
+                  fastest_solution->tf,
+                  fastest_solution->touches.empty()
+                      ? ""
+                      : Format(" (%zu touches of the bound)", fastest_solution->touches.size())
+                            .c_str());
     } else {
       std::printf("no converged extremal stays above %s\n", altitude.c_str());
     }
@@ -408,6 +505,39 @@ Action AddScanCommand(CLI::App& app) {
                                  {"min_altitude_moon_km", s.reintegration.min_altitude.moon_km},
                                  {"converged", s.converged},
                                  {"file", row.file}});
+        json_io::Json& f = j["families"].back();
+        f["bounded"] = nullptr;
+        if (row.bound_active) {
+          const shooting::IndirectSolution& b = row.bounded;
+          f["bounded"] = {{"tf", b.tf},
+                          {"m_p", b.m_p},
+                          {"min_altitude_km", b.reintegration.min_altitude.earth_km},
+                          {"touches", b.touches.size()},
+                          {"cost_s", (b.tf - s.tf) * judged.units.tu_s},
+                          {"converged", b.converged},
+                          {"unconstrained_file", row.unconstrained_file}};
+        }
+      }
+      // Where each rotation that did not converge stopped: the curve's termination, its last
+      // point (p, tf, the cost multiplier lambda0 of the unit costate) and its turning points.
+      j["rotations_failed"] = json_io::Json::array();
+      for (const shooting::Family& f : filled.failed) {
+        const shooting::ArclengthSummary& curve = f.rotation.curve;
+        json_io::Json entry = {{"n_rev", f.n_rev},
+                               {"from_n_rev", f.rotation.from_n_rev},
+                               {"direction", f.rotation.direction},
+                               {"termination", shooting::ToString(curve.termination)},
+                               {"message", curve.message},
+                               {"points", curve.path.size()},
+                               {"turning_points", curve.turning_points}};
+        if (!curve.path.empty()) {
+          const Eigen::VectorXd& w = curve.path.back().w;
+          entry["last_p"] = w[w.size() - 1];
+          entry["last_tf"] = w[shooting::kUnitCostateSize];
+          entry["last_lambda0_unit"] = w[0];
+        }
+        if (curve.IsSolutionUsable()) entry["final_solve"] = f.rotation.final_solve.BriefReport();
+        j["rotations_failed"].push_back(std::move(entry));
       }
       j["unreached"] = unreached;
       j["fastest_feasible_n_rev"] = fastest ? json_io::Json(*fastest) : json_io::Json(nullptr);

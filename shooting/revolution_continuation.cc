@@ -12,11 +12,19 @@
 namespace lt3b::shooting {
 
 std::string RevolutionContinuationSummary::BriefReport() const {
-  return Format("N_rev %d -> %d: curve %s",
-                from_n_rev,
-                from_n_rev + direction,
-                curve.BriefReport().c_str()) +
-         (curve.IsSolutionUsable() ? "; final solve " + final_solve.BriefReport() : "");
+  std::string report =
+      Format("N_rev %d -> %d: curve %s", from_n_rev, from_n_rev + direction, curve.BriefReport().c_str());
+  if (curve.IsSolutionUsable()) return report + "; final solve " + final_solve.BriefReport();
+  // Where the curve stopped, for the scan's "not reached": the multiplier's sign decides whether
+  // the point is a minimum-time extremal at all (lambda0 > 0).
+  if (!curve.path.empty()) {
+    const ArclengthPoint& last = curve.path.back();
+    report += Format("; last point tf %.6f TU, lambda0 %.4f (unit costate), step %.2e",
+                     last.w[kUnitCostateSize],
+                     last.w[0],
+                     last.step);
+  }
+  return report;
 }
 
 cr3bp::Vector6 RotatedAboutEarth(const cr3bp::Vector6& target, double mu, double phi) {

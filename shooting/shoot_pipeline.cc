@@ -154,37 +154,48 @@ IndirectSolution ShootFromGuess(const ShootingProblem& problem,
     }
   }
   summary->has_solution = can_continue && record.status != ShootingStatus::kBadMultiplier;
-  if (options.altitude_bound && problem.min_altitude_km && solution.converged) {
-    AltitudeContinuationSummary& a = summary->altitude;
-    IndirectSolution constrained =
-        SolveWithAltitudeBound(problem,
-                               options.solver,
-                               options.tightening,
-                               options.altitude_continuation,
-                               solution,
-                               &a,
-                               [&](const std::string& line) { Report(options, line); });
-    if (a.termination != AltitudeContinuationTermination::kNotNeeded) {
-      Report(options, a.BriefReport());
-      summary->unconstrained = std::move(solution);
-      solution = std::move(constrained);
-      record.method += " + altitude-bound continuation";
-      record.status = a.termination == AltitudeContinuationTermination::kReachedBound
-                          ? a.final_solve.status
-                          : ShootingStatus::kNotConverged;
-      record.message = a.termination == AltitudeContinuationTermination::kReachedBound
-                           ? a.final_solve.message
-                           : a.message;
-      record.iterations += a.final_solve.iterations;
-      record.wall_s += a.wall_s;
-      record.altitude = SolveRecord::Altitude{std::string(ToString(a.termination)),
-                                              a.start_bound_km,
-                                              a.reached_bound_km,
-                                              a.changes,
-                                              a.path};
-    }
+  if (options.altitude_bound) {
+    solution = RespectAltitudeBound(problem,
+                                    options,
+                                    std::move(solution),
+                                    &summary->unconstrained,
+                                    &summary->altitude,
+                                    &record);
   }
   return solution;
+}
+
+IndirectSolution RespectAltitudeBound(const ShootingProblem& problem,
+                                      const PipelineOptions& options,
+                                      IndirectSolution solution,
+                                      std::optional<IndirectSolution>* unconstrained,
+                                      AltitudeContinuationSummary* summary,
+                                      SolveRecord* record) {
+  if (!problem.min_altitude_km || !solution.converged) return solution;
+  AltitudeContinuationSummary& a = *summary;
+  IndirectSolution constrained =
+      SolveWithAltitudeBound(problem,
+                             options.solver,
+                             options.tightening,
+                             options.altitude_continuation,
+                             solution,
+                             &a,
+                             [&](const std::string& line) { Report(options, line); });
+  if (a.termination == AltitudeContinuationTermination::kNotNeeded) return solution;
+  Report(options, a.BriefReport());
+  *unconstrained = std::move(solution);
+  record->method += " + altitude-bound continuation";
+  const bool reached = a.termination == AltitudeContinuationTermination::kReachedBound;
+  record->status = reached ? a.final_solve.status : ShootingStatus::kNotConverged;
+  record->message = reached ? a.final_solve.message : a.message;
+  record->iterations += a.final_solve.iterations;
+  record->wall_s += a.wall_s;
+  record->altitude = SolveRecord::Altitude{std::string(ToString(a.termination)),
+                                           a.start_bound_km,
+                                           a.reached_bound_km,
+                                           a.changes,
+                                           a.path};
+  return constrained;
 }
 
 }  // namespace lt3b::shooting

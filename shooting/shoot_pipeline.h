@@ -93,6 +93,18 @@ IndirectSolution ShootFromGuess(const ShootingProblem& problem,
                                 PipelineSummary* summary,
                                 const cr3bp::Trajectory* guide = nullptr);
 
+// The pipeline's last stage, also applied by a scan to the families it reaches by rotation: when
+// problem has a minimum altitude and the converged solution passes below it, the continuation on
+// the bound (options.altitude_continuation); then the constrained extremal is returned, the one
+// given goes to *unconstrained, and *record names the continuation and takes its status,
+// iterations and path. Otherwise solution is returned as it is and *record is left alone.
+IndirectSolution RespectAltitudeBound(const ShootingProblem& problem,
+                                      const PipelineOptions& options,
+                                      IndirectSolution solution,
+                                      std::optional<IndirectSolution>* unconstrained,
+                                      AltitudeContinuationSummary* summary,
+                                      SolveRecord* record);
+
 }  // namespace lt3b::shooting
 
 #endif  // LT3B_SHOOTING_SHOOT_PIPELINE_H_

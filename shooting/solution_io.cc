@@ -82,6 +82,14 @@ Json ToJson(const IndirectSolution& s, const SolveRecord& record, const cr3bp::C
   return j;
 }
 
+Json UnconstrainedToJson(const IndirectSolution& unconstrained, SolveRecord record, cr3bp::Case c) {
+  record.method = "unconstrained, before the continuation on the altitude bound";
+  record.status = ShootingStatus::kConverged;
+  record.altitude.reset();
+  c.approx.min_altitude_km.reset();
+  return ToJson(unconstrained, record, c);
+}
+
 IndirectSolutionFile IndirectSolutionFromJson(const Json& j,
                                               const cr3bp::Case& c,
                                               const std::string& source) {

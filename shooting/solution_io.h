@@ -40,6 +40,13 @@ nlohmann::json ToJson(const IndirectSolution& solution,
                       const SolveRecord& record,
                       const cr3bp::Case& c);
 
+// The file of the family's extremal without the bound, kept beside a constrained one (record is
+// the constrained one's): the start of the continuation on the bound, and of problems that know
+// no bound (lt3b fuel). Its case has no minimum altitude, so that it says which problem it solves.
+nlohmann::json UnconstrainedToJson(const IndirectSolution& unconstrained,
+                                   SolveRecord record,
+                                   cr3bp::Case c);
+
 // What an indirect file says, read back strictly; InputError names the file and the field of
 // anything missing, malformed or belonging to another case.
 struct IndirectSolutionFile {

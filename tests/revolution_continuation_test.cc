@@ -10,6 +10,7 @@
 #include "cr3bp/case.h"
 #include "cr3bp/file_io.h"
 #include "cr3bp/json_io.h"
+#include "shooting/shoot_pipeline.h"
 #include "shooting/solution_io.h"
 
 namespace lt3b::shooting {
@@ -69,6 +70,35 @@ TEST(RevolutionContinuationTest, FillsBothNeighboursOfTheTenNewtonExtremal) {
       EXPECT_TRUE(f.rotation.curve.IsSolutionUsable());
       EXPECT_EQ(f.rotation.curve.path.back().w[kUnitCostateSize + 1], 1.0);
     }
+  }
+
+  // Under the case's 200 km bound, as lt3b scan applies it to a family it reached by rotation:
+  // N_rev 4 stays 400 km up (its lowest point is the start), and N_rev 6 ends on the extremal
+  // that the other route (the N_rev 6 guide, direct, then the bound) committed in
+  // docs/10N/bound_n6_indirect.json, one touch and the same tf to 1e-8.
+  const std::string bound_path = std::string(LT3B_SOURCE_DIR) + "/docs/10N/bound_n6_indirect.json";
+  const IndirectSolutionFile bound_file =
+      IndirectSolutionFromJson(json_io::Parse(ReadFile(bound_path), bound_path), c, bound_path);
+  ASSERT_EQ(bound_file.touches.size(), 1u);
+  const PipelineOptions pipeline;
+  for (const int k : {0, 2}) {
+    std::optional<IndirectSolution> unconstrained;
+    AltitudeContinuationSummary altitude;
+    SolveRecord record;
+    const IndirectSolution bounded = RespectAltitudeBound(
+        problem, pipeline, families[k].solution, &unconstrained, &altitude, &record);
+    if (k == 0) {
+      EXPECT_EQ(altitude.termination, AltitudeContinuationTermination::kNotNeeded);
+      EXPECT_FALSE(unconstrained.has_value());
+      EXPECT_EQ(bounded.tf, families[k].solution.tf);
+      continue;
+    }
+    ASSERT_TRUE(bounded.converged) << altitude.BriefReport();
+    ASSERT_TRUE(unconstrained.has_value());
+    EXPECT_EQ(bounded.touches.size(), 1u);
+    EXPECT_NEAR(bounded.tf, bound_file.tf, kSameFamilyTf);
+    EXPECT_NEAR(bounded.touches[0].t, bound_file.touches[0].t, 1e-6);
+    EXPECT_GE(bounded.reintegration.min_altitude.earth_km, 200.0 - 1e-6);
   }
 }
 
