@@ -62,7 +62,8 @@ cr3bp::Case FileCase(const json_io::Json& document, const std::string& path) {
 
 validation::PlotSeries ApproxSeries(const std::string& path, const cr3bp::Case& c) {
   const approx::ApproxSolutionFile file = ReadApproxSolution(path, c);
-  return {Describe(path, "approx", file.tf, file.n_rev), approx::Reintegrate(c, file).trajectory};
+  return {
+      Describe(path, "approx", file.tf, file.n_rev), approx::Reintegrate(c, file).trajectory, {}};
 }
 
 }  // namespace

@@ -90,7 +90,7 @@ Action AddVerifyCommand(CLI::App& app) {
                 shot.summary.has_solution ? ", indirect.csv" : "",
                 dir.string().c_str());
     if (!flags->no_plots) {
-      std::vector<validation::PlotSeries> series{{"approximate", run.solution.trajectory}};
+      std::vector<validation::PlotSeries> series{{"approximate", run.solution.trajectory, {}}};
       if (shot.summary.has_solution) {
         std::vector<double> touch_times;
         for (const shooting::Touch& t : shot.solution.touches) touch_times.push_back(t.t);

@@ -12,8 +12,8 @@
 namespace lt3b::shooting {
 
 std::string RevolutionContinuationSummary::BriefReport() const {
-  std::string report =
-      Format("N_rev %d -> %d: curve %s", from_n_rev, from_n_rev + direction, curve.BriefReport().c_str());
+  std::string report = Format(
+      "N_rev %d -> %d: curve %s", from_n_rev, from_n_rev + direction, curve.BriefReport().c_str());
   if (curve.IsSolutionUsable()) return report + "; final solve " + final_solve.BriefReport();
   // Where the curve stopped, for the scan's "not reached": the multiplier's sign decides whether
   // the point is a minimum-time extremal at all (lambda0 > 0).

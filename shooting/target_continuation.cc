@@ -11,6 +11,10 @@
 namespace lt3b::shooting {
 
 bool ContinuationOptions::IsValid(std::string* error) const {
+  if (!(start_tolerance > 0.0)) {
+    *error = Format("ContinuationOptions::start_tolerance must be > 0, got %g", start_tolerance);
+    return false;
+  }
   if (arclength.IsValid(error)) return true;
   *error = "ContinuationOptions::arclength: " + *error;
   return false;
@@ -81,6 +85,8 @@ IndirectSolution SolveByTargetContinuation(const ShootingProblem& problem,
   at_start.target = target_at(0.0);
   ShootingSolver::Options start_options = options;
   start_options.max_wall_s = std::min(start_options.max_wall_s, max_wall_s);
+  start_options.position_tolerance = continuation.start_tolerance;
+  start_options.velocity_tolerance = continuation.start_tolerance;
   const IndirectSolution first =
       ShootingSolver(at_start, start_options).Solve(lambda, tf, &summary->last);
   summary->iterations += summary->last.iterations;

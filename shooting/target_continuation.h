@@ -34,6 +34,11 @@ struct ContinuationOptions {
     o.max_wall_s = 600.0;
     return o;
   }();
+  // The solve at s = 0 is accepted when its re-integration meets its own end point within this
+  // (LU and VU): it only puts the start on the curve, where the arclength corrector then holds
+  // the residuals to arclength.tolerance. (At the final solve's 1e-9 it fails on integration
+  // noise alone: the 10 N N_rev 3 guide ends at 1.0e-9 LU / 2.3e-9 VU.)
+  double start_tolerance = 1e-7;
   // The solve at the real target from the curve's end, tightened as a direct solve is (on 5 N it
   // ends at ~1.2e-9 VU at the solve's 1e-13 and converges at 1e-14).
   Tightening tightening;

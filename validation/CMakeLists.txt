@@ -3,6 +3,7 @@ add_library(lt3b_validation STATIC
   families.cc
   plot.cc
   report_io.cc
+  scan.cc
 )
 target_link_libraries(lt3b_validation
   PUBLIC lt3b_shooting lt3b_approx nlohmann_json::nlohmann_json

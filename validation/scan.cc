@@ -1,0 +1,575 @@
+#include "validation/scan.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "approx/approx_solver.h"
+#include "approx/solution_io.h"
+#include "cr3bp/format.h"
+#include "cr3bp/input_error.h"
+#include "cr3bp/json_io.h"
+#include "shooting/solution_io.h"
+#include "validation/compare.h"
+
+namespace lt3b::validation {
+namespace {
+
+void Say(const std::function<void(const std::string&)>& to, const std::string& line) {
+  if (to) to(line);
+}
+
+// The approximate tf, marked when that solution misses the terminal state: the shooting starts
+// from it all the same, but its tf is not a transfer time.
+std::string ApproxCell(const ScanRow& row) {
+  return Format("%.6f", row.approx_tf) + (row.approx_feasible ? "" : " (infeasible)");
+}
+
+// "..._indirect.json" -> "..._indirect_unconstrained.json", as verify names the pair.
+std::string UnconstrainedFile(const std::string& file) {
+  const std::string suffix = ".json";
+  return file.substr(0, file.size() - suffix.size()) + "_unconstrained.json";
+}
+
+// The extremal a row's family is followed by: the one without the bound.
+const shooting::IndirectSolution& FamilyMember(const ScanRow& row) {
+  return row.unconstrained ? *row.unconstrained : row.solution;
+}
+
+bool Feasible(const shooting::IndirectSolution& s, const std::optional<double>& min_altitude_km) {
+  return s.converged && validation::CheckAltitudes(s.reintegration.min_altitude,
+                                                   min_altitude_km) ==
+                            validation::AltitudeStatus::kHeld;
+}
+
+// The converged extremals of the scan, once each.
+std::vector<validation::FamilyExtremal> Extremals(const std::vector<ScanFamily>& families) {
+  std::vector<validation::FamilyExtremal> extremals;
+  const auto add = [&](const shooting::IndirectSolution& s) {
+    extremals.push_back({s.reintegration.n_rev, s.tf, s.m_p, s.reintegration.min_altitude});
+  };
+  // The family's own extremal is what a published extremal is compared with; the bounded one is
+  // what a spacecraft can fly, and so a candidate for the fastest feasible.
+  for (const ScanFamily& row : families) {
+    add(row.family.solution);
+    if (row.bound_active && row.bounded.converged) add(row.bounded);
+  }
+  return validation::DistinctExtremals(std::move(extremals));
+}
+
+std::vector<validation::PublishedAssessment> Assess(const cr3bp::Case& c,
+                                                    const std::vector<ScanFamily>& families) {
+  const std::vector<validation::FamilyExtremal> extremals = Extremals(families);
+  std::vector<validation::PublishedAssessment> assessments;
+  const std::optional<double>& required = c.approx.min_altitude_km;
+  if (c.published_approx) {
+    assessments.push_back(validation::AssessPublished(
+        validation::PublishedKind::kApproximate, *c.published_approx, extremals, required));
+  }
+  if (c.published_indirect) {
+    assessments.push_back(validation::AssessPublished(
+        validation::PublishedKind::kIndirect, *c.published_indirect, extremals, required));
+  }
+  return assessments;
+}
+
+json_io::Json ToJson(const std::optional<validation::FamilyExtremal>& e) {
+  if (!e) return nullptr;
+  return {{"n_rev", e->n_rev},
+          {"tf", e->tf},
+          {"m_p", e->m_p},
+          {"min_altitude_km", e->min_altitude.earth_km}};
+}
+
+std::string Markdown(const cr3bp::Case& c,
+                     const std::vector<ScanRow>& rows,
+                     const std::vector<ScanFamily>& families,
+                     const std::vector<std::string>& unreached,
+                     const std::vector<validation::PublishedAssessment>& assessments,
+                     const std::string& altitude) {
+  std::string md = "# Case " + c.name + ": one minimum-time extremal per revolution count\n\n";
+  md += "Made by `lt3b scan`: each row's approximate solution has N_rev fixed (min altitude off), "
+        "the shooting starts from it; `N_rev (ext.)` is the extremal's own count (METHOD.md "
+        "section 3.3), which may differ; an approximate solution that misses the terminal state "
+        "is marked (infeasible). An extremal is feasible when it stays above " + altitude + ".\n\n";
+  md += "## The approximate guides\n\n";
+  md += "| N_rev | approx tf | tf (TU) | m_p | Earth alt. km | N_rev (ext.) | converged | method | "
+        "file |\n";
+  md += "|---|---|---|---|---|---|---|---|---|\n";
+  for (const ScanRow& row : rows) {
+    const shooting::IndirectSolution& s = row.solution;
+    md += row.shot ? Format("| %d | %s | %.8f | %.6f | %.1f | %d | %s | %s | %s |\n",
+                            row.n_rev,
+                            ApproxCell(row).c_str(),
+                            s.tf,
+                            s.m_p,
+                            s.reintegration.min_altitude.earth_km,
+                            s.reintegration.n_rev,
+                            s.converged ? "yes" : "no",
+                            row.method.c_str(),
+                            row.file.c_str())
+                   : Format("| %d | %s | - | - | - | - | no | | |\n",
+                            row.n_rev,
+                            ApproxCell(row).c_str());
+  }
+  md += "\n## The families (converged extremals by their own N_rev)\n\n";
+  md += "Each count of the range that no guide reached is reached, where it can be, by rotating "
+        "the target about the Earth by a whole turn from the nearest family (pseudo-arclength "
+        "continuation, shooting/README.md).\n\n";
+  const bool bounded = c.approx.min_altitude_km.has_value();
+  if (bounded) {
+    md += "The first columns are each family's extremal as it knows itself, without the "
+          "bound; the next are the extremal of the same family under the bound (" + altitude +
+          "), reached by continuation on the bound with touch points (shooting/README.md, "
+          "\"The altitude bound\"): its tf, its touches and what the bound costs. \"same\" "
+          "means no perigee passes below the bound. The file is the bounded one; a family "
+          "with touches has its unconstrained file beside it.\n\n";
+    md += "| N_rev | tf (TU) | m_p | Earth alt. km | bounded tf (TU) | touches | cost (s) | "
+          "bounded m_p | converged | route | file |\n"
+          "|---|---|---|---|---|---|---|---|---|---|---|\n";
+  } else {
+    md += "| N_rev | tf (TU) | m_p | Earth alt. km | route | file |\n|---|---|---|---|---|---|\n";
+  }
+  for (const ScanFamily& row : families) {
+    const shooting::IndirectSolution& s = row.family.solution;
+    md += Format("| %d | %.8f | %.6f | %.1f | ",
+                 row.family.n_rev,
+                 s.tf,
+                 s.m_p,
+                 s.reintegration.min_altitude.earth_km);
+    if (bounded && row.bound_active) {
+      md += Format("%.8f | %zu | %+.1f | %.6f | %s | ",
+                   row.bounded.tf,
+                   row.bounded.touches.size(),
+                   (row.bounded.tf - s.tf) * c.units.tu_s,
+                   row.bounded.m_p,
+                   row.bounded.converged ? "yes" : "no");
+    } else if (bounded) {
+      md += "same | 0 | 0 | same | yes | ";
+    }
+    md += row.family.route + " | " + row.file + " |\n";
+  }
+  if (!unreached.empty()) md += "\nNot reached:\n\n";
+  for (const std::string& line : unreached) md += "- " + line + "\n";
+  for (const validation::PublishedAssessment& a : assessments) {
+    md += "\n## The published " + std::string(validation::ToString(a.kind)) + " result (" +
+          a.published.source + ")\n\n";
+    for (const std::string& statement : a.statements) md += "- " + statement + "\n";
+  }
+  return md;
+}
+
+// "200 km over the Earth", or the surface when the case has no bound.
+std::string AltitudeText(const cr3bp::Case& c) {
+  return c.approx.min_altitude_km ? Format("%g km over the Earth", *c.approx.min_altitude_km)
+                                  : std::string("the Earth's surface");
+}
+
+// The guide of one count and the extremal shot from it.
+ScanRow ShootGuide(const cr3bp::Case& judged,
+                   const cr3bp::Case& seeding,
+                   int n,
+                   const ScanOptions& options,
+                   std::vector<std::pair<std::string, std::string>>* files) {
+  ScanRow row;
+  row.n_rev = n;
+  approx::ApproxSolver::Options approx = approx::ApproxSolver::Options::FromCase(seeding);
+  approx.fixed_nrev = n;
+  approx.dpso.num_threads = options.threads;
+  approx.optimizer = options.optimizer;
+  approx::ApproxSolver::Summary summary;
+  const approx::ApproxSolution guide =
+      approx::ApproxSolver(seeding, approx).Solve(&summary, options.progress);
+  row.approx_feasible = summary.feasible;
+  row.approx_tf = guide.tf;
+  Say(options.report,
+      summary.BriefReport() +
+          Format("\nguide N_rev %d: tf %.6f TU, m_p %.6f, max terminal error %.3e, minimum "
+                 "altitude Earth %.1f km",
+                 n,
+                 guide.tf,
+                 guide.m_p,
+                 guide.MaxTerminalError(),
+                 guide.min_altitude.earth_km));
+
+  shooting::PipelineOptions pipeline = options.shoot.ToPipelineOptions();
+  pipeline.keep_family = true;  // each row is the family of its own count when it can be found
+  pipeline.progress = options.report;
+  shooting::PipelineSummary shot;
+  row.solution = shooting::ShootFromThrustHistory(
+      shooting::ShootingProblem::FromCase(judged), guide.trajectory, guide.n_rev, pipeline, &shot);
+  row.shot = shot.has_solution;
+  row.unconstrained = shot.unconstrained;
+  row.method = shot.record.method;
+  if (row.shot) {
+    const shooting::IndirectSolution& s = row.solution;
+    Say(options.report,
+        Format("%s: tf %.8f TU, m_p %.6f, N_rev %d, pos_err %.3e LU, vel_err %.3e VU, minimum "
+               "altitude Earth %.1f km",
+               s.converged ? "converged" : "not converged",
+               s.tf,
+               s.m_p,
+               s.reintegration.n_rev,
+               s.reintegration.pos_err,
+               s.reintegration.vel_err,
+               s.reintegration.min_altitude.earth_km));
+  }
+  if (!options.file_stem.empty()) {
+    const std::string tag = "_n" + std::to_string(n);
+    const std::string approx_file = options.file_stem + tag + "_approx.json";
+    row.file = options.file_stem + tag + "_indirect.json";
+    shot.record.source = approx_file;
+    files->emplace_back(approx_file,
+                        json_io::Dump(approx::ToJson(guide, seeding, approx.polish_propagation)));
+    files->emplace_back(row.file, json_io::Dump(shooting::ToJson(row.solution, shot.record, judged)));
+    if (row.unconstrained) {
+      files->emplace_back(
+          UnconstrainedFile(row.file),
+          json_io::Dump(shooting::UnconstrainedToJson(*row.unconstrained, shot.record, judged)));
+    }
+  }
+  return row;
+}
+
+std::string GuidesText(const std::vector<ScanRow>& rows) {
+  std::string text;
+  text += Format("\n%6s %21s %12s %9s %12s %12s %10s %9s\n",
+              "N_rev",
+              "approx tf",
+              "tf (TU)",
+              "m_p",
+              "Earth alt km",
+              "N_rev (ext.)",
+              "converged",
+              "");
+  for (const ScanRow& row : rows) {
+    const shooting::IndirectSolution& s = row.solution;
+    if (!row.shot) {
+      text += Format("%6d %21s %12s %9s %12s %12s %10s\n",
+                  row.n_rev,
+                  ApproxCell(row).c_str(),
+                  "-",
+                  "-",
+                  "-",
+                  "-",
+                  "no");
+      continue;
+    }
+    text += Format("%6d %21s %12.8f %9.6f %12.1f %12d %10s %9s\n",
+                row.n_rev,
+                ApproxCell(row).c_str(),
+                s.tf,
+                s.m_p,
+                s.reintegration.min_altitude.earth_km,
+                s.reintegration.n_rev,
+                s.converged ? "yes" : "no",
+                row.method.c_str());
+  }
+  return text;
+}
+
+std::string FamiliesText(const std::vector<ScanFamily>& families,
+                   std::optional<int> fastest,
+                   bool bounded,
+                   double tu_s) {
+  std::string text =
+      Format("\n%6s %12s %9s %12s %10s", "N_rev", "tf (TU)", "m_p", "Earth alt km", "converged");
+  if (bounded) text += Format(" %12s %7s %10s %9s", "bounded tf", "touches", "cost (s)", "conv.");
+  text += Format("  %s\n", "route");
+  for (const ScanFamily& row : families) {
+    const shooting::IndirectSolution& s = row.family.solution;
+    text += Format("%6d %12.8f %9.6f %12.1f %10s",
+                row.family.n_rev,
+                s.tf,
+                s.m_p,
+                s.reintegration.min_altitude.earth_km,
+                s.converged ? "yes" : "no");
+    if (bounded) {
+      if (row.bound_active) {
+        text += Format(" %12.8f %7zu %10.1f %9s",
+                    row.bounded.tf,
+                    row.bounded.touches.size(),
+                    (row.bounded.tf - s.tf) * tu_s,
+                    row.bounded.converged ? "yes" : "no");
+      } else {
+        text += Format(" %12s %7s %10s %9s", "(same)", "0", "0", "yes");
+      }
+    }
+    text += Format("  %s%s\n",
+                row.family.route.c_str(),
+                fastest && *fastest == row.family.n_rev ? "  <- fastest feasible" : "");
+  }
+  return text;
+}
+
+}  // namespace
+
+const shooting::IndirectSolution* ScanResult::FastestFeasible() const {
+  if (!fastest_feasible_n_rev) return nullptr;
+  for (const ScanFamily& f : families) {
+    // With touches the family's own extremal passes below the bound: the bounded one holds it.
+    if (f.family.n_rev == *fastest_feasible_n_rev) {
+      return f.bound_active ? &f.bounded : &f.family.solution;
+    }
+  }
+  return nullptr;
+}
+
+ScanResult Scan(const cr3bp::Case& judged, const ScanOptions& options) {
+  if (options.first_n_rev < 0 || options.last_n_rev < options.first_n_rev ||
+      options.last_n_rev > json_io::kMaxNrev) {
+    throw InputError(Format("nrev: the range must be A..B with 0 <= A <= B <= %d, got %d..%d",
+                            json_io::kMaxNrev,
+                            options.first_n_rev,
+                            options.last_n_rev));
+  }
+  const int swarm_size = approx::ApproxSolver::Options::FromCase(judged).dpso.swarm_size;
+  if (swarm_size < approx::MinimumPopulation(options.optimizer)) {
+    throw InputError("optimizer: " + approx::OptimizerName(options.optimizer) +
+                     " needs a population of at least " +
+                     std::to_string(approx::MinimumPopulation(options.optimizer)) +
+                     ", but the case's swarm_size is " + std::to_string(swarm_size));
+  }
+  // The extremals know no altitude constraint, so neither may their seeds: a seed held above
+  // the constraint would belong to no family.
+  cr3bp::Case seeding = judged;
+  seeding.approx.min_altitude_km.reset();
+  const int first = options.first_n_rev, last = options.last_n_rev;
+
+  ScanResult scan;
+  for (int n = first; n <= last; ++n) {
+    Say(options.report, Format("\n== N_rev %d ==", n));
+    scan.rows.push_back(ShootGuide(judged, seeding, n, options, &scan.files));
+  }
+
+  // The families the guides reached, by their own count; of two rows on one count the first.
+  std::vector<shooting::Family> known;
+  std::vector<const ScanRow*> guide_rows;  // the row of each of known
+  for (const ScanRow& row : scan.rows) {
+    const shooting::IndirectSolution& member = FamilyMember(row);
+    if (!member.converged) continue;
+    const int n = member.reintegration.n_rev;
+    const auto same = std::find_if(
+        known.begin(), known.end(), [&](const shooting::Family& f) { return f.n_rev == n; });
+    if (same != known.end()) {
+      const double difference = member.tf - same->solution.tf;
+      Say(options.report,
+          Format("N_rev %d row reached N_rev %d again: tf %.8f against %.8f (%s): %s",
+                 row.n_rev,
+                 n,
+                 member.tf,
+                 same->solution.tf,
+                 same->route.c_str(),
+                 std::abs(difference) <= shooting::kSameFamilyTf ? "the same family"
+                                                                 : "the two routes disagree"));
+      continue;
+    }
+    shooting::Family family;
+    family.n_rev = n;
+    family.solution = member;
+    family.route = Format("guide %s (N_rev %d row)", row.method.c_str(), row.n_rev);
+    known.push_back(std::move(family));
+    guide_rows.push_back(&row);
+  }
+  const shooting::ShootingProblem problem = shooting::ShootingProblem::FromCase(judged);
+  shooting::PipelineOptions pipeline = options.shoot.ToPipelineOptions();
+  pipeline.progress = options.progress;
+  shooting::RotationFill filled;
+  if (!options.rotation) {
+    filled.families = known;
+  } else {
+    filled = shooting::FillByRotation(problem,
+                                      pipeline.solver,
+                                      shooting::RevolutionContinuationOptions{},
+                                      known,
+                                      first,
+                                      last,
+                                      options.progress);
+  }
+  // The counts of the range that no route reached, and why.
+  for (int n = first; n <= last; ++n) {
+    const bool found = std::any_of(filled.families.begin(),
+                                   filled.families.end(),
+                                   [&](const shooting::Family& f) { return f.n_rev == n; });
+    if (found) continue;
+    std::string why = "no guide reached it";
+    for (const shooting::Family& f : filled.failed) {
+      if (f.n_rev == n) why += "; " + f.route + ": " + f.rotation.BriefReport();
+    }
+    scan.unreached.push_back(Format("N_rev %d: ", n) + why);
+  }
+  scan.rotations_failed = std::move(filled.failed);
+  for (shooting::Family& family : filled.families) {
+    ScanFamily row;
+    if (family.rotated_from < 0) {
+      for (std::size_t k = 0; k < known.size(); ++k) {
+        if (known[k].n_rev != family.n_rev) continue;
+        row.file = guide_rows[k]->file;
+        row.bounded = guide_rows[k]->solution;
+        row.bound_active = guide_rows[k]->unconstrained.has_value();
+      }
+    } else {
+      // The rotation follows the family without the bound; the bound is then the pipeline's
+      // last stage, as for a guide.
+      shooting::SolveRecord record;
+      record.method = family.route;
+      record.status = family.rotation.final_solve.status;
+      record.message = family.rotation.BriefReport();
+      record.iterations = family.rotation.final_solve.iterations;
+      record.wall_s = family.rotation.curve.wall_s + family.rotation.final_solve.wall_s;
+      record.source = "rotation";
+      const shooting::SolveRecord unbounded_record = record;
+      std::optional<shooting::IndirectSolution> unconstrained;
+      shooting::AltitudeContinuationSummary altitude;
+      if (problem.min_altitude_km) {
+        Say(options.progress, Format("N_rev %d: the altitude bound", family.n_rev));
+      }
+      row.bounded = shooting::RespectAltitudeBound(
+          problem, pipeline, family.solution, &unconstrained, &altitude, &record);
+      row.bound_active = unconstrained.has_value();
+      if (!options.file_stem.empty()) {
+        row.file = options.file_stem + Format("_n%d_rotation_indirect.json", family.n_rev);
+        scan.files.emplace_back(row.file,
+                                json_io::Dump(shooting::ToJson(row.bounded, record, judged)));
+        if (row.bound_active) {
+          scan.files.emplace_back(UnconstrainedFile(row.file),
+                                  json_io::Dump(shooting::UnconstrainedToJson(
+                                      family.solution, unbounded_record, judged)));
+        }
+      }
+    }
+    if (row.bound_active) row.unconstrained_file = UnconstrainedFile(row.file);
+    row.family = std::move(family);
+    scan.families.push_back(std::move(row));
+  }
+
+  // The fastest family that holds the altitude, bounded or not.
+  double fastest_tf = 0.0;
+  for (const ScanFamily& row : scan.families) {
+    for (const shooting::IndirectSolution* s : {&row.family.solution, &row.bounded}) {
+      if (Feasible(*s, judged.approx.min_altitude_km) &&
+          (!scan.fastest_feasible_n_rev || s->tf < fastest_tf)) {
+        scan.fastest_feasible_n_rev = row.family.n_rev;
+        fastest_tf = s->tf;
+      }
+    }
+  }
+  scan.assessments = Assess(judged, scan.families);
+  return scan;
+}
+
+nlohmann::json ToJson(const cr3bp::Case& c, const ScanResult& scan) {
+  json_io::Json j;
+  j["case"] = c.name;
+  j["min_altitude_km"] = c.approx.min_altitude_km
+                             ? json_io::Json(*c.approx.min_altitude_km)
+                             : json_io::Json(nullptr);
+  j["rows"] = json_io::Json::array();
+  for (const ScanRow& row : scan.rows) {
+    const shooting::IndirectSolution& s = row.solution;
+    j["rows"].push_back({{"n_rev", row.n_rev},
+                         {"extremal_n_rev", s.reintegration.n_rev},
+                         {"approx_tf", row.approx_tf},
+                         {"approx_feasible", row.approx_feasible},
+                         {"tf", s.tf},
+                         {"m_p", s.m_p},
+                         {"min_altitude_km", s.reintegration.min_altitude.earth_km},
+                         {"min_altitude_moon_km", s.reintegration.min_altitude.moon_km},
+                         {"converged", s.converged},
+                         {"method", row.method},
+                         {"file", row.file}});
+  }
+  j["families"] = json_io::Json::array();
+  for (const ScanFamily& row : scan.families) {
+    const shooting::IndirectSolution& s = row.family.solution;
+    j["families"].push_back({{"n_rev", row.family.n_rev},
+                             {"route", row.family.route},
+                             {"tf", s.tf},
+                             {"m_p", s.m_p},
+                             {"min_altitude_km", s.reintegration.min_altitude.earth_km},
+                             {"min_altitude_moon_km", s.reintegration.min_altitude.moon_km},
+                             {"converged", s.converged},
+                             {"file", row.file}});
+    json_io::Json& f = j["families"].back();
+    f["bounded"] = nullptr;
+    if (row.bound_active) {
+      const shooting::IndirectSolution& b = row.bounded;
+      f["bounded"] = {{"tf", b.tf},
+                      {"m_p", b.m_p},
+                      {"min_altitude_km", b.reintegration.min_altitude.earth_km},
+                      {"touches", b.touches.size()},
+                      {"cost_s", (b.tf - s.tf) * c.units.tu_s},
+                      {"converged", b.converged},
+                      {"unconstrained_file", row.unconstrained_file}};
+    }
+  }
+  // Where each rotation that did not converge stopped: the curve's termination, its last
+  // point (p, tf, the cost multiplier lambda0 of the unit costate) and its turning points.
+  j["rotations_failed"] = json_io::Json::array();
+  for (const shooting::Family& f : scan.rotations_failed) {
+    const shooting::ArclengthSummary& curve = f.rotation.curve;
+    json_io::Json entry = {{"n_rev", f.n_rev},
+                           {"from_n_rev", f.rotation.from_n_rev},
+                           {"direction", f.rotation.direction},
+                           {"termination", shooting::ToString(curve.termination)},
+                           {"message", curve.message},
+                           {"points", curve.path.size()},
+                           {"turning_points", curve.turning_points}};
+    if (!curve.path.empty()) {
+      const Eigen::VectorXd& w = curve.path.back().w;
+      entry["last_p"] = w[w.size() - 1];
+      entry["last_tf"] = w[shooting::kUnitCostateSize];
+      entry["last_lambda0_unit"] = w[0];
+    }
+    if (curve.IsSolutionUsable()) entry["final_solve"] = f.rotation.final_solve.BriefReport();
+    j["rotations_failed"].push_back(std::move(entry));
+  }
+  j["unreached"] = scan.unreached;
+  j["fastest_feasible_n_rev"] = scan.fastest_feasible_n_rev ? json_io::Json(*scan.fastest_feasible_n_rev)
+                                                        : json_io::Json(nullptr);
+  j["published"] = json_io::Json::array();
+  for (const validation::PublishedAssessment& a : scan.assessments) {
+    j["published"].push_back({{"kind", validation::ToString(a.kind)},
+                              {"source", a.published.source},
+                              {"tf", a.published.tf},
+                              {"n_rev", a.published.n_rev},
+                              {"reproduced", ToJson(a.reproduced)},
+                              {"same_count", ToJson(a.same_count)},
+                              {"fastest", ToJson(a.fastest)},
+                              {"fastest_any", ToJson(a.fastest_any)},
+                              {"statements", a.statements}});
+  }
+  return j;
+}
+
+std::string ToMarkdown(const cr3bp::Case& c, const ScanResult& scan) {
+  return Markdown(c, scan.rows, scan.families, scan.unreached, scan.assessments, AltitudeText(c));
+}
+
+std::string ToText(const cr3bp::Case& c, const ScanResult& scan) {
+  std::string text = GuidesText(scan.rows);
+  text += FamiliesText(scan.families,
+                       scan.fastest_feasible_n_rev,
+                       c.approx.min_altitude_km.has_value(),
+                       c.units.tu_s);
+  for (const std::string& line : scan.unreached) text += "not reached: " + line + "\n";
+  const std::string altitude = AltitudeText(c);
+  if (const shooting::IndirectSolution* fastest = scan.FastestFeasible()) {
+    text += Format("fastest converged extremal that stays above %s: N_rev %d, tf %.8f TU%s\n",
+                   altitude.c_str(),
+                   *scan.fastest_feasible_n_rev,
+                   fastest->tf,
+                   fastest->touches.empty()
+                       ? ""
+                       : Format(" (%zu touches of the bound)", fastest->touches.size()).c_str());
+  } else {
+    text += "no converged extremal stays above " + altitude + "\n";
+  }
+  for (const PublishedAssessment& a : scan.assessments) {
+    text += "\nthe published " + std::string(ToString(a.kind)) + " result (" +
+            a.published.source + "):\n";
+    for (const std::string& statement : a.statements) text += "- " + statement + "\n";
+  }
+  return text;
+}
+
+}  // namespace lt3b::validation
