@@ -1,36 +1,13 @@
 #include "app/options.h"
 
-#include <cmath>
-#include <cstdio>
 #include <cstdlib>
 
 #include "cr3bp/case_toml.h"
-#include "cr3bp/dynamics.h"
 #include "cr3bp/file_io.h"
 #include "cr3bp/json_io.h"
 #include "cr3bp/input_error.h"
 
 namespace lt3b::app {
-namespace {
-
-int ParseOrderValue(const std::string& text) {
-  char* end = nullptr;
-  const long value = std::strtol(text.c_str(), &end, 10);
-  if (text.empty() || *end != '\0' || value < 0 || value > 30) {
-    throw InputError("--order: each order must be an integer in [0, 30], got '" + text + "'");
-  }
-  return static_cast<int>(value);
-}
-
-}  // namespace
-
-std::pair<int, int> ParseOrder(const std::string& text) {
-  const auto comma = text.find(',');
-  if (comma == std::string::npos) {
-    throw InputError("--order must be ND,NP (two integers in [0, 30]), got '" + text + "'");
-  }
-  return {ParseOrderValue(text.substr(0, comma)), ParseOrderValue(text.substr(comma + 1))};
-}
 
 std::pair<int, int> ParseNrevRange(const std::string& text) {
   using json_io::kMaxNrev;
@@ -53,16 +30,6 @@ std::pair<int, int> ParseNrevRange(const std::string& text) {
     throw InputError("--nrev A..B needs A <= B, got '" + text + "'");
   }
   return {first, last};
-}
-
-std::optional<double> ParseMinAltitude(const std::string& text) {
-  if (text == "off") return std::nullopt;
-  char* end = nullptr;
-  const double value = std::strtod(text.c_str(), &end);
-  if (text.empty() || *end != '\0' || !std::isfinite(value) || value < 0.0) {
-    throw InputError("--min-altitude-km must be a finite number >= 0 or 'off', got '" + text + "'");
-  }
-  return value;
 }
 
 void AddCaseOptions(CLI::App* cmd, CaseOptions* options, bool with_nrev) {
@@ -91,26 +58,9 @@ cr3bp::Case ResolveCase(const CaseOptions& options) {
   cr3bp::Case c = cr3bp::LoadCase(options.case_name);
   if (options.thrust_n) c = cr3bp::CaseAtThrust(c, *options.thrust_n, "--thrust-n");
   if (options.seed) c.approx.seed = *options.seed;
-  if (!options.order.empty()) {
-    const auto [nd, np] = ParseOrder(options.order);
-    c.approx.order_delta = nd;
-    c.approx.order_phi = np;
-  }
+  if (!options.order.empty()) cr3bp::SetFourierOrders(c, options.order, "--order");
   if (!options.min_altitude.empty()) {
-    c.approx.min_altitude_km = ParseMinAltitude(options.min_altitude);
-    // The transfer starts at a perigee: a requirement above it can never be met.
-    const double start_km =
-        cr3bp::EarthDistance(c.initial.head<3>(), c.mu) * c.units.lu_km - cr3bp::kEarthRadiusKm;
-    if (c.approx.min_altitude_km && *c.approx.min_altitude_km >= start_km) {
-      char message[200];
-      std::snprintf(message,
-                    sizeof message,
-                    "--min-altitude-km: %g km is above the initial state's altitude (%.1f km), "
-                    "which no thrust law can change",
-                    *c.approx.min_altitude_km,
-                    start_km);
-      throw InputError(message);
-    }
+    cr3bp::SetMinAltitude(c, options.min_altitude, "--min-altitude-km");
   }
   if (options.nrev && (*options.nrev < 0 || *options.nrev > json_io::kMaxNrev)) {
     throw InputError("--nrev must be an integer in [0, " + std::to_string(json_io::kMaxNrev) +

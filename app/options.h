@@ -15,20 +15,16 @@
 
 namespace lt3b::app {
 
-// "ND,NP" with each order in [0, 30].
-std::pair<int, int> ParseOrder(const std::string& text);
 // "A..B" (0 <= A <= B <= 200) or a single count "A".
 std::pair<int, int> ParseNrevRange(const std::string& text);
-// A non-negative number of km, or "off".
-std::optional<double> ParseMinAltitude(const std::string& text);
 
 // Options common to every subcommand that runs the approximate solver.
 struct CaseOptions {
   std::string case_name;
   std::optional<std::uint64_t> seed;
   std::optional<int> nrev;
-  std::string order;         // "" = the case's
-  std::string min_altitude;  // "" = the case's
+  std::string order;         // "" = the case's; else cr3bp::SetFourierOrders' text
+  std::string min_altitude;  // "" = the case's; else cr3bp::SetMinAltitude's text
   std::optional<double> thrust_n;  // cr3bp::CaseAtThrust; nullopt = the case's level as it is
 };
 // --case (required), --seed, --nrev (unless with_nrev is false: scan takes a range),

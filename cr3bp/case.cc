@@ -1,8 +1,11 @@
 #include "cr3bp/case.h"
 
+#include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 
+#include "cr3bp/dynamics.h"
 #include "cr3bp/input_error.h"
 
 namespace lt3b::cr3bp {
@@ -100,6 +103,73 @@ Case BuiltinCase(std::string_view name) {
   }
   throw InputError("unknown built-in case '" + std::string(name) +
                    "' (built-in cases: 10N, 5N, 2N; or give the path of a .toml case file)");
+}
+
+void SetFourierOrders(Case& c, const FourierOrders& orders, const std::string& field) {
+  const auto checked = [&field](std::optional<long long> order, const std::string& shown) {
+    if (!order || *order < 0 || *order > kMaxFourierOrder) {
+      throw InputError(field + ": each order must be an integer in [0, " +
+                       std::to_string(kMaxFourierOrder) + "], got '" + shown + "'");
+    }
+    return static_cast<int>(*order);
+  };
+  std::array<int, 2> values{};
+  if (const auto* pair = std::get_if<std::array<long long, 2>>(&orders)) {
+    for (int k = 0; k < 2; ++k) values[k] = checked((*pair)[k], std::to_string((*pair)[k]));
+  } else {
+    const std::string& text = std::get<std::string>(orders);
+    const auto comma = text.find(',');
+    if (comma == std::string::npos) {
+      throw InputError(field + " must be ND,NP (two integers in [0, " +
+                       std::to_string(kMaxFourierOrder) + "]), got '" + text + "'");
+    }
+    const std::array<std::string, 2> parts = {text.substr(0, comma), text.substr(comma + 1)};
+    for (int k = 0; k < 2; ++k) {
+      char* end = nullptr;
+      const long long value = std::strtoll(parts[k].c_str(), &end, 10);
+      const bool integer = !parts[k].empty() && *end == '\0';
+      values[k] = checked(integer ? std::optional(value) : std::nullopt, parts[k]);
+    }
+  }
+  c.approx.order_delta = values[0];
+  c.approx.order_phi = values[1];
+}
+
+void SetMinAltitude(Case& c, const MinAltitude& km, const std::string& field) {
+  std::optional<double> value;
+  std::string shown;
+  if (const double* number = std::get_if<double>(&km)) {
+    value = *number;
+    // Shortest round trip, so that the message shows exactly the value given.
+    char text[32];
+    shown.assign(text, std::to_chars(text, text + sizeof text, *number).ptr);
+  } else {
+    shown = std::get<std::string>(km);
+    if (shown == "off") {
+      c.approx.min_altitude_km.reset();
+      return;
+    }
+    char* end = nullptr;
+    const double parsed = std::strtod(shown.c_str(), &end);
+    if (!shown.empty() && *end == '\0') value = parsed;
+  }
+  if (!value || !std::isfinite(*value) || *value < 0.0) {
+    throw InputError(field + " must be a finite number >= 0 or 'off', got '" + shown + "'");
+  }
+  // The transfer starts at a perigee: a requirement above it can never be met.
+  const double start_km = EarthDistance(c.initial.head<3>(), c.mu) * c.units.lu_km - kEarthRadiusKm;
+  if (*value >= start_km) {
+    char message[200];
+    std::snprintf(message,
+                  sizeof message,
+                  "%s: %g km is above the initial state's altitude (%.1f km), which no thrust law "
+                  "can change",
+                  field.c_str(),
+                  *value,
+                  start_km);
+    throw InputError(message);
+  }
+  c.approx.min_altitude_km = value;
 }
 
 }  // namespace lt3b::cr3bp

@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <variant>
 #include <vector>
 
 #include "cr3bp/lagrange.h"
@@ -102,6 +103,22 @@ std::string ThrustCaseName(double thrust_n);
 // (approx/README.md says why they carry over). field names the input in the InputError thrown for
 // a thrust outside (kMinThrustN, kMaxThrustN] ("--thrust-n", "plan.toml: axes.thrust_n").
 Case CaseAtThrust(const Case& c, double thrust_n, const std::string& field);
+
+// The overrides of a case's approximate-solver settings that the front ends offer: the command
+// line's --order and --min-altitude-km, the Python module's order= and min_altitude_km=. One
+// check for both, so that both print one message; field names the input in the InputError
+// ("--order", "order").
+//
+// The Fourier orders (Nd, Np of eq. 24), each an integer in [0, kMaxFourierOrder], as the pair or
+// as the command line's text "ND,NP".
+inline constexpr int kMaxFourierOrder = 30;
+using FourierOrders = std::variant<std::array<long long, 2>, std::string>;
+void SetFourierOrders(Case& c, const FourierOrders& orders, const std::string& field);
+// The minimum altitude over the Earth, km: a finite number >= 0 below the initial state's altitude
+// (the transfer starts at a perigee, which no thrust law can raise), or "off" for the paper's
+// unconstrained problem; as the number or as text ("200", "off").
+using MinAltitude = std::variant<double, std::string>;
+void SetMinAltitude(Case& c, const MinAltitude& km, const std::string& field);
 
 // The paper's cases "10N", "5N", "2N" (METHOD.md §1 and §4).
 std::vector<std::string> BuiltinCaseNames();
