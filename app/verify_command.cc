@@ -74,17 +74,9 @@ Action AddVerifyCommand(CLI::App& app) {
                         approx::TrajectoryCsv(run.solution, c.mu));
     WriteFileAtomically((dir / "indirect.json").string(), json_io::Dump(shot.json));
     if (shot.summary.unconstrained) {
-      // The family's extremal without the bound, the report's column beside it: the start of
-      // the continuation on the bound, and of problems that know no bound (lt3b fuel).
-      shooting::SolveRecord record = shot.summary.record;
-      record.method = "unconstrained, before the continuation on the altitude bound";
-      record.status = shooting::ShootingStatus::kConverged;
-      record.altitude.reset();
-      cr3bp::Case free_case = c;
-      free_case.approx.min_altitude_km.reset();
-      WriteFileAtomically(
-          (dir / "indirect_unconstrained.json").string(),
-          json_io::Dump(shooting::ToJson(*shot.summary.unconstrained, record, free_case)));
+      WriteFileAtomically((dir / "indirect_unconstrained.json").string(),
+                          json_io::Dump(shooting::UnconstrainedToJson(
+                              *shot.summary.unconstrained, shot.summary.record, c)));
     }
     if (shot.summary.has_solution) {
       WriteFileAtomically((dir / "indirect.csv").string(),

@@ -82,6 +82,20 @@ Json ToJson(const IndirectSolution& s, const SolveRecord& record, const cr3bp::C
   return j;
 }
 
+Json UnconstrainedToJson(const IndirectSolution& unconstrained,
+                         const SolveRecord& record,
+                         const cr3bp::Case& c) {
+  // The start of the continuation on the bound, and of problems that know no bound (lt3b fuel):
+  // the pipeline kept it because it converged.
+  SolveRecord own = record;
+  own.method = "unconstrained, before the continuation on the altitude bound";
+  own.status = ShootingStatus::kConverged;
+  own.altitude.reset();
+  cr3bp::Case free_case = c;
+  free_case.approx.min_altitude_km.reset();
+  return ToJson(unconstrained, own, free_case);
+}
+
 IndirectSolutionFile IndirectSolutionFromJson(const Json& j,
                                               const cr3bp::Case& c,
                                               const std::string& source) {

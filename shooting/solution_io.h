@@ -39,6 +39,12 @@ struct SolveRecord {
 nlohmann::json ToJson(const IndirectSolution& solution,
                       const SolveRecord& record,
                       const cr3bp::Case& c);
+// The file of the extremal without the bound that the pipeline keeps when the bound made a
+// difference (PipelineSummary::unconstrained; verify's indirect_unconstrained.json), from the
+// pipeline's record and the case with its bound: a converged extremal of the case without one.
+nlohmann::json UnconstrainedToJson(const IndirectSolution& unconstrained,
+                                   const SolveRecord& record,
+                                   const cr3bp::Case& c);
 
 // What an indirect file says, read back strictly; InputError names the file and the field of
 // anything missing, malformed or belonging to another case.
