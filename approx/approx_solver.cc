@@ -323,8 +323,12 @@ ApproxSolution ApproxSolver::Solve(Summary* summary, const Progress& progress) c
   summary->swarm_tf = tf;
   summary->swarm_terminal_error = Evaluate(n_rev, tf, law).terminal_error;
 
+  // An interrupted swarm's best so far is returned as it is: the caller wants control back, not
+  // the seconds the screening and the polish would take.
+  const bool interrupted = summary->swarm.termination == Dpso::Termination::kInterrupted;
+  const bool polish = options_.polish && !interrupted;
   std::int64_t screening_evaluations = 0;
-  if (options_.polish && options_.screening_steps > 0) {
+  if (polish && options_.screening_steps > 0) {
     if (best_of.size() > 1) {
       ApproxSolver::Options screening = options_;
       screening.polisher.max_descent_steps = options_.screening_steps;
@@ -368,17 +372,21 @@ ApproxSolution ApproxSolver::Solve(Summary* summary, const Progress& progress) c
     }
   }
 
-  ApproxSolution solution = options_.polish ? Polish(n_rev, tf, std::move(law), summary, progress)
-                                             : Evaluate(n_rev, tf, law);
+  ApproxSolution solution =
+      polish ? Polish(n_rev, tf, std::move(law), summary, progress) : Evaluate(n_rev, tf, law);
   solution.seed = options_.dpso.seed;
   solution.optimizer = options_.optimizer;
   solution.evaluations += summary->swarm.evaluations + screening_evaluations;
   solution.wall_s = Seconds(start);
   summary->feasible = IsFeasible(solution);
-  summary->message = summary->feasible ? "feasible: terminal state met, altitude held"
-                                       : (options_.polish ? "infeasible after the polish"
-                                                          : "swarm only: terminal state within the "
-                                                            "swarm's tolerances at best");
+  if (interrupted) {
+    summary->message = "interrupted: the swarm's best point so far, not polished";
+  } else {
+    summary->message = summary->feasible ? "feasible: terminal state met, altitude held"
+                                         : (options_.polish ? "infeasible after the polish"
+                                                            : "swarm only: terminal state within "
+                                                              "the swarm's tolerances at best");
+  }
   return solution;
 }
 

@@ -311,10 +311,15 @@ Dpso::Summary Dpso::Minimize(const Problem& problem,
   record(0);
 
   summary.termination = Termination::kMaxIterations;
+  const auto interrupted = [&] {
+    if (!options.interrupt || !options.interrupt()) return false;
+    summary.termination = Termination::kInterrupted;
+    return true;
+  };
   double stall_reference = best_value;
   int stalled_for = 0;
   int iteration = 0;
-  while (iteration < options.max_iterations) {
+  while (iteration < options.max_iterations && !interrupted()) {
     ++iteration;
     const double progress = options.max_iterations > 1
                                 ? static_cast<double>(iteration - 1) / (options.max_iterations - 1)
@@ -371,7 +376,10 @@ Dpso::Summary Dpso::Minimize(const Problem& problem,
   }
 
   summary.ran = true;
-  if (summary.termination == Termination::kStalled) {
+  if (summary.termination == Termination::kInterrupted) {
+    summary.message = "Interrupted by the caller after " + std::to_string(iteration) +
+                      " iterations (interrupt)";
+  } else if (summary.termination == Termination::kStalled) {
     summary.message = std::string("Stalled: the best value did not improve by more than ") +
                       Format(options.stall_tolerance) + " in " +
                       std::to_string(options.stall_iterations) + " iterations (stall_iterations)";

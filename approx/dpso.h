@@ -59,6 +59,11 @@ class Dpso {
     std::uint64_t seed = 1;
     // Threads that evaluate the objective; 0 = the OpenMP default (omp_get_max_threads()).
     int num_threads = 0;
+    // The caller's cancellation (the Python module's Ctrl-C), asked serially after each log
+    // entry, iteration 0 included: true ends the run there with the best point so far
+    // (Termination::kInterrupted). It draws no random number, so a run it lets finish is the
+    // same run. None by default.
+    std::function<bool()> interrupt;
 
     // True if every field is in range; otherwise false, and *error names the field, the bad value
     // and the allowed range, e.g. "Dpso::Options::swarm_size must be >= 2, got 1".
@@ -99,6 +104,7 @@ class Dpso {
     kNotRun,         // Minimize was not called.
     kMaxIterations,  // Ran Options::max_iterations iterations.
     kStalled,        // The best value stalled for Options::stall_iterations iterations.
+    kInterrupted,    // Options::interrupt returned true.
   };
 
   struct Summary {

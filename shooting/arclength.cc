@@ -59,6 +59,8 @@ std::string_view ToString(ArclengthTermination termination) {
       return "invalid options";
     case ArclengthTermination::kStopped:
       return "stopped";
+    case ArclengthTermination::kInterrupted:
+      return "interrupted";
     case ArclengthTermination::kNotRun:
       return "not run";
   }
@@ -179,6 +181,10 @@ ArclengthSummary Continue(const ArclengthProblem& problem,
     }
     if (elapsed_s() > o.max_wall_s) {
       return finish(ArclengthTermination::kTimedOut, Format("after %.1f s", elapsed_s()));
+    }
+    if (o.interrupt && o.interrupt()) {
+      return finish(ArclengthTermination::kInterrupted,
+                    Format("by the caller after %d points", static_cast<int>(summary.path.size())));
     }
     const ArclengthPoint last = summary.path.back();  // a copy: the path grows below
     auto reject = [&](const char* why) -> std::optional<ArclengthSummary> {

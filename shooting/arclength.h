@@ -53,6 +53,9 @@ struct ArclengthOptions {
   double max_turn_rad = 0.3;
   int max_points = 500;
   double max_wall_s = std::numeric_limits<double>::infinity();
+  // The caller's cancellation (the Python module's Ctrl-C), asked before each step: true ends the
+  // continuation at the last accepted point (kInterrupted). None by default.
+  std::function<bool()> interrupt;
   // The initial direction: the tangent's p component takes this sign (+1 or -1).
   double direction = 1.0;
   // The continuation stops at the first point where p reaches p_target (landed exactly).
@@ -74,6 +77,7 @@ enum class ArclengthTermination {
   kSingularJacobian,  // the Jacobian has no one-dimensional null space at a point: no curve
   kInvalidOptions,    // ArclengthOptions::IsValid failed, or the problem is malformed
   kStopped,           // the caller's stop predicate ended it at the last point
+  kInterrupted,       // ArclengthOptions::interrupt ended it at the last point
   kNotRun,            // Continue was not called
 };
 std::string_view ToString(ArclengthTermination termination);

@@ -108,6 +108,11 @@ IndirectSolution ShootFromGuess(const ShootingProblem& problem,
   record.iterations = summary->direct.iterations;
   record.wall_s = summary->direct.wall_s;
 
+  // Latched: once the caller has said stop, every later stage sees it without asking again.
+  const std::function<bool()> interrupted = [&] {
+    if (!summary->interrupted && options.interrupt) summary->interrupted = options.interrupt();
+    return summary->interrupted;
+  };
   const bool can_continue = summary->direct.status != ShootingStatus::kInvalidGuess &&
                             summary->direct.status != ShootingStatus::kInvalidOptions;
   // First to the revolution count the guess's own extremal ends nearest to, then to the guide's:
@@ -121,9 +126,11 @@ IndirectSolution ShootFromGuess(const ShootingProblem& problem,
                         : std::string("continuation on the target state from the guess's end "
                                       "point (to the nearest revolution count)"));
     ContinuationSummary& c = summary->continuations.emplace_back();
+    ContinuationOptions continuation = options.continuation_options;
+    if (options.interrupt) continuation.interrupt = interrupted;
     IndirectSolution continued = SolveByTargetContinuation(problem,
                                                            options.solver,
-                                                           options.continuation_options,
+                                                           continuation,
                                                            guess.lambda0,
                                                            guess.tf,
                                                            target_n_rev,
@@ -138,12 +145,13 @@ IndirectSolution ShootFromGuess(const ShootingProblem& problem,
       record.message = c.last.message;
     }
   };
-  if (can_continue && options.continuation) {
+  if (can_continue && options.continuation && !interrupted()) {
     if (!solution.converged) continue_to(std::nullopt);
     const bool other_family = solution.converged && solution.reintegration.n_rev != n_rev;
     const bool tried_guide_count =
         !summary->continuations.empty() && summary->continuations.back().target_n_rev == n_rev;
-    if (!tried_guide_count && (!solution.converged || (options.keep_family && other_family))) {
+    if (!tried_guide_count && (!solution.converged || (options.keep_family && other_family)) &&
+        !interrupted()) {
       if (other_family) {
         Report(options,
                Format("the extremal found has N_rev %d, the guide %d",
@@ -154,13 +162,15 @@ IndirectSolution ShootFromGuess(const ShootingProblem& problem,
     }
   }
   summary->has_solution = can_continue && record.status != ShootingStatus::kBadMultiplier;
-  if (options.altitude_bound && problem.min_altitude_km && solution.converged) {
+  if (options.altitude_bound && problem.min_altitude_km && solution.converged && !interrupted()) {
     AltitudeContinuationSummary& a = summary->altitude;
+    AltitudeContinuationOptions altitude = options.altitude_continuation;
+    if (options.interrupt) altitude.arclength.interrupt = interrupted;
     IndirectSolution constrained =
         SolveWithAltitudeBound(problem,
                                options.solver,
                                options.tightening,
-                               options.altitude_continuation,
+                               altitude,
                                solution,
                                &a,
                                [&](const std::string& line) { Report(options, line); });

@@ -42,6 +42,10 @@ struct PipelineOptions {
   AltitudeContinuationOptions altitude_continuation;
   // Called with one line of text as each stage ends: the progress of a long run.
   std::function<void(const std::string&)> progress;
+  // The caller's cancellation (the Python module's Ctrl-C), asked between the stages and before
+  // each step of the continuations (it replaces their own interrupt when set): once true, what is
+  // left is skipped and PipelineSummary::interrupted says so. None by default.
+  std::function<bool()> interrupt;
 };
 
 // The few settings a user of the pipeline chooses (`lt3b shoot`'s flags, the Python module's
@@ -72,6 +76,8 @@ struct PipelineSummary {
   SolveRecord record;  // the method that produced the returned solution, totals over all solves
   // The estimate succeeded and some solve produced an extremal to report (converged or not).
   bool has_solution = false;
+  // PipelineOptions::interrupt returned true: the stages after it did not run.
+  bool interrupted = false;
 };
 
 // The extremal from guide.front() to problem.target that follows guide's thrust history; guide

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <numbers>
 
+#include "cr3bp/format.h"
 #include "cr3bp/state.h"
 
 namespace lt3b::shooting {
@@ -97,6 +98,10 @@ IndirectSolution SolveByTargetContinuation(const ShootingProblem& problem,
   double step = 0.0;  // the first solve is at s = 0: it sets H(0) = 0 and lm(tf) = 0 exactly
   bool have_solution = false;
   while (summary->solves < continuation.max_solves) {
+    if (continuation.interrupt && continuation.interrupt()) {
+      summary->message = Format("interrupted by the caller at s = %.4f", s);
+      break;
+    }
     const double remaining_s = continuation.max_wall_s - elapsed_s();
     if (!(remaining_s > 0.0)) {
       char line[160];

@@ -7,6 +7,7 @@
 // unwrapped, so that the intermediate targets keep the revolution count instead of cutting
 // through the Earth as a Cartesian line between two far points could.
 
+#include <functional>
 #include <optional>
 #include <string>
 
@@ -31,6 +32,9 @@ struct ContinuationOptions {
   // is also held to what remains of it. From a wild guess the steps can keep halving for
   // max_solves solves of minutes each.
   double max_wall_s = 600.0;
+  // The caller's cancellation (the Python module's Ctrl-C), asked before each solve: true ends the
+  // continuation at the last converged solve. None by default.
+  std::function<bool()> interrupt;
   // The last step, to the real target, tightened as a direct solve is (on 5 N it ends at
   // ~1.2e-9 VU at the solve's 1e-13 and converges at 1e-14).
   Tightening tightening;

@@ -108,5 +108,24 @@ TEST(ArclengthTest, ANonEvaluableRegionEndsWithASmallStep) {
   EXPECT_GT(s.path.back().w[0], 1.5);
 }
 
+// Asked before each step: the continuation ends at the last accepted point, on the curve, with a
+// termination of its own (kStopped is the caller's event predicate's).
+TEST(ArclengthTest, AnInterruptEndsAtTheLastAcceptedPoint) {
+  constexpr int kAsksBeforeYes = 4;
+  Eigen::VectorXd start(2);
+  start << 3.0, 18.0;
+  ArclengthOptions o = Options(-10.0, -1.0);
+  int asks = 0;
+  o.interrupt = [&asks] { return ++asks == kAsksBeforeYes; };
+  const ArclengthSummary s = Continue(Cubic(), start, o);
+  EXPECT_EQ(s.termination, ArclengthTermination::kInterrupted) << s.BriefReport();
+  EXPECT_EQ(ToString(s.termination), "interrupted");
+  EXPECT_EQ(asks, kAsksBeforeYes);
+  // The start and one point per step asked before the yes, rejected steps included.
+  EXPECT_EQ(static_cast<int>(s.path.size()) + s.rejected_steps, kAsksBeforeYes);
+  const Eigen::VectorXd& w = s.path.back().w;
+  EXPECT_NEAR(w[0] * w[0] * w[0] - 3.0 * w[0] - w[1], 0.0, kTolerance);
+}
+
 }  // namespace
 }  // namespace lt3b::shooting

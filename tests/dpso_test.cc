@@ -436,6 +436,36 @@ TEST(DpsoTest, SmallGainsBelowTheStallToleranceAreAStall) {
   EXPECT_EQ(summary.iterations, 10);
 }
 
+// The interrupt is asked after iteration 0 and after each iteration, and draws no random number:
+// a run it ends after k iterations is the first k + 1 entries of the run it lets finish.
+TEST(DpsoTest, AnInterruptEndsTheRunAsThePrefixOfTheUninterruptedOne) {
+  constexpr int kAsksBeforeYes = 6;  // iterations 0 to 5 done, the sixth ask says stop
+  Dpso::Options options = OneThread();
+  options.swarm_size = 20;
+  options.max_iterations = 100;
+  Dpso::Problem problem = ContinuousProblem(3, 5.12, Rastrigin);
+  const Dpso::Summary full = Dpso::Minimize(problem, options);
+  int asks = 0;
+  options.interrupt = [&asks] { return ++asks == kAsksBeforeYes; };
+  const Dpso::Summary cut = Dpso::Minimize(problem, options);
+  EXPECT_EQ(cut.termination, Dpso::Termination::kInterrupted);
+  EXPECT_EQ(asks, kAsksBeforeYes);
+  EXPECT_EQ(cut.iterations, kAsksBeforeYes - 1);
+  EXPECT_EQ(cut.evaluations, 20 * kAsksBeforeYes);
+  EXPECT_EQ(cut.message, "Interrupted by the caller after 5 iterations (interrupt)");
+  ASSERT_EQ(cut.log.size(), static_cast<std::size_t>(kAsksBeforeYes));
+  for (std::size_t k = 0; k < cut.log.size(); ++k) {
+    ASSERT_TRUE(BitEqual(cut.log[k].best_x, full.log[k].best_x)) << "entry " << k;
+  }
+  EXPECT_TRUE(BitEqual(cut.best_x, full.log[kAsksBeforeYes - 1].best_x));
+  // An interrupt that never says stop leaves the run as it was.
+  options.interrupt = [] { return false; };
+  const Dpso::Summary asked = Dpso::Minimize(problem, options);
+  EXPECT_EQ(asked.termination, Dpso::Termination::kMaxIterations);
+  EXPECT_TRUE(BitEqual(asked.best_x, full.best_x));
+  EXPECT_TRUE(BitEqual(asked.best_value, full.best_value));
+}
+
 TEST(DpsoTest, ZeroThreadsMeansTheOpenMpDefault) {
   Dpso::Options options;
   options.max_iterations = 1;
