@@ -1,12 +1,14 @@
 """Type hints of the lt3b extension (python/src/module.cc holds the docstrings)."""
 
-from typing import Any, Callable, Optional, Sequence, Union, overload
+from typing import Any, Callable, Literal, Optional, Sequence, Union, overload
 
 import numpy as np
 import numpy.typing as npt
 
 Array = npt.NDArray[np.float64]
 ArrayLike = npt.ArrayLike
+# A minimum altitude override: km, or "off" for the unconstrained problem (None keeps the case's).
+MinAltitude = Union[float, Literal["off"]]
 
 class InputError(ValueError): ...
 
@@ -180,6 +182,10 @@ class IndirectResult:
     @property
     def reintegration(self) -> dict[str, float]: ...
     @property
+    def touches(self) -> list[dict[str, Any]]: ...
+    @property
+    def unconstrained(self) -> Optional[IndirectResult]: ...
+    @property
     def source(self) -> str: ...
     @property
     def trajectory(self) -> Trajectory: ...
@@ -198,6 +204,8 @@ def approx(
     *,
     seed: Optional[int] = None,
     nrev: Optional[int] = None,
+    order: Optional[tuple[int, int]] = None,
+    min_altitude_km: Optional[MinAltitude] = None,
     polish: bool = True,
     threads: int = 0,
     progress: Optional[Callable[[str], None]] = None,
@@ -213,6 +221,8 @@ def shoot(
     segments: int = 1,
     solve_tolerance: Optional[float] = None,
     check_tolerance: Optional[float] = None,
+    min_altitude_km: Optional[MinAltitude] = None,
+    progress: Optional[Callable[[str], None]] = None,
 ) -> IndirectResult: ...
 def verify(
     case: Case,
@@ -223,6 +233,7 @@ def verify(
     threads: int = 0,
     max_iterations: int = ...,
     continuation: bool = True,
+    min_altitude_km: Optional[MinAltitude] = None,
 ) -> VerifyResult: ...
 
 class Cr3bpSystem:

@@ -11,6 +11,7 @@
 #include <pybind11/stl.h>
 
 #include <array>
+#include <memory>
 #include <optional>
 #include <string>
 #include <variant>
@@ -86,6 +87,9 @@ struct IndirectResult {
   Json document;  // the indirect solution file
   std::string source;
   shooting::IndirectSolution solution;
+  // The extremal without the altitude bound that the pipeline kept when the bound made a
+  // difference (PipelineSummary::unconstrained), as its own result; none for a file read back.
+  std::shared_ptr<const IndirectResult> unconstrained;
 };
 
 struct VerifyResult {
@@ -151,6 +155,39 @@ IndirectResult IndirectFromJson(const cr3bp::Case& c,
 
 // ---- the stages ----
 
+// Ctrl-C during a call that runs without the GIL. Python runs its signal handlers only when it
+// holds the GIL, so the library asks this between swarm iterations and continuation steps
+// (Dpso::Options::interrupt, PipelineOptions::interrupt): it takes the GIL for
+// PyErr_CheckSignals alone, and a handler's exception (KeyboardInterrupt) is fetched, which
+// clears it so that the progress lines can still call Python, and raised when the call returns.
+class Interruption {
+ public:
+  std::function<bool()> Predicate() {
+    return [this] {
+      if (error_) return true;
+      py::gil_scoped_acquire acquire;
+      if (PyErr_CheckSignals() != 0) error_.emplace();
+      return error_.has_value();
+    };
+  }
+  // With the GIL held, after the call.
+  void RaiseIfSignalled() const {
+    if (error_) throw *error_;
+  }
+
+ private:
+  std::optional<py::error_already_set> error_;
+};
+
+// The case with the keyword arguments' overrides, checked as the command line's flags are.
+cr3bp::Case Overridden(cr3bp::Case c,
+                       const std::optional<std::array<long long, 2>>& order,
+                       const std::optional<cr3bp::MinAltitude>& min_altitude_km) {
+  if (order) cr3bp::SetFourierOrders(c, *order, "order");
+  if (min_altitude_km) cr3bp::SetMinAltitude(c, *min_altitude_km, "min_altitude_km");
+  return c;
+}
+
 ApproxResult RunApprox(cr3bp::Case c,
                        std::optional<std::uint64_t> seed,
                        std::optional<int> nrev,
@@ -175,6 +212,8 @@ ApproxResult RunApprox(cr3bp::Case c,
       progress(line);
     };
   }
+  Interruption interruption;
+  options.dpso.interrupt = interruption.Predicate();
   ApproxResult r;
   approx::ApproxSolver::Summary summary;
   {
@@ -182,6 +221,7 @@ ApproxResult RunApprox(cr3bp::Case c,
     const approx::ApproxSolver solver(c, options);
     r.solution = solver.Solve(&summary, report);
   }
+  interruption.RaiseIfSignalled();
   r.feasible = summary.feasible;
   r.message = summary.BriefReport();
   r.document = approx::ToJson(r.solution, c, options.polish_propagation);
@@ -226,10 +266,19 @@ using GuessOrApprox = std::variant<const GuessResult*, const ApproxResult*>;
 IndirectResult RunShoot(const cr3bp::Case& c,
                         const GuessOrApprox& from,
                         const shooting::ShootSettings& settings,
+                        const std::function<void(const std::string&)>& progress,
                         shooting::PipelineSummary* summary) {
-  const shooting::PipelineOptions options = settings.ToPipelineOptions();
+  shooting::PipelineOptions options = settings.ToPipelineOptions();
   std::string error;
   if (!options.solver.IsValid(&error)) throw InputError(error);
+  if (progress) {
+    options.progress = [&progress](const std::string& line) {
+      py::gil_scoped_acquire acquire;
+      progress(line);
+    };
+  }
+  Interruption interruption;
+  options.interrupt = interruption.Predicate();
   IndirectResult r;
   const shooting::ShootingProblem problem = shooting::ShootingProblem::FromCase(c);
   if (const auto* guess = std::get_if<const GuessResult*>(&from)) {
@@ -254,8 +303,16 @@ IndirectResult RunShoot(const cr3bp::Case& c,
     r.solution = shooting::ShootFromThrustHistory(
         problem, approx->solution.trajectory, approx->solution.n_rev, options, summary);
   }
+  interruption.RaiseIfSignalled();
   summary->record.source = r.source;
   r.document = shooting::ToJson(r.solution, summary->record, c);
+  if (summary->unconstrained) {
+    IndirectResult u;
+    u.source = r.source;
+    u.solution = *summary->unconstrained;
+    u.document = shooting::UnconstrainedToJson(u.solution, summary->record, c);
+    r.unconstrained = std::make_shared<const IndirectResult>(std::move(u));
+  }
   return r;
 }
 
@@ -655,6 +712,23 @@ PYBIND11_MODULE(_lt3b, m) {
       .def_property_readonly(
           "reintegration",
           [field](const IndirectResult& r) { return field(r.document, "reintegration"); })
+      .def_property_readonly(
+          "touches",
+          [](const IndirectResult& r) {
+            // Files of the unconstrained problem written before the bound existed have none.
+            return r.document.contains("touches") ? FromJson(r.document.at("touches"))
+                                                  : py::object(py::list());
+          },
+          "the file's touches of the altitude bound, in time order: dicts with t (TU), nu "
+          "(cost multiplier 1), body, jump and altitude_km; [] for an unconstrained extremal")
+      .def_property_readonly(
+          "unconstrained",
+          [](const IndirectResult& r) {
+            return r.unconstrained ? std::optional<IndirectResult>(*r.unconstrained)
+                                   : std::nullopt;
+          },
+          "the extremal without the bound when the bound made a difference (verify's "
+          "indirect_unconstrained.json), else None; None for a result read from a file")
       .def_readonly("source", &IndirectResult::source)
       .def_property_readonly(
           "trajectory", [](const IndirectResult& r) { return ToPython(r.solution.trajectory); });
@@ -676,18 +750,33 @@ PYBIND11_MODULE(_lt3b, m) {
       .def("report_markdown",
            [](const VerifyResult& r) { return validation::ToMarkdown(r.report); });
 
-  m.def("approx",
-        &RunApprox,
-        py::arg("case"),
-        py::kw_only(),
-        py::arg("seed") = py::none(),
-        py::arg("nrev") = py::none(),
-        py::arg("polish") = true,
-        py::arg("threads") = 0,
-        py::arg("progress") = py::none(),
-        "The approximate solution by the swarm (and the polish unless polish=False): "
-        "`lt3b approx`. seed and nrev override the case's; progress(line) receives the solver's "
-        "progress lines. The GIL is released while it runs.");
+  m.def(
+      "approx",
+      [](const cr3bp::Case& c,
+         std::optional<std::uint64_t> seed,
+         std::optional<int> nrev,
+         const std::optional<std::array<long long, 2>>& order,
+         const std::optional<cr3bp::MinAltitude>& min_altitude_km,
+         bool polish,
+         int threads,
+         const std::function<void(const std::string&)>& progress) {
+        return RunApprox(Overridden(c, order, min_altitude_km), seed, nrev, polish, threads, progress);
+      },
+      py::arg("case"),
+      py::kw_only(),
+      py::arg("seed") = py::none(),
+      py::arg("nrev") = py::none(),
+      py::arg("order") = py::none(),
+      py::arg("min_altitude_km") = py::none(),
+      py::arg("polish") = true,
+      py::arg("threads") = 0,
+      py::arg("progress") = py::none(),
+      "The approximate solution by the swarm (and the polish unless polish=False): "
+      "`lt3b approx`. seed, nrev, order (ND, NP) and min_altitude_km (km, or 'off' for the "
+      "unconstrained problem) override the case's, as --seed, --nrev, --order and "
+      "--min-altitude-km do; None keeps the case's. progress(line) receives the solver's "
+      "progress lines. The GIL is released while it runs; Ctrl-C stops the swarm at its next "
+      "iteration and raises KeyboardInterrupt.");
   m.def("guess",
         &RunGuess,
         py::arg("case"),
@@ -705,13 +794,16 @@ PYBIND11_MODULE(_lt3b, m) {
          bool continuation,
          int segments,
          std::optional<double> solve_tolerance,
-         std::optional<double> check_tolerance) {
+         std::optional<double> check_tolerance,
+         const std::optional<cr3bp::MinAltitude>& min_altitude_km,
+         const std::function<void(const std::string&)>& progress) {
         shooting::PipelineSummary summary;
         return RunShoot(
-            c,
+            Overridden(c, std::nullopt, min_altitude_km),
             from,
             Settings(
                 max_iterations, dogleg, continuation, segments, solve_tolerance, check_tolerance),
+            progress,
             &summary);
       },
       py::arg("case"),
@@ -723,26 +815,41 @@ PYBIND11_MODULE(_lt3b, m) {
       py::arg("segments") = 1,
       py::arg("solve_tolerance") = py::none(),
       py::arg("check_tolerance") = py::none(),
+      py::arg("min_altitude_km") = py::none(),
+      py::arg("progress") = py::none(),
       "The minimum-time extremal by Ceres shooting: `lt3b shoot --guess` from a CostateGuess, "
-      "`lt3b shoot --from` from an ApproxResult (costate estimate first). Non-convergence is "
-      "the result's status.");
+      "`lt3b shoot --from` from an ApproxResult (costate estimate first). min_altitude_km (km, "
+      "or 'off') overrides the case's bound; an extremal below it is continued onto it, and the "
+      "one without it is the result's unconstrained. progress(line) receives the stages' lines "
+      "that `lt3b shoot` prints. Non-convergence is the result's status. Ctrl-C stops it at the "
+      "next stage or continuation step and raises KeyboardInterrupt.");
   m.def(
       "verify",
-      [](const cr3bp::Case& c,
+      [](const cr3bp::Case& given_case,
          const ApproxResult* approx,
          std::optional<std::uint64_t> seed,
          std::optional<int> nrev,
          int threads,
          int max_iterations,
-         bool continuation) {
+         bool continuation,
+         const std::optional<cr3bp::MinAltitude>& min_altitude_km) {
+        const cr3bp::Case c = Overridden(given_case, std::nullopt, min_altitude_km);
         VerifyResult r;
-        // A given solution is taken as it is, as `verify --from` takes it (no polish).
-        r.approx = approx ? *approx : RunApprox(c, seed, nrev, true, threads, {});
+        // A given solution is taken as it is, as `verify --from` takes it (no polish), and
+        // judged under the bound of this run.
+        if (approx == nullptr) {
+          r.approx = RunApprox(c, seed, nrev, true, threads, {});
+        } else if (min_altitude_km) {
+          r.approx = ApproxFromJson(c, json_io::Dump(approx->document), approx->source);
+        } else {
+          r.approx = *approx;
+        }
         shooting::PipelineSummary summary;
         r.indirect =
             RunShoot(c,
                      &r.approx,
                      Settings(max_iterations, false, continuation, 1, std::nullopt, std::nullopt),
+                     {},
                      &summary);
         r.report = validation::VerifyReport(c, r.approx.solution, r.indirect.solution, summary);
         return r;
@@ -755,8 +862,11 @@ PYBIND11_MODULE(_lt3b, m) {
       py::arg("threads") = 0,
       py::arg("max_iterations") = shooting::ShootSettings{}.max_iterations,
       py::arg("continuation") = true,
+      py::arg("min_altitude_km") = py::none(),
       "`lt3b verify`: the approximate solution (approx, or the swarm's), the extremal shot from "
-      "it, and the report against the published values.");
+      "it, and the report against the published values. min_altitude_km (km, or 'off') "
+      "overrides the case's, as --min-altitude-km does. Ctrl-C stops it at the next swarm "
+      "iteration or continuation step and raises KeyboardInterrupt.");
 
   py::class_<Cr3bpSystem>(m,
                           "Cr3bpSystem",

@@ -6,6 +6,7 @@ the source tree and the build in build/.
 
 import os
 import pathlib
+import subprocess
 
 import pytest
 
@@ -40,20 +41,32 @@ def extremal(case10, stored_guess):
 
 
 @pytest.fixture(scope="session")
-def case10_unconstrained(tmp_path_factory):
-    """The 10 N case without the altitude bound (the paper's problem, min_altitude_km = "off")."""
-    text = (SOURCE_DIR / "cases" / "10N.toml").read_text()
-    assert "min_altitude_km = 200.0" in text
-    path = tmp_path_factory.mktemp("case") / "10N.toml"
-    path.write_text(text.replace("min_altitude_km = 200.0", 'min_altitude_km = "off"'))
-    return lt3b.Case(str(path))
+def unconstrained_extremal(case10, stored_guess):
+    """The extremal of the problem without the bound (the paper's), shot from the stored
+    approximate solution's guess: the one a solver of the unconstrained system
+    (test_scipy_shooting.py) must land on."""
+    return lt3b.shoot(case10, stored_guess, min_altitude_km="off")
 
 
 @pytest.fixture(scope="session")
-def unconstrained_extremal(case10_unconstrained):
-    """The extremal of the problem without the bound, shot from the stored approximate solution's
-    guess: the one a solver of the unconstrained system (test_scipy_shooting.py) must land on."""
-    approx = lt3b.ApproxResult.from_json(case10_unconstrained, STORED_APPROX.read_text(),
-                                         str(STORED_APPROX))
-    return lt3b.shoot(case10_unconstrained, lt3b.guess(case10_unconstrained, approx))
+def cli_verify(tmp_path_factory):
+    """The directory `lt3b verify --from` the stored approximate solution writes."""
+    out = tmp_path_factory.mktemp("verify")
+    subprocess.run([str(LT3B_EXE), "verify", "--case", "10N", "--from", str(STORED_APPROX),
+                    "--quiet", "--no-plots", "--out", str(out)], check=True, capture_output=True)
+    return out
 
+
+@pytest.fixture(scope="session")
+def verified(case10, stored_approx):
+    """lt3b.verify from the stored approximate solution: the run of cli_verify."""
+    return lt3b.verify(case10, stored_approx)
+
+
+def cli_error(*arguments):
+    """The one-line message of a command line that fails on bad input."""
+    run = subprocess.run([str(LT3B_EXE), *arguments], capture_output=True, text=True)
+    assert run.returncode == 2
+    prefix = "lt3b: error: "
+    assert run.stderr.startswith(prefix)
+    return run.stderr[len(prefix):].rstrip("\n")

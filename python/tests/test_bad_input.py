@@ -1,21 +1,12 @@
 """Bad input raises lt3b.InputError, a ValueError, with the command line's one-line message."""
 
 import json
-import subprocess
 
 import numpy as np
 import pytest
 
 import lt3b
-from conftest import LT3B_EXE, STORED_APPROX
-
-
-def cli_error(*arguments):
-    run = subprocess.run([str(LT3B_EXE), *arguments], capture_output=True, text=True)
-    assert run.returncode == 2
-    prefix = "lt3b: error: "
-    assert run.stderr.startswith(prefix)
-    return run.stderr[len(prefix):].rstrip("\n")
+from conftest import STORED_APPROX, cli_error
 
 
 def test_input_error_is_a_value_error():

@@ -1,27 +1,17 @@
 """verify and shoot from the stored 10 N approximate solution give the command line's numbers."""
 
 import json
-import subprocess
 
 import pytest
 
 import lt3b
-from conftest import LT3B_EXE, STORED_APPROX
 
 # One code path, one input: the numbers agree to round-off in the last digits of the file.
 SAME_RUN_TF_TOLERANCE = 1e-12
 
 
-@pytest.fixture(scope="module")
-def cli_verify(tmp_path_factory):
-    out = tmp_path_factory.mktemp("verify")
-    subprocess.run([str(LT3B_EXE), "verify", "--case", "10N", "--from", str(STORED_APPROX),
-                    "--quiet", "--no-plots", "--out", str(out)], check=True, capture_output=True)
-    return out
-
-
-def test_verify_gives_the_command_lines_report(case10, stored_approx, cli_verify):
-    result = lt3b.verify(case10, stored_approx)
+def test_verify_gives_the_command_lines_report(verified, cli_verify):
+    result = verified
     ours = json.loads(result.report_json())
     theirs = json.loads((cli_verify / "report.json").read_text())
     assert ours["indirect"]["tf"] == pytest.approx(theirs["indirect"]["tf"],
