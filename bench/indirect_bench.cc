@@ -117,10 +117,17 @@ struct Extremal {
 void BM_ExtremalPropagation(benchmark::State& state) {
   static const Extremal extremal;
   std::int64_t steps = 0;
+  // One buffer for every iteration, cleared: a fresh one per iteration grew to ~110 KiB and was
+  // freed at its end, glibc gave the top of the heap back to the kernel (it trims past 128 KiB)
+  // and the next iteration page-faulted it in again, a third of this benchmark's CPU time
+  // (0.92 ms, 0.66 ms with MALLOC_TRIM_THRESHOLD_ raised). The Python call never paid that: a
+  // process that has freed an mmap'd block (numpy's, the interpreter's) has glibc's threshold
+  // raised above it. python/README.md has the measurements.
+  std::vector<StateCostateArray> samples;
+  cr3bp::Watch<StateCostateArray> watch;
+  watch.observer = [&samples](double, const StateCostateArray& y) { samples.push_back(y); };
   for (auto _ : state) {
-    std::vector<StateCostateArray> samples;
-    cr3bp::Watch<StateCostateArray> watch;
-    watch.observer = [&samples](double, const StateCostateArray& y) { samples.push_back(y); };
+    samples.clear();
     const auto run = extremal.propagator.Run(extremal.y0, 0.0, extremal.tf, watch);
     benchmark::DoNotOptimize(samples.data());
     steps = run.steps;

@@ -25,8 +25,9 @@ def best_us(statement, number):
 
 def main():
     case = lt3b.Case("10N")
-    indirect = (ROOT / "docs" / "10N" / "indirect.json").read_text()
-    extremal = lt3b.IndirectResult.from_json(case, indirect, "docs/10N/indirect_unconstrained.json")
+    # The extremal without the bound, as indirect_bench's: propagate() applies no touch's jump.
+    path = ROOT / "docs" / "10N" / "indirect_unconstrained.json"
+    extremal = lt3b.IndirectResult.from_json(case, path.read_text(), str(path))
     system = lt3b.MinTimeSystem(case)
     cr3bp = lt3b.Cr3bpSystem(case)
     y0 = np.concatenate([case.initial, [1.0], extremal.lambda0])
