@@ -34,8 +34,8 @@ int MinimumPopulation(Optimizer optimizer);
 // Minimises the problem with the optimiser. The DPSO takes all of options; pagmo's take the same
 // budget (swarm_size individuals, max_iterations generations after the initial population, so
 // swarm_size * (max_iterations + 1) evaluations), the seed and num_threads, and use their own
-// coefficients; only the DPSO asks options.interrupt. Throws std::invalid_argument if an argument is invalid, the optimiser is not built
-// or swarm_size is below its MinimumPopulation.
+// coefficients; only the DPSO asks options.interrupt. Throws std::invalid_argument if an argument
+// is invalid, the optimiser is not built or swarm_size is below its MinimumPopulation.
 Dpso::Summary Minimize(Optimizer optimizer,
                        const Dpso::Problem& problem,
                        const Dpso::Options& options,

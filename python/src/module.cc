@@ -760,7 +760,8 @@ PYBIND11_MODULE(_lt3b, m) {
          bool polish,
          int threads,
          const std::function<void(const std::string&)>& progress) {
-        return RunApprox(Overridden(c, order, min_altitude_km), seed, nrev, polish, threads, progress);
+        return RunApprox(
+            Overridden(c, order, min_altitude_km), seed, nrev, polish, threads, progress);
       },
       py::arg("case"),
       py::kw_only(),
