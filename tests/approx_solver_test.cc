@@ -161,6 +161,34 @@ TEST(ApproxSolverTest, ScreeningAndPolishAreDeterministicAcrossThreadCounts) {
   EXPECT_EQ(a.terminal_error, b.terminal_error);
 }
 
+// An interrupted swarm (Dpso::Options::interrupt) hands back its best point at once: the point
+// the uninterrupted swarm had at that iteration, without the screening and the polish.
+TEST(ApproxSolverTest, AnInterruptedSwarmIsReturnedUnpolished) {
+  ReachableCase rc;
+  rc.options.dpso.swarm_size = 8;
+  rc.options.dpso.max_iterations = 4;
+  rc.options.screening_steps = 2;
+  rc.c.approx.tf_bounds = {0.3, 0.5};
+  rc.c.approx.nrev_bounds = {0, 1};
+  ApproxSolver::Options swarm_only = rc.options;
+  swarm_only.polish = false;
+  ApproxSolver::Summary reference;
+  ApproxSolver(rc.c, swarm_only).Solve(&reference);
+  int asks = 0;
+  rc.options.dpso.interrupt = [&asks] { return ++asks == 3; };  // after iteration 2
+  ApproxSolver::Summary summary;
+  const ApproxSolution s = ApproxSolver(rc.c, rc.options).Solve(&summary);
+  EXPECT_EQ(summary.swarm.termination, Dpso::Termination::kInterrupted);
+  EXPECT_EQ(summary.swarm.iterations, 2);
+  EXPECT_TRUE(summary.screening.empty());
+  EXPECT_FALSE(s.polished);
+  EXPECT_EQ(summary.message, "interrupted: the swarm's best point so far, not polished");
+  const std::vector<double>& best = reference.swarm.log[2].best_x;
+  EXPECT_EQ(summary.swarm.best_x, best);
+  EXPECT_EQ(s.n_rev, std::lround(best[0]));
+  EXPECT_EQ(s.tf, best[1]);
+}
+
 // The polish from a perturbed law reaches the exactly reachable target, and the reported
 // terminal error is what an independent re-integration at 1e-14 finds.
 TEST(ApproxSolverTest, PolishMakesTheTerminalStateExact) {

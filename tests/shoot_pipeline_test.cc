@@ -153,6 +153,64 @@ TEST(ShootPipelineTest, TheFiveNewtonSpiralConvergesByContinuationToItsOwnCount)
   EXPECT_NEAR(s.tf, 2.88379674, 1e-8);
 }
 
+// The stored 10 N approximate solution: its direct solve converges to the extremal that passes
+// 30 km below the surface, and the continuation on the 200 km bound follows (shooting/README.md).
+// PipelineOptions::interrupt is asked before the target continuation (ask 1; not needed here),
+// before the continuation on the bound (ask 2) and before each of its steps (asks 3, 4, ...).
+struct TenNewtonRun {
+  IndirectSolution solution;
+  PipelineSummary summary;
+  int asks = 0;
+};
+TenNewtonRun ShootTenNewton(std::optional<int> yes_at_ask) {
+  const cr3bp::Case c = cr3bp::BuiltinCase("10N");
+  const std::string path = std::string(LT3B_SOURCE_DIR) + "/tests/data/10N_seed1_approx.json";
+  const approx::ApproxSolution guide = approx::Reintegrate(
+      c, approx::ApproxSolutionFromJson(json_io::Parse(ReadFile(path), path), c, path));
+  TenNewtonRun run;
+  PipelineOptions options;
+  if (yes_at_ask) options.interrupt = [&run, yes_at_ask] { return ++run.asks == *yes_at_ask; };
+  run.solution = ShootFromThrustHistory(
+      ShootingProblem::FromCase(c), guide.trajectory, guide.n_rev, options, &run.summary);
+  return run;
+}
+
+TEST(ShootPipelineTest, AnInterruptSkipsTheStagesAfterIt) {
+  const TenNewtonRun full = ShootTenNewton(std::nullopt);
+  ASSERT_TRUE(full.solution.converged) << full.summary.record.message;
+  ASSERT_EQ(full.summary.altitude.termination, AltitudeContinuationTermination::kReachedBound);
+  ASSERT_TRUE(full.summary.unconstrained.has_value());
+  EXPECT_FALSE(full.summary.interrupted);
+
+  // Before the continuation on the bound: the direct solve's extremal, as it was.
+  const TenNewtonRun before = ShootTenNewton(2);
+  EXPECT_TRUE(before.summary.interrupted);
+  EXPECT_EQ(before.asks, 2);
+  EXPECT_EQ(before.summary.altitude.termination, AltitudeContinuationTermination::kNotRun);
+  EXPECT_FALSE(before.summary.unconstrained.has_value());
+  ASSERT_TRUE(before.solution.converged);
+  EXPECT_EQ(before.solution.tf, full.summary.unconstrained->tf);
+
+  // Before the continuation's second step: it ends there, short of the bound, not converged.
+  const TenNewtonRun during = ShootTenNewton(4);
+  EXPECT_TRUE(during.summary.interrupted);
+  EXPECT_EQ(during.asks, 4);
+  EXPECT_EQ(during.summary.altitude.termination, AltitudeContinuationTermination::kStalled);
+  EXPECT_NE(during.summary.altitude.message.find("interrupted"), std::string::npos)
+      << during.summary.altitude.message;
+  EXPECT_LT(during.summary.altitude.reached_bound_km,
+            *cr3bp::BuiltinCase("10N").approx.min_altitude_km);
+  EXPECT_FALSE(during.solution.converged);
+  EXPECT_EQ(during.summary.record.status, ShootingStatus::kNotConverged);
+
+  // Asked at every step and never saying yes: the same run.
+  const TenNewtonRun asked = ShootTenNewton(-1);
+  EXPECT_FALSE(asked.summary.interrupted);
+  EXPECT_GT(asked.asks, 3);
+  EXPECT_EQ(asked.solution.tf, full.solution.tf);
+  EXPECT_EQ(asked.solution.lambda0, full.solution.lambda0);
+}
+
 TEST(IndirectSolutionIoTest, TheFileRoundTripsAndSaysWhatItMeans) {
   const Extremal e = MakeExtremal();
   IndirectSolution s;

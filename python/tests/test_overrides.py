@@ -8,7 +8,7 @@ import subprocess
 import pytest
 
 import lt3b
-from conftest import LT3B_EXE, SOURCE_DIR, cli_error
+from conftest import LT3B_EXE, SOURCE_DIR, STORED_APPROX, cli_error
 
 # The bound is a hard line for the solver: a touch converges within 1e-6 km of it
 # (ShootingSolver::Options::touch_altitude_tolerance_km).
@@ -142,3 +142,20 @@ def test_a_result_read_back_has_its_touches_but_no_unconstrained(case10, verifie
     assert read.to_json() == text
     assert read.touches == verified.indirect.touches
     assert read.unconstrained is None
+
+
+def test_verify_without_the_bound_gives_the_command_lines_report(tmp_path, case10,
+                                                                 stored_approx):
+    subprocess.run([str(LT3B_EXE), "verify", "--case", "10N", "--from", str(STORED_APPROX),
+                    "--min-altitude-km", "off", "--quiet", "--no-plots", "--out", str(tmp_path)],
+                   check=True, capture_output=True)
+    result = lt3b.verify(case10, stored_approx, min_altitude_km="off")
+    ours = json.loads(result.report_json())
+    theirs = json.loads((tmp_path / "report.json").read_text())
+    for report in (ours, theirs):
+        for side in ("approx", "indirect"):
+            report[side].pop("wall_s")
+    assert ours == theirs
+    assert not (tmp_path / "indirect_unconstrained.json").exists()
+    assert result.indirect.touches == []
+    assert result.indirect.unconstrained is None
