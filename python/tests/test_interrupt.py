@@ -20,7 +20,7 @@ CONTINUATION_PROMPT_S = 10.0
 CHILD_TIMEOUT_S = 300.0
 # A signal that arrives while a progress line is printed raises in that Python call (through the
 # C++ stack, also an end); this wait puts it past the line, in the swarm or the first solve,
-# where only the predicate can see it.
+# where the predicate sees it first.
 PAST_THE_LINE_S = 0.5
 
 SWARM = r"""
