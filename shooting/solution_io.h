@@ -39,7 +39,6 @@ struct SolveRecord {
 nlohmann::json ToJson(const IndirectSolution& solution,
                       const SolveRecord& record,
                       const cr3bp::Case& c);
-
 // The file of the family's extremal without the bound, kept beside a constrained one (record is
 // the constrained one's): the start of the continuation on the bound, and of problems that know
 // no bound (lt3b fuel). Its case has no minimum altitude, so that it says which problem it solves.
