@@ -249,6 +249,32 @@ TEST(CompareTest, UnconvergedIndirectClaimsNoError) {
                              HasSubstr("no approximate-vs-indirect error is claimed"))));
 }
 
+// A costate estimate that fails leaves the pipeline without any extremal: the report has no
+// indirect column (not one of tf 0) and says why in no_extremal, from the summary's record.
+TEST(CompareTest, ARunWithoutAnExtremalHasNoIndirectColumnButItsReason) {
+  approx::ApproxSolution approx;
+  approx.tf = 2.222003;
+  approx.m_p = 0.1;
+  approx.n_rev = 6;
+  approx.min_altitude = {400.0, 50000.0};
+  shooting::PipelineSummary summary;
+  summary.has_solution = false;
+  summary.record.status = shooting::ShootingStatus::kInvalidGuess;
+  summary.record.message = "costate estimate failed (extremal propagation failed): hit a primary";
+  summary.record.wall_s = 0.25;
+  const Report r =
+      VerifyReport(cr3bp::BuiltinCase("10N"), approx, shooting::IndirectSolution{}, summary);
+  EXPECT_FALSE(r.indirect.has_value());
+  ASSERT_TRUE(r.no_extremal.has_value());
+  EXPECT_EQ(r.no_extremal->status, shooting::ToString(shooting::ShootingStatus::kInvalidGuess));
+  EXPECT_EQ(r.no_extremal->message, summary.record.message);
+  EXPECT_EQ(r.no_extremal->wall_s, 0.25);
+  EXPECT_FALSE(r.errors.approx_vs_indirect.has_value());
+  EXPECT_FALSE(r.thrust_angle.has_value());
+  ASSERT_TRUE(r.approx.has_value());
+  EXPECT_EQ(r.approx->tf, approx.tf);
+}
+
 // 5N has a published approximate solution without m_p and no indirect one (METHOD.md §4).
 TEST(CompareTest, MissingPublishedFiguresLeaveTheirBlocksOut) {
   ApproxFigures a;

@@ -132,6 +132,12 @@ void ExpectSameReport(const Report& a, const Report& b) {
     EXPECT_EQ(a.thrust_angle->max_deg, b.thrust_angle->max_deg);
     EXPECT_EQ(a.thrust_angle->most_deg, b.thrust_angle->most_deg);
   }
+  ASSERT_EQ(a.no_extremal.has_value(), b.no_extremal.has_value());
+  if (a.no_extremal) {
+    EXPECT_EQ(a.no_extremal->status, b.no_extremal->status);
+    EXPECT_EQ(a.no_extremal->message, b.no_extremal->message);
+    EXPECT_EQ(a.no_extremal->wall_s, b.no_extremal->wall_s);
+  }
   EXPECT_EQ(a.notes, b.notes);
 }
 
@@ -156,6 +162,38 @@ TEST(ReportIoTest, EmptyReportSurvivesARoundTrip) {
   c.approx.min_altitude_km = std::nullopt;
   const Report r = Compare(c, std::nullopt, std::nullopt);
   ExpectSameReport(RoundTrip(r), r);
+}
+
+// What verify writes when the costate estimate fails (the 7 N tasks of docs/sweep): the
+// approximate column and no extremal, with the reason.
+Report FailedEstimateReport() {
+  Report r = Compare(cr3bp::BuiltinCase("10N"), FullReport().approx, std::nullopt);
+  r.no_extremal = NoExtremal{"invalid guess",
+                             "costate estimate failed (extremal propagation failed): the extremal "
+                             "from the path fit does not reach tf: hit a primary",
+                             0.125};
+  return r;
+}
+
+TEST(ReportIoTest, AReportWithoutAnExtremalSurvivesARoundTrip) {
+  const Report r = FailedEstimateReport();
+  const Json j = ToJson(r);
+  EXPECT_TRUE(j.at("indirect").is_null());
+  EXPECT_EQ(j.at("no_extremal").at("status"), "invalid guess");
+  const Report back = RoundTrip(r);
+  ExpectSameReport(back, r);
+  EXPECT_FALSE(back.indirect.has_value());
+  EXPECT_THAT(ToText(back),
+              HasSubstr("indirect (ours): NOT converged, no extremal: invalid guess (costate "
+                        "estimate failed"));
+}
+
+TEST(ReportIoTest, AReportWithAnExtremalHasANullNoExtremal) {
+  EXPECT_TRUE(ToJson(FullReport()).at("no_extremal").is_null());
+  // Reports written before the key existed always had an extremal column, and still read.
+  Json j = ToJson(FullReport());
+  j.erase("no_extremal");
+  EXPECT_FALSE(ReportFromJson(j, "report.json").no_extremal.has_value());
 }
 
 TEST(ReportIoTest, JsonHasTheDocumentedKeys) {
@@ -227,6 +265,20 @@ TEST(ReportIoTest, NonPositiveTfIsRejected) {
   Json j = ToJson(FullReport());
   j["indirect"]["tf"] = 0.0;
   ExpectRejected(j, "report.json: indirect.tf must be > 0, got 0");
+}
+
+TEST(ReportIoTest, AnExtremalAndNoExtremalTogetherAreRejected) {
+  Json j = ToJson(FullReport());
+  j["no_extremal"] = ToJson(FailedEstimateReport()).at("no_extremal");
+  ExpectRejected(j,
+                 "report.json: no_extremal must be null when indirect is given (a run has an "
+                 "extremal or not)");
+}
+
+TEST(ReportIoTest, NoExtremalWithoutItsReasonIsRejected) {
+  Json j = ToJson(FailedEstimateReport());
+  j["no_extremal"].erase("message");
+  ExpectRejected(j, "report.json: no_extremal.message is missing");
 }
 
 TEST(ReportIoTest, OtherKindOfFileIsRejected) {

@@ -290,8 +290,7 @@ Report Compare(const cr3bp::Case& c,
 
 IndirectFigures IndirectFiguresOf(const shooting::IndirectSolution& solution,
                                   const shooting::PipelineSummary& summary) {
-  IndirectFigures figures;
-  if (summary.has_solution) figures = IndirectFiguresOf(solution);
+  IndirectFigures figures = IndirectFiguresOf(solution);
   const shooting::SolveRecord& record = summary.record;
   figures.converged = solution.converged;
   figures.status = std::string(shooting::ToString(record.status));
@@ -305,6 +304,13 @@ Report VerifyReport(const cr3bp::Case& c,
                     const approx::ApproxSolution& approx,
                     const shooting::IndirectSolution& solution,
                     const shooting::PipelineSummary& summary) {
+  if (!summary.has_solution) {
+    Report report = Compare(c, ApproxFiguresOf(approx), std::nullopt);
+    report.no_extremal = NoExtremal{std::string(shooting::ToString(summary.record.status)),
+                                    summary.record.message,
+                                    summary.record.wall_s};
+    return report;
+  }
   Report report = Compare(c, ApproxFiguresOf(approx), IndirectFiguresOf(solution, summary));
   if (summary.unconstrained) {
     report.unconstrained = IndirectFiguresOf(*summary.unconstrained);

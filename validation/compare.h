@@ -63,7 +63,8 @@ struct IndirectFigures {
 IndirectFigures IndirectFiguresOf(const shooting::IndirectSolution& solution);
 
 // The same for the solution of a pipeline run (shooting::ShootFromThrustHistory or
-// ShootFromGuess), with status, message, iterations and wall_s from its record.
+// ShootFromGuess), with status, message, iterations and wall_s from its record. Only for a run
+// with summary.has_solution: without one there are no figures (VerifyReport's NoExtremal).
 IndirectFigures IndirectFiguresOf(const shooting::IndirectSolution& solution,
                                   const shooting::PipelineSummary& summary);
 
@@ -77,6 +78,15 @@ double PercentError(double a, double b);
 // to 7e-6 in tf, has N_rev 5 in the paper and 7 under METHOD.md §3.3).
 inline constexpr double kSameExtremalTfTolerance = 1e-3;
 bool SameExtremal(double tf_a, double tf_b);
+
+// What the report says when our indirect stage produced no extremal at all (the costate estimate
+// failed, or no solve got as far as a trajectory): there are then no indirect figures to give,
+// and zeros in their place would read as an extremal of tf 0.
+struct NoExtremal {
+  std::string status;   // shooting::ToString of the pipeline's ShootingStatus
+  std::string message;  // why: the estimate's or the solve's own words
+  double wall_s = 0.0;
+};
 
 // a against the reference b, as Table 5 prints its error column.
 struct Difference {
@@ -128,6 +138,8 @@ struct Report {
   // The four columns of the table. Published m_p is absent where the paper printed none.
   std::optional<ApproxFigures> approx;
   std::optional<IndirectFigures> indirect;
+  // Set, with indirect absent, when our indirect stage was run and produced no extremal.
+  std::optional<NoExtremal> no_extremal;
   // The extremal of the same family without the altitude bound, when the bound changed it (the
   // indirect column is then the constrained one).
   std::optional<IndirectFigures> unconstrained;
@@ -152,8 +164,9 @@ Report Compare(const cr3bp::Case& c,
                const std::optional<ApproxFigures>& approx,
                const std::optional<IndirectFigures>& indirect);
 
-// `lt3b verify`'s report: the approximate solution, the extremal a pipeline run shot from it,
-// and, when that converged, the angle between their thrust directions.
+// `lt3b verify`'s report: the approximate solution, the extremal a pipeline run shot from it
+// (or, when the run produced none, no_extremal with its reason), and, when that converged, the
+// angle between their thrust directions.
 Report VerifyReport(const cr3bp::Case& c,
                     const approx::ApproxSolution& approx,
                     const shooting::IndirectSolution& solution,

@@ -77,6 +77,10 @@ Json IndirectJson(const IndirectFigures& f, const Report& r) {
           {"wall_s", f.wall_s}};
 }
 
+Json NoExtremalJson(const NoExtremal& n) {
+  return {{"status", n.status}, {"message", n.message}, {"wall_s", n.wall_s}};
+}
+
 Json PublishedJson(const cr3bp::PublishedResult& p, const Report& r) {
   return {{"tf", p.tf},
           {"tf_days", r.Days(p.tf)},
@@ -351,6 +355,13 @@ std::vector<std::string> Details(const Report& r) {
                  t.nu));
     }
   }
+  if (const auto& n = r.no_extremal) {
+    // "NOT converged" is the verdict the sweep runner takes a failed task's reason from.
+    lines.push_back(Format("indirect (ours): NOT converged, no extremal: %s (%s), wall %.2f s",
+                           n->status.c_str(),
+                           n->message.c_str(),
+                           n->wall_s));
+  }
   if (const auto& u = r.unconstrained) {
     std::string cost;
     if (r.indirect) {
@@ -425,6 +436,7 @@ Json ToJson(const Report& r) {
   j["required_min_altitude_km"] = OrNull(r.required_min_altitude_km, Number);
   j["approx"] = OrNull(r.approx, [&r](const ApproxFigures& f) { return ApproxJson(f, r); });
   j["indirect"] = OrNull(r.indirect, [&r](const IndirectFigures& f) { return IndirectJson(f, r); });
+  j["no_extremal"] = OrNull(r.no_extremal, NoExtremalJson);
   j["indirect_unconstrained"] =
       OrNull(r.unconstrained, [&r](const IndirectFigures& f) { return IndirectJson(f, r); });
   auto published = [&r](const cr3bp::PublishedResult& p) { return PublishedJson(p, r); };
@@ -457,6 +469,16 @@ Report ReportFromJson(const Json& j, const std::string& source) {
       Optional<ApproxFigures>(file, "approx", [&r](const Reader& o) { return ReadApprox(o, r); });
   r.indirect = Optional<IndirectFigures>(
       file, "indirect", [&r](const Reader& o) { return ReadIndirect(o, r); });
+  // Reports written before a run without an extremal said so have no such key: they always
+  // had an indirect column.
+  if (file.Has("no_extremal")) {
+    r.no_extremal = Optional<NoExtremal>(file, "no_extremal", [](const Reader& o) {
+      return NoExtremal{o.String("status"), o.String("message"), o.Number("wall_s")};
+    });
+    if (r.no_extremal && r.indirect) {
+      file.Fail("no_extremal", "must be null when indirect is given (a run has an extremal or not)");
+    }
+  }
   if (file.Has("indirect_unconstrained")) {
     r.unconstrained = Optional<IndirectFigures>(
         file, "indirect_unconstrained", [&r](const Reader& o) { return ReadIndirect(o, r); });
