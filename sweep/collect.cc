@@ -4,7 +4,9 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <map>
+#include <type_traits>
 
 #include "cr3bp/file_io.h"
 #include "cr3bp/input_error.h"
@@ -62,55 +64,237 @@ std::vector<const Row*> FastestFeasible(const Collection& c) {
   return out;
 }
 
-// The figures of a task's report.json. A report the strict reader refuses is read for the
-// approximate figures alone, and the refusal becomes part of the row's reason, so that one odd
-// file cannot hide the rest of the table: verify writes indirect.tf = 0 when the costate
-// estimate fails, which ReportFromJson rejects (tf must be > 0).
-void ReadReport(const std::string& path, const TaskState& state, Row* row) {
-  const json_io::Json j = json_io::Parse(ReadFile(path), path);
-  validation::Report report;
-  try {
-    report = validation::ReportFromJson(j, path);
-  } catch (const InputError& e) {
-    const auto field = [](const json_io::Json& object, const char* key) -> const json_io::Json* {
-      if (!object.is_object()) return nullptr;
-      const auto it = object.find(key);
-      return it == object.end() ? nullptr : &*it;
-    };
-    const json_io::Json* approx = field(j, "approx");
-    const json_io::Json* tf = approx ? field(*approx, "tf") : nullptr;
-    const json_io::Json* n_rev = approx ? field(*approx, "n_rev") : nullptr;
-    const json_io::Json* m_p = approx ? field(*approx, "m_p") : nullptr;
-    if (tf && tf->is_number() && n_rev && n_rev->is_number_integer() && m_p && m_p->is_number()) {
-      row->approx_tf = tf->get<double>();
-      row->approx_n_rev = n_rev->get<int>();
-      row->approx_m_p = m_p->get<double>();
-    }
-    const json_io::Json* indirect = field(j, "indirect");
-    const json_io::Json* converged = indirect ? field(*indirect, "converged") : nullptr;
-    if (converged && converged->is_boolean()) row->converged = converged->get<bool>();
-    row->reason += std::string(row->reason.empty() ? "" : "; ") + "report.json not readable as a " +
-                   "whole (" + e.what() + ")";
-    return;
-  }
+// Appends "(what)" to a failed row's reason: what its result file says of the failure, beside
+// the log's line that the runner took.
+void AddToReason(const std::string& what, Row* row) {
+  if (row->status == TaskStatus::kFailed) row->reason += " (" + what + ")";
+}
+
+void ReadVerify(const json_io::Json& j, const std::string& path, Row* row) {
+  const validation::Report report = validation::ReportFromJson(j, path);
   if (report.approx) {
     row->approx_tf = report.approx->tf;
     row->approx_n_rev = report.approx->n_rev;
     row->approx_m_p = report.approx->m_p;
   }
+  if (report.no_extremal) {
+    row->converged = false;
+    AddToReason("no extremal: " + report.no_extremal->status, row);
+  }
+  if (report.unconstrained) {
+    row->unconstrained_tf = report.unconstrained->tf;
+    row->unconstrained_min_altitude_earth_km = report.unconstrained->min_altitude.earth_km;
+  }
   if (!report.indirect) return;
   row->converged = report.indirect->converged;
-  if (report.indirect->converged) {
-    row->tf = report.indirect->tf;
-    row->n_rev = report.indirect->n_rev;
-    row->m_p = report.indirect->m_p;
-    row->min_altitude_earth_km = report.indirect->min_altitude.earth_km;
-    row->feasible = validation::CheckAltitudes(report.indirect->min_altitude,
-                                              report.required_min_altitude_km) ==
-                    validation::AltitudeStatus::kHeld;
-  } else if (state.status == TaskStatus::kFailed) {
-    row->reason += " (shooting: " + report.indirect->status + ")";
+  if (!report.indirect->converged) {
+    AddToReason("shooting: " + report.indirect->status, row);
+    return;
   }
+  row->tf = report.indirect->tf;
+  row->n_rev = report.indirect->n_rev;
+  row->m_p = report.indirect->m_p;
+  row->min_altitude_earth_km = report.indirect->min_altitude.earth_km;
+  row->touches = static_cast<int>(report.indirect->touches.size());
+  row->feasible = validation::CheckAltitudes(report.indirect->min_altitude,
+                                            report.required_min_altitude_km) ==
+                  validation::AltitudeStatus::kHeld;
+}
+
+// scan.json: its "rows" (one per count asked, the guide and what was shot from it) and its
+// "families" (the converged extremals by their own count, "file" naming the guide row's file
+// when a guide reached it).
+void ReadScan(const json_io::Json& j, const std::string& path, Row* row) {
+  const json_io::Reader file(j, path);
+  const std::optional<double> required =
+      file.Field("min_altitude_km").is_null() ? std::nullopt
+                                              : std::optional<double>(file.Number("min_altitude_km"));
+  const std::vector<json_io::Reader> guides = file.Objects("rows");
+  row->counts = static_cast<int>(guides.size());
+  int families = 0;
+  const std::vector<json_io::Reader> all = file.Objects("families");
+  const json_io::Reader* fastest = nullptr;
+  for (const json_io::Reader& family : all) {
+    if (!family.Boolean("converged")) continue;
+    ++families;
+    const cr3bp::Altitudes altitudes{family.Number("min_altitude_km"),
+                                     family.Number("min_altitude_moon_km")};
+    if (validation::CheckAltitudes(altitudes, required) != validation::AltitudeStatus::kHeld) {
+      continue;
+    }
+    if (!fastest || family.Number("tf") < fastest->Number("tf")) fastest = &family;
+  }
+  row->families = families;
+  row->converged = families > 0;
+  if (!fastest) {
+    AddToReason(Printf("scan: %d of %d counts reached, none feasible", families, *row->counts), row);
+    return;
+  }
+  row->feasible = true;
+  row->tf = fastest->Number("tf");
+  row->n_rev = fastest->Integer("n_rev");
+  row->m_p = fastest->Number("m_p");
+  row->min_altitude_earth_km = fastest->Number("min_altitude_km");
+  // The guide whose shooting reached it (none when the family came by rotation).
+  const std::string family_file = fastest->String("file");
+  for (const json_io::Reader& guide : guides) {
+    if (family_file.empty() || guide.String("file") != family_file) continue;
+    row->approx_tf = guide.Number("approx_tf");
+    row->approx_n_rev = guide.Integer("n_rev");
+  }
+}
+
+void ReadFuel(const json_io::Json& j, const std::string& path, Row* row) {
+  const json_io::Reader file(j, path);
+  row->converged = file.Boolean("converged");
+  row->tf = file.Number("tf");
+  row->tf_ratio = file.Number("tf_ratio");
+  row->n_rev = file.Integer("n_rev");
+  row->m_p = file.Number("m_p");
+  row->min_time_m_p = file.Number("min_time_m_p");
+  row->switches = static_cast<int>(file.Objects("switches").size());
+  const json_io::Reader altitude = file.Object("min_altitude_km");
+  row->min_altitude_earth_km = altitude.Number("earth");
+  if (!*row->converged) {
+    AddToReason("fuel: " + file.String("status"), row);
+    return;
+  }
+  row->feasible =
+      validation::CheckAltitudes({*row->min_altitude_earth_km, altitude.Number("moon")},
+                                 std::nullopt) == validation::AltitudeStatus::kHeld;
+}
+
+// The figures of a task from its command's result file, when the task left one.
+void ReadResult(const std::string& command, const fs::path& task_dir, Row* row) {
+  const fs::path path = task_dir / ResultFile(command);
+  std::error_code ec;
+  if (!fs::exists(path, ec)) {
+    if (row->status == TaskStatus::kDone) row->reason = "no " + ResultFile(command);
+    return;
+  }
+  const std::string source = path.string();
+  const json_io::Json j = json_io::Parse(ReadFile(source), source);
+  if (command == "scan") {
+    ReadScan(j, source, row);
+  } else if (command == "fuel") {
+    ReadFuel(j, source, row);
+  } else {
+    ReadVerify(j, source, row);
+  }
+}
+
+// One column of the table, as CSV and as Markdown (md_header empty: CSV only).
+struct Column {
+  std::string csv_header;
+  std::string md_header;
+  bool right_aligned = true;
+  std::function<std::string(const Row&)> csv;
+  std::function<std::string(const Row&)> md;
+};
+
+template <typename T>
+Column Figure(const char* csv_header,
+              const char* md_header,
+              std::optional<T> Row::*field,
+              const char* md_format) {
+  const char* csv_format = std::is_integral_v<T> ? "%d" : "%.17g";
+  return {csv_header,
+          md_header,
+          true,
+          [=](const Row& r) { return Or(r.*field, csv_format, ""); },
+          [=](const Row& r) { return Or(r.*field, md_format, "-"); }};
+}
+
+Column Text(const std::string& header, std::function<std::string(const Row&)> value) {
+  return {header, header, false, value, [value](const Row& r) { return MarkdownCell(value(r)); }};
+}
+
+// The columns of the collection's command, in order.
+std::vector<Column> Columns(const Collection& c) {
+  std::vector<Column> columns;
+  columns.push_back({"id", "id", true, [](const Row& r) { return std::to_string(r.id); },
+                     [](const Row& r) { return std::to_string(r.id); }});
+  // thrust_n is always a column (the case's level when it is not an axis), so not repeated.
+  columns.push_back({"thrust_n", "thrust (N)", true,
+                     [](const Row& r) { return Printf("%.17g", r.thrust_n); },
+                     [](const Row& r) { return Printf("%g", r.thrust_n); }});
+  for (std::size_t k = 0; k < c.axis_names.size(); ++k) {
+    if (c.axis_names[k] == "thrust_n") continue;
+    columns.push_back({c.axis_names[k], c.axis_names[k], true,
+                       [k](const Row& r) { return CsvField(r.axes[k].second); },
+                       [k](const Row& r) { return MarkdownCell(r.axes[k].second); }});
+  }
+  columns.push_back({"case", "case", false, [](const Row& r) { return CsvField(r.case_name); },
+                     [](const Row& r) { return MarkdownCell(r.case_name); }});
+  columns.push_back(Text("status", [](const Row& r) { return StatusText(r.status); }));
+  const Column approx_tf = Figure("approx_tf", "approx tf", &Row::approx_tf, "%.6f");
+  const Column approx_n_rev = Figure("approx_n_rev", "approx N_rev", &Row::approx_n_rev, "%d");
+  const Column approx_m_p = Figure("approx_m_p", "", &Row::approx_m_p, "%.6f");
+  const Column tf = Figure("tf", "tf", &Row::tf, "%.8f");
+  const Column n_rev = Figure("n_rev", "N_rev", &Row::n_rev, "%d");
+  const Column m_p = Figure("m_p", "m_p", &Row::m_p, "%.6f");
+  const Column altitude =
+      Figure("min_altitude_earth_km", "min. altitude", &Row::min_altitude_earth_km, "%.1f");
+  if (c.command == "scan") {
+    for (const Column& column :
+         {Figure("families", "families", &Row::families, "%d"),
+          Figure("counts", "counts", &Row::counts, "%d"), approx_tf, approx_n_rev, approx_m_p, tf,
+          n_rev, m_p, altitude}) {
+      columns.push_back(column);
+    }
+  } else if (c.command == "fuel") {
+    for (const Column& column :
+         {Figure("tf_ratio", "tf / tf_min", &Row::tf_ratio, "%.4f"), tf, n_rev, m_p,
+          Figure("min_time_m_p", "min-time m_p", &Row::min_time_m_p, "%.6f"),
+          Figure("switches", "switches", &Row::switches, "%d"), altitude}) {
+      columns.push_back(column);
+    }
+  } else {
+    for (const Column& column :
+         {approx_tf, approx_n_rev, approx_m_p, tf, n_rev, m_p, altitude,
+          Figure("touches", "touches", &Row::touches, "%d"),
+          Figure("unconstrained_tf", "tf, no bound", &Row::unconstrained_tf, "%.8f"),
+          Figure("unconstrained_min_altitude_earth_km",
+                 "min. altitude, no bound",
+                 &Row::unconstrained_min_altitude_earth_km,
+                 "%.1f")}) {
+      columns.push_back(column);
+    }
+  }
+  columns.push_back(Text("converged", [](const Row& r) {
+    return r.converged ? (*r.converged ? "yes" : "no") : "-";
+  }));
+  columns.back().csv = [](const Row& r) {
+    return r.converged ? (*r.converged ? "true" : "false") : "";
+  };
+  columns.push_back(Text("feasible", [](const Row& r) { return r.feasible ? "yes" : "no"; }));
+  columns.back().csv = [](const Row& r) { return r.feasible ? "true" : "false"; };
+  columns.push_back({"wall_s", "wall (s)", true, [](const Row& r) { return Or(r.wall_s, "%.3f", ""); },
+                     [](const Row& r) { return Or(r.wall_s, "%.1f", "-"); }});
+  columns.push_back({"reason", "", false,
+                     [](const Row& r) {
+                       return CsvField(r.status == TaskStatus::kDone ? "" : r.reason);
+                     },
+                     nullptr});
+  return columns;
+}
+
+// What the command's own columns mean.
+std::string CommandLegend(const std::string& command) {
+  if (command == "scan") {
+    return " One row per task: the fastest feasible family of its range, with the approximate "
+           "guide that reached it (none when it came by rotation); families: the distinct "
+           "families reached, counts: the revolution counts asked (each task's scan.md lists "
+           "them).";
+  }
+  if (command == "fuel") {
+    return " tf / tf_min: the fixed flight time against the family's minimum time; min-time "
+           "m_p: the propellant of the minimum-time extremal; switches: of the throttle. The "
+           "fuel problem knows no altitude bound: feasible asks only that the path miss both "
+           "primaries.";
+  }
+  return " touches: the extremal's active touches of the altitude bound; tf, no bound and its "
+         "altitude: the same family's extremal without the bound, where the bound changed it.";
 }
 
 }  // namespace
@@ -146,9 +330,7 @@ Collection Collect(const std::string& dir) {
       const std::string task_source = (task_dir / "task.json").string();
       const json_io::Json record = json_io::Parse(ReadFile(task_source), task_source);
       row.wall_s = json_io::Reader(record, task_source).Number("wall_s");
-      const fs::path report_path = task_dir / "report.json";
-      std::error_code ec;
-      if (fs::exists(report_path, ec)) ReadReport(report_path.string(), state, &row);
+      ReadResult(c.command, task_dir, &row);
     }
     c.rows.push_back(std::move(row));
   }
@@ -161,29 +343,13 @@ Collection Collect(const std::string& dir) {
 }
 
 std::string ToCsv(const Collection& c) {
-  // thrust_n is always a column (the case's level when it is not an axis), so not repeated.
-  std::string out = "id,thrust_n";
-  for (const std::string& name : c.axis_names) {
-    if (name != "thrust_n") out += "," + name;
-  }
-  out +=
-      ",case,status,approx_tf,approx_n_rev,approx_m_p,tf,n_rev,m_p,"
-      "min_altitude_earth_km,converged,feasible,wall_s,reason\n";
+  const std::vector<Column> columns = Columns(c);
+  std::string out;
+  for (const Column& column : columns) out += (out.empty() ? "" : ",") + column.csv_header;
+  out += "\n";
   for (const Row& r : c.rows) {
-    out += std::to_string(r.id) + Printf(",%.17g", r.thrust_n);
-    for (const auto& [name, value] : r.axes) {
-      if (name == "thrust_n") continue;
-      out += ',';
-      out += CsvField(value);
-    }
-    out += "," + CsvField(r.case_name) + "," + StatusText(r.status) +
-           "," + Or(r.approx_tf, "%.17g", "") + "," + Or(r.approx_n_rev, "%d", "") + "," +
-           Or(r.approx_m_p, "%.17g", "") + "," + Or(r.tf, "%.17g", "") + "," +
-           Or(r.n_rev, "%d", "") + "," + Or(r.m_p, "%.17g", "") + "," +
-           Or(r.min_altitude_earth_km, "%.17g", "") + "," +
-           (r.converged ? (*r.converged ? "true" : "false") : "") + "," +
-           (r.feasible ? "true" : "false") + "," + Or(r.wall_s, "%.3f", "") + "," +
-           CsvField(r.status == TaskStatus::kDone ? "" : r.reason) + "\n";
+    for (std::size_t k = 0; k < columns.size(); ++k) out += (k ? "," : "") + columns[k].csv(r);
+    out += "\n";
   }
   return out;
 }
@@ -201,33 +367,21 @@ std::string ToMarkdown(const Collection& c) {
                                    : std::string()) +
                     ". tf in TU, m_p the consumed mass fraction, altitude over the Earth in km "
                     "(the extremal's lowest); feasible: converged, above the required altitude "
-                    "and outside both primaries.\n\n";
-  out += "| id | thrust (N) |";
-  int other_axes = 0;
-  for (const std::string& name : c.axis_names) {
-    if (name == "thrust_n") continue;
-    out += " " + name + " |";
-    ++other_axes;
+                    "and outside both primaries." + CommandLegend(c.command) + "\n\n";
+  const std::vector<Column> columns = Columns(c);
+  std::string header = "|", rule = "|";
+  for (const Column& column : columns) {
+    if (column.md_header.empty()) continue;
+    header += " " + column.md_header + " |";
+    rule += column.right_aligned ? "---:|" : "---|";
   }
-  out +=
-      " case | status | approx tf | approx N_rev | tf | N_rev | m_p | min. altitude | converged "
-      "| feasible | wall (s) |\n|---:|";
-  for (int i = 0; i <= other_axes; ++i) out += "---:|";
-  out += "---|---|---:|---:|---:|---:|---:|---:|---|---|---:|\n";
+  out += header + "\n" + rule + "\n";
   for (const Row& r : c.rows) {
-    out += "| " + std::to_string(r.id) + Printf(" | %g |", r.thrust_n);
-    for (const auto& [name, value] : r.axes) {
-      if (name == "thrust_n") continue;
-      out += ' ';
-      out += MarkdownCell(value);
-      out += " |";
+    out += "|";
+    for (const Column& column : columns) {
+      if (!column.md_header.empty()) out += " " + column.md(r) + " |";
     }
-    out += " " + MarkdownCell(r.case_name) + " | " + StatusText(r.status) + " | " +
-           Or(r.approx_tf, "%.6f", "-") + " | " + Or(r.approx_n_rev, "%d", "-") + " | " +
-           Or(r.tf, "%.8f", "-") + " | " + Or(r.n_rev, "%d", "-") + " | " +
-           Or(r.m_p, "%.6f", "-") + " | " + Or(r.min_altitude_earth_km, "%.1f", "-") + " | " +
-           (r.converged ? (*r.converged ? "yes" : "no") : "-") + " | " +
-           (r.feasible ? "yes" : "no") + " | " + Or(r.wall_s, "%.1f", "-") + " |\n";
+    out += "\n";
   }
   if (failed + missing > 0) {
     out += "\n## Failed and missing tasks\n\n";

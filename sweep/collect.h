@@ -3,9 +3,9 @@
 
 // `lt3b sweep collect DIR`: one table of every task of a sweep and its trade plots.
 //
-//   sweep.csv   one row per task: id, thrust_n, the other axes, case, status, approx_tf, approx_n_rev,
-//               approx_m_p, tf, n_rev, m_p, min_altitude_earth_km, converged, feasible, wall_s,
-//               reason; an absent figure is an empty field
+//   sweep.csv   one row per task: id, thrust_n, the other axes, case, status, the command's
+//               figures (below), converged, feasible, wall_s, reason; an absent figure is an
+//               empty field
 //   sweep.md    the same as a Markdown table, the failed and missing tasks with their reasons,
 //               the fastest feasible extremal per thrust level and T * tf across the levels
 //   trade_tf.{png,svg}          extremal and approximate tf against thrust (log-log), with
@@ -14,10 +14,24 @@
 //   trade_fastest.{png,svg}     the fastest feasible extremal per level, labelled with its N_rev
 //   trade.dat, trade.gp         the data and the gnuplot script of the three
 //
-// The figures come from each task's report.json (validation/report_io.h; verify writes it), the
-// axes from DIR/plan.json, the wall time from the task's task.json. "feasible": converged and
-// above the required minimum altitude over the Earth, and outside both primaries
-// (validation::CheckAltitudes).
+// Each command's figures come from the file its task writes (sweep::ResultFile), read through
+// the fields named here only, so that fields added to those files later do not disturb it:
+//   verify  report.json (validation/report_io.h): approx tf, N_rev, m_p; the extremal's tf, N_rev,
+//           m_p, minimum altitude and touches of the altitude bound (the constrained extremal
+//           when the bound changed it), and the same family's tf and minimum altitude without
+//           the bound; a run that produced no extremal says so (no_extremal) and its reason
+//           joins the row's.
+//   scan    scan.json (app/scan_command.cc): one row per task, not per family, so that the table
+//           stays a table of tasks (ids, status, wall, reason) and its trade plots compare
+//           levels: the fastest feasible family of the task's range (its tf, N_rev, m_p, minimum
+//           altitude, and the approximate guide that reached it, when one did), the count of
+//           families reached and of counts asked. Each task's scan.md holds the families.
+//   fuel    fuel.json (app/fuel_command.cc): tf, tf / tf_min, N_rev, m_p, the minimum-time m_p at
+//           the family's tf_min, the count of switches, the minimum altitude, converged.
+// The axes come from DIR/plan.json, the wall time from the task's task.json. "feasible":
+// converged, above the required minimum altitude over the Earth and outside both primaries
+// (validation::CheckAltitudes); for scan the required altitude is the one scan.json records, for
+// fuel only the surfaces (the fuel problem knows no altitude bound).
 
 #include <optional>
 #include <string>
@@ -46,6 +60,18 @@ struct Row {
   std::optional<bool> converged;
   bool feasible = false;
   std::optional<double> wall_s;
+  // verify: the extremal's touches of the altitude bound; the family's extremal without the
+  // bound, when the bound changed it.
+  std::optional<int> touches;
+  std::optional<double> unconstrained_tf;
+  std::optional<double> unconstrained_min_altitude_earth_km;
+  // scan: the distinct families reached, and the revolution counts the range asked for.
+  std::optional<int> families;
+  std::optional<int> counts;
+  // fuel: tf / tf_min, the switches of the throttle, the minimum-time m_p at tf_min.
+  std::optional<double> tf_ratio;
+  std::optional<int> switches;
+  std::optional<double> min_time_m_p;
 };
 
 struct Collection {
@@ -57,7 +83,8 @@ struct Collection {
   int temporaries = 0;    // tasks/.<id>.tmp.* directories: tasks running now or left by a kill
 };
 
-// Throws InputError when dir has no readable plan.json, or a done task's report.json is broken.
+// Throws InputError, naming the file and the field, when dir has no readable plan.json or a
+// task's result file (sweep::ResultFile) lacks or mistypes a field the row needs.
 Collection Collect(const std::string& dir);
 
 std::string ToCsv(const Collection& collection);

@@ -302,8 +302,15 @@ std::vector<Task> Tasks(const Plan& plan) {
   return tasks;
 }
 
+std::string ResultFile(const std::string& command) {
+  if (command == "scan") return "scan.json";
+  if (command == "fuel") return "fuel.json";
+  return "report.json";
+}
+
 std::vector<std::string> OutArgs(const std::string& command, const std::string& dir) {
-  if (command == "scan") return {"--out", (fs::path(dir) / "scan.json").string()};
+  // scan's --out names its JSON file, beside which it writes the rest; the others take a folder.
+  if (command == "scan") return {"--out", (fs::path(dir) / ResultFile(command)).string()};
   return {"--out", dir};
 }
 

@@ -69,6 +69,10 @@ Plan LoadPlan(const std::string& path);
 // range is reported here, naming axes.thrust_n).
 std::vector<Task> Tasks(const Plan& plan);
 
+// The file in a task's directory that holds its command's figures: report.json (verify),
+// scan.json (scan), fuel.json (fuel).
+std::string ResultFile(const std::string& command);
+
 // The arguments that send the command's results into dir: --out dir for verify and fuel, --out
 // dir/scan.json for scan.
 std::vector<std::string> OutArgs(const std::string& command, const std::string& dir);

@@ -1,6 +1,6 @@
 // `lt3b sweep` end to end with the real executable: the bad inputs of issue 21 (one line, exit
 // 2, nothing written), a local run of real verify tasks with --jobs 2, its rerun (nothing runs
-// again) and `sweep collect`.
+// again) and `sweep collect`; a scan plan and a fuel plan of seconds, collected.
 
 #include <sys/wait.h>
 
@@ -12,6 +12,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "cr3bp/case.h"
+#include "sweep/collect.h"
 #include "sweep/plan.h"
 
 namespace {
@@ -160,6 +162,76 @@ TEST_F(SweepCliTest, LocalRunRerunAndCollect) {
   EXPECT_NE(csv.find(expected), std::string::npos) << csv;
   EXPECT_NE(ReadText(out_ + "/sweep.md").find("2 tasks: 2 done, 0 failed, 0 missing"),
             std::string::npos);
+}
+
+// A scan plan through the real lt3b: one count of the short-swarm case at Fourier orders 2,3,
+// the cheapest guide (~4 s of CPU; seeds 1 to 4 all end at the costate estimate, so the scan
+// reaches no family and exits 1). Whatever the scan finds, the row must say what its scan.json
+// says: its counts, its families, and its fastest feasible family when it has one.
+TEST_F(SweepCliTest, ScanPlanIsCollectedFromItsScanJson) {
+  const std::string plan = WritePlan(
+      "command = \"scan\"\ncase = \"" LT3B_SOURCE_DIR "/tests/data/sweep_small.toml\"\n"
+      "[axes]\nnrev = [5]\n[options]\norder = \"2,3\"\nmax_iterations = 30\nno_rotation = true\n"
+      "quiet = true\nthreads = 1\n");
+  const CliRun run = Lt3b("sweep " + plan + " --out " + out_);
+  // 1: the task failed (no feasible family), which is complete all the same.
+  ASSERT_TRUE(run.exit_code == 0 || run.exit_code == 1) << run.err;
+  const nlohmann::json scan = nlohmann::json::parse(ReadText(out_ + "/tasks/0/scan.json"));
+  ASSERT_EQ(Lt3b("sweep collect " + out_ + " --no-plots").exit_code, 0);
+  EXPECT_TRUE(fs::exists(out_ + "/sweep.csv"));
+  const lt3b::sweep::Collection c = lt3b::sweep::Collect(out_);
+  ASSERT_EQ(c.rows.size(), 1u);
+  const lt3b::sweep::Row& row = c.rows[0];
+  EXPECT_EQ(*row.counts, static_cast<int>(scan["rows"].size()));
+  int converged = 0;
+  for (const nlohmann::json& family : scan["families"]) converged += family["converged"] == true;
+  EXPECT_EQ(*row.families, converged);
+  // scan's own verdict: it exits 0 exactly when it has a fastest feasible family.
+  const nlohmann::json& fastest = scan["fastest_feasible_n_rev"];
+  EXPECT_EQ(row.status == lt3b::sweep::TaskStatus::kDone, !fastest.is_null());
+  EXPECT_EQ(row.feasible, !fastest.is_null());
+  if (fastest.is_null()) {
+    EXPECT_FALSE(row.tf.has_value());
+    EXPECT_NE(row.reason.find("none feasible"), std::string::npos) << row.reason;
+  } else {
+    EXPECT_EQ(*row.n_rev, fastest.get<int>());
+  }
+}
+
+// A fuel plan from the stored 10 N N_rev 5 extremal at tf = tf_min (0.05 s of homotopy): there the
+// only transfer is the minimum-time one (shooting/README.md, "Minimum fuel"), thrust on
+// throughout, so no switches and m_p = (tmax / c) tf_min.
+TEST_F(SweepCliTest, FuelPlanIsCollectedFromItsFuelJson) {
+  const std::string from = LT3B_SOURCE_DIR "/docs/10N/indirect_unconstrained.json";
+  const std::string plan = WritePlan("command = \"fuel\"\ncase = \"10N\"\n[options]\nfrom = \"" +
+                                     from + "\"\ntf_ratio = 1.0\nno_plots = true\n");
+  const CliRun run = Lt3b("sweep " + plan + " --out " + out_);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  ASSERT_EQ(Lt3b("sweep collect " + out_ + " --no-plots").exit_code, 0);
+  const lt3b::sweep::Collection c = lt3b::sweep::Collect(out_);
+  ASSERT_EQ(c.rows.size(), 1u);
+  const lt3b::sweep::Row& row = c.rows[0];
+  const nlohmann::json extremal = nlohmann::json::parse(ReadText(from));
+  const double tf_min = extremal["tf"];
+  EXPECT_EQ(row.status, lt3b::sweep::TaskStatus::kDone);
+  EXPECT_TRUE(*row.converged);
+  EXPECT_EQ(*row.tf, tf_min);
+  EXPECT_EQ(*row.tf_ratio, 1.0);
+  EXPECT_EQ(*row.switches, 0);
+  // RKF78 integrates the mass, linear in t at full thrust, to round-off over 1.6 TU.
+  constexpr double kLinearMassTolerance = 1e-12;
+  EXPECT_NEAR(*row.m_p, lt3b::cr3bp::BuiltinCase("10N").engine().MassFlow() * tf_min,
+              kLinearMassTolerance);
+  // This family without the bound passes below the Earth's surface (docs/10N/report.md), and the
+  // fuel problem has no bound: not feasible.
+  // Two re-integrations of one path at 1e-13 and 1e-14 locate its perigee to ~1e-9 km; 1e-6 km
+  // is the touch tolerance of the altitude bound (ShootingSolver::Options).
+  constexpr double kSamePerigeeKm = 1e-6;
+  EXPECT_NEAR(*row.min_altitude_earth_km,
+              extremal["min_altitude_km"]["earth"].get<double>(),
+              kSamePerigeeKm);
+  EXPECT_LT(*row.min_altitude_earth_km, 0.0);
+  EXPECT_FALSE(row.feasible);
 }
 
 }  // namespace

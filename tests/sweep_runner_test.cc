@@ -15,10 +15,15 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "cr3bp/case.h"
+#include "cr3bp/file_io.h"
 #include "cr3bp/input_error.h"
+#include "cr3bp/json_io.h"
 #include "sweep/collect.h"
 #include "sweep/plan.h"
 #include "sweep/runner.h"
+#include "validation/compare.h"
+#include "validation/report_io.h"
 
 namespace lt3b::sweep {
 namespace {
@@ -40,31 +45,43 @@ class SweepRunnerTest : public ::testing::Test {
     fs::create_directories(root_);
     dir_ = (root_ / "out").string();
     counter_ = root_ / "invocations";
-    // seed 1: done; 2: a numerical failure; 3: a long run; 4: killed from outside; 5: a crash.
-    // --thrust-n T copies the committed docs/<T>N/report.json, as verify would write it.
+    // seed 1: done; 2: a numerical failure; 3: a long run; 4: killed from outside; 5: a crash;
+    // 6: verify's failure without an extremal, its report the test's no_extremal.json.
+    // --thrust-n T copies the committed docs/<T>N/report.json, as verify would write it, or for
+    // a scan docs/<T>N/scan.json to the --out file, for fuel docs/<T>N/fuel/fuel.json.
     script_ = (root_ / "fake_lt3b").string();
     std::ofstream(script_) << "#!/bin/sh\n"
-                              "out=; seed=; thrust=\n"
+                              "command=$1; out=; seed=; thrust=\n"
                               "while [ $# -gt 0 ]; do\n"
                               "  case \"$1\" in --out) out=$2; shift;; --seed) seed=$2; shift;;\n"
                               "  --thrust-n) thrust=$2; shift;; esac; shift\n"
                               "done\n"
                               "echo \"$seed\" >> '" + counter_.string() + "'\n"
                               "echo '== stage one =='\n"
-                              "[ -n \"$thrust\" ] && cp '" LT3B_SOURCE_DIR "/docs/'\"$thrust\"N/report.json \"$out/\"\n"
+                              "docs='" LT3B_SOURCE_DIR "/docs/'\"$thrust\"N\n"
+                              "case $command in\n"
+                              "  scan) cp \"$docs/scan.json\" \"$out\"; exit 0;;\n"
+                              "  fuel) cp \"$docs/fuel/fuel.json\" \"$out/\"; exit 0;;\n"
+                              "esac\n"
+                              "[ -n \"$thrust\" ] && cp \"$docs/report.json\" \"$out/\"\n"
                               "case $seed in\n"
                               "  1) echo result > \"$out/result.txt\"; exit 0;;\n"
                               "  2) echo 'lt3b: error: no convergence' >&2; exit 1;;\n"
                               "  3) exec sleep 30;;\n"
                               "  4) kill -9 $$;;\n"
                               "  5) kill -SEGV $$;;\n"
+                              "  6) cp '" + (root_ / "no_extremal.json").string() + "' \"$out/report.json\"\n"
+                              "     echo 'indirect (ours): NOT converged, no extremal: invalid guess'\n"
+                              "     exit 1;;\n"
                               "esac\n";
     fs::permissions(script_, fs::perms::owner_all);
   }
   void TearDown() override { fs::remove_all(root_); }
 
-  Plan MakePlan(const std::string& axes) {
-    return ParsePlan("command = \"verify\"\ncase = \"10N\"\n[axes]\n" + axes, "plan.toml", ".");
+  Plan MakePlan(const std::string& axes, const std::string& command = "verify") {
+    return ParsePlan("command = \"" + command + "\"\ncase = \"10N\"\n[axes]\n" + axes,
+                     "plan.toml",
+                     ".");
   }
   RunSummary Run(const Plan& plan, bool retry_failed = false) {
     const std::vector<Task> tasks = Tasks(plan);
@@ -208,10 +225,17 @@ TEST_F(SweepRunnerTest, CollectTabulatesTheReportsAndTheFailures) {
   EXPECT_EQ(c.rows[1].status, TaskStatus::kFailed);
   EXPECT_EQ(c.rows[1].reason, "a numerical failure: lt3b: error: no convergence");
 
+  // docs/10N's extremal touches the bound once (docs/10N/report.md); its family without the
+  // bound is docs/10N/indirect_unconstrained.json's.
+  EXPECT_EQ(*c.rows[2].touches, static_cast<int>(ten["indirect"]["touches"].size()));
+  EXPECT_EQ(*c.rows[2].unconstrained_tf, ten["indirect_unconstrained"]["tf"].get<double>());
+  EXPECT_FALSE(c.rows[0].unconstrained_tf.has_value());
+
   const std::string csv = ToCsv(c);
   EXPECT_EQ(csv.substr(0, csv.find('\n')),
             "id,thrust_n,seed,case,status,approx_tf,approx_n_rev,approx_m_p,tf,n_rev,m_p,"
-            "min_altitude_earth_km,converged,feasible,wall_s,reason");
+            "min_altitude_earth_km,touches,unconstrained_tf,unconstrained_min_altitude_earth_km,"
+            "converged,feasible,wall_s,reason");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 5);
   const std::string md = ToMarkdown(c);
   EXPECT_NE(md.find("4 tasks: 2 done, 2 failed, 0 missing"), std::string::npos);
@@ -225,6 +249,106 @@ TEST_F(SweepRunnerTest, CollectTabulatesTheReportsAndTheFailures) {
     EXPECT_TRUE(fs::exists(fs::path(dir_) / "trade_propellant.svg")) << plots.message;
     EXPECT_TRUE(fs::exists(fs::path(dir_) / "trade_fastest.png")) << plots.message;
   }
+}
+
+// A verify task whose costate estimate failed: its report has no extremal, and collect lists it
+// with the report's reason (it used to refuse the report, whose indirect.tf was 0).
+TEST_F(SweepRunnerTest, CollectListsATaskWithoutAnExtremalWithItsReason) {
+  validation::Report report =
+      validation::Compare(cr3bp::BuiltinCase("10N"), validation::ApproxFigures{}, std::nullopt);
+  report.approx->tf = 2.222003;
+  report.approx->n_rev = 6;
+  report.no_extremal = validation::NoExtremal{"invalid guess", "costate estimate failed", 0.1};
+  WriteFileAtomically((root_ / "no_extremal.json").string(),
+                      json_io::Dump(validation::ToJson(report)));
+  Run(MakePlan("seed = [6]\n"));
+  const Collection c = Collect(dir_);
+  ASSERT_EQ(c.rows.size(), 1u);
+  const Row& row = c.rows[0];
+  EXPECT_EQ(row.status, TaskStatus::kFailed);
+  EXPECT_EQ(row.reason,
+            "a numerical failure: indirect (ours): NOT converged, no extremal: invalid guess "
+            "(no extremal: invalid guess)");
+  EXPECT_EQ(*row.approx_tf, report.approx->tf);
+  EXPECT_EQ(*row.approx_n_rev, 6);
+  EXPECT_FALSE(*row.converged);
+  EXPECT_FALSE(row.tf.has_value());
+  EXPECT_FALSE(row.feasible);
+  EXPECT_NE(ToMarkdown(c).find("- task 0 (10N): failed: a numerical failure"), std::string::npos);
+}
+
+// A scan task is one row: the fastest feasible family of its scan.json, the committed 10 N scan
+// here (docs/10N/scan.md: N_rev 4, reached from the N_rev 3 guide, the only family above 200 km).
+TEST_F(SweepRunnerTest, CollectReadsAScanAsItsFastestFeasibleFamily) {
+  Run(MakePlan("thrust_n = [10]\nnrev = [\"3..8\"]\n", "scan"));
+  const Collection c = Collect(dir_);
+  ASSERT_EQ(c.rows.size(), 1u);
+  const nlohmann::json scan = nlohmann::json::parse(ReadText(LT3B_SOURCE_DIR "/docs/10N/scan.json"));
+  // The scan's own verdict, against which collect's reading (by CheckAltitudes) is checked.
+  const int fastest = scan["fastest_feasible_n_rev"];
+  const Row& row = c.rows[0];
+  EXPECT_EQ(row.status, TaskStatus::kDone);
+  ASSERT_TRUE(row.n_rev.has_value());
+  EXPECT_EQ(*row.n_rev, fastest);
+  for (const nlohmann::json& family : scan["families"]) {
+    if (family["n_rev"] != fastest) continue;
+    EXPECT_EQ(*row.tf, family["tf"].get<double>());
+    EXPECT_EQ(*row.m_p, family["m_p"].get<double>());
+    EXPECT_EQ(*row.min_altitude_earth_km, family["min_altitude_km"].get<double>());
+  }
+  EXPECT_EQ(*row.approx_tf, scan["rows"][0]["approx_tf"].get<double>());
+  EXPECT_EQ(*row.approx_n_rev, 3);
+  EXPECT_EQ(*row.families, static_cast<int>(scan["families"].size()));
+  EXPECT_EQ(*row.counts, 6);  // 3..8
+  EXPECT_TRUE(row.feasible);
+  const std::string csv = ToCsv(c);
+  EXPECT_EQ(csv.substr(0, csv.find('\n')),
+            "id,thrust_n,nrev,case,status,families,counts,approx_tf,approx_n_rev,approx_m_p,tf,"
+            "n_rev,m_p,min_altitude_earth_km,converged,feasible,wall_s,reason");
+}
+
+// Fields scan.json may gain (the lead's move of the scan into the library) do not disturb it,
+// and a field it needs, missing, is named.
+TEST_F(SweepRunnerTest, CollectToleratesAddedScanFieldsAndNamesMissingOnes) {
+  Run(MakePlan("thrust_n = [10]\nnrev = [\"3..8\"]\n", "scan"));
+  const fs::path file = fs::path(dir_) / "tasks/0/scan.json";
+  nlohmann::json scan = nlohmann::json::parse(ReadText(file));
+  scan["schema"] = 2;
+  scan["families"][0]["touches"] = nlohmann::json::array();
+  scan["rows"][0]["wall_s"] = 12.5;
+  std::ofstream(file) << scan.dump();
+  EXPECT_EQ(*Collect(dir_).rows[0].n_rev, 4);
+  scan["families"][0].erase("tf");
+  std::ofstream(file) << scan.dump();
+  try {
+    Collect(dir_);
+    ADD_FAILURE() << "accepted a family without tf";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), file.string() + ": families[0].tf is missing");
+  }
+}
+
+// A fuel task's row from its fuel.json: the committed 10 N N_rev 5 solution at 1.1 tf_min.
+TEST_F(SweepRunnerTest, CollectReadsAFuelSolution) {
+  Run(MakePlan("thrust_n = [10]\n", "fuel"));
+  const Collection c = Collect(dir_);
+  ASSERT_EQ(c.rows.size(), 1u);
+  const nlohmann::json fuel =
+      nlohmann::json::parse(ReadText(LT3B_SOURCE_DIR "/docs/10N/fuel/fuel.json"));
+  const Row& row = c.rows[0];
+  EXPECT_EQ(*row.tf, fuel["tf"].get<double>());
+  EXPECT_EQ(*row.m_p, fuel["m_p"].get<double>());
+  EXPECT_EQ(*row.tf_ratio, fuel["tf_ratio"].get<double>());
+  EXPECT_EQ(*row.switches, static_cast<int>(fuel["switches"].size()));
+  EXPECT_EQ(*row.min_time_m_p, fuel["min_time_m_p"].get<double>());
+  EXPECT_TRUE(*row.converged);
+  EXPECT_TRUE(row.feasible);
+  // shooting/README.md: minimum fuel at 1.1 tf_min saves propellant against minimum time.
+  EXPECT_LT(*row.m_p, *row.min_time_m_p);
+  const std::string csv = ToCsv(c);
+  EXPECT_EQ(csv.substr(0, csv.find('\n')),
+            "id,thrust_n,case,status,tf_ratio,tf,n_rev,m_p,min_time_m_p,switches,"
+            "min_altitude_earth_km,converged,feasible,wall_s,reason");
 }
 
 }  // namespace
