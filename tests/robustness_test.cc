@@ -280,8 +280,11 @@ TEST(RobustnessTest, VerifyFromANonsenseLawExitsOneWithAReason) {
   std::ifstream report_file(dir + "/report.json");
   ASSERT_TRUE(report_file.good()) << "no report.json";
   const nlohmann::json report = nlohmann::json::parse(report_file);
-  EXPECT_FALSE(report["indirect"]["converged"].get<bool>());
-  EXPECT_FALSE(report["indirect"]["message"].get<std::string>().empty());
+  // Such a law gives the costate estimate nothing to fit: no extremal, and the report says why
+  // rather than giving an indirect column of zeros (validation/README.md, report.json).
+  EXPECT_TRUE(report["indirect"].is_null());
+  EXPECT_EQ(report["no_extremal"]["status"], "invalid guess");
+  EXPECT_FALSE(report["no_extremal"]["message"].get<std::string>().empty());
   std::ifstream indirect_file(dir + "/indirect.json");
   const nlohmann::json indirect = nlohmann::json::parse(indirect_file);
   EXPECT_FALSE(indirect["converged"].get<bool>());
