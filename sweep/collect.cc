@@ -127,7 +127,9 @@ void ReadScan(const json_io::Json& j, const std::string& path, Row* row) {
   row->families = families;
   row->converged = families > 0;
   if (!fastest) {
-    AddToReason(Printf("scan: %d of %d counts reached, none feasible", families, *row->counts), row);
+    // A guide may land on a family outside the range asked: families and counts are apart.
+    AddToReason(Printf("scan: %d families from %d counts, none feasible", families, *row->counts),
+                row);
     return;
   }
   row->feasible = true;
@@ -345,10 +347,17 @@ Collection Collect(const std::string& dir) {
 std::string ToCsv(const Collection& c) {
   const std::vector<Column> columns = Columns(c);
   std::string out;
-  for (const Column& column : columns) out += (out.empty() ? "" : ",") + column.csv_header;
+  // Appended piece by piece: GCC 12's -Wrestrict warns, falsely, on "," + std::string.
+  for (std::size_t k = 0; k < columns.size(); ++k) {
+    if (k) out += ',';
+    out += columns[k].csv_header;
+  }
   out += "\n";
   for (const Row& r : c.rows) {
-    for (std::size_t k = 0; k < columns.size(); ++k) out += (k ? "," : "") + columns[k].csv(r);
+    for (std::size_t k = 0; k < columns.size(); ++k) {
+      if (k) out += ',';
+      out += columns[k].csv(r);
+    }
     out += "\n";
   }
   return out;
@@ -379,7 +388,10 @@ std::string ToMarkdown(const Collection& c) {
   for (const Row& r : c.rows) {
     out += "|";
     for (const Column& column : columns) {
-      if (!column.md_header.empty()) out += " " + column.md(r) + " |";
+      if (column.md_header.empty()) continue;
+      out += ' ';
+      out += column.md(r);
+      out += " |";
     }
     out += "\n";
   }
