@@ -176,6 +176,7 @@ ScanRow ShootGuide(const cr3bp::Case& judged,
   approx.fixed_nrev = n;
   approx.dpso.num_threads = options.threads;
   approx.optimizer = options.optimizer;
+  approx.dpso.interrupt = options.interrupt;
   approx::ApproxSolver::Summary summary;
   const approx::ApproxSolution guide =
       approx::ApproxSolver(seeding, approx).Solve(&summary, options.progress);
@@ -194,6 +195,7 @@ ScanRow ShootGuide(const cr3bp::Case& judged,
   shooting::PipelineOptions pipeline = options.shoot.ToPipelineOptions();
   pipeline.keep_family = true;  // each row is the family of its own count when it can be found
   pipeline.progress = options.report;
+  pipeline.interrupt = options.interrupt;
   shooting::PipelineSummary shot;
   row.solution = shooting::ShootFromThrustHistory(
       shooting::ShootingProblem::FromCase(judged), guide.trajectory, guide.n_rev, pipeline, &shot);
@@ -336,9 +338,16 @@ ScanResult Scan(const cr3bp::Case& judged, const ScanOptions& options) {
   const int first = options.first_n_rev, last = options.last_n_rev;
 
   ScanResult scan;
-  for (int n = first; n <= last; ++n) {
+  // Latched: once the caller has said stop, every later stage sees it without asking again.
+  const std::function<bool()> interrupted = [&] {
+    if (!scan.interrupted && options.interrupt) scan.interrupted = options.interrupt();
+    return scan.interrupted;
+  };
+  ScanOptions stages = options;
+  if (options.interrupt) stages.interrupt = interrupted;
+  for (int n = first; n <= last && !interrupted(); ++n) {
     Say(options.report, Format("\n== N_rev %d ==", n));
-    scan.rows.push_back(ShootGuide(judged, seeding, n, options, &scan.files));
+    scan.rows.push_back(ShootGuide(judged, seeding, n, stages, &scan.files));
   }
 
   // The families the guides reached, by their own count; of two rows on one count the first.
@@ -373,13 +382,16 @@ ScanResult Scan(const cr3bp::Case& judged, const ScanOptions& options) {
   const shooting::ShootingProblem problem = shooting::ShootingProblem::FromCase(judged);
   shooting::PipelineOptions pipeline = options.shoot.ToPipelineOptions();
   pipeline.progress = options.progress;
+  pipeline.interrupt = stages.interrupt;
+  shooting::RevolutionContinuationOptions rotation;
+  rotation.arclength.interrupt = stages.interrupt;
   shooting::RotationFill filled;
-  if (!options.rotation) {
+  if (!options.rotation || interrupted()) {
     filled.families = known;
   } else {
     filled = shooting::FillByRotation(problem,
                                       pipeline.solver,
-                                      shooting::RevolutionContinuationOptions{},
+                                      rotation,
                                       known,
                                       first,
                                       last,

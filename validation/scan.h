@@ -44,6 +44,10 @@ struct ScanOptions {
   // swarm's iterations, the curves' points).
   std::function<void(const std::string&)> report;
   std::function<void(const std::string&)> progress;
+  // The caller's cancellation (the Python module's Ctrl-C), asked between swarm iterations,
+  // pipeline stages and curve steps: once true, what is left is skipped and
+  // ScanResult::interrupted says so. None by default.
+  std::function<bool()> interrupt;
 };
 
 // A guide of the range: the approximate solution with N_rev fixed and the extremal shot from it.
@@ -80,6 +84,7 @@ struct ScanResult {
   std::vector<PublishedAssessment> assessments;
   // The rows' and families' files, (name, text), named from ScanOptions::file_stem.
   std::vector<std::pair<std::string, std::string>> files;
+  bool interrupted = false;  // ScanOptions::interrupt ended it: rows and families are partial
 
   // The fastest converged extremal that holds the case's altitude (bounded or not), if any.
   const shooting::IndirectSolution* FastestFeasible() const;

@@ -32,6 +32,7 @@
 #include "shooting/solution_io.h"
 #include "validation/compare.h"
 #include "validation/report_io.h"
+#include "validation/scan.h"
 
 namespace py = pybind11;
 
@@ -96,6 +97,15 @@ struct VerifyResult {
   ApproxResult approx;
   IndirectResult indirect;
   validation::Report report;
+};
+
+// `lt3b scan`'s outputs: scan.json's document, scan.md, the printed tables and every row's and
+// family's file by name; a scan.json read back has the document alone.
+struct ScanResult {
+  Json document;
+  std::string markdown;
+  std::string text;
+  std::vector<std::pair<std::string, std::string>> files;
 };
 
 Json Parse(const std::string& text, const std::string& source) {
@@ -749,6 +759,110 @@ PYBIND11_MODULE(_lt3b, m) {
           "the table `lt3b verify` prints")
       .def("report_markdown",
            [](const VerifyResult& r) { return validation::ToMarkdown(r.report); });
+
+  py::class_<ScanResult>(m,
+                         "ScanResult",
+                         "`lt3b scan`'s result: one extremal per revolution count of the range, "
+                         "each family under the case's bound, the fastest feasible one and the "
+                         "published results against them (the fields of scan.json).")
+      .def_static(
+          "from_json",
+          [](const std::string& text, const std::string& source) {
+            ScanResult r;
+            r.document = Parse(text, source);
+            return r;
+          },
+          py::arg("text"),
+          py::arg("source") = "<string>",
+          "Read scan.json's text.")
+      .def(
+          "to_json",
+          [](const ScanResult& r) { return json_io::Dump(r.document); },
+          "scan.json's bytes, as `lt3b scan --out scan.json` writes them.")
+      .def("to_dict", [](const ScanResult& r) { return FromJson(r.document); })
+      .def(
+          "to_markdown",
+          [](const ScanResult& r) { return r.markdown; },
+          "scan.md's text (empty for a result read back)")
+      .def(
+          "report_text",
+          [](const ScanResult& r) { return r.text; },
+          "the tables `lt3b scan` prints at the end (empty for a result read back)")
+      .def_property_readonly("rows",
+                             [](const ScanResult& r) { return FromJson(r.document.at("rows")); })
+      .def_property_readonly(
+          "families", [](const ScanResult& r) { return FromJson(r.document.at("families")); })
+      .def_property_readonly(
+          "unreached", [](const ScanResult& r) { return FromJson(r.document.at("unreached")); })
+      .def_property_readonly("fastest_feasible_n_rev",
+                             [](const ScanResult& r) {
+                               return FromJson(r.document.at("fastest_feasible_n_rev"));
+                             })
+      .def_property_readonly(
+          "files",
+          [](const ScanResult& r) {
+            py::dict files;
+            for (const auto& [name, text] : r.files) files[py::str(name)] = text;
+            return files;
+          },
+          "every row's and family's file, name -> text, as `lt3b scan --out scan.json` writes "
+          "them beside scan.json");
+
+  m.def(
+      "scan",
+      [](const cr3bp::Case& given_case,
+         const std::array<int, 2>& nrev,
+         std::optional<std::uint64_t> seed,
+         const std::optional<cr3bp::MinAltitude>& min_altitude_km,
+         int threads,
+         bool rotation,
+         int max_iterations,
+         const std::function<void(const std::string&)>& progress) {
+        cr3bp::Case c = Overridden(given_case, std::nullopt, min_altitude_km);
+        if (seed) c.approx.seed = *seed;
+        validation::ScanOptions options;
+        options.first_n_rev = nrev[0];
+        options.last_n_rev = nrev[1];
+        options.threads = threads;
+        options.rotation = rotation;
+        options.shoot.max_iterations = max_iterations;
+        options.file_stem = "scan";
+        if (progress) {
+          options.report = options.progress = [&progress](const std::string& line) {
+            py::gil_scoped_acquire acquire;
+            progress(line);
+          };
+        }
+        Interruption interruption;
+        options.interrupt = interruption.Predicate();
+        ScanResult r;
+        validation::ScanResult scan;
+        {
+          py::gil_scoped_release release;
+          scan = validation::Scan(c, options);
+        }
+        interruption.RaiseIfSignalled();
+        r.document = validation::ToJson(c, scan);
+        r.markdown = validation::ToMarkdown(c, scan);
+        r.text = validation::ToText(c, scan);
+        r.files = std::move(scan.files);
+        return r;
+      },
+      py::arg("case"),
+      py::arg("nrev"),
+      py::kw_only(),
+      py::arg("seed") = py::none(),
+      py::arg("min_altitude_km") = py::none(),
+      py::arg("threads") = 0,
+      py::arg("rotation") = true,
+      py::arg("max_iterations") = shooting::ShootSettings{}.max_iterations,
+      py::arg("progress") = py::none(),
+      "`lt3b scan --nrev A..B`: nrev = (A, B). Each count's approximate guide and the extremal "
+      "shot from it, the counts no guide reached by rotation from their neighbours "
+      "(rotation=False: not), each family under the case's bound (min_altitude_km, km or 'off', "
+      "overrides it), and the fastest feasible. progress(line) receives the stage lines and the "
+      "swarm's and curves' progress. The GIL is released while it runs; Ctrl-C stops it at the "
+      "next iteration or step and raises KeyboardInterrupt.");
 
   m.def(
       "approx",
