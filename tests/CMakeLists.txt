@@ -22,3 +22,8 @@ endforeach()
 add_test(NAME sweep_slurm_test
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_slurm_test.sh $<TARGET_FILE:lt3b> ${PROJECT_SOURCE_DIR})
 set_tests_properties(sweep_slurm_test PROPERTIES LABELS slurm TIMEOUT 300)
+
+# The READMEs quote committed results' tables (scripts/splice_docs): the quotes equal the files.
+add_test(NAME readme_quotes_test
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/splice_docs --check README.md
+                 shooting/README.md)
