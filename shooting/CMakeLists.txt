@@ -8,6 +8,7 @@ add_library(lt3b_shooting STATIC
   shooting_solver.cc
   solution_io.cc
   target_continuation.cc
+  target_curve.cc
 )
 target_link_libraries(lt3b_shooting
   PUBLIC lt3b_indirect Ceres::ceres

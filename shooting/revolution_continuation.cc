@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "cr3bp/format.h"
+#include "shooting/target_curve.h"
 
 namespace lt3b::shooting {
 
@@ -52,35 +53,18 @@ IndirectSolution SolveByRevolutionContinuation(
   summary->from_n_rev = from_n_rev;
   summary->direction = direction;
   const double turn = 2.0 * std::numbers::pi * direction;
-  constexpr int kN = kUnitCostateSize + 1;  // z, tf
-  ArclengthProblem curve;
-  curve.unknowns = kN;
-  curve.evaluate = [&](const Eigen::VectorXd& w, Eigen::VectorXd* f, Eigen::MatrixXd* jacobian) {
-    ShootingProblem p = problem;
-    p.target = RotatedAboutEarth(problem.target, problem.mu, turn * w[kN]);
-    const ShootingCostFunction cost(p, options.propagation);
-    const UnitCostate z = w.head<kUnitCostateSize>();
-    const double tf_w = w[kUnitCostateSize];
-    const double* parameters[2] = {z.data(), &tf_w};
-    Residuals r;
-    JacobianZ jz;
-    JacobianTf jt;
-    double* jacobians[2] = {jz.data(), jt.data()};
-    if (!cost.Evaluate(parameters, r.data(), jacobian != nullptr ? jacobians : nullptr)) {
-      return false;
-    }
-    *f = r;
-    if (jacobian != nullptr) {
-      jacobian->setZero(kResidualSize, kN + 1);
-      jacobian->leftCols<kUnitCostateSize>() = jz;
-      jacobian->col(kUnitCostateSize) = jt;
-      // r(tf) - target(p): the target's own derivative enters with a minus sign.
-      const cr3bp::Vector6& t = p.target;
-      jacobian->col(kN).head<6>() << t[1] * turn, -(t[0] + problem.mu) * turn, 0.0, t[4] * turn,
-          -t[3] * turn, 0.0;
-    }
-    return true;
+  constexpr int kN = kTargetCurveParameter;
+  // d target / dp = turn [z x (r - r_E); z x v] at the rotated target.
+  const auto rotated = [&](double p) {
+    return RotatedAboutEarth(problem.target, problem.mu, turn * p);
   };
+  const ArclengthProblem curve =
+      TargetCurve(problem, options.propagation, rotated, [&](double p) {
+        const cr3bp::Vector6 t = rotated(p);
+        cr3bp::Vector6 d;
+        d << -t[1] * turn, (t[0] + problem.mu) * turn, 0.0, -t[4] * turn, t[3] * turn, 0.0;
+        return d;
+      });
   Eigen::VectorXd start(kN + 1);
   start << ToUnitForm(lambda), tf, 0.0;
   ArclengthOptions arclength = continuation.arclength;

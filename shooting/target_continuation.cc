@@ -7,6 +7,7 @@
 
 #include "cr3bp/format.h"
 #include "cr3bp/state.h"
+#include "shooting/target_curve.h"
 
 namespace lt3b::shooting {
 
@@ -94,34 +95,11 @@ IndirectSolution SolveByTargetContinuation(const ShootingProblem& problem,
     return finish({}, "the solve at the guess's own end point failed: " + summary->last.message);
   }
 
-  constexpr int kN = kUnitCostateSize + 1;  // z, tf
+  constexpr int kN = kTargetCurveParameter;
   const cr3bp::Vector6 line = to - from;
-  ArclengthProblem curve;
-  curve.unknowns = kN;
-  curve.evaluate = [&](const Eigen::VectorXd& w, Eigen::VectorXd* f, Eigen::MatrixXd* jacobian) {
-    ShootingProblem p = problem;
-    p.target = target_at(w[kN]);
-    const ShootingCostFunction cost(p, options.propagation);
-    const UnitCostate z = w.head<kUnitCostateSize>();
-    const double tf_w = w[kUnitCostateSize];
-    const double* parameters[2] = {z.data(), &tf_w};
-    Residuals r;
-    JacobianZ jz;
-    JacobianTf jt;
-    double* jacobians[2] = {jz.data(), jt.data()};
-    if (!cost.Evaluate(parameters, r.data(), jacobian != nullptr ? jacobians : nullptr)) {
-      return false;
-    }
-    *f = r;
-    if (jacobian != nullptr) {
-      jacobian->setZero(kResidualSize, kN + 1);
-      jacobian->leftCols<kUnitCostateSize>() = jz;
-      jacobian->col(kUnitCostateSize) = jt;
-      jacobian->col(kN).head<6>() =
-          -cr3bp::PolarToSynodicJacobian(from + w[kN] * line) * line;
-    }
-    return true;
-  };
+  const ArclengthProblem curve = TargetCurve(problem, options.propagation, target_at, [&](double p) {
+    return cr3bp::Vector6(cr3bp::PolarToSynodicJacobian(from + p * line) * line);
+  });
   Eigen::VectorXd w0(kN + 1);
   w0 << ToUnitForm(first.lambda0), first.tf, 0.0;
   ArclengthOptions arclength = continuation.arclength;
