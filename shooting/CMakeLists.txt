@@ -9,6 +9,7 @@ add_library(lt3b_shooting STATIC
   solution_io.cc
   target_continuation.cc
   target_curve.cc
+  touch_set.cc
 )
 target_link_libraries(lt3b_shooting
   PUBLIC lt3b_indirect Ceres::ceres

@@ -9,41 +9,13 @@
 #include "cr3bp/format.h"
 #include "cr3bp/units.h"
 #include "shooting/solve_support.h"
+#include "shooting/touch_set.h"
 
 namespace lt3b::shooting {
 namespace {
 
-// w = [z (8), tf, t_1, nu_1, ..., t_K, nu_K, p], nu in z's scale.
-constexpr int kTf = kUnitCostateSize;
-constexpr int kFirstTouch = kUnitCostateSize + 1;
-
-int TouchCount(const Eigen::VectorXd& w) {
-  return (static_cast<int>(w.size()) - kFirstTouch - 1) / 2;
-}
-
-std::vector<Touch> TouchesOf(const Eigen::VectorXd& w) {
-  std::vector<Touch> touches;
-  for (int k = 0; k < TouchCount(w); ++k) {
-    touches.push_back({w[kFirstTouch + 2 * k], w[kFirstTouch + 2 * k + 1] / w[0]});
-  }
-  return touches;
-}
-
-// w with the touch k removed, or with a touch (t, nu = 0) inserted in time order.
-Eigen::VectorXd WithoutTouch(const Eigen::VectorXd& w, int k) {
-  Eigen::VectorXd out(w.size() - 2);
-  const int at = kFirstTouch + 2 * k;
-  out << w.head(at), w.tail(w.size() - at - 2);
-  return out;
-}
-Eigen::VectorXd WithTouch(const Eigen::VectorXd& w, double t) {
-  int k = 0;
-  while (k < TouchCount(w) && w[kFirstTouch + 2 * k] < t) ++k;
-  const int at = kFirstTouch + 2 * k;
-  Eigen::VectorXd out(w.size() + 2);
-  out << w.head(at), t, 0.0, w.tail(w.size() - at);
-  return out;
-}
+constexpr int kTf = kBoundCurveTf;
+constexpr int kFirstTouch = kBoundCurveFirstTouch;
 
 // The perigees that are not touches: (time, altitude km).
 struct Perigee {
@@ -206,15 +178,11 @@ IndirectSolution SolveWithAltitudeBound(const ShootingProblem& problem,
     auto stop = [&](const ArclengthPoint& point) {
       const Eigen::VectorXd& x = point.w;
       const double p = x[n];
-      for (int k = 0; k < k_touches; ++k) {
-        const double nu = x[kFirstTouch + 2 * k + 1];
-        if (nu < 0.0) {
-          const double nu_before = previous[kFirstTouch + 2 * k + 1];
-          event = Change::kDrop;
-          event_index = k;
-          event_fraction = nu_before > 0.0 ? nu_before / (nu_before - nu) : 0.0;
-          return true;
-        }
+      if (const std::optional<MultiplierSignChange> drop = FirstNegativeMultiplier(previous, x)) {
+        event = Change::kDrop;
+        event_index = drop->touch;
+        event_fraction = drop->fraction;
+        return true;
       }
       const std::vector<Perigee> perigees = free_perigees(x);
       for (const Perigee& perigee : perigees) {
