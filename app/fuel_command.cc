@@ -46,10 +46,16 @@ std::vector<Arc> Arcs(const shooting::FuelSolution& s) {
   return arcs;
 }
 
+// The shallowest crossing's |dS/dt|, "-" without switches.
+std::string MinSwitchRate(const shooting::FuelReintegration& r) {
+  return r.switches.empty() ? "-" : Format("%.2e", r.min_switch_rate);
+}
+
 Json FuelJson(const shooting::FuelSolution& s,
               const shooting::FuelSummary& summary,
               const cr3bp::Case& c,
               const std::string& source) {
+  const cr3bp::IntegratorOptions reintegration = shooting::FuelOptions{}.reintegration;
   Json j = json_io::SolutionHeader("fuel", c);
   j["description"] =
       "Minimum-fuel extremal at fixed tf (issue 18; shooting/README.md, Minimum fuel). lambda0 = "
@@ -58,8 +64,14 @@ Json FuelJson(const shooting::FuelSolution& s,
       "(eps = 0), u = clamp((eps - S) / (2 eps), 0, 1) for eps > 0; thrust direction -lv/|lv|; "
       "r' = v, v' = g + h + (u tmax/m) alpha, m' = -u tmax/c, lr' = -G lv, lv' = -lr - Hv^T lv, "
       "lm' = -u tmax |lv| / m^2. Boundary conditions: r(tf), v(tf) = target, lm(tf) = 0. "
-      "reintegration: the extremal integrated again from lambda0 with the sign rule at a tighter "
-      "tolerance, switches located as events; converged means pos_err, vel_err, |lm_tf| <= 1e-8.";
+      "reintegration: the extremal integrated again from lambda0 with the sign rule (" +
+      std::string(cr3bp::ToString(reintegration.stepper)) +
+      Format(", relative and absolute tolerance %g per component), switches located as events; "
+             "converged means pos_err, vel_err, |lm_tf| <= %g. dS_dt at each switch, and "
+             "min_switch_rate over them: an integration error dS in S moves a switch by "
+             "dS / |dS/dt|, so the end point is most sensitive to the integration where that rate "
+             "is small.",
+             reintegration.rel_tolerance, shooting::FuelOptions{}.position_tolerance);
   j["source"] = source;
   j["converged"] = s.converged;
   j["status"] = std::string(shooting::ToString(summary.termination));
@@ -72,7 +84,8 @@ Json FuelJson(const shooting::FuelSolution& s,
   j["lambda0"] = std::vector<double>(s.lambda0.data(), s.lambda0.data() + 7);
   Json switches = Json::array();
   for (const indirect::FuelSwitch& w : s.reintegration.switches) {
-    switches.push_back({{"t", w.t}, {"to", w.to_on ? "on" : "off"}, {"S", w.s}});
+    switches.push_back(
+        {{"t", w.t}, {"to", w.to_on ? "on" : "off"}, {"S", w.s}, {"dS_dt", w.rate}});
   }
   j["switches"] = switches;
   const double m_p = 1.0 - s.reintegration.m_final;
@@ -84,6 +97,9 @@ Json FuelJson(const shooting::FuelSolution& s,
                         {"vel_err", s.reintegration.vel_err},
                         {"lm_tf", s.reintegration.lm_tf},
                         {"max_switch_S", s.reintegration.max_switch_s},
+                        {"min_switch_rate", s.reintegration.switches.empty()
+                                                ? Json(nullptr)
+                                                : Json(s.reintegration.min_switch_rate)},
                         {"H_drift", s.reintegration.h_drift}};
   j["min_altitude_km"] = {{"earth", s.reintegration.min_altitude.earth_km},
                           {"moon", s.reintegration.min_altitude.moon_km}};
@@ -118,12 +134,13 @@ std::string Report(const shooting::FuelSolution& s, const cr3bp::Case& c) {
   out += Format("| min altitude over the Earth (km) | | %.1f |\n",
                 s.reintegration.min_altitude.earth_km);
   out += Format("\nconverged: %s; re-integration |r - rf| %.1e LU, |v - vf| %.1e VU, lm(tf) %.1e, "
-                "max |S| at switches %.1e\n",
+                "max |S| at switches %.1e, min |dS/dt| at switches %s /TU\n",
                 s.converged ? "yes" : "no",
                 s.reintegration.pos_err,
                 s.reintegration.vel_err,
                 s.reintegration.lm_tf,
-                s.reintegration.max_switch_s);
+                s.reintegration.max_switch_s,
+                MinSwitchRate(s.reintegration).c_str());
   out += "\n## Burns and coasts\n\n| arc | from (TU) | to (TU) | duration (TU) | duration (h) |\n"
          "|---|---|---|---|---|\n";
   for (const Arc& a : Arcs(s)) {
@@ -273,6 +290,7 @@ Action AddFuelCommand(CLI::App& app) {
     // The minimum-time extremal.
     indirect::Costate lambda = indirect::Costate::Zero();
     double tf_min = 0.0;
+    int family_n_rev = 0;
     std::string source;
     if (!flags->from.empty()) {
       const shooting::IndirectSolutionFile file = shooting::IndirectSolutionFromJson(
@@ -283,11 +301,12 @@ Action AddFuelCommand(CLI::App& app) {
       if (!file.touches.empty()) {
         throw InputError(flags->from + ": touches: the minimum-time extremal touches the altitude "
                          "bound, and the fuel problem has no bound; give the family's "
-                         "unconstrained extremal (verify's indirect_unconstrained.json, or shoot "
-                         "--min-altitude-km off)");
+                         "unconstrained extremal (verify's indirect_unconstrained.json or scan's "
+                         "scan_nN_indirect_unconstrained.json)");
       }
       lambda = file.lambda0;
       tf_min = file.tf;
+      family_n_rev = file.n_rev;
       source = flags->from;
       std::printf("case %s from %s: N_rev %d, tf_min %.8f TU\n",
                   c.name.c_str(), flags->from.c_str(), file.n_rev, tf_min);
@@ -304,6 +323,7 @@ Action AddFuelCommand(CLI::App& app) {
           shot.summary.unconstrained ? *shot.summary.unconstrained : shot.solution;
       lambda = start.lambda0;
       tf_min = start.tf;
+      family_n_rev = start.reintegration.n_rev;
       source = "lt3b shoot";
     }
     if (!flags->tf.empty()) {
@@ -337,9 +357,16 @@ Action AddFuelCommand(CLI::App& app) {
                     summary.last_eps, summary.last_tf);
         all = false;
       }
+      // A homotopy can land on another family's extremal; a sweep's curve is one family's.
+      const bool other_family = s.converged && s.reintegration.n_rev != family_n_rev;
+      if (other_family) {
+        std::printf("left the family: the solution has N_rev %d, the family %d\n",
+                    s.reintegration.n_rev, family_n_rev);
+        all = false;
+      }
       solutions.push_back(s);
       summaries.push_back(summary);
-      if (!s.converged && !flags->sweep.empty()) break;
+      if ((!s.converged || other_family) && !flags->sweep.empty()) break;
     }
     if (flags->sweep.empty()) {
       const shooting::FuelSolution& s = solutions.back();
@@ -350,19 +377,28 @@ Action AddFuelCommand(CLI::App& app) {
       std::printf("wrote fuel.json, fuel_report.md, fuel.csv in %s\n", dir.string().c_str());
       if (!flags->no_plots) Plots(c, dir);
     } else {
-      std::string table = "| tf / tf_min | tf (TU) | tf (days) | m_p | final mass (kg) | switches | "
-                          "converged | wall (s) |\n|---|---|---|---|---|---|---|---|\n";
+      // The heading is what READMEs quote the table by (scripts/splice_docs).
+      std::string table =
+          Format("## Propellant against flight time, case %s, N_rev %d family (tf_min %.8f TU, "
+                 "from %s)\n\n",
+                 c.name.c_str(), family_n_rev, tf_min, source.c_str());
+      table += "| tf / tf_min | tf (TU) | tf (days) | m_p | final mass (kg) | switches | "
+                          "min abs dS/dt at a switch (/TU) | N_rev | converged | wall (s) |\n"
+                          "|---|---|---|---|---|---|---|---|---|---|\n";
       std::string dat;
       Json rows = Json::array();
       for (std::size_t k = 0; k < solutions.size(); ++k) {
         const auto& s = solutions[k];
         const double m_p = 1.0 - s.reintegration.m_final;
-        table += Format("| %.4f | %.8f | %.4f | %.6f | %.3f | %zu | %s | %.1f |\n",
+        const bool in_family = s.reintegration.n_rev == family_n_rev;
+        const std::string rate = MinSwitchRate(s.reintegration);
+        table += Format("| %.4f | %.8f | %.4f | %.6f | %.3f | %zu | %s | %d | %s | %.1f |\n",
                         s.tf / tf_min, s.tf, s.tf * c.units.tu_s * kDaysPerTu, m_p,
                         s.reintegration.m_final * c.spacecraft.mass_kg,
-                        s.reintegration.switches.size(), s.converged ? "yes" : "no",
-                        summaries[k].wall_s);
-        if (s.converged) dat += Format("%.10g %.10g\n", s.tf / tf_min, m_p);
+                        s.reintegration.switches.size(), rate.c_str(),
+                        s.reintegration.n_rev,
+                        s.converged ? "yes" : "no", summaries[k].wall_s);
+        if (s.converged && in_family) dat += Format("%.10g %.10g\n", s.tf / tf_min, m_p);
         rows.push_back(FuelJson(s, summaries[k], c, source));
       }
       WriteFileAtomically((dir / "fuel_sweep.md").string(), table);

@@ -192,8 +192,10 @@ FuelPropagation Run(const FuelPropagator& propagator,
       Eigen::Map<Matrix14> phi(y.data() + kN);
       phi = (salt * phi).eval();
     }
-    out.switches.push_back(
-        {result.t_end, u_after == 1.0, system.SwitchingFunction(out.final_state)});
+    out.switches.push_back({result.t_end,
+                            u_after == 1.0,
+                            system.SwitchingFunction(out.final_state),
+                            system.SwitchingRate(out.final_state)});
     if (static_cast<int>(out.switches.size()) > propagator.max_switches) {
       out.status = PropagationStatus::kNonFinite;
       out.detail = Format("more than %d switches by t = %.17g (chattering throttle)",

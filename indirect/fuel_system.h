@@ -128,6 +128,10 @@ struct FuelSwitch {
   double t = 0.0;
   bool to_on = false;  // u goes 0 -> 1
   double s = 0.0;      // S at the located root (0 up to the location's tolerance)
+  // dS/dt there (the same under either throttle): an error dS in S moves the switch by
+  // dS / |dS/dt|, so a shallow crossing is where the end point is most sensitive to the
+  // integration.
+  double rate = 0.0;
 };
 
 struct FuelSample {

@@ -110,8 +110,11 @@ FuelReintegration ReintegrateFuel(const ShootingProblem& problem,
   out.vel_err = (yf.segment<3>(3) - problem.target.tail<3>()).norm();
   out.lm_tf = yf[indirect::kLm];
   out.m_final = yf[6];
-  for (const indirect::FuelSwitch& s : run.switches) {
+  for (std::size_t k = 0; k < run.switches.size(); ++k) {
+    const indirect::FuelSwitch& s = run.switches[k];
     out.max_switch_s = std::max(out.max_switch_s, std::abs(s.s));
+    out.min_switch_rate =
+        k == 0 ? std::abs(s.rate) : std::min(out.min_switch_rate, std::abs(s.rate));
   }
   const double h0 = system.Hamiltonian(y0);
   cr3bp::Trajectory path;
@@ -315,11 +318,15 @@ Clock::time_point DeadlineAfter(Clock::time_point start, double max_wall_s) {
                      std::chrono::duration<double>(max_wall_s));
 }
 
-// The end of a homotopy whose continuation on tf at eps = 1 stalled: the last tf it reached.
-void StalledOnTf(const StageResult& rb, Clock::time_point start, FuelSummary* summary) {
+// The end of a homotopy whose continuation on tf at eps stalled: the last tf it reached.
+void StalledOnTf(const StageResult& rb,
+                 double eps,
+                 Clock::time_point start,
+                 FuelSummary* summary) {
   if (rb.w.size() == 8) summary->last_tf = rb.w[7];
+  summary->last_eps = eps;
   summary->termination = FuelTermination::kNotConverged;
-  summary->message = "the continuation on tf at eps = 1 stalled";
+  summary->message = Format("the continuation on tf at eps = %g stalled", eps);
   summary->wall_s = Seconds(start);
 }
 
@@ -394,49 +401,59 @@ bool BangBangNewton(const ShootingProblem& problem,
   return ok;
 }
 
-// C then D at tf from the eps = 1 point lambda.
+// C then D at tf from lambda, a solution at eps_from.
 FuelSolution EpsThenBangBang(const ShootingProblem& problem,
                              const FuelOptions& options,
-                             const Costate& lambda_smooth,
+                             const Costate& lambda_from,
+                             double eps_from,
                              double tf,
                              double scale,
                              Clock::time_point deadline,
                              FuelSolution out,
                              FuelSummary* summary) {
-  out.lambda_smooth = lambda_smooth;
   summary->last_tf = tf;
-  summary->last_eps = 1.0;
+  summary->last_eps = eps_from;
   // eps down a decade at a time from 1e-2 to eps_min, with a bang-bang Newton tried at each
   // checkpoint (and from wherever a stalled continuation ended, once eps < 0.05): near eps = 0
   // the continuation's steps shrink as the throttle's ramps sharpen (at 1.4 tf_min on N_rev 5:
-  // 426 points from 1 to 2e-3 in 300 s), while Newton from eps = 1e-2 often lands already.
+  // 426 points from 1 to 2e-3 in 300 s), while Newton from eps = 1e-2 often lands already. A start
+  // at or below 1e-2 is itself the first checkpoint.
   std::vector<double> checkpoints;
-  for (double e = 1e-2; e > options.eps_min * (1.0 + 1e-12); e *= 0.1) checkpoints.push_back(e);
-  checkpoints.push_back(options.eps_min);
-  Costate lambda = lambda_smooth;
-  double eps = 1.0;
+  if (eps_from <= 1e-2) checkpoints.push_back(eps_from);
+  for (double e = 1e-2; e > options.eps_min * (1.0 + 1e-12); e *= 0.1) {
+    if (e < eps_from * (1.0 - 1e-12)) checkpoints.push_back(e);
+  }
+  if (options.eps_min < eps_from * (1.0 - 1e-12)) checkpoints.push_back(options.eps_min);
+  Costate lambda = lambda_from;
+  double eps = eps_from;
   bool newton = false;
   for (double target : checkpoints) {
-    const StageResult c =
-        ContinueOnEps(problem, options, lambda, tf, scale, eps, target, deadline, summary);
-    if (c.w.size() == 8) {
-      lambda = scale * c.w.head<7>();
-      eps = std::pow(10.0, c.w[7]);
+    bool continued = true;
+    if (target < eps) {
+      const StageResult c =
+          ContinueOnEps(problem, options, lambda, tf, scale, eps, target, deadline, summary);
+      if (c.w.size() == 8) {
+        lambda = scale * c.w.head<7>();
+        eps = std::pow(10.0, c.w[7]);
+      }
+      continued = c.ok;
     }
     summary->last_eps = eps;
-    if (!c.ok && !(eps < 0.05)) break;
+    if (!continued && !(eps < 0.05)) break;
     Costate trial = lambda;
     newton = BangBangNewton(problem, options, &trial, tf, deadline, summary);
     // The re-integration judges, not Newton's own |F| <= newton_tolerance: at 1.4 tf_min on
     // N_rev 5 the line search stopped at |F| 2.1e-10, an end point the check accepts.
     FuelSolution checked = Finish(problem, options, trial, tf, 0.0, out);
     if (checked.converged) {
+      checked.lambda_smoothed = lambda;
+      checked.eps_smoothed = eps;
       summary->last_eps = 0.0;
       summary->termination = FuelTermination::kConverged;
       summary->message = Format("%zu switches", checked.reintegration.switches.size());
       return checked;
     }
-    if (!c.ok || Clock::now() > deadline) break;
+    if (!continued || Clock::now() > deadline) break;
   }
   summary->termination = FuelTermination::kNotConverged;
   summary->message = newton ? "the bang-bang re-integration misses the target"
@@ -502,7 +519,8 @@ FuelSolution SolveFuelFromMinimumTime(const ShootingProblem& problem,
   if (tf == tf_min) {
     // The min-time extremal itself: u = 1 throughout, no switch.
     out = Finish(problem, options, on_ray, tf, 0.0, out);
-    out.lambda_smooth = on_ray;
+    out.lambda_smoothed = on_ray;
+    out.eps_smoothed = 1.0;
     summary->termination =
         out.converged ? FuelTermination::kConverged : FuelTermination::kNotConverged;
     summary->message = "tf = tf_min: the minimum-time extremal (u = 1 throughout)";
@@ -546,7 +564,7 @@ FuelSolution SolveFuelFromMinimumTime(const ShootingProblem& problem,
   const StageResult rb =
       ContinueOnTf(problem, options, la, ra.w[6], tf, 1.0, s, deadline, summary);
   if (!rb.ok) {
-    StalledOnTf(rb, start, summary);
+    StalledOnTf(rb, 1.0, start, summary);
     out.tf = summary->last_tf;
     if (rb.w.size() == 8) {
       out = Finish(problem, options, Costate(s * rb.w.head<7>()), rb.w[7], 1.0, out);
@@ -554,7 +572,7 @@ FuelSolution SolveFuelFromMinimumTime(const ShootingProblem& problem,
     return out;
   }
   out = EpsThenBangBang(
-      problem, options, Costate(s * rb.w.head<7>()), tf, s, deadline, out, summary);
+      problem, options, Costate(s * rb.w.head<7>()), 1.0, tf, s, deadline, out, summary);
   summary->wall_s = Seconds(start);
   return out;
 }
@@ -571,16 +589,17 @@ FuelSolution SolveFuelFromFuel(const ShootingProblem& problem,
   out.family_tf_min = previous.family_tf_min;
   out.tf = tf;
   if (!CheckInput(options, tf, previous.family_tf_min, summary)) return out;
-  const double s = previous.lambda_smooth.norm();
+  const double s = previous.lambda_smoothed.norm();
+  const double eps = previous.eps_smoothed;
   summary->last_tf = previous.tf;
   const StageResult rb = ContinueOnTf(
-      problem, options, previous.lambda_smooth, previous.tf, tf, 1.0, s, deadline, summary);
+      problem, options, previous.lambda_smoothed, previous.tf, tf, eps, s, deadline, summary);
   if (!rb.ok) {
-    StalledOnTf(rb, start, summary);
+    StalledOnTf(rb, eps, start, summary);
     return out;
   }
   out = EpsThenBangBang(
-      problem, options, Costate(s * rb.w.head<7>()), tf, s, deadline, out, summary);
+      problem, options, Costate(s * rb.w.head<7>()), eps, tf, s, deadline, out, summary);
   summary->wall_s = Seconds(start);
   return out;
 }

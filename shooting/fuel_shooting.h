@@ -65,6 +65,8 @@ struct FuelReintegration {
   double vel_err = 0.0;  // |v(tf) - vf|, VU
   double lm_tf = 0.0;    // lm(tf), 0 by transversality
   double max_switch_s = 0.0;  // max |S| at the located switches
+  // min |dS/dt| at the located switches (0 without switches): the shallowest crossing.
+  double min_switch_rate = 0.0;
   double h_drift = 0.0;       // max |H(t) - H(0)| over the accepted steps
   double m_final = 0.0;       // mass fraction at tf
   cr3bp::Altitudes min_altitude;  // over the located periapses and the end points, km
@@ -137,8 +139,12 @@ struct FuelSolution {
   double tf = 0.0;
   double eps = 0.0;
   double family_tf_min = 0.0;
-  // The eps = 1 solution at tf that the homotopy passed through: the next tf's start in a sweep.
-  indirect::Costate lambda_smooth = indirect::Costate::Zero();
+  // The smoothed solution at tf that the bang-bang Newton converged from (at tf_min, the eps = 1
+  // point on the ray): a sweep continues it on tf at this eps to the next tf, so that the next
+  // point is the same family's (from eps = 1 the eps continuation at 1.5 tf_min of 10 N N_rev 5
+  // ended on an N_rev 8 extremal).
+  indirect::Costate lambda_smoothed = indirect::Costate::Zero();
+  double eps_smoothed = 1.0;
   FuelReintegration reintegration;
   bool converged = false;
 };
@@ -159,8 +165,8 @@ FuelSolution SolveFuelFromMinimumTime(const ShootingProblem& problem,
                                       const FuelOptions& options,
                                       FuelSummary* summary);
 
-// From a fuel solution at another tf: B from its eps = 1 point (lambda_smooth) to tf, then C and
-// D. For the propellant-versus-tf sweep.
+// From a fuel solution at another tf: B at its eps_smoothed from lambda_smoothed to tf, then C
+// below that eps and D. For the propellant-versus-tf sweep.
 FuelSolution SolveFuelFromFuel(const ShootingProblem& problem,
                                const FuelSolution& previous,
                                double tf,

@@ -53,7 +53,8 @@ TEST(FuelCliTest, AnExtremalWithTouchesOfTheBoundIsBadInput) {
                  constrained +
                      ": touches: the minimum-time extremal touches the altitude bound, and the "
                      "fuel problem has no bound; give the family's unconstrained extremal "
-                     "(verify's indirect_unconstrained.json, or shoot --min-altitude-km off)");
+                     "(verify's indirect_unconstrained.json or scan's "
+                     "scan_nN_indirect_unconstrained.json)");
 }
 
 TEST(FuelCliTest, TfBelowTheMinimumTimeIsBadInput) {

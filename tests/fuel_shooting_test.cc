@@ -154,6 +154,28 @@ TEST(FuelShootingTest, AStalledHomotopyIsNotConvergedWithTheLastEpsAndTf) {
   EXPECT_EQ(summary.last_eps, 1.0);
 }
 
+// A sweep's step: from the bang-bang solution at 1.1 tf_min to 1.2 tf_min through the smoothed
+// solution it landed from, continued on tf at that eps. The next point is the same family's
+// (N_rev 5), converged by the bang-bang re-integration, with S = 0 at its switches, and spends less
+// than the one before.
+TEST(FuelShootingTest, ASweepStepStaysInTheFamily) {
+  const Extremal e = TenNRev5();
+  FuelSummary first;
+  const FuelSolution a =
+      SolveFuelFromMinimumTime(e.problem, e.lambda, e.tf, 1.1 * e.tf, FuelOptions{}, &first);
+  ASSERT_TRUE(a.converged) << first.BriefReport();
+  ASSERT_GT(a.eps_smoothed, 0.0);
+  ASSERT_LT(a.eps_smoothed, 1.0);
+  FuelSummary next;
+  const FuelSolution b = SolveFuelFromFuel(e.problem, a, 1.2 * e.tf, FuelOptions{}, &next);
+  ASSERT_TRUE(b.converged) << next.BriefReport();
+  ASSERT_FALSE(next.stages.empty());
+  EXPECT_EQ(next.stages.front().name, "tf");
+  EXPECT_EQ(b.reintegration.n_rev, a.reintegration.n_rev);
+  EXPECT_LT(b.reintegration.max_switch_s, 1e-10);
+  EXPECT_GT(b.reintegration.m_final, a.reintegration.m_final);
+}
+
 // The committed fuel extremal (docs/10N/fuel/fuel.json, N_rev 5 at 1.1 tf_min) from its numbers
 // alone, and Newton on the bang-bang problem back to it from a perturbed start.
 TEST(FuelShootingTest, TheCommittedFuelExtremalReintegratesAndResolves) {
