@@ -5,38 +5,12 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include "cr3bp/builtin_cases.h"
+#include "cr3bp/case_toml.h"
 #include "cr3bp/dynamics.h"
 #include "cr3bp/input_error.h"
 
 namespace lt3b::cr3bp {
-namespace {
-
-constexpr double kEarthMoonMu = 0.012150582;
-
-// Tables 2 and 3 of the paper (METHOD.md §1): a GTO perigee and a southern L1 halo y = 0 crossing.
-Vector6 InitialState() {
-  Vector6 s;
-  s << -0.0194885114586668, -0.0160334798120511, 0.0, 8.9188819236781980, -4.0817936888187250, 0.0;
-  return s;
-}
-
-Vector6 TargetState() {
-  Vector6 s;
-  s << 0.8233851820674670, 0.0, -0.0222775562732323, 0.0, 0.1341841702624370, 0.0;
-  return s;
-}
-
-Case PaperCase(std::string name, double thrust_n) {
-  Case c;
-  c.name = std::move(name);
-  c.mu = kEarthMoonMu;
-  c.spacecraft.thrust_n = thrust_n;
-  c.initial = InitialState();
-  c.target = TargetState();
-  return c;
-}
-
-}  // namespace
 
 std::string ThrustCaseName(double thrust_n) {
   char name[64];
@@ -71,38 +45,22 @@ Case CaseAtThrust(const Case& c, double thrust_n, const std::string& field) {
   return out;
 }
 
-std::vector<std::string> BuiltinCaseNames() { return {"10N", "5N", "2N"}; }
+std::vector<std::string> BuiltinCaseNames() {
+  std::vector<std::string> names;
+  for (const BuiltinCaseText& c : BuiltinCaseTexts()) names.emplace_back(c.name);
+  return names;
+}
 
 Case BuiltinCase(std::string_view name) {
-  if (name == "10N") {
-    Case c = PaperCase("10N", 10.0);
-    c.approx.order_delta = 5;
-    c.approx.order_phi = 8;
-    c.published_approx = PublishedResult{1.8265, 0.1554, 5, "paper, Table 5"};
-    c.published_indirect = PublishedResult{1.8065, 0.1538, 5, "Zhang et al. 2015 (paper's ref. [36])"};
-    c.published_errors = PublishedErrors{1.1016, 1.1097, 0};
-    return c;
+  for (const BuiltinCaseText& c : BuiltinCaseTexts()) {
+    if (c.name == name) return ParseCaseToml(c.toml, "cases/" + std::string(name) + ".toml");
   }
-  if (name == "5N") {
-    Case c = PaperCase("5N", 5.0);
-    c.approx.order_delta = 5;
-    c.approx.order_phi = 9;
-    c.approx.tf_bounds.reset();  // from the thrust level: approx::ResolveSearchBounds
-    c.approx.nrev_bounds.reset();
-    c.published_approx = PublishedResult{3.02396, std::nullopt, 10, "paper, Table 6"};
-    return c;
+  std::string names;
+  for (const BuiltinCaseText& c : BuiltinCaseTexts()) {
+    names += (names.empty() ? "" : ", ") + std::string(c.name);
   }
-  if (name == "2N") {
-    Case c = PaperCase("2N", 2.0);
-    c.approx.order_delta = 5;
-    c.approx.order_phi = 9;
-    c.approx.tf_bounds.reset();
-    c.approx.nrev_bounds.reset();
-    c.published_approx = PublishedResult{6.8730, std::nullopt, 25, "paper, Table 6"};
-    return c;
-  }
-  throw InputError("unknown built-in case '" + std::string(name) +
-                   "' (built-in cases: 10N, 5N, 2N; or give the path of a .toml case file)");
+  throw InputError("unknown built-in case '" + std::string(name) + "' (built-in cases: " + names +
+                   "; or give the path of a .toml case file)");
 }
 
 void SetFourierOrders(Case& c, const FourierOrders& orders, const std::string& field) {

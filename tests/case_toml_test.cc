@@ -72,7 +72,7 @@ std::string CaseFile(std::string_view name) {
   return std::string(LT3B_SOURCE_DIR) + "/cases/" + std::string(name) + ".toml";
 }
 
-TEST(CaseTomlTest, CaseFilesHoldTheBuiltinCases) {
+TEST(CaseTomlTest, TheBuiltinCasesAreTheCaseFilesOnDisk) {
   for (const std::string& name : BuiltinCaseNames()) {
     SCOPED_TRACE(name);
     ExpectSameCase(LoadCase(CaseFile(name)), BuiltinCase(name));
