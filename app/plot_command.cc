@@ -10,6 +10,7 @@
 #include "app/options.h"
 #include "cr3bp/case_toml.h"
 #include "cr3bp/file_io.h"
+#include "cr3bp/format.h"
 #include "cr3bp/input_error.h"
 #include "cr3bp/json_io.h"
 #include "shooting/shooting_solver.h"
@@ -20,9 +21,8 @@ namespace lt3b::app {
 namespace {
 
 std::string Describe(const std::string& path, const char* kind, double tf, int n_rev) {
-  char text[64];
-  std::snprintf(text, sizeof text, ": %s, tf %.5f TU, N_rev %d", kind, tf, n_rev);
-  return std::filesystem::path(path).filename().string() + text;
+  return std::filesystem::path(path).filename().string() +
+         Format(": %s, tf %.5f TU, N_rev %d", kind, tf, n_rev);
 }
 
 // An indirect file (lt3b shoot --out) re-integrated from its lambda0 and tf.

@@ -5,6 +5,7 @@
 
 #include "app/options.h"
 #include "approx/solution_io.h"
+#include "cr3bp/format.h"
 #include "cr3bp/input_error.h"
 #include "shooting/solution_io.h"
 
@@ -66,10 +67,8 @@ ApproxRun RunApprox(const cr3bp::Case& c, std::optional<int> nrev, const ApproxO
     const approx::SearchBounds& box = solver.search_bounds();
     std::string spiral;
     if (box.spiral) {
-      char text[128];
-      std::snprintf(text, sizeof text, " (from the transverse spiral: %.4f TU, %.2f turns)",
-                    box.spiral->t, box.spiral->turns);
-      spiral = text;
+      spiral = Format(" (from the transverse spiral: %.4f TU, %.2f turns)",
+                      box.spiral->t, box.spiral->turns);
     }
     const std::string n_rev = nrev ? "fixed at " + std::to_string(*nrev)
                                    : "[" + std::to_string(box.n_rev[0]) + ", " +

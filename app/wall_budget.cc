@@ -6,6 +6,7 @@
 #include <string>
 
 #include "app/commands.h"
+#include "cr3bp/format.h"
 
 namespace lt3b::app {
 
@@ -15,10 +16,7 @@ void AddWallBudgetOption(CLI::App* cmd, std::optional<double>* seconds) {
         char* end = nullptr;
         const double value = std::strtod(text.c_str(), &end);
         if (!text.empty() && *end == '\0' && value > 0.0 && value <= kMaxWallS) return std::string();
-        char bound[32];
-        std::snprintf(bound, sizeof bound, "%g", kMaxWallS);
-        return "must be a number of seconds in (0, " + std::string(bound) + "], got '" + text +
-               "'";
+        return Format("must be a number of seconds in (0, %g], got '%s'", kMaxWallS, text.c_str());
       },
       "SECONDS");
   cmd->add_option("--max-wall-s",

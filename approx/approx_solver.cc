@@ -17,8 +17,6 @@
 namespace lt3b::approx {
 namespace {
 
-constexpr double kTwoPi = 2.0 * std::numbers::pi;
-
 double Seconds(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
 }
@@ -50,12 +48,12 @@ bool ApproxSolver::Options::IsValid(std::string* error) const {
   };
   // An input guard, the bound the CLI and the case files state: more terms polish ever more slowly
   // (approx/README.md, "Known limits"); the propagator itself sizes its buffers by the law.
-  constexpr int kMaxOrder = 30;
+  constexpr int kMaxOrder = cr3bp::kMaxFourierOrder;
   if (order_delta < 0 || order_delta > kMaxOrder) {
-    return fail("order_delta must be in [0, 30], got " + std::to_string(order_delta));
+    return fail(Format("order_delta must be in [0, %d], got %d", kMaxOrder, order_delta));
   }
   if (order_phi < 0 || order_phi > kMaxOrder) {
-    return fail("order_phi must be in [0, 30], got " + std::to_string(order_phi));
+    return fail(Format("order_phi must be in [0, %d], got %d", kMaxOrder, order_phi));
   }
   if (fixed_nrev && *fixed_nrev < 0) {
     return fail("fixed_nrev must be >= 0, got " + std::to_string(*fixed_nrev));
@@ -123,7 +121,7 @@ ApproxSolver::ApproxSolver(const cr3bp::Case& c, const Options& options)
   initial_.head<6>() = cr3bp::SynodicToPolar(c.initial, c.mu);
   initial_[6] = 1.0;
   target_.head<6>() = cr3bp::SynodicToPolar(c.target, c.mu);
-  target_[1] = std::fmod(target_[1] + kTwoPi, kTwoPi);  // thE_f in [0, 2 pi), METHOD.md §3.3
+  target_[1] = std::fmod(target_[1] + cr3bp::kTwoPi, cr3bp::kTwoPi);  // thE_f in [0, 2 pi), METHOD.md §3.3
   target_[6] = 0.0;
 }
 
@@ -136,7 +134,7 @@ FourierLaw ApproxSolver::LawOf(const double* coefficients) const {
 TerminalVector ApproxSolver::TerminalError(const PolarState& final_state, int n_rev) const {
   TerminalVector e;
   for (int i = 0; i < 6; ++i) e[i] = final_state[i] - target_[i];
-  e[1] -= kTwoPi * n_rev;
+  e[1] -= cr3bp::kTwoPi * n_rev;
   return e;
 }
 

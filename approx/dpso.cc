@@ -16,6 +16,8 @@
 #include <utility>
 #include <vector>
 
+#include "cr3bp/format.h"
+
 // Integer variables. Jin, Cheng, Yan and Zhang, "New discrete method for particle swarm
 // optimization and its application in transmission network expansion planning", Electric Power
 // Systems Research 77 (2007), is the method METHOD.md cites, but its text was not found in the
@@ -49,14 +51,9 @@ using Engine = std::mt19937_64;
 // implementation-defined, so it would tie a logged run to one standard library; this is not.
 double Uniform01(Engine& engine) { return static_cast<double>(engine() >> 11) * 0x1.0p-53; }
 
-// Shortest round-trip text, so that a message shows exactly the value that was rejected.
-std::string Format(double value) {
-  char buffer[32];
-  const std::to_chars_result result = std::to_chars(buffer, buffer + sizeof buffer, value);
-  return std::string(buffer, result.ptr);
-}
-
-std::string Format(std::size_t value) { return std::to_string(value); }
+// A rejected value as it was given (shortest round trip), and a size.
+std::string Text(double value) { return ShortestDecimal(value); }
+std::string Text(std::size_t value) { return std::to_string(value); }
 
 // Messages start from a std::string, never from "literal" + a temporary: g++ 12 at -O3 reports a
 // false -Wrestrict inside that operator+ (GCC bug 105329).
@@ -150,25 +147,25 @@ bool Dpso::Options::IsValid(std::string* error) const {
     return Fail(error, p + "max_iterations must be >= 0, got " + std::to_string(max_iterations));
   }
   if (!in_unit(inertia_start)) {
-    return Fail(error, p + "inertia_start must be in [0, 1], got " + Format(inertia_start));
+    return Fail(error, p + "inertia_start must be in [0, 1], got " + Text(inertia_start));
   }
   if (!in_unit(inertia_end)) {
-    return Fail(error, p + "inertia_end must be in [0, 1], got " + Format(inertia_end));
+    return Fail(error, p + "inertia_end must be in [0, 1], got " + Text(inertia_end));
   }
   if (!non_negative(cognitive)) {
-    return Fail(error, p + "cognitive must be finite and >= 0, got " + Format(cognitive));
+    return Fail(error, p + "cognitive must be finite and >= 0, got " + Text(cognitive));
   }
   if (!non_negative(social)) {
-    return Fail(error, p + "social must be finite and >= 0, got " + Format(social));
+    return Fail(error, p + "social must be finite and >= 0, got " + Text(social));
   }
   if (!(max_velocity_fraction > 0.0 && max_velocity_fraction <= 1.0)) {
     return Fail(
-        error, p + "max_velocity_fraction must be in (0, 1], got " + Format(max_velocity_fraction));
+        error, p + "max_velocity_fraction must be in (0, 1], got " + Text(max_velocity_fraction));
   }
   if (!in_unit(integer_mutation_probability)) {
     return Fail(error,
                 p + "integer_mutation_probability must be in [0, 1], got " +
-                    Format(integer_mutation_probability));
+                    Text(integer_mutation_probability));
   }
   if (stall_iterations < 0) {
     return Fail(error,
@@ -176,7 +173,7 @@ bool Dpso::Options::IsValid(std::string* error) const {
   }
   if (!non_negative(stall_tolerance)) {
     return Fail(error,
-                p + "stall_tolerance must be finite and >= 0, got " + Format(stall_tolerance));
+                p + "stall_tolerance must be finite and >= 0, got " + Text(stall_tolerance));
   }
   if (num_threads < 0) {
     return Fail(error, p + "num_threads must be >= 0, got " + std::to_string(num_threads));
@@ -191,31 +188,31 @@ bool Dpso::Problem::IsValid(std::string* error) const {
   if (upper.size() != n) {
     return Fail(
         error,
-        p + "upper must have the size of lower (" + Format(n) + "), got " + Format(upper.size()));
+        p + "upper must have the size of lower (" + Text(n) + "), got " + Text(upper.size()));
   }
   if (is_integer.size() != n) {
     return Fail(error,
-                p + "is_integer must have the size of lower (" + Format(n) + "), got " +
-                    Format(is_integer.size()));
+                p + "is_integer must have the size of lower (" + Text(n) + "), got " +
+                    Text(is_integer.size()));
   }
   for (std::size_t j = 0; j < n; ++j) {
     const std::string jj = Index(j);
     if (!std::isfinite(lower[j])) {
-      return Fail(error, p + "lower" + jj + " must be finite, got " + Format(lower[j]));
+      return Fail(error, p + "lower" + jj + " must be finite, got " + Text(lower[j]));
     }
     if (!std::isfinite(upper[j])) {
-      return Fail(error, p + "upper" + jj + " must be finite, got " + Format(upper[j]));
+      return Fail(error, p + "upper" + jj + " must be finite, got " + Text(upper[j]));
     }
     if (!(lower[j] <= upper[j])) {
       return Fail(error,
-                  p + "lower" + jj + " must be <= upper" + jj + " (" + Format(upper[j]) +
-                      "), got " + Format(lower[j]));
+                  p + "lower" + jj + " must be <= upper" + jj + " (" + Text(upper[j]) +
+                      "), got " + Text(lower[j]));
     }
     if (is_integer[j] && std::ceil(lower[j]) > std::floor(upper[j])) {
       return Fail(error,
                   p + "lower" + jj + " and upper" + jj +
                       " must enclose an integer since is_integer" + jj + " is set, got [" +
-                      Format(lower[j]) + ", " + Format(upper[j]) + "]");
+                      Text(lower[j]) + ", " + Text(upper[j]) + "]");
     }
   }
   if (!objective) return Fail(error, p + "objective must be set");
@@ -223,13 +220,13 @@ bool Dpso::Problem::IsValid(std::string* error) const {
     const std::string kk = "initial_positions" + Index(k);
     if (initial_positions[k].size() != n) {
       return Fail(error,
-                  p + kk + " must have the size of lower (" + Format(n) + "), got " +
-                      Format(initial_positions[k].size()));
+                  p + kk + " must have the size of lower (" + Text(n) + "), got " +
+                      Text(initial_positions[k].size()));
     }
     for (std::size_t j = 0; j < n; ++j) {
       if (!std::isfinite(initial_positions[k][j])) {
         return Fail(error,
-                    p + kk + Index(j) + " must be finite, got " + Format(initial_positions[k][j]));
+                    p + kk + Index(j) + " must be finite, got " + Text(initial_positions[k][j]));
       }
     }
   }
@@ -241,7 +238,7 @@ std::string Dpso::Summary::BriefReport() const {
   char wall[32];
   const std::to_chars_result result =
       std::to_chars(wall, wall + sizeof wall, wall_s, std::chars_format::fixed, 3);
-  return std::string("Dpso: best value ") + Format(best_value) + " after " +
+  return std::string("Dpso: best value ") + Text(best_value) + " after " +
          std::to_string(iterations) + " iterations (" + std::to_string(evaluations) +
          " evaluations, " + std::string(wall, result.ptr) + " s, " + std::to_string(num_threads) +
          " threads, seed " + std::to_string(seed) + "): " + message;
@@ -255,8 +252,8 @@ Dpso::Summary Dpso::Minimize(const Problem& problem,
   const std::size_t m = static_cast<std::size_t>(options.swarm_size);
   if (problem.initial_positions.size() > m) {
     throw std::invalid_argument(std::string("Dpso::Problem::initial_positions must have at most ") +
-                                "Dpso::Options::swarm_size (" + Format(m) + ") entries, got " +
-                                Format(problem.initial_positions.size()));
+                                "Dpso::Options::swarm_size (" + Text(m) + ") entries, got " +
+                                Text(problem.initial_positions.size()));
   }
   const auto start = std::chrono::steady_clock::now();
   const std::vector<Box> boxes = MakeBoxes(problem, options.max_velocity_fraction);
@@ -381,7 +378,7 @@ Dpso::Summary Dpso::Minimize(const Problem& problem,
                       " iterations (interrupt)";
   } else if (summary.termination == Termination::kStalled) {
     summary.message = std::string("Stalled: the best value did not improve by more than ") +
-                      Format(options.stall_tolerance) + " in " +
+                      Text(options.stall_tolerance) + " in " +
                       std::to_string(options.stall_iterations) + " iterations (stall_iterations)";
   } else {
     summary.message =

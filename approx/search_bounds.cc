@@ -10,11 +10,6 @@
 #include "cr3bp/state.h"
 
 namespace lt3b::approx {
-namespace {
-
-constexpr double kTwoPi = 2.0 * std::numbers::pi;
-
-}  // namespace
 
 TransverseSpiral TransverseThrustSpiral(const cr3bp::Case& c) {
   const PolarPropagator propagator(c.engine(), c.mu, c.units.lu_km, PolarIntegratorOptions(1e-11));
@@ -62,8 +57,8 @@ TransverseSpiral TransverseThrustSpiral(const cr3bp::Case& c) {
     const double mid = 0.5 * (below + above);
     (run(mid).final_state[0] >= radius ? above : below) = mid;
   }
-  const double theta_f = std::fmod(target[1] + kTwoPi, kTwoPi);
-  return {above, (run(above).final_state[1] - theta_f) / kTwoPi};
+  const double theta_f = std::fmod(target[1] + cr3bp::kTwoPi, cr3bp::kTwoPi);
+  return {above, (run(above).final_state[1] - theta_f) / cr3bp::kTwoPi};
 }
 
 SearchBounds ResolveSearchBounds(const cr3bp::Case& c) {

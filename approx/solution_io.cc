@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <numbers>
 
+#include "cr3bp/format.h"
 #include "cr3bp/json_io.h"
 
 namespace lt3b::approx {
@@ -62,9 +63,10 @@ ApproxSolutionFile ApproxSolutionFromJson(const Json& j, const cr3bp::Case& c,
   const json_io::Reader fourier = file.Object("fourier");
   const std::vector<double> a = fourier.Numbers("a");
   const std::vector<double> c_terms = fourier.Numbers("c");
-  constexpr std::size_t kMaxTerms = 31;  // orders up to 30, as ApproxSolver::Options allows
-  if (a.empty() || a.size() > kMaxTerms) fourier.Fail("a", "must hold 1 to 31 numbers");
-  if (c_terms.empty() || c_terms.size() > kMaxTerms) fourier.Fail("c", "must hold 1 to 31 numbers");
+  constexpr std::size_t kMaxTerms = cr3bp::kMaxFourierOrder + 1;  // a0..a_N
+  const std::string terms = Format("must hold 1 to %zu numbers", kMaxTerms);
+  if (a.empty() || a.size() > kMaxTerms) fourier.Fail("a", terms);
+  if (c_terms.empty() || c_terms.size() > kMaxTerms) fourier.Fail("c", terms);
   const std::vector<double> b = fourier.Numbers("b", a.size() - 1);
   const std::vector<double> d = fourier.Numbers("d", c_terms.size() - 1);
   out.law = FourierLaw(static_cast<int>(b.size()), static_cast<int>(d.size()));
@@ -81,14 +83,11 @@ std::string TrajectoryCsv(const ApproxSolution& s, double mu) {
   double theta = s.trajectory.empty()
                      ? 0.0
                      : cr3bp::SynodicToPolar(s.trajectory.front().state, mu)[1];
-  char line[640];
   for (const cr3bp::TrajectorySample& p : s.trajectory.samples) {
     const cr3bp::Vector6 polar = cr3bp::SynodicToPolar(p.state, mu, theta);
     theta = polar[1];
     const double phase = std::numbers::pi * p.t / s.tf;
-    std::snprintf(line,
-                  sizeof line,
-                  "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,"
+    out += Format("%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,"
                   "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n",
                   p.t,
                   p.state[0], p.state[1], p.state[2], p.state[3], p.state[4], p.state[5],
@@ -97,7 +96,6 @@ std::string TrajectoryCsv(const ApproxSolution& s, double mu) {
                   s.law.delta.Value(phase),
                   s.law.phi.Value(phase),
                   p.thrust[0], p.thrust[1], p.thrust[2]);
-    out += line;
   }
   return out;
 }

@@ -8,27 +8,20 @@
 #include "cr3bp/builtin_cases.h"
 #include "cr3bp/case_toml.h"
 #include "cr3bp/dynamics.h"
+#include "cr3bp/format.h"
 #include "cr3bp/input_error.h"
 
 namespace lt3b::cr3bp {
 
-std::string ThrustCaseName(double thrust_n) {
-  char name[64];
-  std::snprintf(name, sizeof name, "%gN", thrust_n);
-  return name;
-}
+std::string ThrustCaseName(double thrust_n) { return Format("%gN", thrust_n); }
 
 Case CaseAtThrust(const Case& c, double thrust_n, const std::string& field) {
   if (!std::isfinite(thrust_n) || thrust_n <= kMinThrustN || thrust_n > kMaxThrustN) {
-    char message[200];
-    std::snprintf(message,
-                  sizeof message,
-                  "%s must be a thrust in (%g, %g] N, got %g",
-                  field.c_str(),
-                  kMinThrustN,
-                  kMaxThrustN,
-                  thrust_n);
-    throw InputError(message);
+    throw InputError(Format("%s must be a thrust in (%g, %g] N, got %g",
+                            field.c_str(),
+                            kMinThrustN,
+                            kMaxThrustN,
+                            thrust_n));
   }
   Case out = c;
   out.name = ThrustCaseName(thrust_n);
@@ -99,8 +92,7 @@ void SetMinAltitude(Case& c, const MinAltitude& km, const std::string& field) {
   if (const double* number = std::get_if<double>(&km)) {
     value = *number;
     // Shortest round trip, so that the message shows exactly the value given.
-    char text[32];
-    shown.assign(text, std::to_chars(text, text + sizeof text, *number).ptr);
+    shown = ShortestDecimal(*number);
   } else {
     shown = std::get<std::string>(km);
     if (shown == "off") {
@@ -117,15 +109,11 @@ void SetMinAltitude(Case& c, const MinAltitude& km, const std::string& field) {
   // The transfer starts at a perigee: a requirement above it can never be met.
   const double start_km = EarthDistance(c.initial.head<3>(), c.mu) * c.units.lu_km - kEarthRadiusKm;
   if (*value >= start_km) {
-    char message[200];
-    std::snprintf(message,
-                  sizeof message,
-                  "%s: %g km is above the initial state's altitude (%.1f km), which no thrust law "
-                  "can change",
-                  field.c_str(),
-                  *value,
-                  start_km);
-    throw InputError(message);
+    throw InputError(Format("%s: %g km is above the initial state's altitude (%.1f km), which no "
+                            "thrust law can change",
+                            field.c_str(),
+                            *value,
+                            start_km));
   }
   c.approx.min_altitude_km = value;
 }

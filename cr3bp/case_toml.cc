@@ -35,14 +35,6 @@ constexpr std::int64_t kLargestTomlInteger = std::numeric_limits<std::int64_t>::
 constexpr std::int64_t kMaxSwarmSize = 10000;
 constexpr std::int64_t kMaxIterations = 100000;
 
-// The shortest decimal that reads back as x.
-std::string ShortestDecimal(double x) {
-  std::array<char, 32> buffer;
-  const std::to_chars_result result =
-      std::to_chars(buffer.data(), buffer.data() + buffer.size(), x);
-  return std::string(buffer.data(), result.ptr);
-}
-
 // TOML reads "5" as an integer: a float keeps a decimal point so that the file shows its type.
 std::string TomlFloat(double x) {
   std::string text = ShortestDecimal(x);
@@ -59,9 +51,7 @@ std::string TomlString(std::string_view s) {
       out += '\\';
       out += ch;
     } else if (code < 0x20 || code == 0x7f) {
-      std::array<char, 8> escape;
-      std::snprintf(escape.data(), escape.size(), "\\u%04X", code);
-      out += escape.data();
+      out += Format("\\u%04X", code);
     } else {
       out += ch;
     }
@@ -387,7 +377,7 @@ std::pair<HaloTarget, Vector6> ReadHaloTarget(const TableReader& target, const C
 // engine is the case's: the swarm's times must end before its propellant does.
 ApproxSettings ReadApprox(const TableReader& approx, const Engine& engine) {
   ApproxSettings s;
-  const std::array<int, 2> order = approx.Integers<int, 2>("order", 0, 30);
+  const std::array<int, 2> order = approx.Integers<int, 2>("order", 0, kMaxFourierOrder);
   s.order_delta = order[0];
   s.order_phi = order[1];
   // "spiral": derived from the thrust level (approx::ResolveSearchBounds).
@@ -399,14 +389,11 @@ ApproxSettings ReadApprox(const TableReader& approx, const Engine& engine) {
     // m = 1 - (tmax/c) t reaches 0 at c/tmax; beyond it thrust/m has no meaning.
     const double burnout = 1.0 / engine.MassFlow();
     if (!(tf[1] < burnout)) {
-      char what[160];
-      std::snprintf(what,
-                    sizeof what,
-                    "must end before the propellant runs out at c/tmax = %.6g TU, got [%s, %s]",
-                    burnout,
-                    ShortestDecimal(tf[0]).c_str(),
-                    ShortestDecimal(tf[1]).c_str());
-      approx.Fail("tf_bounds", what);
+      approx.Fail("tf_bounds",
+                  Format("must end before the propellant runs out at c/tmax = %.6g TU, got [%s, %s]",
+                         burnout,
+                         ShortestDecimal(tf[0]).c_str(),
+                         ShortestDecimal(tf[1]).c_str()));
     }
     s.tf_bounds = tf;
   }

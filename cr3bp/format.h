@@ -1,6 +1,8 @@
 #ifndef LT3B_CR3BP_FORMAT_H_
 #define LT3B_CR3BP_FORMAT_H_
 
+#include <array>
+#include <charconv>
 #include <cstdio>
 #include <string>
 
@@ -16,6 +18,15 @@ std::string Format(const char* format, Args... args) {
   std::snprintf(text.data(), text.size(), format, args...);
   text.pop_back();
   return text;
+}
+
+// The shortest decimal that reads back as x: messages show exactly the value given, and files
+// and reports print a published figure as it was printed.
+inline std::string ShortestDecimal(double x) {
+  std::array<char, 32> buffer;
+  const std::to_chars_result result =
+      std::to_chars(buffer.data(), buffer.data() + buffer.size(), x);
+  return std::string(buffer.data(), result.ptr);
 }
 
 }  // namespace lt3b

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <limits>
 
+#include "cr3bp/format.h"
 #include "cr3bp/input_error.h"
 
 namespace lt3b::json_io {
@@ -159,14 +160,12 @@ double FinalTime(const Reader& file, const cr3bp::Case& c) {
   if (!(tf > 0.0)) file.Fail("tf", "must be > 0, got " + std::to_string(tf));
   const double burnout = 1.0 / c.engine().MassFlow();
   if (!(tf < burnout)) {
-    char what[200];
-    std::snprintf(what,
-                  sizeof what,
-                  "must be < %.6g TU, when the propellant of case %s runs out (c/tmax), got %.6g",
-                  burnout,
-                  c.name.c_str(),
-                  tf);
-    file.Fail("tf", what);
+    file.Fail("tf",
+              Format("must be < %.6g TU, when the propellant of case %s runs out (c/tmax), got "
+                     "%.6g",
+                     burnout,
+                     c.name.c_str(),
+                     tf));
   }
   return tf;
 }

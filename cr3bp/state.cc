@@ -6,7 +6,6 @@
 namespace lt3b::cr3bp {
 
 double UnwrapNear(double angle, double reference) {
-  constexpr double kTwoPi = 2.0 * std::numbers::pi;
   return angle + kTwoPi * std::round((reference - angle) / kTwoPi);
 }
 

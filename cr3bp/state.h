@@ -3,7 +3,11 @@
 
 #include <Eigen/Core>
 
+#include <numbers>
+
 namespace lt3b::cr3bp {
+
+inline constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
 using Vector3 = Eigen::Vector3d;
 using Vector6 = Eigen::Matrix<double, 6, 1>;

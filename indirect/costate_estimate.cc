@@ -13,6 +13,7 @@
 #include <optional>
 
 #include "cr3bp/dynamics.h"
+#include "cr3bp/format.h"
 #include "cr3bp/integrator.h"
 
 namespace lt3b::indirect {
@@ -175,9 +176,7 @@ struct AdjointSystem {
 };
 
 std::string Describe(const char* format, double a, double b = 0.0) {
-  char text[256];
-  std::snprintf(text, sizeof text, format, a, b);
-  return text;
+  return Format(format, a, b);
 }
 
 // The trajectory is usable input, or the reason it is not.

@@ -9,6 +9,7 @@
 #include <memory>
 
 #include "cr3bp/dynamics.h"
+#include "cr3bp/format.h"
 #include "shooting/solve_support.h"
 
 namespace lt3b::shooting {
@@ -209,10 +210,7 @@ bool MultipleShootingSolver::Options::IsValid(std::string* error) const {
 std::string MultipleShootingSolver::Summary::BriefReport() const {
   const double max_defect =
       node_defects.empty() ? 0.0 : *std::max_element(node_defects.begin(), node_defects.end());
-  char line[768];
-  std::snprintf(line,
-                sizeof line,
-                "%s: K = %d, %d iterations (%d successful), |residual| %.3e -> %.3e, max node "
+  return Format("%s: K = %d, %d iterations (%d successful), |residual| %.3e -> %.3e, max node "
                 "defect %.3e, |d[r,v](tf)/dz| %.3e; its single re-integration pos_err %.3e, "
                 "vel_err %.3e; %s; %.3f s (multiple shooting %.3f s, %s); %s",
                 std::string(ToString(status)).c_str(),
@@ -234,7 +232,6 @@ std::string MultipleShootingSolver::Summary::BriefReport() const {
                 solve_wall_s,
                 linear_solver.c_str(),
                 message.c_str());
-  return line;
 }
 
 MultipleShootingSolver::MultipleShootingSolver(const ShootingProblem& problem,
@@ -442,17 +439,15 @@ IndirectSolution MultipleShootingSolver::Solve(const UnitCostate& z_guess,
            r.pos_err < o.position_tolerance && r.vel_err < o.velocity_tolerance;
   };
   solution.converged = meets(check);
-  char line[256];
-  std::snprintf(line,
-                sizeof line,
-                "multiple shooting's single re-integration: %s, pos_err %.3e LU, vel_err %.3e VU "
-                "(tolerances %.1e, %.1e)",
-                std::string(indirect::ToString(check.status)).c_str(),
-                check.pos_err,
-                check.vel_err,
-                o.position_tolerance,
-                o.velocity_tolerance);
-  summary->message = std::string(line) + "; Ceres: " + ceres_summary.message;
+  summary->message =
+      Format("multiple shooting's single re-integration: %s, pos_err %.3e LU, vel_err %.3e VU "
+             "(tolerances %.1e, %.1e); Ceres: %s",
+             std::string(indirect::ToString(check.status)).c_str(),
+             check.pos_err,
+             check.vel_err,
+             o.position_tolerance,
+             o.velocity_tolerance,
+             ceres_summary.message.c_str());
 
   if (!solution.converged && options_.finish_with_single_shooting) {
     summary->finished_with_single_shooting = true;

@@ -233,10 +233,7 @@ bool ShootingSolver::Options::IsValid(std::string* error) const {
 }
 
 std::string ShootingSolver::Summary::BriefReport() const {
-  char line[512];
-  std::snprintf(line,
-                sizeof line,
-                "%s: %d iterations (%d successful), |residual| %.3e -> %.3e, %.3f s (solve "
+  return Format("%s: %d iterations (%d successful), |residual| %.3e -> %.3e, %.3f s (solve "
                 "%.3f s, re-integration %.3f s); %s",
                 std::string(ToString(status)).c_str(),
                 iterations,
@@ -247,7 +244,6 @@ std::string ShootingSolver::Summary::BriefReport() const {
                 solve_wall_s,
                 reintegration_wall_s,
                 message.c_str());
-  return line;
 }
 
 ShootingSolver::ShootingSolver(const ShootingProblem& problem, const Options& options)
@@ -294,13 +290,9 @@ IndirectSolution ShootingSolver::Solve(const UnitCostate& z_guess,
   const auto deadline = has_deadline ? start + allowance : no_deadline;
   const auto timed_out = [&] { return has_deadline && Seconds(start) >= options_.max_wall_s; };
   const auto guard_message = [&] {
-    char line[160];
-    std::snprintf(line,
-                  sizeof line,
-                  "wall-clock guard: stopped after %.1f s (max_wall_s %.1f s)",
+    return Format("wall-clock guard: stopped after %.1f s (max_wall_s %.1f s)",
                   Seconds(start),
                   options_.max_wall_s);
-    return std::string(line);
   };
   const ShootingCostFunction evaluate(problem_, options_.propagation, deadline, k_touches);
   Eigen::VectorXd r(kResidualSize + 2 * k_touches);

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <vector>
 
+#include "cr3bp/format.h"
 #include "cr3bp/json_io.h"
 
 namespace lt3b::shooting {
@@ -121,11 +122,8 @@ IndirectSolutionFile IndirectSolutionFromJson(const Json& j,
 
 std::string TrajectoryCsv(const cr3bp::Trajectory& t) {
   std::string out = "t,x,y,z,vx,vy,vz,m,ux,uy,uz\n";
-  char line[512];
   for (const cr3bp::TrajectorySample& p : t.samples) {
-    std::snprintf(line,
-                  sizeof line,
-                  "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n",
+    out += Format("%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n",
                   p.t,
                   p.state[0],
                   p.state[1],
@@ -137,7 +135,6 @@ std::string TrajectoryCsv(const cr3bp::Trajectory& t) {
                   p.thrust[0],
                   p.thrust[1],
                   p.thrust[2]);
-    out += line;
   }
   return out;
 }

@@ -66,10 +66,9 @@ IndirectSolution SolveByTargetContinuation(const ShootingProblem& problem,
   const cr3bp::Vector6 from =
       cr3bp::SynodicToPolar(run.final_state.head<6>(), problem.mu, theta_end);
   cr3bp::Vector6 to = cr3bp::SynodicToPolar(problem.target, problem.mu);
-  constexpr double kTwoPi = 2.0 * std::numbers::pi;
-  to[1] = cr3bp::UnwrapNear(to[1], n_rev ? kTwoPi * *n_rev : theta_end);
+  to[1] = cr3bp::UnwrapNear(to[1], n_rev ? cr3bp::kTwoPi * *n_rev : theta_end);
   // N_rev as METHOD.md §3.3 counts it, from theta_f = 0 (the paper's targets lie on y = 0).
-  summary->target_n_rev = static_cast<int>(std::lround(to[1] / kTwoPi));
+  summary->target_n_rev = static_cast<int>(std::lround(to[1] / cr3bp::kTwoPi));
   const auto target_at = [&](double s) {
     return cr3bp::PolarToSynodic(from + s * (to - from), problem.mu);
   };

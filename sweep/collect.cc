@@ -9,6 +9,7 @@
 #include <type_traits>
 
 #include "cr3bp/file_io.h"
+#include "cr3bp/format.h"
 #include "cr3bp/input_error.h"
 #include "cr3bp/json_io.h"
 #include "validation/compare.h"
@@ -19,15 +20,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string Printf(const char* format, auto... args) {
-  std::string out(std::snprintf(nullptr, 0, format, args...), '\0');
-  std::snprintf(out.data(), out.size() + 1, format, args...);
-  return out;
-}
-
 template <typename T>
 std::string Or(const std::optional<T>& value, const char* format, const char* absent) {
-  return value ? Printf(format, *value) : std::string(absent);
+  return value ? Format(format, *value) : std::string(absent);
 }
 
 std::string StatusText(TaskStatus status) {
@@ -128,7 +123,7 @@ void ReadScan(const json_io::Json& j, const std::string& path, Row* row) {
   row->converged = families > 0;
   if (!fastest) {
     // A guide may land on a family outside the range asked: families and counts are apart.
-    AddToReason(Printf("scan: %d families from %d counts, none feasible", families, *row->counts),
+    AddToReason(Format("scan: %d families from %d counts, none feasible", families, *row->counts),
                 row);
     return;
   }
@@ -218,8 +213,8 @@ std::vector<Column> Columns(const Collection& c) {
                      [](const Row& r) { return std::to_string(r.id); }});
   // thrust_n is always a column (the case's level when it is not an axis), so not repeated.
   columns.push_back({"thrust_n", "thrust (N)", true,
-                     [](const Row& r) { return Printf("%.17g", r.thrust_n); },
-                     [](const Row& r) { return Printf("%g", r.thrust_n); }});
+                     [](const Row& r) { return Format("%.17g", r.thrust_n); },
+                     [](const Row& r) { return Format("%g", r.thrust_n); }});
   for (std::size_t k = 0; k < c.axis_names.size(); ++k) {
     if (c.axis_names[k] == "thrust_n") continue;
     columns.push_back({c.axis_names[k], c.axis_names[k], true,
@@ -369,9 +364,9 @@ std::string ToMarkdown(const Collection& c) {
     (r.status == TaskStatus::kDone ? done : r.status == TaskStatus::kFailed ? failed : missing)++;
   }
   std::string out = "# lt3b sweep: " + c.command + ", plan " + c.hash + "\n\n" +
-                    Printf("%zu tasks: %d done, %d failed, %d missing", c.rows.size(), done, failed,
+                    Format("%zu tasks: %d done, %d failed, %d missing", c.rows.size(), done, failed,
                            missing) +
-                    (c.temporaries ? Printf(" (%d temporary directories: running, or killed)",
+                    (c.temporaries ? Format(" (%d temporary directories: running, or killed)",
                                             c.temporaries)
                                    : std::string()) +
                     ". tf in TU, m_p the consumed mass fraction, altitude over the Earth in km "
@@ -415,7 +410,7 @@ std::string ToMarkdown(const Collection& c) {
       const double product = r->thrust_n * *r->tf;
       lo = std::min(lo, product);
       hi = std::max(hi, product);
-      out += Printf("| %g | %.8f | %d | %.6f | %.4f | %d |\n",
+      out += Format("| %g | %.8f | %d | %.6f | %.4f | %d |\n",
                     r->thrust_n,
                     *r->tf,
                     *r->n_rev,
@@ -423,7 +418,7 @@ std::string ToMarkdown(const Collection& c) {
                     product,
                     r->id);
     }
-    out += Printf("\nT * tf over these levels: %.4f to %.4f N TU (the largest %.1f %% above the "
+    out += Format("\nT * tf over these levels: %.4f to %.4f N TU (the largest %.1f %% above the "
                   "smallest); a constant product would mean tf proportional to 1 / T.\n",
                   lo,
                   hi,
@@ -436,9 +431,9 @@ validation::PlotResult PlotTrades(const Collection& c, const validation::PlotOpt
   using validation::GnuplotQuoted;
   // One line per task with figures, then (index 1) the fastest feasible per level; NaN is
   // gnuplot's missing point.
-  auto value = [](const auto& v) { return v ? Printf("%.10g", static_cast<double>(*v)) : "NaN"; };
+  auto value = [](const auto& v) { return v ? Format("%.10g", static_cast<double>(*v)) : "NaN"; };
   auto product = [](double thrust, const std::optional<double>& tf) {
-    return tf ? Printf("%.10g", thrust * *tf) : std::string("NaN");
+    return tf ? Format("%.10g", thrust * *tf) : std::string("NaN");
   };
   std::string data =
       "# lt3b sweep trade data: thrust [N], approx tf [TU], extremal tf [TU], T*approx tf, "
@@ -447,7 +442,7 @@ validation::PlotResult PlotTrades(const Collection& c, const validation::PlotOpt
   for (const Row& r : c.rows) {
     if (!r.approx_tf && !r.tf) continue;
     ++points;
-    data += Printf("%.10g ", r.thrust_n) + value(r.approx_tf) + " " + value(r.tf) + " " +
+    data += Format("%.10g ", r.thrust_n) + value(r.approx_tf) + " " + value(r.tf) + " " +
             product(r.thrust_n, r.approx_tf) + " " + product(r.thrust_n, r.tf) + " " +
             value(r.approx_m_p) + " " +
             value(r.m_p) + " " + value(r.n_rev) + " " + std::to_string(r.id) + "\n";
@@ -460,7 +455,7 @@ validation::PlotResult PlotTrades(const Collection& c, const validation::PlotOpt
   data += "\n\n# index 1: the fastest feasible extremal per level: thrust, tf, N_rev, T*tf\n";
   const std::vector<const Row*> fastest = FastestFeasible(c);
   for (const Row* r : fastest) {
-    data += Printf("%.10g %.10g %d %.10g\n", r->thrust_n, *r->tf, *r->n_rev, r->thrust_n * *r->tf);
+    data += Format("%.10g %.10g %d %.10g\n", r->thrust_n, *r->tf, *r->n_rev, r->thrust_n * *r->tf);
   }
   if (fastest.empty()) data += "NaN NaN NaN NaN\n";
 
@@ -523,7 +518,7 @@ validation::PlotResult PlotTrades(const Collection& c, const validation::PlotOpt
       const std::string image = std::string(figure.name) + "." + extension;
       job.images.push_back(image);
       script += "\nreset\nset terminal " + terminal +
-                Printf(" size %d,%d", figure.width, figure.height) + "\nset output " +
+                Format(" size %d,%d", figure.width, figure.height) + "\nset output " +
                 GnuplotQuoted(image + ".tmp") + "\n" + figure.commands + "unset output\n";
     }
   }

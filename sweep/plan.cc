@@ -14,6 +14,7 @@
 #include "cr3bp/case.h"
 #include "cr3bp/case_toml.h"
 #include "cr3bp/file_io.h"
+#include "cr3bp/format.h"
 #include "cr3bp/input_error.h"
 
 namespace lt3b::sweep {
@@ -23,12 +24,6 @@ namespace fs = std::filesystem;
 
 // The revolution counts lt3b's files accept (json_io::kMaxNrev).
 constexpr std::int64_t kMaxNrev = 200;
-
-std::string ShortestDecimal(double x) {
-  std::array<char, 32> buffer;
-  const auto result = std::to_chars(buffer.data(), buffer.data() + buffer.size(), x);
-  return std::string(buffer.data(), result.ptr);
-}
 
 // A case argument is a file when LoadCase would read it as one (cr3bp/case_toml.h).
 bool IsCaseFile(const std::string& name) {
@@ -129,9 +124,7 @@ std::string Fnv1a64(std::string_view text) {
     h ^= static_cast<unsigned char>(ch);
     h *= 1099511628211ull;
   }
-  char out[17];
-  std::snprintf(out, sizeof out, "%016llx", static_cast<unsigned long long>(h));
-  return out;
+  return Format("%016llx", static_cast<unsigned long long>(h));
 }
 
 Plan ParsePlan(std::string_view text, const std::string& source, const std::string& base_dir) {

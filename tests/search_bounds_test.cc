@@ -14,8 +14,6 @@
 namespace lt3b::approx {
 namespace {
 
-constexpr double kTwoPi = 2.0 * std::numbers::pi;
-
 // The spiral again with the synodic propagator of the indirect stage (another integrator, frame
 // and thrust expression): at the time found, the cylindrical radius from the Earth is the
 // target's and the polar angle has turned as many times; before it the radius stays below.
@@ -46,8 +44,8 @@ void ExpectSpiralReintegrates(const cr3bp::Case& c) {
   // Both integrations hold 1e-11 to 1e-12 per step over a few hundred steps; 1e-7 LU is 40 m.
   constexpr double kTolerance = 1e-7;
   EXPECT_NEAR(cr3bp::SynodicToPolar(path.back().state, c.mu, theta)[0], target[0], kTolerance);
-  const double theta_f = std::fmod(target[1] + kTwoPi, kTwoPi);
-  EXPECT_NEAR((theta - theta_f) / kTwoPi, spiral.turns, kTolerance);
+  const double theta_f = std::fmod(target[1] + cr3bp::kTwoPi, cr3bp::kTwoPi);
+  EXPECT_NEAR((theta - theta_f) / cr3bp::kTwoPi, spiral.turns, kTolerance);
 }
 
 TEST(SearchBoundsTest, TheSpiralReachesTheTargetRadiusWhenItSaysAtEveryThrust) {

@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cr3bp/case.h"
+#include "cr3bp/format.h"
 #include "sweep/collect.h"
 #include "sweep/plan.h"
 
@@ -157,9 +158,7 @@ TEST_F(SweepCliTest, LocalRunRerunAndCollect) {
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 3) << csv;
   // The extremal the stored solution leads to, as the task's own indirect.json holds it.
   const double tf = nlohmann::json::parse(ReadText(out_ + "/tasks/1/indirect.json"))["tf"];
-  char expected[64];
-  std::snprintf(expected, sizeof expected, ",%.17g,5,", tf);
-  EXPECT_NE(csv.find(expected), std::string::npos) << csv;
+  EXPECT_NE(csv.find(lt3b::Format(",%.17g,5,", tf)), std::string::npos) << csv;
   EXPECT_NE(ReadText(out_ + "/sweep.md").find("2 tasks: 2 done, 0 failed, 0 missing"),
             std::string::npos);
 }

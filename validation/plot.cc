@@ -13,6 +13,7 @@
 
 #include "cr3bp/dynamics.h"
 #include "cr3bp/file_io.h"
+#include "cr3bp/format.h"
 #include "cr3bp/input_error.h"
 #include "cr3bp/lagrange.h"
 #include "cr3bp/state.h"
@@ -69,12 +70,6 @@ std::string ShellQuoted(const std::string& s) {
   return out + "'";
 }
 
-std::string Printf(const char* format, auto... args) {
-  std::string out(std::snprintf(nullptr, 0, format, args...), '\0');
-  std::snprintf(out.data(), out.size() + 1, format, args...);
-  return out;
-}
-
 // One gnuplot plot or splot command from its terms.
 std::string PlotCommand(const char* command, const std::vector<std::string>& terms) {
   std::string out = command;
@@ -127,7 +122,7 @@ std::string DataFile(const cr3bp::Case& c, const std::vector<const PlotSeries*>&
       const cr3bp::Vector3 a = (engine.tmax / p.mass * to_mm_s2) * p.thrust;
       const double altitude_km =
           cr3bp::EarthDistance(p.state.head<3>(), c.mu) * c.units.lu_km - cr3bp::kEarthRadiusKm;
-      out += Printf("%.9g %.9g %.9g %.9g %.6g %.6g %.6g %.9g %.9g\n",
+      out += Format("%.9g %.9g %.9g %.9g %.6g %.6g %.6g %.9g %.9g\n",
                     p.t,
                     xe,
                     p.state[1],
@@ -153,7 +148,7 @@ std::vector<Figure> Figures(const cr3bp::Case& c, const std::vector<const PlotSe
   auto curves = [&](const char* columns) {
     std::vector<std::string> terms;
     for (std::size_t k = 0; k < series.size(); ++k) {
-      terms.push_back(Printf("%s index %zu using %s with lines lt %zu lw 1.5 title %s noenhanced",
+      terms.push_back(Format("%s index %zu using %s with lines lt %zu lw 1.5 title %s noenhanced",
                              data.c_str(),
                              k,
                              columns,
@@ -173,7 +168,7 @@ std::vector<Figure> Figures(const cr3bp::Case& c, const std::vector<const PlotSe
   const std::string title = GnuplotQuoted("lt3b case " + c.name) + " noenhanced";
   const std::string common = "set grid\n";
   const std::string time_axis =
-      Printf("set xlabel 'time [TU]   (1 TU = %.4f days)'\n", c.units.TimeUnitDays());
+      Format("set xlabel 'time [TU]   (1 TU = %.4f days)'\n", c.units.TimeUnitDays());
   const std::string l1_style = "points pt 2 ps 2 lw 2 lc rgb 'black' title 'L1'";
   const std::string target_style = "points pt 7 ps 1.5 lc rgb 'red' title 'target'";
 
@@ -183,15 +178,15 @@ std::vector<Figure> Figures(const cr3bp::Case& c, const std::vector<const PlotSe
   for (std::size_t k = 0; k < series.size(); ++k) {
     for (std::size_t i = 0; i < series[k]->touches.size(); ++i) {
       const cr3bp::TrajectorySample& p = series[k]->touches[i];
-      const std::string title =
+      const std::string key =
           i == 0 ? "title " + GnuplotQuoted(series[k]->label + ": touches of the bound") +
                        " noenhanced"
                  : std::string("notitle");
-      const std::string style = Printf("points pt 9 ps 2 lc %zu ", k + 1) + title;
-      touches_xy.push_back(marker(Printf("(%.9g):(%.9g)", p.state[0] + c.mu, p.state[1]), style));
+      const std::string style = Format("points pt 9 ps 2 lc %zu ", k + 1) + key;
+      touches_xy.push_back(marker(Format("(%.9g):(%.9g)", p.state[0] + c.mu, p.state[1]), style));
       const double altitude_km =
           cr3bp::EarthDistance(p.state.head<3>(), c.mu) * c.units.lu_km - cr3bp::kEarthRadiusKm;
-      touches_altitude.push_back(marker(Printf("(%.9g):(%.9g)", p.t, altitude_km), style));
+      touches_altitude.push_back(marker(Format("(%.9g):(%.9g)", p.t, altitude_km), style));
     }
   }
   std::vector<Figure> figures;
@@ -201,19 +196,19 @@ std::vector<Figure> Figures(const cr3bp::Case& c, const std::vector<const PlotSe
        700,
        "set title " + title + "\n" + common +
            "set key below box\nset size ratio -1\nset xlabel 'x_E [LU]'\nset ylabel 'y [LU]'\n" +
-           Printf("set label 'L1' at %.9g,0 offset 0.6,0.8 front\n", l1) +
-           Printf("set label 'target' at %.9g,%.9g offset 0.6,-0.8 front\n", target[0], target[1]) +
+           Format("set label 'L1' at %.9g,0 offset 0.6,0.8 front\n", l1) +
+           Format("set label 'target' at %.9g,%.9g offset 0.6,-0.8 front\n", target[0], target[1]) +
            PlotCommand(
                "plot",
                with(with(curves("2:3"),
-                    {marker(Printf("(0):(0):(%.9g)", earth_radius),
+                    {marker(Format("(0):(0):(%.9g)", earth_radius),
                             "circles fs solid 0.8 lc rgb '#2a6fbf' title 'Earth (true size)'"),
-                     marker(Printf("(1):(0):(%.9g)", moon_radius),
+                     marker(Format("(1):(0):(%.9g)", moon_radius),
                             "circles fs solid 0.8 lc rgb '#777777' title 'Moon (true size)'"),
                      // The Moon is 4 pixels wide at this scale: a ring shows where it is.
                      marker("(1):(0)", "points pt 6 ps 1.5 lc rgb '#777777' notitle"),
-                     marker(Printf("(%.9g):(0)", l1), l1_style),
-                     marker(Printf("(%.9g):(%.9g)", target[0], target[1]), target_style)}),
+                     marker(Format("(%.9g):(0)", l1), l1_style),
+                     marker(Format("(%.9g):(%.9g)", target[0], target[1]), target_style)}),
                    touches_xy))});
   figures.push_back(
       {"trajectory_3d",
@@ -227,8 +222,8 @@ std::vector<Figure> Figures(const cr3bp::Case& c, const std::vector<const PlotSe
                with(curves("2:3:4"),
                     {marker("(0):(0):(0)", "points pt 7 ps 2.5 lc rgb '#2a6fbf' title 'Earth'"),
                      marker("(1):(0):(0)", "points pt 7 ps 1.5 lc rgb '#777777' title 'Moon'"),
-                     marker(Printf("(%.9g):(0):(0)", l1), l1_style),
-                     marker(Printf("(%.9g):(%.9g):(%.9g)", target[0], target[1], target[2]),
+                     marker(Format("(%.9g):(0):(0)", l1), l1_style),
+                     marker(Format("(%.9g):(%.9g):(%.9g)", target[0], target[1], target[2]),
                             target_style)}))});
   figures.push_back({"thrust",
                      1100,
@@ -252,9 +247,9 @@ std::vector<Figure> Figures(const cr3bp::Case& c, const std::vector<const PlotSe
   // scale and are left out.
   std::vector<std::string> bound;
   if (c.approx.min_altitude_km && *c.approx.min_altitude_km >= 1.0) {
-    bound.push_back(Printf("%.9g with lines dt 2 lw 2 lc rgb 'black' title %s",
+    bound.push_back(Format("%.9g with lines dt 2 lw 2 lc rgb 'black' title %s",
                            *c.approx.min_altitude_km,
-                           GnuplotQuoted(Printf("bound, %g km", *c.approx.min_altitude_km)).c_str()));
+                           GnuplotQuoted(Format("bound, %g km", *c.approx.min_altitude_km)).c_str()));
   }
   figures.push_back({"altitude",
                      1100,
@@ -326,7 +321,7 @@ PlotResult PlotSolutions(const cr3bp::Case& c,
       const std::string file = std::string(figure.name) + "." + extension;
       job.images.push_back(file);
       script += "\nreset\nset terminal " + terminal +
-                Printf(" size %d,%d", figure.width, figure.height) + "\nset output " +
+                Format(" size %d,%d", figure.width, figure.height) + "\nset output " +
                 GnuplotQuoted(TempName(file)) + "\n" + figure.commands + "unset output\n";
     }
   }
@@ -392,9 +387,9 @@ PlotResult RunGnuplot(const GnuplotJob& job, const std::string& out_dir, const P
     result.message = gnuplot + " " + how + ": plots not written in " + out_dir + "\n" + output;
   } else if (written < images.size()) {
     result.message =
-        Printf("gnuplot wrote %zu of %zu images in %s", written, images.size(), out_dir.c_str());
+        Format("gnuplot wrote %zu of %zu images in %s", written, images.size(), out_dir.c_str());
   } else {
-    result.message = Printf("%zu plots in %s", written, out_dir.c_str());
+    result.message = Format("%zu plots in %s", written, out_dir.c_str());
   }
   return result;
 }

@@ -19,14 +19,6 @@ namespace {
 using Json = nlohmann::json;
 using json_io::Reader;
 
-// A published figure as the paper printed it: the shortest decimal that reads back exactly.
-std::string Printed(double x) {
-  std::array<char, 32> buffer;
-  const std::to_chars_result result =
-      std::to_chars(buffer.data(), buffer.data() + buffer.size(), x);
-  return std::string(buffer.data(), result.ptr);
-}
-
 template <typename T, typename Write>
 Json OrNull(const std::optional<T>& value, Write write) {
   return value ? write(*value) : Json(nullptr);
@@ -116,7 +108,7 @@ std::optional<double> OptionalNumber(const Reader& parent, const std::string& ke
 
 double PositiveNumber(const Reader& r, const std::string& key) {
   const double x = r.Number(key);
-  if (!(x > 0.0)) r.Fail(key, "must be > 0, got " + Printed(x));
+  if (!(x > 0.0)) r.Fail(key, "must be > 0, got " + ShortestDecimal(x));
   return x;
 }
 
@@ -133,7 +125,7 @@ double Tf(const Reader& r, const Report& report) {
   // Relative 1e-12: both were written with 17 digits from the same tf and tu_s.
   if (std::abs(days - report.Days(tf)) > 1e-12 * report.Days(tf)) {
     r.Fail("tf_days",
-           "must be tf tu_s / 86400 = " + Printed(report.Days(tf)) + ", got " + Printed(days));
+           "must be tf tu_s / 86400 = " + ShortestDecimal(report.Days(tf)) + ", got " + ShortestDecimal(days));
   }
   return tf;
 }
@@ -230,9 +222,9 @@ Table FiguresTable(const Report& r) {
     return p ? cell(*p) : std::string("-");
   };
   auto published_m_p = [](const cr3bp::PublishedResult& p) {
-    return p.m_p ? Printed(*p.m_p) : std::string("-");
+    return p.m_p ? ShortestDecimal(*p.m_p) : std::string("-");
   };
-  auto published_tf = [](const cr3bp::PublishedResult& p) { return Printed(p.tf); };
+  auto published_tf = [](const cr3bp::PublishedResult& p) { return ShortestDecimal(p.tf); };
   auto published_days = [&r](const cr3bp::PublishedResult& p) {
     return Format("%.3f", r.Days(p.tf));
   };
