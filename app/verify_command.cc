@@ -72,7 +72,11 @@ Action AddVerifyCommand(CLI::App& app) {
     WriteFileAtomically((dir / "approx.json").string(), json_io::Dump(run.json));
     WriteFileAtomically((dir / "approx.csv").string(),
                         approx::TrajectoryCsv(run.solution, c.mu));
-    WriteFileAtomically((dir / "indirect.json").string(), json_io::Dump(shot.json));
+    // Without an extremal (the costate estimate failed) there is no indirect file: the report's
+    // no_extremal says why.
+    if (shot.summary.has_solution) {
+      WriteFileAtomically((dir / "indirect.json").string(), json_io::Dump(shot.json));
+    }
     if (shot.summary.unconstrained) {
       WriteFileAtomically((dir / "indirect_unconstrained.json").string(),
                           json_io::Dump(shooting::UnconstrainedToJson(
@@ -85,9 +89,9 @@ Action AddVerifyCommand(CLI::App& app) {
     WriteFileAtomically((dir / "report.json").string(),
                         json_io::Dump(validation::ToJson(report)));
     WriteFileAtomically((dir / "report.md").string(), validation::ToMarkdown(report));
-    std::printf("\nwrote approx.json, approx.csv, indirect.json%s%s, report.json, report.md in %s\n",
+    std::printf("\nwrote approx.json, approx.csv%s%s, report.json, report.md in %s\n",
+                shot.summary.has_solution ? ", indirect.json, indirect.csv" : "",
                 shot.summary.unconstrained ? ", indirect_unconstrained.json" : "",
-                shot.summary.has_solution ? ", indirect.csv" : "",
                 dir.string().c_str());
     if (!flags->no_plots) {
       std::vector<validation::PlotSeries> series{{"approximate", run.solution.trajectory, {}}};

@@ -285,14 +285,8 @@ TEST(RobustnessTest, VerifyFromANonsenseLawExitsOneWithAReason) {
   EXPECT_TRUE(report["indirect"].is_null());
   EXPECT_EQ(report["no_extremal"]["status"], "invalid guess");
   EXPECT_FALSE(report["no_extremal"]["message"].get<std::string>().empty());
-  std::ifstream indirect_file(dir + "/indirect.json");
-  const nlohmann::json indirect = nlohmann::json::parse(indirect_file);
-  EXPECT_FALSE(indirect["converged"].get<bool>());
-  EXPECT_NE(indirect["status"].get<std::string>(), "converged");
-  EXPECT_FALSE(indirect["message"].get<std::string>().empty());
-  std::printf("indirect.json: status \"%s\", message \"%s\"\n",
-              indirect["status"].get<std::string>().c_str(),
-              indirect["message"].get<std::string>().c_str());
+  // No extremal, no indirect file: a file of zero costates would read as a solution.
+  EXPECT_FALSE(std::filesystem::exists(dir + "/indirect.json"));
 }
 
 }  // namespace
