@@ -604,6 +604,29 @@ FuelSolution SolveFuelFromFuel(const ShootingProblem& problem,
   return out;
 }
 
+std::vector<FuelSweepPoint> SweepFuel(const ShootingProblem& problem,
+                                      const Costate& lambda_min_time,
+                                      double tf_min,
+                                      int family_n_rev,
+                                      const std::vector<double>& tfs,
+                                      const FuelOptions& options,
+                                      const std::function<void(const FuelSweepPoint&)>& progress) {
+  std::vector<FuelSweepPoint> points;
+  for (const double tf : tfs) {
+    FuelSweepPoint point;
+    point.solution =
+        points.empty()
+            ? SolveFuelFromMinimumTime(problem, lambda_min_time, tf_min, tf, options, &point.summary)
+            : SolveFuelFromFuel(problem, points.back().solution, tf, options, &point.summary);
+    point.other_family =
+        point.solution.converged && point.solution.reintegration.n_rev != family_n_rev;
+    points.push_back(point);
+    if (progress) progress(points.back());
+    if (!point.solution.converged || point.other_family) break;
+  }
+  return points;
+}
+
 FuelSolution SolveBangBang(const ShootingProblem& problem,
                            const Costate& lambda,
                            double tf,

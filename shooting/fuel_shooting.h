@@ -24,6 +24,7 @@
 
 #include <Eigen/Core>
 
+#include <functional>
 #include <limits>
 #include <string>
 #include <string_view>
@@ -172,6 +173,26 @@ FuelSolution SolveFuelFromFuel(const ShootingProblem& problem,
                                double tf,
                                const FuelOptions& options,
                                FuelSummary* summary);
+
+// One point of a propellant-versus-tf curve.
+struct FuelSweepPoint {
+  FuelSolution solution;
+  FuelSummary summary;
+  // Converged, but on an extremal of another revolution count than the family's.
+  bool other_family = false;
+};
+
+// The fuel solutions of one family at each tf of tfs (each >= tf_min, in the order given): the
+// first by SolveFuelFromMinimumTime, each next from the one before (SolveFuelFromFuel), so that
+// the curve follows the family. Ends after the first point that does not converge or that lands
+// on another revolution count than family_n_rev. progress, if set, is told each point as it ends.
+std::vector<FuelSweepPoint> SweepFuel(const ShootingProblem& problem,
+                                      const indirect::Costate& lambda_min_time,
+                                      double tf_min,
+                                      int family_n_rev,
+                                      const std::vector<double>& tfs,
+                                      const FuelOptions& options,
+                                      const std::function<void(const FuelSweepPoint&)>& progress);
 
 // Newton on the bang-bang problem at tf from lambda (stage D alone).
 FuelSolution SolveBangBang(const ShootingProblem& problem,

@@ -1,6 +1,7 @@
 add_library(lt3b_validation STATIC
   compare.cc
   families.cc
+  fuel_report.cc
   plot.cc
   report_io.cc
   scan.cc
