@@ -114,6 +114,8 @@ Action AddHaloCommand(CLI::App& app) {
 
     json_io::Json j = {{"kind", "halo"}, {"case", c.name}};
     Vector6 start;
+    // The case's own halo is the one that --arrival halo arrives on (cr3bp::CorrectCaseTarget).
+    cr3bp::CaseHalo from_case;
     cr3bp::LagrangePoint point = cr3bp::LagrangePoint::kL1;
     cr3bp::HaloBranch branch = cr3bp::HaloBranch::kSouthern;
     if (from_richardson) {
@@ -155,7 +157,9 @@ Action AddHaloCommand(CLI::App& app) {
                 flags->mu ? "--mu" : "the case's",
                 std::string(cr3bp::ToString(options.hold)).c_str());
 
-    const cr3bp::HaloCorrection correction = cr3bp::CorrectHalo(start, mu, options);
+    if (!from_richardson) from_case = cr3bp::CorrectCaseTarget(c, options, mu);
+    const cr3bp::HaloCorrection correction =
+        from_richardson ? cr3bp::CorrectHalo(start, mu, options) : from_case.correction;
     if (correction.summary.status == cr3bp::HaloStatus::kNotAPerpendicularCrossing) {
       throw InputError(
           "case " + c.name +
@@ -221,7 +225,9 @@ Action AddHaloCommand(CLI::App& app) {
     j["target_offset"] = nullptr;
     j["target_return_error"] = nullptr;
     if (!from_richardson) {
-      const Vector6 offset = c.target - orbit.initial();
+      const std::optional<Vector6> on_orbit = orbit.StateAt(from_case.target_tau);
+      if (!on_orbit) return kExitRunFailed;
+      const Vector6 offset = c.target - *on_orbit;
       const std::optional<Vector6> back = OnePeriodReturn(c.target, orbit, options);
       std::printf(
           "case target from the orbit: %.3e LU (%.3f km) in position, %.3e LU/TU "
@@ -232,6 +238,7 @@ Action AddHaloCommand(CLI::App& app) {
           offset.tail<3>().norm() * c.units.VelocityUnitMps());
       j["target"] = Array(c.target);
       j["target_offset"] = OffsetJson(offset);
+      j["target_tau"] = from_case.target_tau;
       if (back) {
         std::printf(
             "the uncorrected target after one period: %.3e LU in position, %.3e LU/TU in "
@@ -249,7 +256,8 @@ Action AddHaloCommand(CLI::App& app) {
         "(-mu, 0, 0)). initial = [x, 0, z, 0, vy, 0] is its y = 0 crossing (tau = 0), period in "
         "TU: X_h(tau) is the ballistic flow of initial over tau. az_km: the largest |z| on the "
         "orbit. stability_index: (|l| + 1/|l|)/2 of the monodromy's largest eigenvalue l. "
-        "target_offset: |case target - initial| in position (LU) and velocity (LU/TU); "
+        "target_offset: |case target - X_h(target_tau)| in position (LU) and velocity (LU/TU), "
+        "target_tau the target's phase (0 unless the case names its target as a halo); "
         "target_return_error: how far the uncorrected target is from itself after one period.";
     if (!flags->out.empty()) WriteFileAtomically(flags->out, json_io::Dump(j));
     return 0;

@@ -139,6 +139,18 @@ void AddShootOptions(CLI::App* cmd, ShootOptions* options) {
   cmd->add_flag("--no-continuation",
                 options->no_continuation,
                 "stop after the direct solve, without the target-state continuation");
+  // A validator, so that a bad value is refused before any stage runs.
+  cmd->add_option("--arrival",
+                  options->arrival,
+                  "point (the fixed target, default) or halo (anywhere on the target's halo, the "
+                  "insertion phase free)")
+      ->check(CLI::Validator(
+          [](const std::string& text) -> std::string {
+            return text == "point" || text == "halo"
+                       ? std::string()
+                       : "must be point or halo, got '" + text + "'";
+          },
+          "point|halo"));
 }
 
 namespace {
@@ -155,7 +167,11 @@ void PrintShot(const cr3bp::Case& c, const ShotExtremal& shot);
 ShotExtremal Recorded(const cr3bp::Case& c, const std::string& source, ShotExtremal shot) {
   shot.summary.record.source = source;
   PrintShot(c, shot);
-  shot.json = shooting::ToJson(shot.solution, shot.summary.record, c);
+  shot.json = shooting::ToJson(shot.solution,
+                               shot.summary.record,
+                               c,
+                               shot.arrival ? &*shot.arrival : nullptr,
+                               shot.summary.fixed_point ? &*shot.summary.fixed_point : nullptr);
   return shot;
 }
 
@@ -166,7 +182,9 @@ ShotExtremal Shoot(const cr3bp::Case& c,
                    const ShootOptions& flags,
                    const std::string& source) {
   ShotExtremal shot;
-  shot.solution = shooting::ShootFromThrustHistory(shooting::ShootingProblem::FromCase(c),
+  const shooting::ShootingProblem problem = flags.WithArrival(c);
+  shot.arrival = problem.arrival;
+  shot.solution = shooting::ShootFromThrustHistory(problem,
                                                    approx.trajectory,
                                                    approx.n_rev,
                                                    PrintingPipelineOptions(flags),
@@ -184,7 +202,9 @@ ShotExtremal ShootFromGuess(const cr3bp::Case& c,
                      "--from instead of --guess");
   }
   ShotExtremal shot;
-  shot.solution = shooting::ShootFromGuess(shooting::ShootingProblem::FromCase(c),
+  const shooting::ShootingProblem problem = flags.WithArrival(c);
+  shot.arrival = problem.arrival;
+  shot.solution = shooting::ShootFromGuess(problem,
                                            file.ToGuess(),
                                            file.n_rev,
                                            PrintingPipelineOptions(flags),
@@ -212,6 +232,32 @@ void PrintShot(const cr3bp::Case& c, const ShotExtremal& shot) {
         r.h_drift,
         r.min_altitude.earth_km,
         r.min_altitude.moon_km);
+    if (s.tau && shot.arrival) {
+      const double period = shot.arrival->orbit.period();
+      std::printf("arrival on the halo (period %.9f TU): tau %.9f TU from its reference "
+                  "crossing (%.3f deg of phase), state [%.12f, %.12f, %.12f, %.12f, %.12f, "
+                  "%.12f]; |lambda(tf) . dX_h/dtau| %.3e\n",
+                  period,
+                  *s.tau,
+                  360.0 * *s.tau / period,
+                  r.arrival[0],
+                  r.arrival[1],
+                  r.arrival[2],
+                  r.arrival[3],
+                  r.arrival[4],
+                  r.arrival[5],
+                  std::abs(r.transversality));
+    }
+    if (const auto& fixed = shot.summary.fixed_point) {
+      std::printf("fixed point of the same family: tf %.8f TU, m_p %.6f, N_rev %d (%s); the free "
+                  "phase saves %.6e TU (%.1f s)\n",
+                  fixed->tf,
+                  fixed->m_p,
+                  fixed->reintegration.n_rev,
+                  fixed->converged ? "converged" : "not converged",
+                  fixed->tf - s.tf,
+                  (fixed->tf - s.tf) * c.units.tu_s);
+    }
     if (c.approx.min_altitude_km && r.min_altitude.earth_km < *c.approx.min_altitude_km) {
       std::printf("flag: the extremal's minimum altitude over the Earth, %.1f km, is below the "
                   "case's %.1f km%s\n",

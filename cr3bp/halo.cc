@@ -468,20 +468,45 @@ HaloCorrection CorrectHalo(const Vector6& guess, double mu, const HaloCorrectorO
   }
 }
 
+namespace {
+
+// Richardson's guess for a named target, corrected with z0 held.
+HaloCorrection CorrectNamedHalo(const HaloTarget& target,
+                                double mu,
+                                const HaloCorrectorOptions& options) {
+  const RichardsonHalo guess =
+      RichardsonGuess(mu, target.lagrange, target.branch, target.az_km / options.lu_km);
+  HaloCorrectorOptions z0 = options;
+  z0.hold = HaloHold::kZ0;
+  return CorrectHalo(guess.initial, mu, z0);
+}
+
+}  // namespace
+
 std::optional<Vector6> HaloTargetState(const HaloTarget& target,
                                        double mu,
                                        double lu_km,
                                        std::string* error) {
-  const RichardsonHalo guess =
-      RichardsonGuess(mu, target.lagrange, target.branch, target.az_km / lu_km);
   HaloCorrectorOptions options;
   options.lu_km = lu_km;
-  const HaloCorrection c = CorrectHalo(guess.initial, mu, options);
+  const HaloCorrection c = CorrectNamedHalo(target, mu, options);
   if (!c.summary.IsSolutionUsable()) {
     if (error != nullptr) *error = c.summary.BriefReport();
     return std::nullopt;
   }
   return c.orbit.StateAt(target.phase * c.orbit.period(), error);
+}
+
+CaseHalo CorrectCaseTarget(const Case& c, HaloCorrectorOptions options, double mu) {
+  options.lu_km = c.units.lu_km;
+  CaseHalo out;
+  if (c.target_halo) {
+    out.correction = CorrectNamedHalo(*c.target_halo, mu, options);
+    out.target_tau = c.target_halo->phase * out.correction.orbit.period();
+  } else {
+    out.correction = CorrectHalo(c.target, mu, options);
+  }
+  return out;
 }
 
 }  // namespace lt3b::cr3bp

@@ -209,6 +209,19 @@ std::optional<Vector6> HaloTargetState(const HaloTarget& target,
                                        double lu_km,
                                        std::string* error);
 
+// The halo a case's target lies on, and the target's phase on it: the one orbit that `lt3b halo
+// --case` reports and `--arrival halo` arrives on. A target named as a halo (Case::target_halo)
+// gives that orbit (Richardson's guess corrected, z0 held) and tau = phase * period; a target
+// given as a state, a perpendicular y = 0 crossing, is corrected onto the nearest halo with
+// options.hold fixed and tau = 0 (the corrected reference crossing is the orbit's point nearest
+// the target: they differ by the correction alone). The orbit is characterised when
+// correction.summary.IsSolutionUsable(); mu and the guard spheres are the case's.
+struct CaseHalo {
+  HaloCorrection correction;
+  double target_tau = 0.0;  // TU from correction.orbit.initial() along the ballistic flow
+};
+CaseHalo CorrectCaseTarget(const Case& c, HaloCorrectorOptions options, double mu);
+
 }  // namespace lt3b::cr3bp
 
 #endif  // LT3B_CR3BP_HALO_H_

@@ -6,7 +6,12 @@
 # lm(tf), H and the lowest altitude over the Earth. With "touches" (the altitude bound's), the
 # integration lands on each touch time t and adds 2 nu (r(t) - r_E) to [lr_x, lr_y, lr_z] there
 # (r_E = [-mu, 0, 0]), computed here from nu and the state, and prints each touch's altitude,
-# dS/dt = 2 (r - r_E).v and the jump's distance from the file's. Pure Python, no packages.
+# dS/dt = 2 (r - r_E).v and the jump's distance from the file's. With "arrival" of kind "halo"
+# (the insertion phase free), the end point is compared with X_h(tau) instead of "target": the
+# ballistic CR3BP (written out here too) integrated from "halo_initial" over "tau" TU (backward for
+# tau < 0) by the same Dormand-Prince, and the transversality [lr, lv](tf) . f(X_h(tau)) is
+# recomputed (0 at the optimal phase); X_h(tau) is also compared with the file's "state". Pure
+# Python, no packages.
 #
 #     scripts/check_indirect.py docs/2N/indirect.json [rtol, default 1e-12]
 import json, math, sys
@@ -73,6 +78,37 @@ while t < tf:
                                f"H jump {ham(y) - h_before:.2e}, |jump - file's| {dj:.1e}")
             nxt += 1
     h *= min(5, max(0.2, 0.9 * err ** (-0.2))) if err > 0 else 5
+def ballistic(x):
+    px, py, pz, vx, vy, vz = x
+    r1 = math.sqrt((px + mu)**2 + py**2 + pz**2); r2 = math.sqrt((px - 1 + mu)**2 + py**2 + pz**2)
+    a1 = (1 - mu) / r1**3; a2 = mu / r2**3
+    return [vx, vy, vz, px + 2 * vy - a1 * (px + mu) - a2 * (px - 1 + mu),
+            py - 2 * vx - a1 * py - a2 * py, -a1 * pz - a2 * pz]
+def flow(x, duration):
+    # Dormand-Prince 5(4) on the ballistic field, duration of either sign.
+    x = list(x); t = 0.0; sgn = 1.0 if duration >= 0 else -1.0; span = abs(duration); hh = 1e-4
+    while t < span:
+        hh = min(hh, span - t)
+        k = []
+        for s_ in range(7):
+            xs = [x[i] + sgn * hh * sum(A[s_][q] * k[q][i] for q in range(s_)) for i in range(6)]
+            k.append(ballistic(xs))
+        xn = [x[i] + sgn * hh * sum(B[q] * k[q][i] for q in range(7)) for i in range(6)]
+        e = max(abs(hh * sum(E[q] * k[q][i] for q in range(7))) / (rtol * (1 + max(abs(x[i]), abs(xn[i])))) for i in range(6))
+        if e <= 1:
+            t += hh; x = xn
+        hh *= min(5, max(0.2, 0.9 * e ** (-0.2))) if e > 0 else 5
+    return x
+arrival = j.get('arrival') or {'kind': 'point'}
+if arrival['kind'] == 'halo':
+    tgt = flow(arrival['halo_initial'], arrival['tau'])
+    state_gap = math.sqrt(sum((tgt[i] - arrival['state'][i])**2 for i in range(6)))
+    fx = ballistic(tgt)
+    trans = sum(y[7 + i] * fx[i] for i in range(6))
 pos = math.sqrt(sum((y[i] - tgt[i])**2 for i in range(3))); vel = math.sqrt(sum((y[i] - tgt[i])**2 for i in range(3, 6)))
 print(f"{sys.argv[1]} rtol {rtol:g}: steps {steps}, |r - rf| {pos:.2e} LU, |v - vf| {vel:.2e} VU, m(tf) {y[6]:.15f} (1 - m_p {1 - j['m_p']:.15f}), lm(tf) {y[13]:.2e}, H(0) {H0:.2e}, H drift {hmax:.2e}, min alt {(rmin * j['units']['lu_km'] - 6378.137):.1f} km")
 for line in touch_lines: print(line)
+if arrival['kind'] == 'halo':
+    print(f"arrival on the halo at tau {arrival['tau']:.12f} TU ({360 * arrival['tau'] / arrival['halo_period']:.4f} deg of phase): "
+          f"X_h(tau) from halo_initial here vs the file's state {state_gap:.2e}, end point vs X_h(tau) {pos:.2e} LU / {vel:.2e} VU, "
+          f"transversality [lr, lv](tf) . f(X_h(tau)) {trans:.2e}")

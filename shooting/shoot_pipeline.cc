@@ -1,6 +1,9 @@
 #include "shooting/shoot_pipeline.h"
 
+#include <stdexcept>
+
 #include "cr3bp/format.h"
+#include "cr3bp/input_error.h"
 
 namespace lt3b::shooting {
 namespace {
@@ -21,6 +24,21 @@ PipelineOptions ShootSettings::ToPipelineOptions() const {
   options.solver.propagation = cr3bp::IntegratorOptions::WithTolerance(solve_tolerance);
   options.solver.reintegration = cr3bp::IntegratorOptions::WithTolerance(check_tolerance);
   return options;
+}
+
+ShootingProblem ShootSettings::WithArrival(const cr3bp::Case& c) const {
+  ShootingProblem problem = ShootingProblem::FromCase(c);
+  if (arrival == "point") return problem;
+  if (arrival != "halo") {
+    throw InputError("--arrival must be point or halo, got '" + arrival + "'");
+  }
+  const cr3bp::CaseHalo halo = cr3bp::CorrectCaseTarget(c, cr3bp::HaloCorrectorOptions{}, c.mu);
+  if (!halo.correction.summary.IsSolutionUsable()) {
+    throw std::runtime_error("--arrival halo: the case's target does not correct onto a halo: " +
+                             halo.correction.summary.BriefReport());
+  }
+  problem.arrival = HaloArrival{halo.correction.orbit, halo.target_tau};
+  return problem;
 }
 
 IndirectSolution ShootFromThrustHistory(const ShootingProblem& problem,
@@ -56,6 +74,13 @@ IndirectSolution ShootFromGuess(const ShootingProblem& problem,
                                 const PipelineOptions& options,
                                 PipelineSummary* summary,
                                 const cr3bp::Trajectory* guide) {
+  if (problem.arrival) {
+    // Every stage up to the bound solves the fixed point; then the phase is freed.
+    IndirectSolution fixed =
+        ShootFromGuess(problem.FixedPoint(), guess, n_rev, options, summary, guide);
+    if (!fixed.converged || summary->interrupted) return fixed;
+    return FreeTheArrivalPhase(problem, options, std::move(fixed), summary);
+  }
   *summary = PipelineSummary{};
   summary->guess = guess;
   if (options.segments > 1 && guide == nullptr) {
@@ -173,6 +198,67 @@ IndirectSolution ShootFromGuess(const ShootingProblem& problem,
                                     &record);
   }
   return solution;
+}
+
+IndirectSolution FreeTheArrivalPhase(const ShootingProblem& problem,
+                                     const PipelineOptions& options,
+                                     IndirectSolution fixed_point,
+                                     PipelineSummary* summary) {
+  const HaloArrival& arrival = problem.arrival.value();
+  Report(options,
+         Format("free arrival phase on the halo (period %.9f TU) from the fixed-point extremal, "
+                "tf %.9f TU, at tau %.9f TU: lambda(tf) . dX_h/dtau there %.3e",
+                arrival.orbit.period(),
+                fixed_point.tf,
+                arrival.target_tau,
+                ShootingSolver(problem, options.solver)
+                    .Reintegrate(fixed_point.lambda0,
+                                 fixed_point.tf,
+                                 nullptr,
+                                 fixed_point.touches,
+                                 arrival.target_tau)
+                    .transversality));
+  ShootingSolver::Summary& s = summary->free_phase;
+  IndirectSolution free = ShootingSolver(problem, options.solver)
+                              .Solve(fixed_point.unit,
+                                     fixed_point.tf,
+                                     &s,
+                                     fixed_point.touches,
+                                     arrival.target_tau);
+  Report(options, "free-phase solve: " + s.BriefReport());
+  free = SolveTighter(problem,
+                      options.solver,
+                      options.tightening,
+                      std::move(free),
+                      &s,
+                      [&](const std::string& line) { Report(options, line); });
+  SolveRecord& record = summary->record;
+  record.method += " + free arrival phase";
+  record.status = s.status;
+  record.message = s.message;
+  record.iterations += s.iterations;
+  record.wall_s += s.wall_s;
+  if (free.converged && free.tf > fixed_point.tf) {
+    free.converged = false;
+    record.status = ShootingStatus::kNotConverged;
+    record.message = Format("the free phase ended with tf %.12f TU, longer than the fixed point's "
+                            "%.12f: not the phase optimum of this family; ",
+                            free.tf,
+                            fixed_point.tf) +
+                     record.message;
+  }
+  if (free.tau) {
+    Report(options,
+           Format("free phase: tf %.9f TU against the fixed point's %.9f (%+.3e TU), tau %.9f "
+                  "TU (%.3f deg of the halo's phase from its reference crossing)",
+                  free.tf,
+                  fixed_point.tf,
+                  free.tf - fixed_point.tf,
+                  *free.tau,
+                  360.0 * *free.tau / arrival.orbit.period()));
+  }
+  summary->fixed_point = std::move(fixed_point);
+  return free;
 }
 
 IndirectSolution RespectAltitudeBound(const ShootingProblem& problem,

@@ -61,8 +61,15 @@ struct ShootSettings {
   double solve_tolerance = ShootingSolver::Options{}.propagation.rel_tolerance;
   double check_tolerance = ShootingSolver::Options{}.reintegration.rel_tolerance;
   bool keep_family = false;  // PipelineOptions::keep_family; set by scan, not a flag
+  // "point" (the paper's fixed target) or "halo" (the insertion phase on the target's halo
+  // free: FreeTheArrivalPhase); the problem carries the halo (WithArrival).
+  std::string arrival = "point";
 
   PipelineOptions ToPipelineOptions() const;
+  // The problem of case c with this arrival: for "halo" the target corrected onto its halo
+  // (cr3bp::CorrectCaseTarget, as `lt3b halo --case` does). Throws InputError naming --arrival
+  // for any other value, and std::runtime_error when the halo's correction fails.
+  ShootingProblem WithArrival(const cr3bp::Case& c) const;
 };
 
 struct PipelineSummary {
@@ -73,6 +80,10 @@ struct PipelineSummary {
   // (the returned solution is then the constrained one).
   std::optional<IndirectSolution> unconstrained;
   AltitudeContinuationSummary altitude;
+  // With a free arrival phase: the fixed-point extremal it was freed from (the pipeline's result
+  // on the fixed target, bound and all) and the free-phase solve's summary.
+  std::optional<IndirectSolution> fixed_point;
+  ShootingSolver::Summary free_phase;
   SolveRecord record;  // the method that produced the returned solution, totals over all solves
   // The estimate succeeded and some solve produced an extremal to report (converged or not).
   bool has_solution = false;
@@ -98,6 +109,16 @@ IndirectSolution ShootFromGuess(const ShootingProblem& problem,
                                 const PipelineOptions& options,
                                 PipelineSummary* summary,
                                 const cr3bp::Trajectory* guide = nullptr);
+
+// The free insertion phase (problem.arrival must be set): from the converged fixed-point extremal
+// of the same family (its touches kept), the solve with tau free from the target's phase,
+// tightened as a direct solve. The fixed-point extremal goes to summary->fixed_point; *record
+// names the stage and takes its status. A free-phase extremal longer than the fixed point (tf can
+// only decrease: the fixed target is a point of the same orbit) is reported, and not converged.
+IndirectSolution FreeTheArrivalPhase(const ShootingProblem& problem,
+                                     const PipelineOptions& options,
+                                     IndirectSolution fixed_point,
+                                     PipelineSummary* summary);
 
 // The pipeline's last stage, also applied by a scan to the families it reaches by rotation: when
 // problem has a minimum altitude and the converged solution passes below it, the continuation on

@@ -37,6 +37,12 @@ ShootingProblem ShootingProblem::FromCase(const cr3bp::Case& c) {
   return p;
 }
 
+ShootingProblem ShootingProblem::FixedPoint() const {
+  ShootingProblem p = *this;
+  p.arrival.reset();
+  return p;
+}
+
 double UnwrappedFinalAngle(const cr3bp::Trajectory& trajectory, double mu) {
   double theta = cr3bp::SynodicToPolar(trajectory.front().state, mu)[1];
   for (const cr3bp::TrajectorySample& s : trajectory.samples) {
@@ -84,10 +90,11 @@ ShootingCostFunction::ShootingCostFunction(const ShootingProblem& problem,
           indirect::MinTimeSystem(problem.engine, problem.mu, 0.0), propagation, problem.lu_km),
       deadline_(deadline),
       touches_(touches) {
-  set_num_residuals(kResidualSize + 2 * touches);
+  set_num_residuals(rows());
   mutable_parameter_block_sizes()->push_back(kUnitCostateSize);
   mutable_parameter_block_sizes()->push_back(1);
   if (touches > 0) mutable_parameter_block_sizes()->push_back(2 * touches);
+  if (free_phase()) mutable_parameter_block_sizes()->push_back(1);
 }
 
 bool ShootingCostFunction::Evaluate(double const* const* parameters,
@@ -97,7 +104,20 @@ bool ShootingCostFunction::Evaluate(double const* const* parameters,
   const double tf = parameters[1][0];
   const int k_touches = touches_;
   const double* touch = k_touches > 0 ? parameters[2] : nullptr;
+  const bool free_phase = problem_.arrival.has_value();
+  const int tau_block = k_touches > 0 ? 3 : 2;
   if (!(tf > 0.0) || !z.allFinite() || z.segment<3>(4).norm() == 0.0) return false;
+  // The free phase's end point and its derivative along the orbit, dX_h/dtau = f(X_h(tau)); its
+  // transversality row is in the multiplier-1 scale, which needs z[0] > 0.
+  cr3bp::Vector6 arrival = problem_.target;
+  cr3bp::Vector6 along = cr3bp::Vector6::Zero();
+  if (free_phase) {
+    if (!(z[0] > 0.0)) return false;
+    const std::optional<cr3bp::Vector6> x = problem_.arrival->orbit.StateAt(parameters[tau_block][0]);
+    if (!x) return false;
+    arrival = *x;
+    along = cr3bp::BallisticDerivative(arrival, problem_.mu);
+  }
   for (int k = 0; k < k_touches; ++k) {
     const double previous = k == 0 ? 0.0 : touch[2 * (k - 1)];
     if (!(touch[2 * k] > previous) || !(touch[2 * k] < tf) || !std::isfinite(touch[2 * k + 1])) {
@@ -120,7 +140,8 @@ bool ShootingCostFunction::Evaluate(double const* const* parameters,
   // d y / d [costates(0), t_1, nu_1, ...] at the current time, and the touch rows' gradients.
   Eigen::Matrix<double, indirect::kStateCostateSize, Eigen::Dynamic> sensitivity;
   Eigen::MatrixXd touch_rows = Eigen::MatrixXd::Zero(2 * k_touches, n_params);
-  Eigen::Map<Eigen::VectorXd> r(residuals, kResidualSize + 2 * k_touches);
+  const int rows = this->rows();
+  Eigen::Map<Eigen::VectorXd> r(residuals, rows);
   std::optional<indirect::AltitudeBound> bound;
   if (k_touches > 0) bound = problem_.Bound();
   double t = 0.0;
@@ -164,14 +185,17 @@ bool ShootingCostFunction::Evaluate(double const* const* parameters,
   // The multiplier-0 system's H is H without lambda0; H is linear in lambda0.
   const double h0 = system.Hamiltonian(y0) + z[0];
 
-  r.head<6>() = yf.head<6>() - problem_.target;
+  r.head<6>() = yf.head<6>() - arrival;
   r[6] = yf[kLm];
   r[7] = h0;
   r[8] = z.squaredNorm() - 1.0;
+  // [lr, lv](tf): the costates of the end point's position and velocity.
+  const cr3bp::Vector6 lambda_f = yf.segment<6>(kLr);
+  const int transversality_row = rows - 1;
+  if (free_phase) r[transversality_row] = lambda_f.dot(along) / z[0];
   if (!r.allFinite()) return false;
   if (jacobians == nullptr) return true;
 
-  const int rows = kResidualSize + 2 * k_touches;
   // The rows of r(tf) - rf, v(tf) - vf and lm(tf) in y.
   auto end_rows = [&](const Eigen::MatrixXd& of_y, auto&& out) {
     out.template topRows<6>() = of_y.topRows<6>();
@@ -190,6 +214,12 @@ bool ShootingCostFunction::Evaluate(double const* const* parameters,
     jz.block<1, 7>(7, 1) = f0.head<7>().transpose();
     jz.row(8) = 2.0 * z.transpose();
     jz.block(kResidualSize, 1, 2 * k_touches, 7) = touch_rows.leftCols<7>();
+    if (free_phase) {
+      // lambda(tf) does not depend on z[0] (the multiplier-0 flow): only the 1 / z[0] does.
+      jz(transversality_row, 0) = -r[transversality_row] / z[0];
+      jz.block<1, 7>(transversality_row, 1) =
+          along.transpose() * sensitivity.block<6, 7>(kLr, 0) / z[0];
+    }
   }
   if (jacobians[1] != nullptr) {
     Eigen::Map<Eigen::VectorXd> jt(jacobians[1], rows);
@@ -197,6 +227,7 @@ bool ShootingCostFunction::Evaluate(double const* const* parameters,
     jt.setZero();
     jt.head<6>() = ff.head<6>();
     jt[6] = ff[kLm];
+    if (free_phase) jt[transversality_row] = along.dot(ff.segment<6>(kLr)) / z[0];
   }
   if (k_touches > 0 && jacobians[2] != nullptr) {
     Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> jk(
@@ -204,7 +235,19 @@ bool ShootingCostFunction::Evaluate(double const* const* parameters,
     jk.setZero();
     auto touch_columns = jk.topRows(7);
     end_rows(sensitivity.rightCols(2 * k_touches), touch_columns);
-    jk.bottomRows(2 * k_touches) = touch_rows.rightCols(2 * k_touches);
+    jk.block(kResidualSize, 0, 2 * k_touches, 2 * k_touches) =
+        touch_rows.rightCols(2 * k_touches);
+    if (free_phase) {
+      jk.row(transversality_row) =
+          along.transpose() * sensitivity.block(kLr, 7, 6, 2 * k_touches) / z[0];
+    }
+  }
+  if (free_phase && jacobians[tau_block] != nullptr) {
+    Eigen::Map<Eigen::VectorXd> jtau(jacobians[tau_block], rows);
+    jtau.setZero();
+    jtau.head<6>() = -along;
+    jtau[transversality_row] =
+        lambda_f.dot(cr3bp::BallisticJacobian(arrival, problem_.mu) * along) / z[0];
   }
   return true;
 }
@@ -256,14 +299,16 @@ ShootingSolver::ShootingSolver(const ShootingProblem& problem, const Options& op
 IndirectSolution ShootingSolver::Solve(const indirect::Costate& lambda,
                                        double tf_guess,
                                        Summary* summary,
-                                       std::span<const Touch> touches) const {
-  return Solve(ToUnitForm(lambda), tf_guess, summary, touches);
+                                       std::span<const Touch> touches,
+                                       std::optional<double> tau_guess) const {
+  return Solve(ToUnitForm(lambda), tf_guess, summary, touches, tau_guess);
 }
 
 IndirectSolution ShootingSolver::Solve(const UnitCostate& z_guess,
                                        double tf_guess,
                                        Summary* summary,
-                                       std::span<const Touch> touches) const {
+                                       std::span<const Touch> touches,
+                                       std::optional<double> tau_guess) const {
   const auto start = std::chrono::steady_clock::now();
   *summary = Summary{};
   IndirectSolution solution;
@@ -278,6 +323,13 @@ IndirectSolution ShootingSolver::Solve(const UnitCostate& z_guess,
     summary->message = "touches of the altitude bound given to a problem without one";
     return solution;
   }
+  const bool free_phase = problem_.arrival.has_value();
+  if (tau_guess && !free_phase) {
+    summary->status = ShootingStatus::kInvalidOptions;
+    summary->message = "an arrival phase given to a problem with a fixed target";
+    return solution;
+  }
+  double tau = free_phase ? tau_guess.value_or(problem_.arrival->target_tau) : 0.0;
   UnitCostate z = z_guess.normalized();
   double tf = tf_guess;
   const int k_touches = static_cast<int>(touches.size());
@@ -303,8 +355,14 @@ IndirectSolution ShootingSolver::Solve(const UnitCostate& z_guess,
     return std::string(line);
   };
   const ShootingCostFunction evaluate(problem_, options_.propagation, deadline, k_touches);
-  Eigen::VectorXd r(kResidualSize + 2 * k_touches);
-  const double* parameters[] = {z.data(), &tf, touch_parameters.data()};
+  const int rows = evaluate.rows();
+  Eigen::VectorXd r(rows);
+  // The blocks in the cost function's order: z, tf, the touches if any, tau if free.
+  std::vector<double*> blocks = {z.data(), &tf};
+  if (k_touches > 0) blocks.push_back(touch_parameters.data());
+  if (free_phase) blocks.push_back(&tau);
+  const std::vector<const double*> parameter_vector(blocks.begin(), blocks.end());
+  const double* const* parameters = parameter_vector.data();
   if (!evaluate.Evaluate(parameters, r.data(), nullptr)) {
     summary->status = timed_out() ? ShootingStatus::kTimedOut : ShootingStatus::kInvalidGuess;
     summary->message = timed_out() ? guard_message() + " in the guess's first propagation"
@@ -317,8 +375,6 @@ IndirectSolution ShootingSolver::Solve(const UnitCostate& z_guess,
 
   ceres::Problem problem;
   // The problem owns the cost function.
-  std::vector<double*> blocks = {z.data(), &tf};
-  if (k_touches > 0) blocks.push_back(touch_parameters.data());
   problem.AddResidualBlock(
       new ShootingCostFunction(problem_, options_.propagation, deadline, k_touches),
       nullptr,
@@ -348,10 +404,11 @@ IndirectSolution ShootingSolver::Solve(const UnitCostate& z_guess,
 
   // With the STM, as Ceres evaluated its iterates: the STM's error control changes the steps, and
   // on a multi-revolution arc that moves the end point by more than residual_tolerance.
-  const int rows = kResidualSize + 2 * k_touches;
   std::vector<double> unused_z(rows * kUnitCostateSize), unused_tf(rows),
-      unused_touches(rows * 2 * k_touches);
-  double* jacobians[] = {unused_z.data(), unused_tf.data(), unused_touches.data()};
+      unused_touches(rows * 2 * k_touches), unused_tau(rows);
+  std::vector<double*> jacobians = {unused_z.data(), unused_tf.data()};
+  if (k_touches > 0) jacobians.push_back(unused_touches.data());
+  if (free_phase) jacobians.push_back(unused_tau.data());
   const bool solve_timed_out = timed_out();
   // A fresh allowance: past the solve's deadline this evaluation would be refused.
   const ShootingCostFunction final_evaluate(
@@ -359,13 +416,14 @@ IndirectSolution ShootingSolver::Solve(const UnitCostate& z_guess,
       options_.propagation,
       has_deadline ? std::chrono::steady_clock::now() + allowance : no_deadline,
       k_touches);
-  if (!final_evaluate.Evaluate(parameters, r.data(), jacobians)) {
+  if (!final_evaluate.Evaluate(parameters, r.data(), jacobians.data())) {
     r.setConstant(std::numeric_limits<double>::quiet_NaN());
   }
   solution.unit = z.normalized();
   solution.tf = tf;
   solution.m_p = problem_.engine.MassFlow() * tf;
   solution.residual = r.head<kPhysicalResidualSize>();
+  if (free_phase) solution.tau = tau;
   if (!(z[0] > 0.0)) {
     summary->status = ShootingStatus::kBadMultiplier;
     summary->message = "Ceres ended at cost multiplier " + std::to_string(z[0]) + " (" +
@@ -381,7 +439,7 @@ IndirectSolution ShootingSolver::Solve(const UnitCostate& z_guess,
 
   const auto check_start = std::chrono::steady_clock::now();
   solution.reintegration =
-      Reintegrate(solution.lambda0, tf, &solution.trajectory, solution.touches);
+      Reintegrate(solution.lambda0, tf, &solution.trajectory, solution.touches, solution.tau);
   summary->reintegration_wall_s = Seconds(check_start);
   const Reintegration& check = solution.reintegration;
   // The touch conditions on the re-integration: the altitude's distance from the bound (km) and
@@ -394,7 +452,8 @@ IndirectSolution ShootingSolver::Solve(const UnitCostate& z_guess,
   solution.converged =
       check.status == indirect::PropagationStatus::kReachedEnd &&
       check.pos_err < options_.position_tolerance && check.vel_err < options_.velocity_tolerance &&
-      touch_gap < options_.touch_altitude_tolerance_km && touch_speed < options_.velocity_tolerance;
+      touch_gap < options_.touch_altitude_tolerance_km && touch_speed < options_.velocity_tolerance &&
+      std::abs(check.transversality) < options_.transversality_tolerance;
   std::string line =
       Format("re-integration: %s, pos_err %.3e LU, vel_err %.3e VU (tolerances %.1e, %.1e)",
              std::string(indirect::ToString(check.status)).c_str(),
@@ -407,6 +466,12 @@ IndirectSolution ShootingSolver::Solve(const UnitCostate& z_guess,
                    k_touches,
                    touch_gap,
                    touch_speed);
+  }
+  if (free_phase) {
+    line += Format(", arrival phase %.9f TU, |lambda(tf) . dX_h/dtau| %.3e (tolerance %.1e)",
+                   tau,
+                   std::abs(check.transversality),
+                   options_.transversality_tolerance);
   }
   summary->status = solution.converged ? ShootingStatus::kConverged
                     : solve_timed_out  ? ShootingStatus::kTimedOut
@@ -421,7 +486,8 @@ IndirectSolution ShootingSolver::Solve(const UnitCostate& z_guess,
 Reintegration ShootingSolver::Reintegrate(const indirect::Costate& lambda,
                                           double tf,
                                           cr3bp::Trajectory* samples,
-                                          std::span<const Touch> touches) const {
+                                          std::span<const Touch> touches,
+                                          std::optional<double> tau) const {
   const indirect::MinTimeSystem system(problem_.engine, problem_.mu, 1.0);
   cr3bp::IntegratorOptions propagation = options_.reintegration;
   propagation.max_wall_s = std::min(propagation.max_wall_s, options_.max_wall_s);
@@ -497,8 +563,22 @@ Reintegration ShootingSolver::Reintegrate(const indirect::Costate& lambda,
     y = y_plus;
   }
   const StateCostate& yf = y;
-  out.pos_err = (yf.head<3>() - problem_.target.head<3>()).norm();
-  out.vel_err = (yf.segment<3>(3) - problem_.target.tail<3>()).norm();
+  out.arrival = problem_.target;
+  if (problem_.arrival) {
+    const std::optional<cr3bp::Vector6> x =
+        tau ? problem_.arrival->orbit.StateAt(*tau) : std::nullopt;
+    if (x) {
+      out.arrival = *x;
+      out.transversality =
+          yf.segment<6>(kLr).dot(cr3bp::BallisticDerivative(*x, problem_.mu));
+    } else {
+      // No arrival state to compare with: the check cannot pass.
+      out.arrival.setConstant(std::numeric_limits<double>::quiet_NaN());
+      out.transversality = std::numeric_limits<double>::quiet_NaN();
+    }
+  }
+  out.pos_err = (yf.head<3>() - out.arrival.head<3>()).norm();
+  out.vel_err = (yf.segment<3>(3) - out.arrival.tail<3>()).norm();
   out.lm_tf = yf[kLm];
   out.min_altitude = {earth_lu * problem_.lu_km - cr3bp::kEarthRadiusKm,
                       moon_lu * problem_.lu_km - cr3bp::kMoonRadiusKm};
@@ -525,7 +605,8 @@ IndirectSolution SolveTighter(const ShootingProblem& problem,
         std::min(tight.reintegration.rel_tolerance, solve_tolerance / 10.0));
     ShootingSolver::Summary again;
     solution =
-        ShootingSolver(problem, tight).Solve(solution.unit, solution.tf, &again, solution.touches);
+        ShootingSolver(problem, tight)
+            .Solve(solution.unit, solution.tf, &again, solution.touches, solution.tau);
     if (report) {
       report(Format("solve again with the integration at %.0e (check at %.0e): ",
                     solve_tolerance,

@@ -9,6 +9,9 @@
 // With an altitude bound and K active touch points (indirect/altitude_bound.h), a multi-arc
 // problem: 2K more unknowns (t_k, nu_k) and 2K more residuals at each t_k-: the altitude's gap
 // to the bound, |d| - R in units of kTouchGapUnitKm, and the radial speed d.v / |d| (VU).
+// With a free insertion phase on a halo (ShootingProblem::arrival), the end point is compared
+// with X_h(tau), tau is one more unknown and the transversality lambda(tf) . dX_h/dtau one more
+// residual (shooting/README.md, "The free insertion phase").
 
 #include <ceres/ceres.h>
 
@@ -22,6 +25,7 @@
 #include <vector>
 
 #include "cr3bp/case.h"
+#include "cr3bp/halo.h"
 #include "cr3bp/trajectory.h"
 #include "cr3bp/units.h"
 #include "indirect/altitude_bound.h"
@@ -45,6 +49,14 @@ using Residuals = Eigen::Matrix<double, kResidualSize, 1>;
 using JacobianZ = Eigen::Matrix<double, kResidualSize, kUnitCostateSize, Eigen::RowMajor>;
 using JacobianTf = Eigen::Matrix<double, kResidualSize, 1>;
 
+// Arrival anywhere on a halo orbit: x(tf) = X_h(tau) with the phase tau free.
+struct HaloArrival {
+  cr3bp::HaloOrbit orbit;
+  // The phase of the problem's fixed target on the orbit (cr3bp::CaseHalo::target_tau), where a
+  // free-phase solve starts from the fixed-point extremal.
+  double target_tau = 0.0;
+};
+
 // The boundary-value problem: from initial (at m = 1) to target, both synodic.
 struct ShootingProblem {
   double mu = 0.0;
@@ -55,8 +67,14 @@ struct ShootingProblem {
   // The minimum altitude over the Earth, km; none is the paper's unconstrained problem. Only
   // the touches a solve is given make it part of that solve's conditions.
   std::optional<double> min_altitude_km;
+  // Set: the free insertion phase, the end point on this halo at the unknown phase tau, and
+  // target is only the fixed point the phase is freed from. Single shooting (ShootingSolver and
+  // its cost function) solves it; the continuations and multiple shooting solve the fixed point.
+  std::optional<HaloArrival> arrival;
 
   static ShootingProblem FromCase(const cr3bp::Case& c);
+  // The problem to the fixed target: this one without arrival.
+  ShootingProblem FixedPoint() const;
   // The bound's S(x) >= 0 for min_altitude_km (which must be set).
   indirect::AltitudeBound Bound() const;
 };
@@ -85,6 +103,10 @@ indirect::Costate ToMultiplierOne(const UnitCostate& z);
 // returns false, as Ceres expects of an infeasible point, when tf <= 0, |lv(0)| = 0, the touch
 // times are out of order, a propagation does not reach its end or the deadline has passed (each
 // propagation is cut off at the deadline, so one evaluation cannot outlast it).
+// With problem.arrival, a last parameter block [tau] and a last residual, the transversality
+// lambda(tf) . f(X_h(tau)) / z[0] (the multiplier-1 value, -dtf/dtau): the end rows are taken
+// against X_h(tau), their tau column is -f(X_h(tau)), and the transversality row's is
+// lambda(tf) . A(X_h) f(X_h) / z[0], A the ballistic Jacobian (d f(X_h(tau)) / d tau = A f).
 class ShootingCostFunction : public ceres::CostFunction {
  public:
   using Clock = std::chrono::steady_clock;
@@ -99,6 +121,8 @@ class ShootingCostFunction : public ceres::CostFunction {
                 double** jacobians) const override;
 
   int touches() const { return touches_; }
+  bool free_phase() const { return problem_.arrival.has_value(); }
+  int rows() const { return kResidualSize + 2 * touches_ + (free_phase() ? 1 : 0); }
 
  private:
   ShootingProblem problem_;
@@ -111,8 +135,13 @@ class ShootingCostFunction : public ceres::CostFunction {
 // numbers with the cost multiplier 1.
 struct Reintegration {
   indirect::PropagationStatus status = indirect::PropagationStatus::kReachedEnd;
+  // Where the end point must be: the target, or X_h(tau) for a free phase.
+  cr3bp::Vector6 arrival = cr3bp::Vector6::Zero();
   double pos_err = 0.0;  // |r(tf) - rf|, LU
   double vel_err = 0.0;  // |v(tf) - vf|, VU
+  // A free phase's lambda(tf) . f(X_h(tau)) (the [lr, lv] part, cost multiplier 1): 0 by
+  // transversality, and -dtf/dtau away from it. 0 for a fixed point.
+  double transversality = 0.0;
   double lm_tf = 0.0;    // lm(tf), 0 by transversality
   double h0 = 0.0;       // H(0), 0 by transversality
   double h_drift = 0.0;  // max |H(t) - H(0)| over the accepted steps, integration error only
@@ -157,6 +186,9 @@ struct IndirectSolution {
   // The active touches of the altitude bound (nu with the cost multiplier 1), in time order;
   // empty for the unconstrained problem.
   std::vector<Touch> touches;
+  // The arrival phase of a free-phase solve (TU from problem.arrival's initial state along the
+  // ballistic flow); none for a fixed point.
+  std::optional<double> tau;
   bool converged = false;
 };
 
@@ -178,6 +210,9 @@ class ShootingSolver {
     // 2.6e-12 LU, below the end point's tolerance: the bound is a hard line) and the radial speed
     // below velocity_tolerance.
     double touch_altitude_tolerance_km = 1e-6;
+    // ... and, for a free phase, |lambda(tf) . f(X_h(tau))| (multiplier 1, TU per TU of tau)
+    // below this: the phase is the optimum only where tf no longer moves with it.
+    double transversality_tolerance = 1e-9;
     // Ceres stops successfully once |residual| = sqrt(2 cost) <= residual_tolerance: a margin
     // of 10 below position_tolerance for the difference between the two integrations, and above
     // the residuals' own integration noise on multi-revolution arcs (~1e-11).
@@ -226,21 +261,27 @@ class ShootingSolver {
   // bound active (their nu with the cost multiplier 1; none: the unconstrained problem; some:
   // the problem must have a bound). Failure is a status in summary. Converged needs the touch
   // conditions too: at each touch |altitude - bound| and |d.v| / |d| within the tolerances.
+  // A problem with a free phase starts at tau_guess (default: its arrival's target_tau); one
+  // without refuses a tau_guess (kInvalidOptions).
   IndirectSolution Solve(const indirect::Costate& lambda,
                          double tf_guess,
                          Summary* summary,
-                         std::span<const Touch> touches = {}) const;
+                         std::span<const Touch> touches = {},
+                         std::optional<double> tau_guess = std::nullopt) const;
   IndirectSolution Solve(const UnitCostate& z,
                          double tf_guess,
                          Summary* summary,
-                         std::span<const Touch> touches = {}) const;
+                         std::span<const Touch> touches = {},
+                         std::optional<double> tau_guess = std::nullopt) const;
 
   // The re-integration check of the extremal from lambda (multiplier 1) over [0, tf], the
-  // touches' jumps applied at their times.
+  // touches' jumps applied at their times, against X_h(tau) when the problem has a free phase
+  // (tau must then be set) and the target otherwise.
   Reintegration Reintegrate(const indirect::Costate& lambda,
                             double tf,
                             cr3bp::Trajectory* samples,
-                            std::span<const Touch> touches = {}) const;
+                            std::span<const Touch> touches = {},
+                            std::optional<double> tau = std::nullopt) const;
 
  private:
   ShootingProblem problem_;

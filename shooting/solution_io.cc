@@ -18,7 +18,11 @@ Json Array(const Vector& v) {
 
 }  // namespace
 
-Json ToJson(const IndirectSolution& s, const SolveRecord& record, const cr3bp::Case& c) {
+Json ToJson(const IndirectSolution& s,
+            const SolveRecord& record,
+            const cr3bp::Case& c,
+            const HaloArrival* arrival,
+            const IndirectSolution* fixed_point) {
   Json j = json_io::SolutionHeader("indirect", c);
   j["description"] =
       "Minimum-time extremal (METHOD.md section 2) by shooting. lambda0 = [lr_x, lr_y, lr_z, "
@@ -34,7 +38,12 @@ Json ToJson(const IndirectSolution& s, const SolveRecord& record, const cr3bp::C
       "R = 6378.137 km + h_min, in the case's LU), in time order; integrate from lambda0 to each "
       "touch t, add jump = 2 nu (r(t) - r_E) (r_E = [-mu, 0, 0], nu with the cost multiplier 1) "
       "to [lr_x, lr_y, lr_z] there, every other component continuous, and go on to the next "
-      "(shooting/README.md, 'The altitude bound').";
+      "(shooting/README.md, 'The altitude bound'). arrival: where the end point must be. kind "
+      "point: state is the target. kind halo (the insertion phase free): state = X_h(tau), the "
+      "ballistic flow of halo_initial over tau TU (backward for tau < 0), halo_period its period; "
+      "the end point is compared with state, and reintegration.transversality = [lr, lv](tf) . "
+      "f(state) (f the ballistic vector field, cost multiplier 1) is 0 at the optimal phase. "
+      "fixed_point: the extremal of the same family to the fixed target the phase was freed from.";
   j["min_altitude_bound_km"] = c.approx.min_altitude_km ? Json(*c.approx.min_altitude_km) : Json();
   Json touches = Json::array();
   for (std::size_t k = 0; k < s.touches.size(); ++k) {
@@ -75,6 +84,31 @@ Json ToJson(const IndirectSolution& s, const SolveRecord& record, const cr3bp::C
                         {"lm_tf", s.reintegration.lm_tf},
                         {"H0", s.reintegration.h0},
                         {"H_drift", s.reintegration.h_drift}};
+  if (arrival != nullptr && s.tau) {
+    j["reintegration"]["transversality"] = s.reintegration.transversality;
+    j["arrival"] = {{"kind", "halo"},
+                    {"tau", *s.tau},
+                    {"phase_deg", 360.0 * *s.tau / arrival->orbit.period()},
+                    {"state", Array(s.reintegration.arrival)},
+                    {"halo_initial", Array(arrival->orbit.initial())},
+                    {"halo_period", arrival->orbit.period()},
+                    {"target_tau", arrival->target_tau}};
+  } else {
+    j["arrival"] = {{"kind", "point"},
+                    {"tau", nullptr},
+                    {"state", Array(c.target)},
+                    {"halo_initial", nullptr},
+                    {"halo_period", nullptr}};
+  }
+  if (fixed_point != nullptr) {
+    j["fixed_point"] = {{"tf", fixed_point->tf},
+                        {"m_p", fixed_point->m_p},
+                        {"n_rev", fixed_point->reintegration.n_rev},
+                        {"lambda0", Array(fixed_point->lambda0)},
+                        {"pos_err", fixed_point->reintegration.pos_err},
+                        {"vel_err", fixed_point->reintegration.vel_err},
+                        {"converged", fixed_point->converged}};
+  }
   j["min_altitude_km"] = {{"earth", s.reintegration.min_altitude.earth_km},
                           {"moon", s.reintegration.min_altitude.moon_km}};
   j["iterations"] = record.iterations;

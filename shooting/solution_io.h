@@ -36,9 +36,13 @@ struct SolveRecord {
   std::optional<Altitude> altitude;
 };
 
+// arrival: the halo of a free-phase solve (none: the fixed point), and fixed_point the extremal
+// of the same family to the fixed target that the phase was freed from, written beside it.
 nlohmann::json ToJson(const IndirectSolution& solution,
                       const SolveRecord& record,
-                      const cr3bp::Case& c);
+                      const cr3bp::Case& c,
+                      const HaloArrival* arrival = nullptr,
+                      const IndirectSolution* fixed_point = nullptr);
 // The file of the family's extremal without the bound, kept beside a constrained one (record is
 // the constrained one's): the start of the continuation on the bound, and of problems that know
 // no bound (lt3b fuel). Its case has no minimum altitude, so that it says which problem it solves.

@@ -66,6 +66,14 @@ TEST(CliTest, UnknownCaseNameIsBadInput) {
                  ".toml case file)");
 }
 
+// Refused at parsing, before any stage runs (verify's swarm would take minutes first).
+TEST(CliTest, UnknownArrivalIsBadInput) {
+  for (const char* command : {"shoot", "verify", "scan --nrev 5"}) {
+    ExpectBadInput(std::string(command) + " --case 10N --arrival foo",
+                   "--arrival: must be point or halo, got 'foo'");
+  }
+}
+
 TEST(CliTest, MalformedOrderIsBadInput) {
   ExpectBadInput("approx --case 10N --order 5",
                  "--order must be ND,NP (two integers in [0, 30]), got '5'");

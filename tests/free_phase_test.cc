@@ -1,0 +1,176 @@
+// The free insertion phase on the halo (shooting/README.md, "The free insertion phase"): the tau
+// column and the transversality row of the shooting Jacobian against central differences, and a
+// free-phase solve from a committed fixed-point extremal whose end point an independent
+// propagation of the halo confirms.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "cr3bp/case.h"
+#include "cr3bp/file_io.h"
+#include "cr3bp/halo.h"
+#include "cr3bp/integrator.h"
+#include "cr3bp/json_io.h"
+#include "shooting/shooting_solver.h"
+#include "shooting/solution_io.h"
+#include "tests/shooting_extremal.h"
+#include "tests/test_util.h"
+
+namespace lt3b::shooting {
+namespace {
+
+using lt3b::testing::CentralDifference;
+using lt3b::testing::NearRelative;
+
+constexpr int kFreeRows = kResidualSize + 1;
+
+// The 10 N case's halo, as `--arrival halo` builds it.
+HaloArrival TenNewtonHalo() {
+  const cr3bp::Case c = cr3bp::BuiltinCase("10N");
+  const cr3bp::CaseHalo halo = cr3bp::CorrectCaseTarget(c, cr3bp::HaloCorrectorOptions{}, c.mu);
+  EXPECT_TRUE(halo.correction.summary.IsSolutionUsable()) << halo.correction.summary.BriefReport();
+  return {halo.correction.orbit, halo.target_tau};
+}
+
+// Every column (z, tf, tau) of every row, the transversality row included, against fourth-order
+// central differences at the synthetic extremal (tests/shooting_extremal.h) with the 10 N halo as
+// its arrival, at a phase a quarter period from the reference crossing (where f(X_h) has all its
+// components and the tau derivatives are not small). The end point is not on the halo: the
+// Jacobian is exact everywhere, not only at a solution.
+TEST(FreePhaseTest, JacobianMatchesCentralDifferences) {
+  // As tests/shooting_test.cc: steps 1e-3 of |[lr, lv]| for the costates and of 1 for tf; tau's
+  // step is 1e-3 TU (the orbit's flow is smooth on that scale: period ~2.7 TU).
+  constexpr double kRelativeStep = 1e-3;
+  constexpr double kTauStep = 1e-3;
+  constexpr double kAgreement = 1e-5;  // relative to the largest entry of each row
+  constexpr double kTf = 1.0;
+  const lt3b::testing::ShootingExtremal e = lt3b::testing::DrawShootingExtremal(2024, kTf);
+  ShootingProblem problem = e.problem;
+  problem.arrival = TenNewtonHalo();
+  const double tau = 0.25 * problem.arrival->orbit.period();
+  const ShootingCostFunction cost(problem, cr3bp::IntegratorOptions::WithTolerance(1e-13));
+  ASSERT_EQ(cost.rows(), kFreeRows);
+  const UnitCostate z = ToUnitForm(e.lambda);
+  const double costate_scale = z.segment<6>(1).norm();
+
+  using Rows = Eigen::Matrix<double, kFreeRows, 1>;
+  Rows r;
+  Eigen::Matrix<double, kFreeRows, kUnitCostateSize, Eigen::RowMajor> jz;
+  Rows jt, jtau;
+  const double tf = kTf;
+  const double* parameters[] = {z.data(), &tf, &tau};
+  double* jacobians[] = {jz.data(), jt.data(), jtau.data()};
+  ASSERT_TRUE(cost.Evaluate(parameters, r.data(), jacobians));
+  // Independently of the cost function: the end rows are x(tf) - X_h(tau) and the last row
+  // [lr, lv](tf) . f(X_h(tau)) / z[0], from the orbit's own X_h and a plain propagation.
+  const std::optional<cr3bp::Vector6> x_h = problem.arrival->orbit.StateAt(tau);
+  ASSERT_TRUE(x_h.has_value());
+  const indirect::MinTimePropagator propagator(
+      indirect::MinTimeSystem(problem.engine, problem.mu, 0.0),
+      cr3bp::IntegratorOptions::WithTolerance(1e-13),
+      problem.lu_km);
+  indirect::StateCostate y0;
+  y0 << problem.initial, 1.0, z.tail<7>();
+  const indirect::Propagation run = propagator.Propagate(y0, 0.0, tf);
+  // The cost function's propagation carries the STM, whose error control takes other steps than
+  // this plain one: the two end points differ by ~2e-11 on this 1 TU arc (measured).
+  constexpr double kSameIntegration = 1e-10;
+  EXPECT_LT((r.head<6>() - (run.final_state.head<6>() - *x_h)).norm(), kSameIntegration);
+  EXPECT_NEAR(r[kResidualSize],
+              run.final_state.segment<6>(indirect::kLr).dot(
+                  cr3bp::BallisticDerivative(*x_h, problem.mu)) /
+                  z[0],
+              kSameIntegration * std::abs(r[kResidualSize]) + kSameIntegration);
+
+  auto residual_at = [&](const UnitCostate& zz, double t, double phase) {
+    Rows out;
+    const double* p[] = {zz.data(), &t, &phase};
+    EXPECT_TRUE(cost.Evaluate(p, out.data(), nullptr));
+    return out;
+  };
+  Eigen::Matrix<double, kFreeRows, kUnitCostateSize + 2> numeric, analytic;
+  for (int j = 0; j < kUnitCostateSize; ++j) {
+    numeric.col(j) = CentralDifference(
+        [&](double h) {
+          UnitCostate zz = z;
+          zz[j] += h;
+          return residual_at(zz, tf, tau);
+        },
+        kRelativeStep * (j == 0 ? z[0] : costate_scale));
+  }
+  numeric.col(kUnitCostateSize) =
+      CentralDifference([&](double h) { return residual_at(z, tf + h, tau); }, kRelativeStep);
+  numeric.col(kUnitCostateSize + 1) =
+      CentralDifference([&](double h) { return residual_at(z, tf, tau + h); }, kTauStep);
+  analytic << jz, jt, jtau;
+  for (int i = 0; i < kFreeRows; ++i) {
+    const double row_scale = analytic.row(i).cwiseAbs().maxCoeff();
+    for (int j = 0; j < kUnitCostateSize + 2; ++j) {
+      EXPECT_TRUE(NearRelative(analytic(i, j), numeric(i, j), kAgreement, row_scale))
+          << "d r" << i << " / d p" << j << ": " << analytic(i, j) << " vs " << numeric(i, j);
+    }
+  }
+  // The tau column of the end rows is -dX_h/dtau: not zero, so the test above tests something.
+  EXPECT_GT(jtau.head<6>().norm(), 0.1);
+}
+
+// From the committed 10 N N_rev 4 fixed-point extremal (docs/10N/scan_n3_indirect.json, which
+// stays above 400 km: no touch), the free-phase solve converges; its end point is on the halo at
+// its tau by an independent propagation of the halo's initial state (the core's DOPRI5, which
+// shares no stages with the RKF78 of HaloOrbit::StateAt), the transversality holds on the
+// re-integration, and tf is not longer than the fixed point's.
+TEST(FreePhaseTest, SolvesFromTheFixedPointOntoTheHalo) {
+  // 1e-9 is "converged" (LU, VU); DOPRI5 at 1e-14 over |tau| < 1 TU of the halo is good to
+  // ~1e-12, far inside it.
+  constexpr double kOnTheHalo = 1e-9;
+  constexpr double kTransversality = 1e-9;
+  const cr3bp::Case c = cr3bp::BuiltinCase("10N");
+  const std::string path = std::string(LT3B_SOURCE_DIR) + "/docs/10N/scan_n3_indirect.json";
+  const IndirectSolutionFile file =
+      IndirectSolutionFromJson(json_io::Parse(ReadFile(path), path), c, path);
+  ASSERT_TRUE(file.touches.empty());
+  ShootingProblem problem = ShootingProblem::FromCase(c);
+  problem.arrival = TenNewtonHalo();
+  const ShootingSolver solver(problem, ShootingSolver::Options{});
+  ShootingSolver::Summary summary;
+  const IndirectSolution s = solver.Solve(file.lambda0, file.tf, &summary);
+  std::printf("%s\n", summary.BriefReport().c_str());
+  ASSERT_TRUE(s.converged) << summary.message;
+  ASSERT_TRUE(s.tau.has_value());
+  EXPECT_LE(s.tf, file.tf);
+  EXPECT_LT(std::abs(s.reintegration.transversality), kTransversality);
+
+  cr3bp::IntegratorOptions o = cr3bp::IntegratorOptions::WithTolerance(1e-14);
+  o.stepper = cr3bp::StepperKind::kDopri5;
+  cr3bp::BallisticState x0;
+  for (int i = 0; i < 6; ++i) x0[i] = problem.arrival->orbit.initial()[i];
+  const cr3bp::Model model{cr3bp::Frame::kSynodic, c.mu, c.units.lu_km, 0.0};
+  const auto halo = cr3bp::Propagate(cr3bp::BallisticSystem{c.mu}, model, x0, 0.0, *s.tau, o);
+  ASSERT_TRUE(halo.ok()) << halo.Message();
+  const cr3bp::Vector6 x_h = Eigen::Map<const cr3bp::Vector6>(halo.y.data());
+  const cr3bp::Vector6 end = s.trajectory.samples.back().state;
+  std::printf("tau %.9f TU, tf %.9f (fixed point %.9f); |r - r_h| %.2e, |v - v_h| %.2e\n",
+              *s.tau,
+              s.tf,
+              file.tf,
+              (end.head<3>() - x_h.head<3>()).norm(),
+              (end.tail<3>() - x_h.tail<3>()).norm());
+  EXPECT_LT((end.head<3>() - x_h.head<3>()).norm(), kOnTheHalo);
+  EXPECT_LT((end.tail<3>() - x_h.tail<3>()).norm(), kOnTheHalo);
+}
+
+// A fixed-target problem refuses an arrival phase, with a status that says why.
+TEST(FreePhaseTest, APhaseForAFixedTargetIsInvalid) {
+  const ShootingProblem problem = ShootingProblem::FromCase(cr3bp::BuiltinCase("10N"));
+  ShootingSolver::Summary summary;
+  ShootingSolver(problem, ShootingSolver::Options{})
+      .Solve(indirect::Costate(indirect::Costate::Ones()), 1.0, &summary, {}, 0.0);
+  EXPECT_EQ(summary.status, ShootingStatus::kInvalidOptions);
+  EXPECT_EQ(summary.message, "an arrival phase given to a problem with a fixed target");
+}
+
+}  // namespace
+}  // namespace lt3b::shooting
