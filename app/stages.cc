@@ -170,7 +170,7 @@ ShotExtremal Recorded(const cr3bp::Case& c, const std::string& source, ShotExtre
   shot.json = shooting::ToJson(shot.solution,
                                shot.summary.record,
                                c,
-                               shot.arrival ? &*shot.arrival : nullptr,
+                               shot.summary.arrival ? &*shot.summary.arrival : nullptr,
                                shot.summary.fixed_point ? &*shot.summary.fixed_point : nullptr);
   return shot;
 }
@@ -182,9 +182,7 @@ ShotExtremal Shoot(const cr3bp::Case& c,
                    const ShootOptions& flags,
                    const std::string& source) {
   ShotExtremal shot;
-  const shooting::ShootingProblem problem = flags.WithArrival(c);
-  shot.arrival = problem.arrival;
-  shot.solution = shooting::ShootFromThrustHistory(problem,
+  shot.solution = shooting::ShootFromThrustHistory(flags.WithArrival(c),
                                                    approx.trajectory,
                                                    approx.n_rev,
                                                    PrintingPipelineOptions(flags),
@@ -202,9 +200,7 @@ ShotExtremal ShootFromGuess(const cr3bp::Case& c,
                      "--from instead of --guess");
   }
   ShotExtremal shot;
-  const shooting::ShootingProblem problem = flags.WithArrival(c);
-  shot.arrival = problem.arrival;
-  shot.solution = shooting::ShootFromGuess(problem,
+  shot.solution = shooting::ShootFromGuess(flags.WithArrival(c),
                                            file.ToGuess(),
                                            file.n_rev,
                                            PrintingPipelineOptions(flags),
@@ -232,8 +228,8 @@ void PrintShot(const cr3bp::Case& c, const ShotExtremal& shot) {
         r.h_drift,
         r.min_altitude.earth_km,
         r.min_altitude.moon_km);
-    if (s.tau && shot.arrival) {
-      const double period = shot.arrival->orbit.period();
+    if (s.tau && shot.summary.arrival) {
+      const double period = shot.summary.arrival->orbit.period();
       std::printf("arrival on the halo (period %.9f TU): tau %.9f TU from its reference "
                   "crossing (%.3f deg of phase), state [%.12f, %.12f, %.12f, %.12f, %.12f, "
                   "%.12f]; |lambda(tf) . dX_h/dtau| %.3e\n",

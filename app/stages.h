@@ -46,7 +46,6 @@ void AddShootOptions(CLI::App* cmd, ShootOptions* options);
 struct ShotExtremal {
   shooting::PipelineSummary summary;
   shooting::IndirectSolution solution;
-  std::optional<shooting::HaloArrival> arrival;  // the halo of --arrival halo
   nlohmann::json json;  // the solution file
 };
 // The costate estimate, the solve and the continuation from approx's thrust history; prints each

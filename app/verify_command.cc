@@ -98,7 +98,18 @@ Action AddVerifyCommand(CLI::App& app) {
                           shot.solution.trajectory,
                           validation::SamplesAt(shot.solution.trajectory, touch_times)});
       }
-      const validation::PlotResult plots = validation::PlotSolutions(c, series, dir.string());
+      if (shot.summary.fixed_point) {
+        series.push_back({"indirect, fixed point", shot.summary.fixed_point->trajectory, {}});
+      }
+      std::optional<validation::HaloDrawing> halo;
+      if (shot.summary.arrival) {
+        halo = validation::DrawHalo(
+            shot.summary.arrival->orbit,
+            shot.solution.tau ? std::optional<cr3bp::Vector6>(shot.solution.reintegration.arrival)
+                              : std::nullopt);
+      }
+      const validation::PlotResult plots = validation::PlotSolutions(
+          c, series, dir.string(), validation::PlotOptions{}, halo ? &*halo : nullptr);
       std::printf("%s\n", plots.message.c_str());
     }
     std::printf("wall time: approximate %.1f s, costate estimate and shooting %.1f s, total %.1f s\n",

@@ -78,6 +78,7 @@ IndirectSolution ShootFromGuess(const ShootingProblem& problem,
     // Every stage up to the bound solves the fixed point; then the phase is freed.
     IndirectSolution fixed =
         ShootFromGuess(problem.FixedPoint(), guess, n_rev, options, summary, guide);
+    summary->arrival = problem.arrival;
     if (!fixed.converged || summary->interrupted) return fixed;
     return FreeTheArrivalPhase(problem, options, std::move(fixed), summary);
   }
@@ -205,6 +206,7 @@ IndirectSolution FreeTheArrivalPhase(const ShootingProblem& problem,
                                      IndirectSolution fixed_point,
                                      PipelineSummary* summary) {
   const HaloArrival& arrival = problem.arrival.value();
+  summary->arrival = arrival;
   Report(options,
          Format("free arrival phase on the halo (period %.9f TU) from the fixed-point extremal, "
                 "tf %.9f TU, at tau %.9f TU: lambda(tf) . dX_h/dtau there %.3e",

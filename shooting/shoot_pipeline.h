@@ -84,6 +84,7 @@ struct PipelineSummary {
   // on the fixed target, bound and all) and the free-phase solve's summary.
   std::optional<IndirectSolution> fixed_point;
   ShootingSolver::Summary free_phase;
+  std::optional<HaloArrival> arrival;  // the problem's, when it had one
   SolveRecord record;  // the method that produced the returned solution, totals over all solves
   // The estimate succeeded and some solve produced an extremal to report (converged or not).
   bool has_solution = false;

@@ -321,6 +321,34 @@ Report VerifyReport(const cr3bp::Case& c,
   if (solution.converged) {
     report.thrust_angle = CompareThrust(approx.trajectory, solution.trajectory);
   }
+  if (summary.fixed_point && summary.arrival && solution.tau) {
+    const shooting::IndirectSolution& fixed = *summary.fixed_point;
+    const cr3bp::Vector6& x = solution.reintegration.arrival;
+    const double period = summary.arrival->orbit.period();
+    report.notes.push_back(Format(
+        "Our indirect extremal arrives anywhere on the target's halo (--arrival halo, the "
+        "insertion phase free): tau %.9f TU from the corrected reference crossing (%.3f deg of "
+        "its %.9f TU period), arrival state [%.12f, %.12f, %.12f, %.12f, %.12f, %.12f], "
+        "|lambda(tf) . dX_h/dtau| %.1e. The fixed-point extremal of the same family: tf %.8f TU, "
+        "m_p %.6f, N_rev %d (%s); the free phase is %.1f s (%.3e TU) shorter. The published "
+        "values are for the fixed point.",
+        *solution.tau,
+        360.0 * *solution.tau / period,
+        period,
+        x[0],
+        x[1],
+        x[2],
+        x[3],
+        x[4],
+        x[5],
+        std::abs(solution.reintegration.transversality),
+        fixed.tf,
+        fixed.m_p,
+        fixed.reintegration.n_rev,
+        fixed.converged ? "converged" : "not converged",
+        (fixed.tf - solution.tf) * c.units.tu_s,
+        fixed.tf - solution.tf));
+  }
   return report;
 }
 

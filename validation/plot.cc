@@ -24,6 +24,7 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr const char* kDataFile = "plots.dat";
+constexpr const char* kHaloFile = "halo.dat";
 constexpr const char* kScriptFile = "plots.gp";
 
 // Thinning of long trajectories: a sample is kept once the Earth-centred polar angle has turned
@@ -144,7 +145,9 @@ std::string DataFile(const cr3bp::Case& c, const std::vector<const PlotSeries*>&
 
 // The four figures of the paper's 3-11 (METHOD.md §4), each drawing every series in its own
 // colour (linetype k + 1) so that one solution has one colour throughout.
-std::vector<Figure> Figures(const cr3bp::Case& c, const std::vector<const PlotSeries*>& series) {
+std::vector<Figure> Figures(const cr3bp::Case& c,
+                            const std::vector<const PlotSeries*>& series,
+                            const HaloDrawing* halo) {
   const double earth_radius = cr3bp::kEarthRadiusKm / c.units.lu_km;
   const double moon_radius = cr3bp::kMoonRadiusKm / c.units.lu_km;
   const double l1 = cr3bp::LagrangeL1(c.mu) + c.mu;
@@ -175,7 +178,23 @@ std::vector<Figure> Figures(const cr3bp::Case& c, const std::vector<const PlotSe
   const std::string time_axis =
       Printf("set xlabel 'time [TU]   (1 TU = %.4f days)'\n", c.units.TimeUnitDays());
   const std::string l1_style = "points pt 2 ps 2 lw 2 lc rgb 'black' title 'L1'";
-  const std::string target_style = "points pt 7 ps 1.5 lc rgb 'red' title 'target'";
+  const bool free_phase = halo != nullptr && halo->arrival.has_value();
+  const std::string target_style = Printf("points pt 7 ps 1.5 lc rgb 'red' title '%s'",
+                                          free_phase ? "target (fixed point)" : "target");
+  // The halo as a line and the free phase's arrival as a marker, in one colour.
+  std::vector<std::string> halo_xy, halo_3d;
+  if (halo != nullptr && !halo->orbit.empty()) {
+    const std::string file = GnuplotQuoted(kHaloFile);
+    const std::string line = "with lines lw 1 lc rgb '#1a9850' title 'halo orbit'";
+    halo_xy.push_back(file + " using 1:2 " + line);
+    halo_3d.push_back(file + " using 1:2:3 " + line);
+    if (free_phase) {
+      const cr3bp::Vector6& a = *halo->arrival;
+      const std::string style = "points pt 5 ps 1.5 lc rgb '#1a9850' title 'arrival (phase free)'";
+      halo_xy.push_back(marker(Printf("(%.9g):(%.9g)", a[0] + c.mu, a[1]), style));
+      halo_3d.push_back(marker(Printf("(%.9g):(%.9g):(%.9g)", a[0] + c.mu, a[1], a[2]), style));
+    }
+  }
 
   // The touches of every series, in its colour: on the trajectory at (x_E, y), on the altitude
   // figure at (t, altitude).
@@ -214,7 +233,7 @@ std::vector<Figure> Figures(const cr3bp::Case& c, const std::vector<const PlotSe
                      marker("(1):(0)", "points pt 6 ps 1.5 lc rgb '#777777' notitle"),
                      marker(Printf("(%.9g):(0)", l1), l1_style),
                      marker(Printf("(%.9g):(%.9g)", target[0], target[1]), target_style)}),
-                   touches_xy))});
+                   with(touches_xy, halo_xy)))});
   figures.push_back(
       {"trajectory_3d",
        1100,
@@ -224,12 +243,13 @@ std::vector<Figure> Figures(const cr3bp::Case& c, const std::vector<const PlotSe
            "set xlabel 'x_E [LU]'\nset ylabel 'y [LU]'\nset zlabel 'z [LU]' rotate parallel\n" +
            PlotCommand(
                "splot",
-               with(curves("2:3:4"),
-                    {marker("(0):(0):(0)", "points pt 7 ps 2.5 lc rgb '#2a6fbf' title 'Earth'"),
-                     marker("(1):(0):(0)", "points pt 7 ps 1.5 lc rgb '#777777' title 'Moon'"),
-                     marker(Printf("(%.9g):(0):(0)", l1), l1_style),
-                     marker(Printf("(%.9g):(%.9g):(%.9g)", target[0], target[1], target[2]),
-                            target_style)}))});
+               with(with(curves("2:3:4"),
+                         {marker("(0):(0):(0)", "points pt 7 ps 2.5 lc rgb '#2a6fbf' title 'Earth'"),
+                          marker("(1):(0):(0)", "points pt 7 ps 1.5 lc rgb '#777777' title 'Moon'"),
+                          marker(Printf("(%.9g):(0):(0)", l1), l1_style),
+                          marker(Printf("(%.9g):(%.9g):(%.9g)", target[0], target[1], target[2]),
+                                 target_style)}),
+                    halo_3d))});
   figures.push_back({"thrust",
                      1100,
                      950,
@@ -272,6 +292,18 @@ std::string TempName(const std::string& file) { return file + ".tmp"; }
 
 }  // namespace
 
+HaloDrawing DrawHalo(const cr3bp::HaloOrbit& orbit,
+                     const std::optional<cr3bp::Vector6>& arrival,
+                     int samples) {
+  HaloDrawing out;
+  out.arrival = arrival;
+  for (int i = 0; i <= samples; ++i) {
+    const std::optional<cr3bp::Vector6> x = orbit.StateAt(orbit.period() * i / samples);
+    if (x) out.orbit.push_back(*x);
+  }
+  return out;
+}
+
 std::vector<cr3bp::TrajectorySample> SamplesAt(const cr3bp::Trajectory& trajectory,
                                                const std::vector<double>& times) {
   std::vector<cr3bp::TrajectorySample> out;
@@ -302,7 +334,8 @@ std::vector<std::pair<std::string, std::string>> ImageTerminals(const PlotOption
 PlotResult PlotSolutions(const cr3bp::Case& c,
                          const std::vector<PlotSeries>& series,
                          const std::string& out_dir,
-                         const PlotOptions& options) {
+                         const PlotOptions& options,
+                         const HaloDrawing* halo) {
   PlotResult result;
   std::vector<const PlotSeries*> drawn;
   for (const PlotSeries& s : series) {
@@ -321,7 +354,7 @@ PlotResult PlotSolutions(const cr3bp::Case& c,
                        kScriptFile + ". Each image is written as NAME.tmp, which lt3b renames\n" +
                        "# once gnuplot has succeeded.\nset encoding utf8\n";
   GnuplotJob job;
-  for (const Figure& figure : Figures(c, drawn)) {
+  for (const Figure& figure : Figures(c, drawn, halo)) {
     for (const auto& [extension, terminal] : ImageTerminals(options)) {
       const std::string file = std::string(figure.name) + "." + extension;
       job.images.push_back(file);
@@ -331,6 +364,13 @@ PlotResult PlotSolutions(const cr3bp::Case& c,
     }
   }
   job.files = {{kDataFile, DataFile(c, drawn)}, {kScriptFile, script}};
+  if (halo != nullptr && !halo->orbit.empty()) {
+    std::string text = "# the halo orbit: x_E = x + mu, y, z (LU), one period\n";
+    for (const cr3bp::Vector6& x : halo->orbit) {
+      text += Printf("%.9g %.9g %.9g\n", x[0] + c.mu, x[1], x[2]);
+    }
+    job.files.emplace_back(kHaloFile, text);
+  }
   job.script_file = kScriptFile;
   return RunGnuplot(job, out_dir, options);
 }

@@ -1,11 +1,13 @@
 #ifndef LT3B_VALIDATION_PLOT_H_
 #define LT3B_VALIDATION_PLOT_H_
 
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "cr3bp/case.h"
+#include "cr3bp/halo.h"
 #include "cr3bp/trajectory.h"
 
 namespace lt3b::validation {
@@ -31,6 +33,18 @@ struct PlotOptions {
   bool svg = true;
 };
 
+// The target's halo on the trajectory figures (x-y and 3-D): the orbit over one period and, for a
+// free arrival phase, the arrival point; the case's target is then labelled the fixed point.
+struct HaloDrawing {
+  std::vector<cr3bp::Vector6> orbit;  // synodic states
+  std::optional<cr3bp::Vector6> arrival;
+};
+// The orbit at `samples` phases evenly spread over its period (HaloOrbit::StateAt); phases whose
+// propagation fails are left out.
+HaloDrawing DrawHalo(const cr3bp::HaloOrbit& orbit,
+                     const std::optional<cr3bp::Vector6>& arrival,
+                     int samples = 240);
+
 struct PlotResult {
   bool gnuplot_found = false;
   std::vector<std::string> files;  // every file written, data and scripts included
@@ -46,11 +60,13 @@ struct PlotResult {
 // only whole: gnuplot writes temporary names that are renamed once it has exited with 0.
 // Without gnuplot nothing is written and the result says "gnuplot not found: plots skipped"; a
 // gnuplot that fails leaves no image and its output in message. Throws InputError only when
-// out_dir or a file in it cannot be written. Series without samples are left out.
+// out_dir or a file in it cannot be written. Series without samples are left out. With halo, the
+// trajectory figures draw it too (its samples in halo.dat).
 PlotResult PlotSolutions(const cr3bp::Case& c,
                          const std::vector<PlotSeries>& series,
                          const std::string& out_dir,
-                         const PlotOptions& options = {});
+                         const PlotOptions& options = {},
+                         const HaloDrawing* halo = nullptr);
 
 // The pieces PlotSolutions is made of, for other figures (sweep/collect.h's trade plots).
 

@@ -303,6 +303,38 @@ std::string FamiliesText(const std::vector<ScanFamily>& families,
   return text;
 }
 
+// The free-phase extremals beside the fixed-point ones they were freed from, as a Markdown table
+// (the terminal prints it as it is); empty when the phase was not freed.
+std::string FreePhaseTable(const ScanResult& scan, double tu_s) {
+  if (!scan.arrival) return "";
+  const double period = scan.arrival->orbit.period();
+  std::string md = Format(
+      "\n## Arrival anywhere on the halo (the insertion phase free)\n\nThe halo: the case's "
+      "target corrected onto it (period %.9f TU); tau in TU from its reference crossing, the "
+      "phase in degrees (360 tau / period); T = lambda(tf) . dX_h/dtau (multiplier 1) at the "
+      "re-integration. Each family is freed from its extremal under the case's bound.\n\n"
+      "| N_rev | fixed-point tf (TU) | free-phase tf (TU) | saved (s) | tau (TU) | phase (deg) "
+      "| abs(T) | Earth alt. km | converged | file |\n|---|---|---|---|---|---|---|---|---|---|\n",
+      period);
+  for (const ScanFamily& row : scan.families) {
+    if (!row.free_phase) continue;
+    const shooting::IndirectSolution& h = *row.free_phase;
+    const double tau = h.tau.value_or(std::nan(""));
+    md += Format("| %d | %.8f | %.8f | %.1f | %.9f | %.3f | %.1e | %.1f | %s | %s |\n",
+                 row.family.n_rev,
+                 row.bounded.tf,
+                 h.tf,
+                 (row.bounded.tf - h.tf) * tu_s,
+                 tau,
+                 360.0 * tau / period,
+                 std::abs(h.reintegration.transversality),
+                 h.reintegration.min_altitude.earth_km,
+                 h.converged ? "yes" : "no",
+                 row.free_phase_file.c_str());
+  }
+  return md;
+}
+
 }  // namespace
 
 const shooting::IndirectSolution* ScanResult::FastestFeasible() const {
@@ -454,6 +486,28 @@ ScanResult Scan(const cr3bp::Case& judged, const ScanOptions& options) {
     scan.families.push_back(std::move(row));
   }
 
+  if (options.shoot.arrival != "point") {
+    const shooting::ShootingProblem free = options.shoot.WithArrival(judged);
+    scan.arrival = free.arrival;
+    for (ScanFamily& row : scan.families) {
+      if (!row.bounded.converged || interrupted()) continue;
+      Say(options.report, Format("N_rev %d: the free arrival phase", row.family.n_rev));
+      shooting::PipelineSummary summary;
+      summary.record.method = row.family.route;
+      summary.record.source = row.file;
+      row.free_phase = shooting::FreeTheArrivalPhase(free, pipeline, row.bounded, &summary);
+      if (!options.file_stem.empty()) {
+        row.free_phase_file = options.file_stem + Format("_n%d_halo_indirect.json", row.family.n_rev);
+        scan.files.emplace_back(row.free_phase_file,
+                                json_io::Dump(shooting::ToJson(*row.free_phase,
+                                                               summary.record,
+                                                               judged,
+                                                               &*scan.arrival,
+                                                               &*summary.fixed_point)));
+      }
+    }
+  }
+
   // The fastest family that holds the altitude, bounded or not.
   double fastest_tf = 0.0;
   for (const ScanFamily& row : scan.families) {
@@ -513,6 +567,16 @@ nlohmann::json ToJson(const cr3bp::Case& c, const ScanResult& scan) {
                       {"converged", b.converged},
                       {"unconstrained_file", row.unconstrained_file}};
     }
+    if (row.free_phase) {
+      const shooting::IndirectSolution& h = *row.free_phase;
+      f["free_phase"] = {{"tf", h.tf},
+                         {"m_p", h.m_p},
+                         {"tau", h.tau ? json_io::Json(*h.tau) : json_io::Json(nullptr)},
+                         {"transversality", h.reintegration.transversality},
+                         {"min_altitude_km", h.reintegration.min_altitude.earth_km},
+                         {"converged", h.converged},
+                         {"file", row.free_phase_file}};
+    }
   }
   // Where each rotation that did not converge stopped: the curve's termination, its last
   // point (p, tf, the cost multiplier lambda0 of the unit costate) and its turning points.
@@ -554,7 +618,8 @@ nlohmann::json ToJson(const cr3bp::Case& c, const ScanResult& scan) {
 }
 
 std::string ToMarkdown(const cr3bp::Case& c, const ScanResult& scan) {
-  return Markdown(c, scan.rows, scan.families, scan.unreached, scan.assessments, AltitudeText(c));
+  return Markdown(c, scan.rows, scan.families, scan.unreached, scan.assessments, AltitudeText(c)) +
+         FreePhaseTable(scan, c.units.tu_s);
 }
 
 std::string ToText(const cr3bp::Case& c, const ScanResult& scan) {
@@ -581,6 +646,7 @@ std::string ToText(const cr3bp::Case& c, const ScanResult& scan) {
             a.published.source + "):\n";
     for (const std::string& statement : a.statements) text += "- " + statement + "\n";
   }
+  text += FreePhaseTable(scan, c.units.tu_s);
   return text;
 }
 

@@ -11,7 +11,9 @@
 //    rotation from the nearest family (shooting/revolution_continuation.h);
 // 3. under the case's bound, each family's extremal with its touches (the pipeline's last stage,
 //    shooting::RespectAltitudeBound), and the fastest feasible one;
-// 4. the published results against the families (validation/families.h).
+// 4. the published results against the families (validation/families.h);
+// 5. with shoot.arrival "halo", each family's free-phase extremal from its bounded one
+//    (shooting::FreeTheArrivalPhase); the steps above, and the fastest, are the fixed point's.
 
 #include <functional>
 #include <optional>
@@ -72,6 +74,10 @@ struct ScanFamily {
   bool bound_active = false;  // bounded has touches and differs from family.solution
   std::string file;
   std::string unconstrained_file;  // family.solution's, when bound_active
+  // With ScanOptions::shoot.arrival "halo": the family's free-phase extremal, freed from its
+  // extremal under the case's bound (bounded), and its file.
+  std::optional<shooting::IndirectSolution> free_phase;
+  std::string free_phase_file;
 };
 
 struct ScanResult {
@@ -85,6 +91,8 @@ struct ScanResult {
   // The rows' and families' files, (name, text), named from ScanOptions::file_stem.
   std::vector<std::pair<std::string, std::string>> files;
   bool interrupted = false;  // ScanOptions::interrupt ended it: rows and families are partial
+  // The halo of a scan with the arrival phase free (ScanOptions::shoot.arrival "halo").
+  std::optional<shooting::HaloArrival> arrival;
 
   // The fastest converged extremal that holds the case's altitude (bounded or not), if any.
   const shooting::IndirectSolution* FastestFeasible() const;
