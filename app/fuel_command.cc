@@ -280,6 +280,12 @@ Action AddFuelCommand(CLI::App& app) {
       if (!file.converged) {
         throw InputError(flags->from + ": converged: the minimum-time extremal did not converge");
       }
+      // The fuel problem has a fixed target; a free-phase extremal ends elsewhere on the halo.
+      if (file.arrival) {
+        throw InputError(flags->from +
+                         ": arrival: a free-phase extremal (kind halo); lt3b fuel needs the "
+                         "fixed-point one (its fixed_point, or a file of --arrival point)");
+      }
       if (!file.touches.empty()) {
         throw InputError(flags->from + ": touches: the minimum-time extremal touches the altitude "
                          "bound, and the fuel problem has no bound; give the family's "

@@ -26,10 +26,19 @@ std::string Describe(const std::string& path, const char* kind, double tf, int n
 }
 
 // An indirect file (lt3b shoot --out) re-integrated from its lambda0 and tf.
+// A free-phase file's halo is set into *halo (the first such file's).
 validation::PlotSeries IndirectSeries(const std::string& path,
                                       const json_io::Json& document,
-                                      const cr3bp::Case& c) {
+                                      const cr3bp::Case& c,
+                                      std::optional<validation::HaloDrawing>* halo) {
   const shooting::IndirectSolutionFile file = shooting::IndirectSolutionFromJson(document, c, path);
+  if (file.arrival && !*halo) {
+    cr3bp::HaloCorrectorOptions options;
+    options.lu_km = c.units.lu_km;
+    const cr3bp::HaloOrbit orbit(
+        c.mu, file.arrival->halo_initial, file.arrival->halo_period, options);
+    *halo = validation::DrawHalo(orbit, orbit.StateAt(file.arrival->tau));
+  }
   const double tf = file.tf;
   const shooting::ShootingSolver solver(shooting::ShootingProblem::FromCase(c),
                                         shooting::ShootingSolver::Options{});
@@ -96,6 +105,7 @@ Action AddPlotCommand(CLI::App& app) {
                               : cr3bp::LoadCase(flags->case_name);
 
     std::vector<validation::PlotSeries> series;
+    std::optional<validation::HaloDrawing> halo;
     for (std::size_t i = 0; i < flags->files.size(); ++i) {
       const std::string& path = flags->files[i];
       const json_io::Reader file(documents[i], path);
@@ -103,7 +113,7 @@ Action AddPlotCommand(CLI::App& app) {
       if (kind == "approx") {
         series.push_back(ApproxSeries(path, c));
       } else if (kind == "indirect") {
-        series.push_back(IndirectSeries(path, documents[i], c));
+        series.push_back(IndirectSeries(path, documents[i], c, &halo));
       } else {
         file.Fail("kind", "must be \"approx\" or \"indirect\", got \"" + kind + "\"");
       }
@@ -112,7 +122,8 @@ Action AddPlotCommand(CLI::App& app) {
     if (out.empty()) out = std::filesystem::path(flags->files.front()).parent_path().string();
     if (out.empty()) out = ".";
 
-    const validation::PlotResult result = validation::PlotSolutions(c, series, out);
+    const validation::PlotResult result = validation::PlotSolutions(
+        c, series, out, validation::PlotOptions{}, halo ? &*halo : nullptr);
     std::printf("%s\n", result.message.c_str());
     for (const std::string& file : result.files) std::printf("wrote %s\n", file.c_str());
     const bool images = std::any_of(result.files.begin(), result.files.end(), [](auto& file) {

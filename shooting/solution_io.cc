@@ -150,6 +150,22 @@ IndirectSolutionFile IndirectSolutionFromJson(const Json& j,
       out.touches.push_back(t);
     }
   }
+  // Files written before the free phase existed have no arrival: a fixed point.
+  if (file.Has("arrival")) {
+    const json_io::Reader arrival = file.Object("arrival");
+    const std::string kind = arrival.String("kind");
+    if (kind == "halo") {
+      IndirectSolutionFile::HaloArrivalFile halo;
+      halo.tau = arrival.Number("tau");
+      const std::vector<double> x = arrival.Numbers("halo_initial", 6);
+      halo.halo_initial = Eigen::Map<const cr3bp::Vector6>(x.data());
+      halo.halo_period = arrival.Number("halo_period");
+      if (!(halo.halo_period > 0.0)) arrival.Fail("halo_period", "must be > 0");
+      out.arrival = halo;
+    } else if (kind != "point") {
+      arrival.Fail("kind", "must be \"point\" or \"halo\", got \"" + kind + "\"");
+    }
+  }
   return out;
 }
 

@@ -162,6 +162,59 @@ TEST(FreePhaseTest, SolvesFromTheFixedPointOntoTheHalo) {
   EXPECT_LT((end.tail<3>() - x_h.tail<3>()).norm(), kOnTheHalo);
 }
 
+// What the transversality residual means, checked by solving fixed-point problems only (no tau
+// unknown, no transversality row): with the cost multiplier 1, dtf/dtau along the halo is
+// -lambda(tf) . f(X_h(tau)) (METHOD.md §5), and the free phase is a minimum of tf over tau.
+TEST(FreePhaseTest, TransversalityIsMinusTheSlopeOfTfAlongTheHalo) {
+  // Fourth-order central differences with 0.01 TU steps of tau: the truncation (h^4 times tf's
+  // fifth derivative in tau) and the solves' tf error (~1e-10, over 0.01) are both well below
+  // 1e-4 of the slope (~3e-2); measured agreement 6e-8.
+  constexpr double kTauStep = 0.01;
+  constexpr double kSlopeAgreement = 1e-4;
+  constexpr double kAway = 0.03;  // TU of tau on either side of the free phase's optimum
+  const cr3bp::Case c = cr3bp::BuiltinCase("10N");
+  const std::string path = std::string(LT3B_SOURCE_DIR) + "/docs/10N/scan_n3_indirect.json";
+  const IndirectSolutionFile file =
+      IndirectSolutionFromJson(json_io::Parse(ReadFile(path), path), c, path);
+  const HaloArrival halo = TenNewtonHalo();
+  ShootingProblem fixed = ShootingProblem::FromCase(c);
+  // tf of the fixed-point extremal of this family to X_h(tau), solved from `from`.
+  const auto tf_to = [&](double tau, const indirect::Costate& lambda, double tf) {
+    ShootingProblem p = fixed;
+    p.target = halo.orbit.StateAt(tau).value();
+    ShootingSolver::Summary summary;
+    const IndirectSolution s = ShootingSolver(p, ShootingSolver::Options{}).Solve(lambda, tf, &summary);
+    EXPECT_TRUE(s.converged) << "tau " << tau << ": " << summary.message;
+    return s;
+  };
+  const IndirectSolution at_zero = tf_to(0.0, file.lambda0, file.tf);
+  ShootingProblem free = fixed;
+  free.arrival = halo;
+  const double transversality =
+      ShootingSolver(free, ShootingSolver::Options{})
+          .Reintegrate(at_zero.lambda0, at_zero.tf, nullptr, {}, 0.0)
+          .transversality;
+  const double slope = CentralDifference(
+      [&](double h) { return tf_to(h, at_zero.lambda0, at_zero.tf).tf; }, kTauStep);
+  std::printf("at tau 0: dtf/dtau %.9e by fixed-point solves, -lambda(tf) . f %.9e\n",
+              slope,
+              -transversality);
+  EXPECT_TRUE(NearRelative(slope, -transversality, kSlopeAgreement));
+
+  ShootingSolver::Summary summary;
+  const IndirectSolution best =
+      ShootingSolver(free, ShootingSolver::Options{}).Solve(at_zero.lambda0, at_zero.tf, &summary);
+  ASSERT_TRUE(best.converged) << summary.message;
+  for (double away : {-kAway, kAway}) {
+    const IndirectSolution beside = tf_to(*best.tau + away, best.lambda0, best.tf);
+    std::printf("tau %.6f: tf %.12f against the free phase's %.12f\n",
+                *best.tau + away,
+                beside.tf,
+                best.tf);
+    EXPECT_GT(beside.tf, best.tf);
+  }
+}
+
 // A fixed-target problem refuses an arrival phase, with a status that says why.
 TEST(FreePhaseTest, APhaseForAFixedTargetIsInvalid) {
   const ShootingProblem problem = ShootingProblem::FromCase(cr3bp::BuiltinCase("10N"));
