@@ -94,7 +94,7 @@ Action AddVerifyCommand(CLI::App& app) {
       if (shot.summary.has_solution) {
         std::vector<double> touch_times;
         for (const shooting::Touch& t : shot.solution.touches) touch_times.push_back(t.t);
-        series.push_back({"indirect",
+        series.push_back({shot.solution.tau ? "indirect, phase free" : "indirect",
                           shot.solution.trajectory,
                           validation::SamplesAt(shot.solution.trajectory, touch_times)});
       }

@@ -26,7 +26,15 @@ Json ToJson(const ApproxSolution& s, const cr3bp::Case& c, const cr3bp::Integrat
       "radial axis, sin(phi) cos(delta) along the transverse axis, cos(phi) along +z, with "
       "delta(t) = a0/2 + sum a_n cos(n pi t/tf) + b_n sin(n pi t/tf) and phi(t) likewise with c, d. "
       "terminal_error is final minus target in ECRF (r, theta unwrapped from atan2 of the initial "
-      "state with target theta + 2 pi n_rev, z and their rates), normalised units.";
+      "state with target theta + 2 pi n_rev, z and their rates), normalised units. arrival: "
+      "where the end point must be, the fixed target (kind point; the free phase on the halo, "
+      "kind halo, is the indirect file's only so far).";
+  // The indirect file's arrival record, so that both kinds of file say where they arrive.
+  j["arrival"] = {{"kind", "point"},
+                  {"tau", nullptr},
+                  {"state", std::vector<double>(c.target.data(), c.target.data() + 6)},
+                  {"halo_initial", nullptr},
+                  {"halo_period", nullptr}};
   j["tf"] = s.tf;
   j["n_rev"] = s.n_rev;
   j["m_p"] = s.m_p;

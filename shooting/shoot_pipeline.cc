@@ -1,6 +1,8 @@
 #include "shooting/shoot_pipeline.h"
 
+#include <optional>
 #include <stdexcept>
+#include <utility>
 
 #include "cr3bp/format.h"
 #include "cr3bp/input_error.h"
@@ -201,39 +203,113 @@ IndirectSolution ShootFromGuess(const ShootingProblem& problem,
   return solution;
 }
 
+namespace {
+
+// The first step of the walk along the halo (TU of tau; the 10 N and 5 N optima lie 0.27-0.34 TU
+// from the target), halved after a fixed-point solve that fails, down to the last; the walk
+// ends after kWalkSteps accepted steps (more than a period at the first step's length).
+constexpr double kWalkStep = 0.05;
+constexpr double kWalkSmallestStep = 0.05 / 64;
+constexpr int kWalkSteps = 60;
+
+// Downhill along the halo by fixed-point solves alone (METHOD.md §5: dtf/dtau = -T): from the
+// fixed point at tau, one step after another in the direction that shortens tf, until T changes
+// sign (the minimum is passed) or the walk ends. Returns the last converged fixed-point extremal
+// and its phase.
+std::pair<IndirectSolution, double> WalkDownhill(const ShootingProblem& problem,
+                                                 const PipelineOptions& options,
+                                                 IndirectSolution at,
+                                                 double tau,
+                                                 double transversality) {
+  const HaloArrival& arrival = problem.arrival.value();
+  ShootingProblem fixed = problem.FixedPoint();
+  const double direction = transversality > 0.0 ? 1.0 : -1.0;
+  double step = kWalkStep;
+  for (int accepted = 0; accepted < kWalkSteps && step >= kWalkSmallestStep;) {
+    const double next = tau + direction * step;
+    const std::optional<cr3bp::Vector6> target = arrival.orbit.StateAt(next);
+    if (!target) break;
+    fixed.target = *target;
+    ShootingSolver::Summary s;
+    IndirectSolution solved =
+        ShootingSolver(fixed, options.solver).Solve(at.unit, at.tf, &s, at.touches);
+    solved = SolveTighter(fixed, options.solver, options.tightening, std::move(solved), &s);
+    if (!solved.converged) {
+      step /= 2.0;
+      continue;
+    }
+    const double t_next = ShootingSolver(problem, options.solver)
+                              .Reintegrate(solved.lambda0, solved.tf, nullptr, solved.touches, next)
+                              .transversality;
+    Report(options,
+           Format("walk along the halo: tau %.6f TU, fixed-point tf %.9f TU, lambda(tf) . "
+                  "dX_h/dtau %.3e",
+                  next,
+                  solved.tf,
+                  t_next));
+    at = std::move(solved);
+    tau = next;
+    ++accepted;
+    if (t_next * direction <= 0.0) break;
+  }
+  return {std::move(at), tau};
+}
+
+}  // namespace
+
 IndirectSolution FreeTheArrivalPhase(const ShootingProblem& problem,
                                      const PipelineOptions& options,
                                      IndirectSolution fixed_point,
                                      PipelineSummary* summary) {
   const HaloArrival& arrival = problem.arrival.value();
   summary->arrival = arrival;
+  const double transversality = ShootingSolver(problem, options.solver)
+                                    .Reintegrate(fixed_point.lambda0,
+                                                 fixed_point.tf,
+                                                 nullptr,
+                                                 fixed_point.touches,
+                                                 arrival.target_tau)
+                                    .transversality;
   Report(options,
          Format("free arrival phase on the halo (period %.9f TU) from the fixed-point extremal, "
                 "tf %.9f TU, at tau %.9f TU: lambda(tf) . dX_h/dtau there %.3e",
                 arrival.orbit.period(),
                 fixed_point.tf,
                 arrival.target_tau,
-                ShootingSolver(problem, options.solver)
-                    .Reintegrate(fixed_point.lambda0,
-                                 fixed_point.tf,
-                                 nullptr,
-                                 fixed_point.touches,
-                                 arrival.target_tau)
-                    .transversality));
+                transversality));
   ShootingSolver::Summary& s = summary->free_phase;
-  IndirectSolution free = ShootingSolver(problem, options.solver)
-                              .Solve(fixed_point.unit,
-                                     fixed_point.tf,
-                                     &s,
-                                     fixed_point.touches,
-                                     arrival.target_tau);
-  Report(options, "free-phase solve: " + s.BriefReport());
-  free = SolveTighter(problem,
-                      options.solver,
-                      options.tightening,
-                      std::move(free),
-                      &s,
-                      [&](const std::string& line) { Report(options, line); });
+  const auto solve_free = [&](const IndirectSolution& from, double tau) {
+    IndirectSolution out =
+        ShootingSolver(problem, options.solver).Solve(from.unit, from.tf, &s, from.touches, tau);
+    Report(options, "free-phase solve: " + s.BriefReport());
+    return SolveTighter(problem,
+                        options.solver,
+                        options.tightening,
+                        std::move(out),
+                        &s,
+                        [&](const std::string& line) { Report(options, line); });
+  };
+  IndirectSolution free = solve_free(fixed_point, arrival.target_tau);
+  // Newton on the free phase goes to the stationary point of its model, which is uphill where tf
+  // is concave in tau (2 N N_rev 21: from tau 0 to -0.25 TU, tf 0.0105 TU longer): then walk
+  // downhill by fixed-point solves first and free the phase from there.
+  if (!free.converged || free.tf > fixed_point.tf) {
+    Report(options,
+           free.converged ? Format("the free phase went uphill (tf %.9f TU): walking downhill "
+                                   "along the halo first",
+                                   free.tf)
+                          : std::string("the free phase did not converge: walking downhill "
+                                        "along the halo first"));
+    const int first_iterations = s.iterations;
+    const double first_wall_s = s.wall_s;
+    auto [walked, tau] =
+        WalkDownhill(problem, options, fixed_point, arrival.target_tau, transversality);
+    if (tau != arrival.target_tau) {
+      free = solve_free(walked, tau);
+      s.iterations += first_iterations;
+      s.wall_s += first_wall_s;
+    }
+  }
   SolveRecord& record = summary->record;
   record.method += " + free arrival phase";
   record.status = s.status;

@@ -113,7 +113,10 @@ IndirectSolution ShootFromGuess(const ShootingProblem& problem,
 
 // The free insertion phase (problem.arrival must be set): from the converged fixed-point extremal
 // of the same family (its touches kept), the solve with tau free from the target's phase,
-// tightened as a direct solve. The fixed-point extremal goes to summary->fixed_point; *record
+// tightened as a direct solve; when that fails or goes uphill (a longer tf), a walk downhill
+// along the halo by fixed-point solves (steps of 0.05 TU of tau until lambda(tf) . dX_h/dtau
+// changes sign) and the free solve again from its end. The fixed-point extremal goes to
+// summary->fixed_point; *record
 // names the stage and takes its status. A free-phase extremal longer than the fixed point (tf can
 // only decrease: the fixed target is a point of the same orbit) is reported, and not converged.
 IndirectSolution FreeTheArrivalPhase(const ShootingProblem& problem,

@@ -185,12 +185,12 @@ std::vector<Figure> Figures(const cr3bp::Case& c,
   std::vector<std::string> halo_xy, halo_3d;
   if (halo != nullptr && !halo->orbit.empty()) {
     const std::string file = GnuplotQuoted(kHaloFile);
-    const std::string line = "with lines lw 1 lc rgb '#1a9850' title 'halo orbit'";
+    const std::string line = "with lines lw 1 lc rgb '#e66101' title 'halo orbit'";
     halo_xy.push_back(file + " using 1:2 " + line);
     halo_3d.push_back(file + " using 1:2:3 " + line);
     if (free_phase) {
       const cr3bp::Vector6& a = *halo->arrival;
-      const std::string style = "points pt 5 ps 1.5 lc rgb '#1a9850' title 'arrival (phase free)'";
+      const std::string style = "points pt 5 ps 1.5 lc rgb '#e66101' title 'arrival (phase free)'";
       halo_xy.push_back(marker(Printf("(%.9g):(%.9g)", a[0] + c.mu, a[1]), style));
       halo_3d.push_back(marker(Printf("(%.9g):(%.9g):(%.9g)", a[0] + c.mu, a[1], a[2]), style));
     }
