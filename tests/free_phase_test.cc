@@ -117,6 +117,83 @@ TEST(FreePhaseTest, JacobianMatchesCentralDifferences) {
   EXPECT_GT(jtau.head<6>().norm(), 0.1);
 }
 
+// With a touch of the altitude bound (the multi-arc problem): the transversality row in every
+// column (the touch's t and nu included) and tau's column in every row, at the committed 10 N
+// N_rev 5 extremal under 200 km (docs/10N/indirect.json, one touch) with tau at 0.3 TU, near its
+// free-phase optimum. Steps as tests/altitude_bound_test.cc takes them on its multi-arc Jacobian
+// (1e-6 of each block's size: five revolutions after the touch amplify second-order terms).
+TEST(FreePhaseTest, MultiArcJacobianMatchesCentralDifferences) {
+  constexpr double kRelativeStep = 1e-6;
+  constexpr double kTauStep = 1e-6;
+  constexpr double kAgreement = 1e-5;  // relative to the largest entry of each row
+  const cr3bp::Case c = cr3bp::BuiltinCase("10N");
+  const std::string path = std::string(LT3B_SOURCE_DIR) + "/docs/10N/indirect.json";
+  const IndirectSolutionFile file =
+      IndirectSolutionFromJson(json_io::Parse(ReadFile(path), path), c, path);
+  ASSERT_EQ(file.touches.size(), 1u);
+  ShootingProblem problem = ShootingProblem::FromCase(c);
+  problem.arrival = TenNewtonHalo();
+  const ShootingCostFunction cost(problem,
+                                  cr3bp::IntegratorOptions::WithTolerance(1e-13),
+                                  ShootingCostFunction::Clock::time_point::max(),
+                                  1);
+  constexpr int kRows = kResidualSize + 2 + 1;
+  ASSERT_EQ(cost.rows(), kRows);
+  const UnitCostate z = ToUnitForm(file.lambda0);
+  const double tf = file.tf;
+  // nu in z's scale, as the solver hands it to the cost function.
+  const double touch[2] = {file.touches[0].t, file.touches[0].nu * z[0]};
+  const double tau = 0.3;
+
+  const auto residual_at = [&](const UnitCostate& zz, double t, const double* k, double phase) {
+    Eigen::Matrix<double, kRows, 1> out;
+    const double* p[] = {zz.data(), &t, k, &phase};
+    EXPECT_TRUE(cost.Evaluate(p, out.data(), nullptr));
+    return out;
+  };
+  Eigen::Matrix<double, kRows, 1> r, jt, jtau;
+  Eigen::Matrix<double, kRows, kUnitCostateSize, Eigen::RowMajor> jz;
+  Eigen::Matrix<double, kRows, 2, Eigen::RowMajor> jk;
+  const double* parameters[] = {z.data(), &tf, touch, &tau};
+  double* jacobians[] = {jz.data(), jt.data(), jk.data(), jtau.data()};
+  ASSERT_TRUE(cost.Evaluate(parameters, r.data(), jacobians));
+  constexpr int kColumns = kUnitCostateSize + 4;
+  Eigen::Matrix<double, kRows, kColumns> analytic, numeric;
+  analytic << jz, jt, jk, jtau;
+  const double lr_scale = z.segment<3>(1).norm();
+  const double lv_scale = z.segment<3>(4).norm();
+  for (int j = 0; j < kColumns; ++j) {
+    const double size = j == 0 || j == 7 ? std::abs(z[j])
+                        : j < 4          ? lr_scale
+                        : j < 7          ? lv_scale
+                        : j == 8         ? tf
+                        : j == 9         ? 1e-2
+                        : j == 10        ? std::abs(touch[1])
+                                         : kTauStep / kRelativeStep;
+    numeric.col(j) = CentralDifference(
+        [&](double h) {
+          UnitCostate zz = z;
+          double t = tf, phase = tau;
+          double k[2] = {touch[0], touch[1]};
+          if (j < 8) zz[j] += h;
+          if (j == 8) t += h;
+          if (j == 9 || j == 10) k[j - 9] += h;
+          if (j == 11) phase += h;
+          return residual_at(zz, t, k, phase);
+        },
+        kRelativeStep * size);
+  }
+  const int transversality_row = kRows - 1;
+  for (int i = 0; i < kRows; ++i) {
+    const double row_scale = analytic.row(i).cwiseAbs().maxCoeff();
+    for (int j = 0; j < kColumns; ++j) {
+      if (i != transversality_row && j != kColumns - 1) continue;  // the fixed point's own test
+      EXPECT_TRUE(NearRelative(analytic(i, j), numeric(i, j), kAgreement, row_scale))
+          << "d r" << i << " / d p" << j << ": " << analytic(i, j) << " vs " << numeric(i, j);
+    }
+  }
+}
+
 // From the committed 10 N N_rev 4 fixed-point extremal (docs/10N/scan_n3_indirect.json, which
 // stays above 400 km: no touch), the free-phase solve converges; its end point is on the halo at
 // its tau by an independent propagation of the halo's initial state (the core's DOPRI5, which
