@@ -36,9 +36,13 @@ struct SolveRecord {
   std::optional<Altitude> altitude;
 };
 
+// arrival: the halo of a free-phase solve (none: the fixed point), and fixed_point the extremal
+// of the same family to the fixed target that the phase was freed from, written beside it.
 nlohmann::json ToJson(const IndirectSolution& solution,
                       const SolveRecord& record,
-                      const cr3bp::Case& c);
+                      const cr3bp::Case& c,
+                      const HaloArrival* arrival = nullptr,
+                      const IndirectSolution* fixed_point = nullptr);
 // The file of the family's extremal without the bound, kept beside a constrained one (record is
 // the constrained one's): the start of the continuation on the bound, and of problems that know
 // no bound (lt3b fuel). Its case has no minimum altitude, so that it says which problem it solves.
@@ -54,6 +58,14 @@ struct IndirectSolutionFile {
   int n_rev = 0;
   bool converged = false;
   std::vector<Touch> touches;  // of the altitude bound, nu with the cost multiplier 1
+  // A free arrival phase's "arrival" (kind "halo"): tau, halo_initial and halo_period, from
+  // which X_h(tau) is re-derived; none for a fixed point.
+  struct HaloArrivalFile {
+    double tau = 0.0;
+    cr3bp::Vector6 halo_initial = cr3bp::Vector6::Zero();
+    double halo_period = 0.0;
+  };
+  std::optional<HaloArrivalFile> arrival;
 };
 IndirectSolutionFile IndirectSolutionFromJson(const nlohmann::json& j,
                                               const cr3bp::Case& c,
