@@ -77,8 +77,9 @@ std::vector<std::vector<double>> DataRows(const fs::path& file) {
 TEST_F(PlotTest, WritesValidPngAndSvgFiles) {
   if (!HaveGnuplot()) GTEST_SKIP() << "gnuplot is not installed";
   const cr3bp::Case c = cr3bp::BuiltinCase("10N");
-  const std::vector<PlotSeries> series = {{"approx 'one'", Ellipse(c, 300, 0.06, 0.5, 3.0)},
-                                          {"indirect_two", Ellipse(c, 200, 0.07, 0.4, 3.0)}};
+  const std::vector<PlotSeries> series = {
+      {"approx 'one'", Ellipse(c, 300, 0.06, 0.5, 3.0), {}},
+      {"indirect_two", Ellipse(c, 200, 0.07, 0.4, 3.0), {}}};
   const PlotResult result = PlotSolutions(c, series, dir_.string());
   ASSERT_TRUE(result.gnuplot_found);
   EXPECT_EQ(result.message, "10 plots in " + dir_.string());
@@ -112,7 +113,7 @@ TEST_F(PlotTest, DataHoldsThrustAccelerationInEcrfAxes) {
   const cr3bp::Trajectory t = Ellipse(c, 100, 0.06, 0.5, 1.0);
   PlotOptions options;
   options.svg = false;
-  ASSERT_TRUE(PlotSolutions(c, {{"one", t}}, dir_.string(), options).gnuplot_found);
+  ASSERT_TRUE(PlotSolutions(c, {{"one", t, {}}}, dir_.string(), options).gnuplot_found);
   const auto rows = DataRows(dir_ / "plots.dat");
   ASSERT_EQ(rows.size(), t.size());  // 100 samples over one revolution: all kept
   const double to_mm_s2 = 1e3 * c.units.AccelerationUnitMps2();
@@ -143,7 +144,7 @@ TEST_F(PlotTest, LongTrajectoriesAreThinnedKeepingThePerigees) {
   const cr3bp::Trajectory t = Ellipse(c, 200001, 0.06, 0.7, 5.0);
   PlotOptions options;
   options.svg = false;
-  ASSERT_TRUE(PlotSolutions(c, {{"long", t}}, dir_.string(), options).gnuplot_found);
+  ASSERT_TRUE(PlotSolutions(c, {{"long", t, {}}}, dir_.string(), options).gnuplot_found);
   const auto rows = DataRows(dir_ / "plots.dat");
   // 1 degree of polar angle (1800) or 1/1000 of the time (1000) per point, plus the perigees.
   EXPECT_LT(rows.size(), 3000u);
@@ -164,7 +165,7 @@ TEST_F(PlotTest, MissingGnuplotSkipsWithoutThrowing) {
   options.gnuplot = "lt3b-no-such-gnuplot";
   PlotResult result;
   EXPECT_NO_THROW(
-      result = PlotSolutions(c, {{"one", Ellipse(c, 10, 0.06, 0.5, 1.0)}}, dir_.string(), options));
+      result = PlotSolutions(c, {{"one", Ellipse(c, 10, 0.06, 0.5, 1.0), {}}}, dir_.string(), options));
   EXPECT_FALSE(result.gnuplot_found);
   EXPECT_EQ(result.message, "gnuplot not found: plots skipped");
   EXPECT_TRUE(result.files.empty());
@@ -178,7 +179,7 @@ TEST_F(PlotTest, FailingGnuplotLeavesNoImage) {
   PlotOptions options;
   options.gnuplot = "/bin/false";
   const PlotResult result =
-      PlotSolutions(c, {{"one", Ellipse(c, 10, 0.06, 0.5, 1.0)}}, dir_.string(), options);
+      PlotSolutions(c, {{"one", Ellipse(c, 10, 0.06, 0.5, 1.0), {}}}, dir_.string(), options);
   EXPECT_TRUE(result.gnuplot_found);
   EXPECT_EQ(result.message.rfind("/bin/false exited with 1: plots not written", 0), 0u)
       << result.message;

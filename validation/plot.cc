@@ -183,11 +183,11 @@ std::vector<Figure> Figures(const cr3bp::Case& c, const std::vector<const PlotSe
   for (std::size_t k = 0; k < series.size(); ++k) {
     for (std::size_t i = 0; i < series[k]->touches.size(); ++i) {
       const cr3bp::TrajectorySample& p = series[k]->touches[i];
-      const std::string title =
+      const std::string legend =
           i == 0 ? "title " + GnuplotQuoted(series[k]->label + ": touches of the bound") +
                        " noenhanced"
                  : std::string("notitle");
-      const std::string style = Printf("points pt 9 ps 2 lc %zu ", k + 1) + title;
+      const std::string style = Printf("points pt 9 ps 2 lc %zu ", k + 1) + legend;
       touches_xy.push_back(marker(Printf("(%.9g):(%.9g)", p.state[0] + c.mu, p.state[1]), style));
       const double altitude_km =
           cr3bp::EarthDistance(p.state.head<3>(), c.mu) * c.units.lu_km - cr3bp::kEarthRadiusKm;
