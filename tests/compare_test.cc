@@ -322,49 +322,26 @@ TEST(CompareTest, AltitudesBelowTheLimitOrTheSurfaceAreNoted) {
                        "passes through the Earth"));
 }
 
-TEST(CompareTest, FiguresComeFromTheSolutions) {
+// The figures computed rather than copied: the approximate solution's largest terminal error by
+// magnitude, and each touch's altitude from the re-integration's check of it (NaN where the check
+// is missing). The rest are field copies; VerifyTest reads tf back from a real report.json.
+TEST(CompareTest, DerivedFiguresComeFromTheirSources) {
   approx::ApproxSolution s;
-  s.tf = 1.75;
-  s.m_p = 0.149;
-  s.n_rev = 5;
   s.terminal_error = {1e-12, -3e-11, 2e-12, 0.0, 1e-13, -1e-12};
-  s.min_altitude = {210.0, 40000.0};
-  s.polished = true;
-  s.seed = 4;
-  s.wall_s = 12.5;
-  const ApproxFigures a = ApproxFiguresOf(s);
-  EXPECT_EQ(a.tf, 1.75);
-  EXPECT_EQ(a.m_p, 0.149);
-  EXPECT_EQ(a.n_rev, 5);
-  EXPECT_EQ(a.max_terminal_error, 3e-11);  // the largest magnitude, of theta
-  EXPECT_EQ(a.min_altitude.earth_km, 210.0);
-  EXPECT_TRUE(a.polished);
-  EXPECT_EQ(a.seed, 4u);
-  EXPECT_EQ(a.wall_s, 12.5);
+  EXPECT_EQ(ApproxFiguresOf(s).max_terminal_error, 3e-11);  // of theta
 
   shooting::IndirectSolution x;
-  x.tf = 1.63737321;
-  x.m_p = 0.139389;
-  x.converged = true;
-  x.reintegration.n_rev = 5;
-  x.reintegration.pos_err = 5.9e-12;
-  x.reintegration.vel_err = 1.1e-11;
-  x.reintegration.lm_tf = 1e-13;
-  x.reintegration.h0 = -2e-13;
-  x.reintegration.h_drift = 2.1e-12;
-  x.reintegration.min_altitude = {-30.1, 45000.0};
+  x.touches = {{0.5, 1e-3}, {1.25, 2e-3}};
+  x.reintegration.touches.resize(1);
+  x.reintegration.touches[0].altitude_km = 199.9999999;
   const IndirectFigures i = IndirectFiguresOf(x);
-  EXPECT_EQ(i.tf, 1.63737321);
-  EXPECT_EQ(i.m_p, 0.139389);
-  EXPECT_EQ(i.n_rev, 5);
-  EXPECT_TRUE(i.converged);
-  EXPECT_EQ(i.pos_err, 5.9e-12);
-  EXPECT_EQ(i.vel_err, 1.1e-11);
-  EXPECT_EQ(i.lm_tf, 1e-13);
-  EXPECT_EQ(i.h0, -2e-13);
-  EXPECT_EQ(i.h_drift, 2.1e-12);
-  EXPECT_EQ(i.min_altitude.earth_km, -30.1);
-  EXPECT_EQ(i.min_altitude.moon_km, 45000.0);
+  ASSERT_EQ(i.touches.size(), 2u);
+  EXPECT_EQ(i.touches[0].t, 0.5);
+  EXPECT_EQ(i.touches[0].nu, 1e-3);
+  EXPECT_EQ(i.touches[0].altitude_km, 199.9999999);
+  EXPECT_EQ(i.touches[1].t, 1.25);
+  EXPECT_EQ(i.touches[1].nu, 2e-3);
+  EXPECT_TRUE(std::isnan(i.touches[1].altitude_km));
 }
 
 }  // namespace

@@ -466,11 +466,26 @@ TEST(DpsoTest, AnInterruptEndsTheRunAsThePrefixOfTheUninterruptedOne) {
   EXPECT_TRUE(BitEqual(asked.best_value, full.best_value));
 }
 
-TEST(DpsoTest, ZeroThreadsMeansTheOpenMpDefault) {
+// 0 threads is OpenMP's default whatever sets it: here omp_set_num_threads(3), not this machine's
+// core count; the evaluations run on those threads and no others.
+TEST(DpsoTest, ZeroThreadsRunsOnTheOpenMpDefault) {
+  const int before = omp_get_max_threads();
+  omp_set_num_threads(3);
+  std::atomic<int> highest_thread{-1};
+  const auto sphere = [&](const std::vector<double>& x) {
+    const int thread = omp_get_thread_num();
+    int seen = highest_thread.load();
+    while (seen < thread && !highest_thread.compare_exchange_weak(seen, thread)) {
+    }
+    return Sphere(x);
+  };
   Dpso::Options options;
-  options.max_iterations = 1;
-  EXPECT_EQ(Dpso::Minimize(ContinuousProblem(1, 1.0, Sphere), options).num_threads,
-            omp_get_max_threads());
+  options.max_iterations = 2;
+  const Dpso::Summary summary = Dpso::Minimize(ContinuousProblem(2, 1.0, sphere), options);
+  omp_set_num_threads(before);
+  EXPECT_EQ(summary.num_threads, 3);
+  EXPECT_GE(highest_thread.load(), 0);
+  EXPECT_LE(highest_thread.load(), 2);
 }
 
 TEST(DpsoTest, RethrowsTheObjectivesException) {

@@ -114,7 +114,11 @@ TEST(ShootPipelineTest, TheFiveNewtonSpiralConvergesOnceTheIntegrationIsTightene
   // Transversality and H on the check, relative to |lambda| (the multiplier-1 form).
   EXPECT_LT(std::abs(s.reintegration.lm_tf), 1e-8 * s.lambda0.norm());
   EXPECT_LT(std::abs(s.reintegration.h0), 1e-8 * s.lambda0.norm());
-  EXPECT_NEAR(s.m_p, c.engine().MassFlow() * s.tf, 1e-15);
+  // The propellant from the spacecraft in SI, and as the mass the re-integration carried to tf.
+  constexpr double kIntegratedMass = 1e-12;  // thousands of steps, each rounding m' = -tmax / c
+  const double m_p_si = testing::PropellantFromSi(c.spacecraft, c.units, s.tf);
+  EXPECT_NEAR(s.m_p, m_p_si, testing::kSiRounding);
+  EXPECT_NEAR(1.0 - s.trajectory.back().mass, m_p_si, kIntegratedMass);
 }
 
 // The same guide by continuation on the target alone (no direct solve): from the end of the

@@ -5,7 +5,17 @@
 #include <cmath>
 #include <type_traits>
 
+#include "cr3bp/units.h"
+
 namespace lt3b::testing {
+
+// The propellant mass fraction of full thrust over tf TU from the spacecraft in SI,
+// T tf / (Isp g0 M0): not through the normalised Engine (tmax / c) that the library computes m_p
+// with. The two differ by a dozen roundings of numbers near 1 (kSiRounding).
+inline double PropellantFromSi(const cr3bp::Spacecraft& s, const cr3bp::Units& u, double tf) {
+  return s.thrust_n * (tf * u.tu_s) / (s.isp_s * cr3bp::kStandardGravity * s.mass_kg);
+}
+inline constexpr double kSiRounding = 1e-14;
 
 // |actual - expected| <= tolerance * max(|expected|, floor): relative, falling back to absolute
 // (tolerance * floor) near zero, where a relative test would demand the impossible.
