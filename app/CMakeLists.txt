@@ -13,4 +13,5 @@ add_executable(lt3b
   verify_command.cc
   wall_budget.cc
 )
+target_include_directories(lt3b PRIVATE ${PROJECT_SOURCE_DIR})  # "app/x.h"
 target_link_libraries(lt3b PRIVATE lt3b_all lt3b_warnings CLI11::CLI11)

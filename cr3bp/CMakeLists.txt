@@ -1,4 +1,4 @@
-add_library(lt3b_cr3bp STATIC
+lt3b_add_stage(cr3bp
   case.cc
   case_toml.cc
   dynamics.cc
@@ -12,7 +12,7 @@ add_library(lt3b_cr3bp STATIC
   state.cc
   units.cc
 )
-target_include_directories(lt3b_cr3bp PUBLIC ${PROJECT_SOURCE_DIR})
+# The headers include Eigen, nlohmann/json and Boost.Odeint (integrator.h); toml++ only the sources.
 target_link_libraries(lt3b_cr3bp
-  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE lt3b_warnings tomlplusplus::tomlplusplus)
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Boost::headers
+  PRIVATE tomlplusplus::tomlplusplus)

@@ -1,4 +1,4 @@
-add_library(lt3b_indirect STATIC
+lt3b_add_stage(indirect
   costate_estimate.cc
   fuel_system.cc
   guess_io.cc
@@ -6,6 +6,7 @@ add_library(lt3b_indirect STATIC
   min_time_system.cc
   min_time_variational.cc
 )
+# Ceres (Jets, the costate fit) is used by the sources only.
 target_link_libraries(lt3b_indirect
-  PUBLIC lt3b_cr3bp Ceres::ceres Boost::headers
-  PRIVATE lt3b_warnings)
+  PUBLIC lt3b_cr3bp
+  PRIVATE Ceres::ceres)

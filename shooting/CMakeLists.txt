@@ -1,4 +1,4 @@
-add_library(lt3b_shooting STATIC
+lt3b_add_stage(shooting
   altitude_continuation.cc
   arclength.cc
   fuel_shooting.cc
@@ -11,6 +11,6 @@ add_library(lt3b_shooting STATIC
   target_curve.cc
   touch_set.cc
 )
+# The cost functions in the headers derive from Ceres' (shooting_solver.h, multiple_shooting.h).
 target_link_libraries(lt3b_shooting
-  PUBLIC lt3b_indirect Ceres::ceres
-  PRIVATE lt3b_warnings)
+  PUBLIC lt3b_indirect Ceres::ceres)

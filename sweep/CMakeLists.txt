@@ -1,8 +1,9 @@
-add_library(lt3b_sweep STATIC
+lt3b_add_stage(sweep
   collect.cc
   plan.cc
   runner.cc
 )
+# toml++ reads the plan files in the sources only.
 target_link_libraries(lt3b_sweep
   PUBLIC lt3b_validation nlohmann_json::nlohmann_json
-  PRIVATE lt3b_warnings tomlplusplus::tomlplusplus)
+  PRIVATE tomlplusplus::tomlplusplus)

@@ -1,4 +1,4 @@
-add_library(lt3b_validation STATIC
+lt3b_add_stage(validation
   compare.cc
   families.cc
   plot.cc
@@ -6,5 +6,4 @@ add_library(lt3b_validation STATIC
   scan.cc
 )
 target_link_libraries(lt3b_validation
-  PUBLIC lt3b_shooting lt3b_approx nlohmann_json::nlohmann_json
-  PRIVATE lt3b_warnings)
+  PUBLIC lt3b_shooting lt3b_approx nlohmann_json::nlohmann_json)
