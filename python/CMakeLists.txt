@@ -38,10 +38,12 @@ foreach(file __init__.py __init__.pyi py.typed)
 endforeach()
 
 if(LT3B_BUILD_TESTS)
+  # --basetemp in this build: pytest's default, /tmp/pytest-of-<user>, is shared with every other
+  # build tree's run and pruned by each of them.
   add_test(NAME python_tests
            COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
-                   ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+                   --basetemp=${CMAKE_CURRENT_BINARY_DIR}/pytest_tmp ${CMAKE_CURRENT_SOURCE_DIR}/tests)
   set_tests_properties(python_tests PROPERTIES
-    ENVIRONMENT "PYTHONPATH=${LT3B_PYTHON_DIR};LT3B_SOURCE_DIR=${PROJECT_SOURCE_DIR};LT3B_BINARY_DIR=${PROJECT_BINARY_DIR}"
-    TIMEOUT 300)
+    ENVIRONMENT "PYTHONPATH=${LT3B_PYTHON_DIR};LT3B_SOURCE_DIR=${PROJECT_SOURCE_DIR};LT3B_EXE=$<TARGET_FILE:lt3b>"
+    LABELS slow TIMEOUT ${slow_timeout})
 endif()

@@ -3,27 +3,72 @@ file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
 if(NOT LT3B_WITH_PAGMO)
   list(FILTER test_sources EXCLUDE REGEX "/pagmo_optimizer_test\\.cc$")
 endif()
+
+# The slow tests of each executable, slow_<executable>. Measured 2026-12-18 on the shared 2-core
+# machine (load ~9), each run alone: 5 to 14 s (approx_solver_test's 33 s at -j2); every fast one
+# under 4 s alone, most under 0.2 s.
+set(slow_altitude_bound_test AltitudeContinuationTest.AddsATouchOnTheWayAndStallsWithoutTheChange)
+set(slow_approx_solver_test ApproxSolverTest.ScreeningAndPolishAreDeterministicAcrossThreadCounts)
+set(slow_revolution_continuation_test
+    RevolutionContinuationTest.FillsBothNeighboursOfTheTenNewtonExtremal)
+set(slow_shoot_pipeline_test ShootPipelineTest.AnInterruptSkipsTheStagesAfterIt)
+set(slow_sweep_cli_test SweepCliTest.ScanPlanIsCollectedFromItsScanJson)
+
 include(GoogleTest)
 foreach(source ${test_sources})
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})  # "tests/x.h"
   target_link_libraries(${name} PRIVATE lt3b_all lt3b_warnings GTest::gtest_main GTest::gmock)
+  # The command-line tests run the lt3b this build made, wherever it is.
   target_compile_definitions(${name} PRIVATE LT3B_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                                             LT3B_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
-  if(name STREQUAL "cli_test" OR name STREQUAL "verify_test" OR name STREQUAL "halo_command_test"
-     OR name STREQUAL "fuel_cli_test" OR name STREQUAL "sweep_cli_test")
-    add_dependencies(${name} lt3b)  # runs the executable
+                                             LT3B_EXE="$<TARGET_FILE:lt3b>")
+  add_dependencies(${name} lt3b)
+  # testing::TempDir(): one directory per executable in this build, so that neither another build
+  # tree's run nor another executable's test can write the same file; within an executable the
+  # names are the test's own (ctest -j runs its tests side by side).
+  set(tmp ${CMAKE_CURRENT_BINARY_DIR}/tmp/${name}/)
+  file(MAKE_DIRECTORY ${tmp})
+  set(slow "${slow_${name}}")
+  if(slow)
+    list(JOIN slow ":" slow)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER ${slow}
+                         PROPERTIES LABELS slow TIMEOUT ${slow_timeout} ENVIRONMENT TEST_TMPDIR=${tmp})
+    set(fast "-${slow}")
+  else()
+    set(fast "*")
   endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER ${fast}
+                       PROPERTIES LABELS fast TIMEOUT ${fast_timeout} ENVIRONMENT TEST_TMPDIR=${tmp})
 endforeach()
+target_link_libraries(dpso_test PRIVATE OpenMP::OpenMP_CXX)  # sets the OpenMP default itself
 
 # A real single-node Slurm cluster on localhost (tests/sweep_slurm_test.sh): needs root and the
 # packages scripts/bootstrap installs; it fails, never skips, without them.
 add_test(NAME sweep_slurm_test
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_slurm_test.sh $<TARGET_FILE:lt3b> ${PROJECT_SOURCE_DIR})
-set_tests_properties(sweep_slurm_test PROPERTIES LABELS slurm TIMEOUT 300)
+set_tests_properties(sweep_slurm_test PROPERTIES LABELS "slurm;slow" TIMEOUT ${slow_timeout})
+
+# The installed package used from outside the tree (tests/consumer/), built with this build's
+# compiler (and its sanitizers' runtime, which the installed libraries need).
+set(consumer_args -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER})
+if(CMAKE_CXX_COMPILER_LAUNCHER)
+  list(APPEND consumer_args -DCMAKE_CXX_COMPILER_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER})
+endif()
+if(LT3B_SANITIZE)
+  list(APPEND consumer_args -DCMAKE_EXE_LINKER_FLAGS=-fsanitize=address,undefined)
+endif()
+add_test(NAME consumer_test
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+                 ${consumer_args})
+set_tests_properties(consumer_test PROPERTIES LABELS slow TIMEOUT ${slow_timeout})
+
+# Every tracked .h and .cc as clang-format writes it (scripts/check_format; scripts/format fixes).
+add_test(NAME format_check COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_format)
+set_tests_properties(format_check PROPERTIES LABELS fast TIMEOUT ${fast_timeout})
 
 # The READMEs quote committed results' tables (scripts/splice_docs): the quotes equal the files.
 add_test(NAME readme_quotes_test
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/splice_docs --check README.md
                  shooting/README.md)
+set_tests_properties(readme_quotes_test PROPERTIES LABELS fast TIMEOUT ${fast_timeout})

@@ -1,10 +1,6 @@
 // lt3b fuel's bad input (issue 18): one line on stderr naming the field, exit 2, nothing written.
 
-#include <sys/wait.h>
-
-#include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -13,19 +9,12 @@
 
 namespace {
 
-using Run = lt3b::testing::Lt3bRun;
-using lt3b::testing::RunLt3b;
-
 const std::string kFrom = std::string(LT3B_SOURCE_DIR) + "/docs/10N/indirect_unconstrained.json";
 
 void ExpectBadInput(const std::string& arguments, const std::string& message) {
   const std::string out = testing::TempDir() + "lt3b_fuel_cli_out_" +
                           testing::UnitTest::GetInstance()->current_test_info()->name();
-  std::filesystem::remove_all(out);
-  const Run run = RunLt3b("fuel --case 10N " + arguments + " --out " + out);
-  EXPECT_EQ(run.exit_code, 2) << arguments;
-  EXPECT_EQ(run.stderr_text, "lt3b: error: " + message + "\n") << arguments;
-  EXPECT_FALSE(std::filesystem::exists(out)) << arguments;
+  lt3b::testing::ExpectBadInput("fuel --case 10N " + arguments, message, out);
 }
 
 TEST(FuelCliTest, TfRatioBelowOneIsBadInput) {

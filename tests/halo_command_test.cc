@@ -2,44 +2,23 @@
 // naming the option or field, exit 2, no output file) and numerical failure (exit 1, no file).
 
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "tests/run_lt3b.h"
+
 namespace {
 
-struct CommandRun {
-  int exit_code = -1;
-  std::string stdout_text;
-  std::string stderr_text;
-};
-
-std::string ReadText(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
+using lt3b::testing::Lt3bRun;
+using lt3b::testing::ReadText;
+using lt3b::testing::RunLt3b;
 
 std::string TempPath(const std::string& suffix) {
   // One file per test: ctest -j runs the tests side by side.
   return testing::TempDir() + "lt3b_halo_" +
          testing::UnitTest::GetInstance()->current_test_info()->name() + suffix;
-}
-
-CommandRun RunLt3b(const std::string& arguments) {
-  const std::string out = TempPath("_stdout.txt");
-  const std::string err = TempPath("_stderr.txt");
-  const std::string command =
-      std::string(LT3B_BINARY_DIR) + "/app/lt3b " + arguments + " > " + out + " 2> " + err;
-  const int status = std::system(command.c_str());
-  CommandRun run;
-  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  run.stdout_text = ReadText(out);
-  run.stderr_text = ReadText(err);
-  return run;
 }
 
 // The paper's target with the mu of its source, with which it is periodic (METHOD.md §5).
@@ -50,7 +29,7 @@ TEST(HaloCommandTest, CaseTargetCorrectedOntoItsHalo) {
   constexpr double kCorrected = 1e-10;
   const std::string out = TempPath(".json");
   std::filesystem::remove(out);
-  const CommandRun run = RunLt3b("halo --case 10N --out " + out);
+  const Lt3bRun run = RunLt3b("halo --case 10N --out " + out);
   ASSERT_EQ(run.exit_code, 0) << run.stderr_text;
   const nlohmann::json j = nlohmann::json::parse(ReadText(out));
   EXPECT_EQ(j["kind"], "halo");
@@ -80,7 +59,7 @@ TEST(HaloCommandTest, PublishedMuMakesTheTargetPeriodic) {
   // 3e-13): the correction leaves it where it is, to the corrector's tolerance.
   constexpr double kPeriodic = 1e-10;
   const std::string out = TempPath(".json");
-  const CommandRun run = RunLt3b("halo --case 10N --mu 0.0121506683 --out " + out);
+  const Lt3bRun run = RunLt3b("halo --case 10N --mu 0.0121506683 --out " + out);
   ASSERT_EQ(run.exit_code, 0) << run.stderr_text;
   const nlohmann::json j = nlohmann::json::parse(ReadText(out));
   EXPECT_EQ(j["mu"].get<double>(), kPublishedMu);
@@ -92,7 +71,7 @@ TEST(HaloCommandTest, PublishedMuMakesTheTargetPeriodic) {
 
 TEST(HaloCommandTest, RichardsonGuessCorrected) {
   const std::string out = TempPath(".json");
-  const CommandRun run = RunLt3b("halo --lagrange L2 --branch north --az-km 15000 --out " + out);
+  const Lt3bRun run = RunLt3b("halo --lagrange L2 --branch north --az-km 15000 --out " + out);
   ASSERT_EQ(run.exit_code, 0) << run.stderr_text;
   const nlohmann::json j = nlohmann::json::parse(ReadText(out));
   EXPECT_EQ(j["lagrange"], "L2");
@@ -108,12 +87,7 @@ TEST(HaloCommandTest, RichardsonGuessCorrected) {
 }
 
 void ExpectBadInput(const std::string& arguments, const std::string& message) {
-  const std::string out = TempPath(".json");
-  std::filesystem::remove(out);
-  const CommandRun run = RunLt3b(arguments + " --out " + out);
-  EXPECT_EQ(run.exit_code, 2) << arguments;
-  EXPECT_EQ(run.stderr_text, "lt3b: error: " + message + "\n") << arguments;
-  EXPECT_FALSE(std::filesystem::exists(out)) << arguments;
+  lt3b::testing::ExpectBadInput(arguments, message, TempPath(".json"));
 }
 
 TEST(HaloCommandTest, LagrangePointOtherThanL1OrL2IsBadInput) {
@@ -150,7 +124,7 @@ TEST(HaloCommandTest, BadMuAndHoldAreBadInput) {
 TEST(HaloCommandTest, CorrectionThatDoesNotConvergeExitsOneAndWritesNothing) {
   const std::string out = TempPath(".json");
   std::filesystem::remove(out);
-  const CommandRun run = RunLt3b("halo --az-km 10000 --max-iterations 1 --out " + out);
+  const Lt3bRun run = RunLt3b("halo --az-km 10000 --max-iterations 1 --out " + out);
   EXPECT_EQ(run.exit_code, 1);
   EXPECT_FALSE(std::filesystem::exists(out));
   EXPECT_NE(run.stdout_text.find("correction did not converge after 1 iteration"),

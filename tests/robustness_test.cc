@@ -2,8 +2,6 @@
 // trajectories that end in a primary or turn non-finite, shooting from random costates under its
 // wall-clock guard, the propagation's own guard, and `lt3b verify` from a nonsense law.
 
-#include <sys/wait.h>
-
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -21,6 +19,7 @@
 #include "cr3bp/case.h"
 #include "indirect/min_time_system.h"
 #include "shooting/shooting_solver.h"
+#include "tests/run_lt3b.h"
 
 namespace lt3b {
 namespace {
@@ -265,18 +264,15 @@ TEST(RobustnessTest, VerifyFromANonsenseLawExitsOneWithAReason) {
   for (const char* key : {"a", "b", "c", "d"}) {
     for (auto& value : j["fourier"][key]) value = angle(engine);
   }
-  const std::string dir = testing::TempDir() + "lt3b_verify_nonsense";
+  const std::string dir = ::testing::TempDir() + "lt3b_verify_nonsense";
   std::filesystem::remove_all(dir);
-  const std::string from = testing::TempDir() + "lt3b_nonsense_approx.json";
+  const std::string from = ::testing::TempDir() + "lt3b_nonsense_approx.json";
   std::ofstream(from) << j.dump();
-  const std::string command = std::string(LT3B_BINARY_DIR) +
-                              "/app/lt3b verify --case 10N --no-plots --from " + from +
-                              " --out " + dir + " > " + dir + ".log 2>&1";
   const auto start = std::chrono::steady_clock::now();
-  const int status = std::system(command.c_str());
+  const testing::Lt3bRun run =
+      testing::RunLt3b("verify --case 10N --no-plots --from " + from + " --out " + dir);
   std::printf("verify took %.1f s\n", Seconds(start));
-  ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 1);
+  EXPECT_EQ(run.exit_code, 1) << run.stderr_text;
   std::ifstream report_file(dir + "/report.json");
   ASSERT_TRUE(report_file.good()) << "no report.json";
   const nlohmann::json report = nlohmann::json::parse(report_file);

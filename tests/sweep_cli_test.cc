@@ -2,8 +2,6 @@
 // 2, nothing written), a local run of real verify tasks with --jobs 2, its rerun (nothing runs
 // again) and `sweep collect`; a scan plan and a fuel plan of seconds, collected.
 
-#include <sys/wait.h>
-
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -15,21 +13,16 @@
 #include "cr3bp/case.h"
 #include "sweep/collect.h"
 #include "sweep/plan.h"
+#include "tests/run_lt3b.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-struct CliRun {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
-
-std::string ReadText(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
+using lt3b::testing::ExpectBadInput;
+using lt3b::testing::Lt3bRun;
+using lt3b::testing::ReadText;
+using lt3b::testing::RunLt3b;
 
 class SweepCliTest : public ::testing::Test {
  protected:
@@ -47,18 +40,6 @@ class SweepCliTest : public ::testing::Test {
     const std::string path = (root_ / "plan.toml").string();
     std::ofstream(path) << text;
     return path;
-  }
-  CliRun Lt3b(const std::string& arguments) {
-    const std::string out = (root_ / "stdout").string(), err = (root_ / "stderr").string();
-    const int status = std::system((std::string(LT3B_BINARY_DIR) + "/app/lt3b " + arguments +
-                                    " > " + out + " 2> " + err)
-                                       .c_str());
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, ReadText(out), ReadText(err)};
-  }
-  void ExpectBadInput(const std::string& arguments, const std::string& message) {
-    const CliRun run = Lt3b(arguments);
-    EXPECT_EQ(run.exit_code, 2) << arguments;
-    EXPECT_EQ(run.err, "lt3b: error: " + message + "\n") << arguments;
   }
 
   fs::path root_;
@@ -121,9 +102,9 @@ TEST_F(SweepCliTest, ThrustOutsideTheRangeIsBadInput) {
 
 TEST_F(SweepCliTest, ListPrintsOneLinePerTaskWithStableIds) {
   const std::string plan = WritePlan(kHead + "[axes]\nthrust_n = [5, 20]\nseed = [3, 4]\n");
-  const CliRun run = Lt3b("sweep " + plan + " --list");
-  EXPECT_EQ(run.exit_code, 0) << run.err;
-  EXPECT_EQ(run.out,
+  const Lt3bRun run = RunLt3b("sweep " + plan + " --list");
+  EXPECT_EQ(run.exit_code, 0) << run.stderr_text;
+  EXPECT_EQ(run.stdout_text,
             "0  thrust_n=5 seed=3  lt3b verify --case 10N --thrust-n 5 --seed 3\n"
             "1  thrust_n=5 seed=4  lt3b verify --case 10N --thrust-n 5 --seed 4\n"
             "2  thrust_n=20 seed=3  lt3b verify --case 10N --thrust-n 20 --seed 3\n"
@@ -134,25 +115,25 @@ TEST_F(SweepCliTest, LocalRunRerunAndCollect) {
   // Two real verify tasks from the stored 10 N approximate solution (shooting only, ~1 s each).
   const std::string plan = WritePlan(kHead + "[axes]\nseed = [1, 2]\n[options]\nno_plots = true\n" +
                                      "from = \"" LT3B_SOURCE_DIR "/tests/data/10N_seed1_approx.json\"\n");
-  const CliRun first = Lt3b("sweep " + plan + " --out " + out_ + " --jobs 2");
-  ASSERT_EQ(first.exit_code, 0) << first.err;
-  EXPECT_NE(first.err.find("sweep: task 0: == approximate solution =="), std::string::npos)
-      << first.err;
-  EXPECT_NE(first.err.find("sweep: done 2, running 0, failed 0, left 0"), std::string::npos);
+  const Lt3bRun first = RunLt3b("sweep " + plan + " --out " + out_ + " --jobs 2");
+  ASSERT_EQ(first.exit_code, 0) << first.stderr_text;
+  EXPECT_NE(first.stderr_text.find("sweep: task 0: == approximate solution =="), std::string::npos)
+      << first.stderr_text;
+  EXPECT_NE(first.stderr_text.find("sweep: done 2, running 0, failed 0, left 0"), std::string::npos);
   for (const char* id : {"0", "1"}) {
     EXPECT_EQ(ReadText(out_ + "/tasks/" + id + "/status"), "done\n");
     EXPECT_TRUE(fs::exists(out_ + "/tasks/" + id + "/indirect.json"));
   }
   const auto status_time = fs::last_write_time(out_ + "/tasks/0/status");
 
-  const CliRun again = Lt3b("sweep " + plan + " --out " + out_);
-  ASSERT_EQ(again.exit_code, 0) << again.err;
-  EXPECT_NE(again.out.find("0 done now, 0 failed now, 2 complete before"), std::string::npos)
-      << again.out;
+  const Lt3bRun again = RunLt3b("sweep " + plan + " --out " + out_);
+  ASSERT_EQ(again.exit_code, 0) << again.stderr_text;
+  EXPECT_NE(again.stdout_text.find("0 done now, 0 failed now, 2 complete before"), std::string::npos)
+      << again.stdout_text;
   EXPECT_EQ(fs::last_write_time(out_ + "/tasks/0/status"), status_time);
 
-  const CliRun collect = Lt3b("sweep collect " + out_ + " --no-plots");
-  ASSERT_EQ(collect.exit_code, 0) << collect.err;
+  const Lt3bRun collect = RunLt3b("sweep collect " + out_ + " --no-plots");
+  ASSERT_EQ(collect.exit_code, 0) << collect.stderr_text;
   const std::string csv = ReadText(out_ + "/sweep.csv");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 3) << csv;
   // The extremal the stored solution leads to, as the task's own indirect.json holds it.
@@ -173,11 +154,11 @@ TEST_F(SweepCliTest, ScanPlanIsCollectedFromItsScanJson) {
       "command = \"scan\"\ncase = \"" LT3B_SOURCE_DIR "/tests/data/sweep_small.toml\"\n"
       "[axes]\nnrev = [5]\n[options]\norder = \"2,3\"\nmax_iterations = 30\nno_rotation = true\n"
       "quiet = true\nthreads = 1\n");
-  const CliRun run = Lt3b("sweep " + plan + " --out " + out_);
+  const Lt3bRun run = RunLt3b("sweep " + plan + " --out " + out_);
   // 1: the task failed (no feasible family), which is complete all the same.
-  ASSERT_TRUE(run.exit_code == 0 || run.exit_code == 1) << run.err;
+  ASSERT_TRUE(run.exit_code == 0 || run.exit_code == 1) << run.stderr_text;
   const nlohmann::json scan = nlohmann::json::parse(ReadText(out_ + "/tasks/0/scan.json"));
-  ASSERT_EQ(Lt3b("sweep collect " + out_ + " --no-plots").exit_code, 0);
+  ASSERT_EQ(RunLt3b("sweep collect " + out_ + " --no-plots").exit_code, 0);
   EXPECT_TRUE(fs::exists(out_ + "/sweep.csv"));
   const lt3b::sweep::Collection c = lt3b::sweep::Collect(out_);
   ASSERT_EQ(c.rows.size(), 1u);
@@ -205,9 +186,9 @@ TEST_F(SweepCliTest, FuelPlanIsCollectedFromItsFuelJson) {
   const std::string from = LT3B_SOURCE_DIR "/docs/10N/indirect_unconstrained.json";
   const std::string plan = WritePlan("command = \"fuel\"\ncase = \"10N\"\n[options]\nfrom = \"" +
                                      from + "\"\ntf_ratio = 1.0\nno_plots = true\n");
-  const CliRun run = Lt3b("sweep " + plan + " --out " + out_);
-  ASSERT_EQ(run.exit_code, 0) << run.err;
-  ASSERT_EQ(Lt3b("sweep collect " + out_ + " --no-plots").exit_code, 0);
+  const Lt3bRun run = RunLt3b("sweep " + plan + " --out " + out_);
+  ASSERT_EQ(run.exit_code, 0) << run.stderr_text;
+  ASSERT_EQ(RunLt3b("sweep collect " + out_ + " --no-plots").exit_code, 0);
   const lt3b::sweep::Collection c = lt3b::sweep::Collect(out_);
   ASSERT_EQ(c.rows.size(), 1u);
   const lt3b::sweep::Row& row = c.rows[0];

@@ -1,9 +1,6 @@
 // lt3b verify end to end from a stored approximate solution: the files it writes and what they
 // say, checked against the re-integration rule and the arithmetic of the report.
 
-#include <sys/wait.h>
-
-#include <cstdlib>
 #include <filesystem>
 #include <string>
 
@@ -13,24 +10,20 @@
 #include "cr3bp/file_io.h"
 #include "cr3bp/json_io.h"
 #include "shooting/solution_io.h"
+#include "tests/run_lt3b.h"
+#include "tests/test_util.h"
 #include "validation/report_io.h"
 
 namespace lt3b {
 namespace {
 
-int RunLt3b(const std::string& arguments) {
-  const std::string command =
-      std::string(LT3B_BINARY_DIR) + "/app/lt3b " + arguments + " > /dev/null 2>&1";
-  const int status = std::system(command.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
 TEST(VerifyTest, FromAStoredApproxSolutionItConvergesAndReportsIt) {
-  const std::filesystem::path dir = std::filesystem::path(testing::TempDir()) / "lt3b_verify";
+  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "lt3b_verify";
   std::filesystem::remove_all(dir);
   const std::string approx = std::string(LT3B_SOURCE_DIR) + "/tests/data/10N_seed1_approx.json";
-  ASSERT_EQ(RunLt3b("verify --case 10N --no-plots --from " + approx + " --out " + dir.string()),
-            0);
+  const testing::Lt3bRun run =
+      testing::RunLt3b("verify --case 10N --no-plots --from " + approx + " --out " + dir.string());
+  ASSERT_EQ(run.exit_code, 0) << run.stderr_text;
   for (const char* name :
        {"approx.json", "approx.csv", "indirect.json", "indirect.csv", "report.json", "report.md"}) {
     EXPECT_TRUE(std::filesystem::exists(dir / name)) << name;
@@ -44,8 +37,10 @@ TEST(VerifyTest, FromAStoredApproxSolutionItConvergesAndReportsIt) {
   // Converged means the re-integration meets the target to 1e-9 (issue 4), as the file says.
   EXPECT_LT(indirect.at("reintegration").at("pos_err").get<double>(), 1e-9);
   EXPECT_LT(indirect.at("reintegration").at("vel_err").get<double>(), 1e-9);
-  // Always-on thrust: m_p = (tmax / c) tf.
-  EXPECT_NEAR(indirect.at("m_p").get<double>(), c.engine().MassFlow() * file.tf, 1e-15);
+  // Always-on thrust: the propellant of tf from the spacecraft in SI.
+  EXPECT_NEAR(indirect.at("m_p").get<double>(),
+              testing::PropellantFromSi(c.spacecraft, c.units, file.tf),
+              testing::kSiRounding);
 
   const std::string report_path = (dir / "report.json").string();
   const validation::Report report =
@@ -60,9 +55,11 @@ TEST(VerifyTest, FromAStoredApproxSolutionItConvergesAndReportsIt) {
 }
 
 TEST(VerifyTest, AnUnreadableApproxFileIsBadInput) {
-  const std::filesystem::path dir = std::filesystem::path(testing::TempDir()) / "lt3b_verify_bad";
+  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "lt3b_verify_bad";
   std::filesystem::remove_all(dir);
-  EXPECT_EQ(RunLt3b("verify --case 10N --from /nonexistent.json --out " + dir.string()), 2);
+  EXPECT_EQ(
+      testing::RunLt3b("verify --case 10N --from /nonexistent.json --out " + dir.string()).exit_code,
+      2);
   EXPECT_FALSE(std::filesystem::exists(dir));
 }
 

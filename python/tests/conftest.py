@@ -1,7 +1,7 @@
 """Shared fixtures: the 10 N case, its stored approximate solution, and the paths of the tree.
 
-ctest sets LT3B_SOURCE_DIR and LT3B_BINARY_DIR; run by hand, the defaults assume python/tests in
-the source tree and the build in build/.
+ctest sets LT3B_SOURCE_DIR and LT3B_EXE (the lt3b its build made); run by hand, the defaults
+assume python/tests in the source tree and the build in build/.
 """
 
 import os
@@ -14,8 +14,7 @@ import lt3b
 
 SOURCE_DIR = pathlib.Path(
     os.environ.get("LT3B_SOURCE_DIR", pathlib.Path(__file__).resolve().parents[2]))
-BINARY_DIR = pathlib.Path(os.environ.get("LT3B_BINARY_DIR", SOURCE_DIR / "build"))
-LT3B_EXE = BINARY_DIR / "app" / "lt3b"
+LT3B_EXE = pathlib.Path(os.environ.get("LT3B_EXE", SOURCE_DIR / "build" / "app" / "lt3b"))
 STORED_APPROX = SOURCE_DIR / "tests" / "data" / "10N_seed1_approx.json"
 
 
