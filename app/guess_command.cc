@@ -22,9 +22,7 @@ Action AddGuessCommand(CLI::App& app) {
   auto flags = std::make_shared<Flags>();
   CLI::App* cmd =
       app.add_subcommand("guess", "initial costates and tf from an approximate solution");
-  cmd->add_option(
-         "--case", flags->case_options.case_name, "built-in case (10N, 5N, 2N) or TOML file")
-      ->required();
+  AddCaseOption(cmd, &flags->case_options.case_name)->required();
   cmd->add_option("--from", flags->from, "approx solution file (lt3b approx --out)")->required();
   cmd->add_option("--out", flags->out, "write the costate guess JSON here");
   cmd->add_flag("--no-refine", flags->no_refine, "the path fit alone, without the refinement");

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "app/commands.h"
+#include "app/options.h"
 #include "cr3bp/case.h"
 #include "cr3bp/case_toml.h"
 #include "cr3bp/file_io.h"
@@ -71,10 +72,10 @@ Action AddHaloCommand(CLI::App& app) {
   auto flags = std::make_shared<Flags>();
   CLI::App* cmd = app.add_subcommand(
       "halo", "a periodic halo orbit from a case's target or from Richardson's guess");
-  cmd->add_option("--case",
-                  flags->case_name,
-                  "built-in case (10N, 5N, 2N) or TOML file: its target is corrected (z0 held); "
-                  "with --az-km it gives only mu and the units (default: 10N's)");
+  AddCaseOption(cmd,
+                &flags->case_name,
+                "its target is corrected (z0 held); with --az-km it gives only mu and the units "
+                "(default: 10N's)");
   cmd->add_option("--lagrange", flags->lagrange, "L1 or L2, with --az-km (default L1)");
   cmd->add_option("--branch", flags->branch, "north or south, with --az-km (default south)");
   cmd->add_option("--az-km", flags->az_km, "out-of-plane amplitude of Richardson's guess, km");

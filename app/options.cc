@@ -1,6 +1,9 @@
 #include "app/options.h"
 
+#include <charconv>
+#include <cstdint>
 #include <cstdlib>
+#include <system_error>
 
 #include "cr3bp/case_toml.h"
 #include "cr3bp/file_io.h"
@@ -32,18 +35,29 @@ std::pair<int, int> ParseNrevRange(const std::string& text) {
   return {first, last};
 }
 
+CLI::Option* AddCaseOption(CLI::App* cmd,
+                           std::string* case_name,
+                           const std::string& default_help) {
+  const std::string help = "built-in case (10N, 5N, 2N) or TOML file";
+  return cmd->add_option(
+      "--case", *case_name, default_help.empty() ? help : help + "; " + default_help);
+}
+
 void AddCaseOptions(CLI::App* cmd, CaseOptions* options, bool with_nrev) {
-  cmd->add_option("--case", options->case_name, "built-in case (10N, 5N, 2N) or TOML file")
-      ->required();
-  // CLI11 would read "-1" into an unsigned seed as 2^64 - 1.
-  const CLI::Validator digits(
+  AddCaseOption(cmd, &options->case_name)->required();
+  // CLI11 would read "-1" into an unsigned seed as 2^64 - 1 and accept 2^64 and beyond; the seed
+  // is the whole text as one std::uint64_t, or bad input.
+  const CLI::Validator seed(
       [](const std::string& text) {
-        return !text.empty() && text.find_first_not_of("0123456789") == std::string::npos
+        std::uint64_t value = 0;
+        const char* end = text.data() + text.size();
+        const auto [stop, error] = std::from_chars(text.data(), end, value);
+        return error == std::errc() && stop == end
                    ? std::string()
-                   : "must be an integer >= 0, got '" + text + "'";
+                   : "must be an integer in [0, 2^64 - 1], got '" + text + "'";
       },
       "UINT");
-  cmd->add_option("--seed", options->seed, "swarm seed (default: the case's)")->check(digits);
+  cmd->add_option("--seed", options->seed, "swarm seed (default: the case's)")->check(seed);
   if (with_nrev) cmd->add_option("--nrev", options->nrev, "fix the number of revolutions");
   cmd->add_option("--order", options->order, "Fourier orders ND,NP (default: the case's)");
   cmd->add_option("--min-altitude-km",

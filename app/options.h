@@ -18,7 +18,8 @@ namespace lt3b::app {
 // "A..B" (0 <= A <= B <= 200) or a single count "A".
 std::pair<int, int> ParseNrevRange(const std::string& text);
 
-// Options common to every subcommand that runs the approximate solver.
+// The case options of the subcommands, declared and checked here only, so that every subcommand
+// reads them and fails on them alike.
 struct CaseOptions {
   std::string case_name;
   std::optional<std::uint64_t> seed;
@@ -27,8 +28,14 @@ struct CaseOptions {
   std::string min_altitude;  // "" = the case's; else cr3bp::SetMinAltitude's text
   std::optional<double> thrust_n;  // cr3bp::CaseAtThrust; nullopt = the case's level as it is
 };
-// --case (required), --seed, --nrev (unless with_nrev is false: scan takes a range),
-// --order, --min-altitude-km, --thrust-n.
+// --case alone, for the subcommands whose input files fix the rest; not required, so that a
+// subcommand with a default (stated in default_help) can mark it. Subcommands that take no case
+// at all: sweep (each plan names its own).
+CLI::Option* AddCaseOption(CLI::App* cmd,
+                           std::string* case_name,
+                           const std::string& default_help = "");
+// For the subcommands that run the approximate solver: --case (required), --seed, --nrev (unless
+// with_nrev is false: scan takes a range), --order, --min-altitude-km, --thrust-n.
 void AddCaseOptions(CLI::App* cmd, CaseOptions* options, bool with_nrev = true);
 // The case with the command line's overrides applied.
 cr3bp::Case ResolveCase(const CaseOptions& options);

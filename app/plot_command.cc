@@ -81,9 +81,7 @@ Action AddPlotCommand(CLI::App& app) {
   cmd->add_option("files", flags->files, "approx or indirect solution files (JSON)")
       ->required()
       ->check(CLI::ExistingFile);
-  cmd->add_option("--case",
-                  flags->case_name,
-                  "built-in case (10N, 5N, 2N) or TOML file; default: the first file's \"case\"");
+  AddCaseOption(cmd, &flags->case_name, "default: the first file's \"case\"");
   cmd->add_option("--out", flags->out, "directory of the plots; default: the first file's");
 
   return [flags]() {

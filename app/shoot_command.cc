@@ -43,9 +43,7 @@ Action AddShootCommand(CLI::App& app) {
   auto flags = std::make_shared<Flags>();
   CLI::App* cmd = app.add_subcommand(
       "shoot", "minimum-time extremal by shooting from a costate guess or an approx file");
-  cmd->add_option(
-         "--case", flags->case_options.case_name, "built-in case (10N, 5N, 2N) or TOML file")
-      ->required();
+  AddCaseOption(cmd, &flags->case_options.case_name)->required();
   CLI::Option* guess =
       cmd->add_option("--guess", flags->guess, "costate guess file (lt3b guess --out)");
   CLI::Option* from = cmd->add_option(

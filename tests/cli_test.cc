@@ -2,13 +2,11 @@
 // what is allowed, exit code 2, and no output file written (issue 8). Each test is one class of
 // bad input, from the command line, a case file or a solution file.
 
-#include <sys/wait.h>
-
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -20,18 +18,9 @@
 namespace {
 
 using Run = lt3b::testing::Lt3bRun;
+using lt3b::testing::ExpectBadInput;
+using lt3b::testing::ReadText;
 using lt3b::testing::RunLt3b;
-
-void ExpectBadInput(const std::string& arguments, const std::string& message) {
-  const Run run = RunLt3b(arguments);
-  EXPECT_EQ(run.exit_code, 2) << arguments;
-  EXPECT_EQ(run.stderr_text, "lt3b: error: " + message + "\n") << arguments;
-}
-
-std::string ReadText(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
 
 std::string Write(const std::string& name, const std::string& text) {
   const std::string path = testing::TempDir() + name;
@@ -111,11 +100,33 @@ TEST(CliTest, MalformedNrevRangeIsBadInput) {
                  "--nrev must be A..B or A with integers in [0, 200], got '3..201'");
 }
 
-// CLI11 alone reads "-1" into the unsigned seed as 2^64 - 1 and runs the swarm with it.
-TEST(CliTest, NegativeSeedIsBadInput) {
-  ExpectBadInput("approx --case 10N --seed -1", "--seed: must be an integer >= 0, got '-1'");
-  ExpectBadInput("scan --case 10N --nrev 4..5 --seed -1",
-                 "--seed: must be an integer >= 0, got '-1'");
+// CLI11 alone reads "-1" into the unsigned seed as 2^64 - 1, and 2^64 as well, and runs the swarm
+// with it. Every subcommand that takes a seed reads it through app/options.h.
+TEST(CliTest, SeedOutsideUint64IsBadInput) {
+  for (const std::string command :
+       {"approx --case 10N", "scan --case 10N --nrev 4..5", "verify --case 10N", "fuel --case 10N"}) {
+    ExpectBadInput(command + " --seed -1", "--seed: must be an integer in [0, 2^64 - 1], got '-1'");
+    ExpectBadInput(command + " --seed 18446744073709551616",
+                   "--seed: must be an integer in [0, 2^64 - 1], got '18446744073709551616'");
+    ExpectBadInput(command + " --seed 1e3", "--seed: must be an integer in [0, 2^64 - 1], got '1e3'");
+  }
+}
+
+// --case is declared and read in one place (app/options.h) by every subcommand that takes it.
+TEST(CliTest, UnknownCaseIsTheSameLineInEverySubcommand) {
+  const std::string approx = std::string(LT3B_SOURCE_DIR) + "/tests/data/10N_seed1_approx.json";
+  for (const std::string& command : std::vector<std::string>{"approx",
+                                                            "guess --from " + approx,
+                                                            "shoot --from " + approx,
+                                                            "verify",
+                                                            "scan --nrev 4..5",
+                                                            "fuel",
+                                                            "halo",
+                                                            "plot " + approx}) {
+    ExpectBadInput(command + " --case 11N",
+                   "unknown built-in case '11N' (built-in cases: 10N, 5N, 2N; or give the path of "
+                   "a .toml case file)");
+  }
 }
 
 TEST(CliTest, ThreadsOutOfRangeIsBadInput) {
