@@ -28,9 +28,8 @@ struct CaseOptions {
   std::string min_altitude;  // "" = the case's; else cr3bp::SetMinAltitude's text
   std::optional<double> thrust_n;  // cr3bp::CaseAtThrust; nullopt = the case's level as it is
 };
-// --case alone, for the subcommands whose input files fix the rest; not required, so that a
-// subcommand with a default (stated in default_help) can mark it. Subcommands that take no case
-// at all: sweep (each plan names its own).
+// --case alone, for the subcommands whose input files fix the rest. The caller makes it required
+// or states its default in default_help (halo, plot). sweep takes no case: each plan names its own.
 CLI::Option* AddCaseOption(CLI::App* cmd,
                            std::string* case_name,
                            const std::string& default_help = "");
