@@ -215,7 +215,7 @@ std::string FuelSweepMarkdown(const std::vector<shooting::FuelSweepPoint>& point
                               int family_n_rev,
                               double tf_min,
                               const std::string& source) {
-  // The heading is what READMEs quote the table by (scripts/splice_docs).
+  // The heading is what READMEs quote the table by (scripts/docs).
   std::string table =
       Format("## Propellant against flight time, case %s, N_rev %d family (tf_min %.8f TU, from "
              "%s)\n\n",
