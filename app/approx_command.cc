@@ -1,4 +1,5 @@
-// lt3b approx: the paper's Fourier/DPSO method, then the polish that makes the terminal state exact.
+// lt3b approx: the paper's Fourier/DPSO method, then the polish that makes the terminal state
+// exact.
 
 #include "app/commands.h"
 #include "app/options.h"

@@ -1,9 +1,8 @@
 #ifndef LT3B_APP_COMMANDS_H_
 #define LT3B_APP_COMMANDS_H_
 
-#include <functional>
-
 #include <CLI/CLI.hpp>
+#include <functional>
 
 namespace lt3b::app {
 

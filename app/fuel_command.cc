@@ -69,8 +69,10 @@ Action AddFuelCommand(CLI::App& app) {
     if (!flags->tf_ratio.empty()) {
       const double r = ParseRatio(flags->tf_ratio, "--tf-ratio");
       if (r < 1.0) {
-        throw InputError(Format("--tf-ratio must be >= 1 (no transfer is faster than the minimum "
-                                "time), got %g", r));
+        throw InputError(
+            Format("--tf-ratio must be >= 1 (no transfer is faster than the minimum "
+                   "time), got %g",
+                   r));
       }
       ratios.push_back(r);
     } else if (!flags->tf.empty()) {
@@ -111,7 +113,8 @@ Action AddFuelCommand(CLI::App& app) {
                          "fixed-point one (its fixed_point, or a file of --arrival point)");
       }
       if (!file.touches.empty()) {
-        throw InputError(flags->from + ": touches: the minimum-time extremal touches the altitude "
+        throw InputError(flags->from +
+                         ": touches: the minimum-time extremal touches the altitude "
                          "bound, and the fuel problem has no bound; give the family's "
                          "unconstrained extremal (verify's indirect_unconstrained.json or scan's "
                          "scan_nN_indirect_unconstrained.json)");
@@ -121,7 +124,10 @@ Action AddFuelCommand(CLI::App& app) {
       family_n_rev = file.n_rev;
       source = flags->from;
       std::printf("case %s from %s: N_rev %d, tf_min %.8f TU\n",
-                  c.name.c_str(), flags->from.c_str(), file.n_rev, tf_min);
+                  c.name.c_str(),
+                  flags->from.c_str(),
+                  file.n_rev,
+                  tf_min);
     } else {
       std::printf("== minimum-time extremal (approx, then shoot) ==\n");
       const ApproxRun run = RunApprox(c, flags->case_options.nrev, flags->approx);
@@ -140,8 +146,8 @@ Action AddFuelCommand(CLI::App& app) {
     }
     if (!flags->tf.empty()) {
       if (tf_abs < tf_min) {
-        throw InputError(Format("--tf must be >= the family's minimum time %.8f TU, got %g",
-                                tf_min, tf_abs));
+        throw InputError(
+            Format("--tf must be >= the family's minimum time %.8f TU, got %g", tf_min, tf_abs));
       }
       ratios.push_back(tf_abs / tf_min);
     }
@@ -158,12 +164,13 @@ Action AddFuelCommand(CLI::App& app) {
                   p.summary.BriefReport().c_str(),
                   validation::FuelSolutionText(p.solution, c).c_str());
       if (!p.solution.converged) {
-        std::printf("not converged: last eps %g, last tf %.8f TU\n",
-                    p.summary.last_eps, p.summary.last_tf);
+        std::printf(
+            "not converged: last eps %g, last tf %.8f TU\n", p.summary.last_eps, p.summary.last_tf);
       }
       if (p.other_family) {
         std::printf("left the family: the solution has N_rev %d, the family %d\n",
-                    p.solution.reintegration.n_rev, family_n_rev);
+                    p.solution.reintegration.n_rev,
+                    family_n_rev);
       }
     };
     const std::vector<shooting::FuelSweepPoint> points = shooting::SweepFuel(

@@ -1,9 +1,8 @@
 // lt3b: low-thrust minimum-time transfers in the Earth-Moon CR3BP.
 
+#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
-
-#include <CLI/CLI.hpp>
 
 #include "app/commands.h"
 #include "cr3bp/input_error.h"

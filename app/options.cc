@@ -7,8 +7,8 @@
 
 #include "cr3bp/case_toml.h"
 #include "cr3bp/file_io.h"
-#include "cr3bp/json_io.h"
 #include "cr3bp/input_error.h"
+#include "cr3bp/json_io.h"
 
 namespace lt3b::app {
 
@@ -35,9 +35,7 @@ std::pair<int, int> ParseNrevRange(const std::string& text) {
   return {first, last};
 }
 
-CLI::Option* AddCaseOption(CLI::App* cmd,
-                           std::string* case_name,
-                           const std::string& default_help) {
+CLI::Option* AddCaseOption(CLI::App* cmd, std::string* case_name, const std::string& default_help) {
   const std::string help = "built-in case (10N, 5N, 2N) or TOML file";
   return cmd->add_option(
       "--case", *case_name, default_help.empty() ? help : help + "; " + default_help);

@@ -4,10 +4,9 @@
 // Parsing of command-line values shared by the subcommands; each failure is an InputError naming
 // the option.
 
+#include <CLI/CLI.hpp>
 #include <optional>
 #include <string>
-
-#include <CLI/CLI.hpp>
 
 #include "approx/approx_solver.h"
 #include "approx/solution_io.h"
@@ -24,8 +23,8 @@ struct CaseOptions {
   std::string case_name;
   std::optional<std::uint64_t> seed;
   std::optional<int> nrev;
-  std::string order;         // "" = the case's; else cr3bp::SetFourierOrders' text
-  std::string min_altitude;  // "" = the case's; else cr3bp::SetMinAltitude's text
+  std::string order;               // "" = the case's; else cr3bp::SetFourierOrders' text
+  std::string min_altitude;        // "" = the case's; else cr3bp::SetMinAltitude's text
   std::optional<double> thrust_n;  // cr3bp::CaseAtThrust; nullopt = the case's level as it is
 };
 // --case alone, for the subcommands whose input files fix the rest. The caller makes it required

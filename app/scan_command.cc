@@ -33,8 +33,7 @@ Action AddScanCommand(CLI::App& app) {
   // The shared --case, --seed, --order and --min-altitude-km (the altitude the extremals are
   // judged against), with their checks; --nrev is a range here.
   AddCaseOptions(cmd, &flags->case_options, /*with_nrev=*/false);
-  cmd->add_option("--nrev", flags->nrev_range, "revolution counts A..B (or one count)")
-      ->required();
+  cmd->add_option("--nrev", flags->nrev_range, "revolution counts A..B (or one count)")->required();
   cmd->add_option("--out",
                   flags->out,
                   "write the scan JSON here and each family's approx and indirect files beside it");

@@ -19,8 +19,9 @@ void AddSwarmOptions(CLI::App* cmd, ApproxOptions* options) {
         const std::optional<approx::Optimizer> o = approx::OptimizerFromName(name);
         if (!o) return "must be one of " + approx::OptimizerNameList() + ", got " + name;
         if (!approx::IsBuilt(*o)) {
-          return name + " needs pagmo, and this build has none (LT3B_WITH_PAGMO=ON "
-                        "scripts/bootstrap builds it)";
+          return name +
+                 " needs pagmo, and this build has none (LT3B_WITH_PAGMO=ON "
+                 "scripts/bootstrap builds it)";
         }
         return "";
       },
@@ -67,22 +68,24 @@ ApproxRun RunApprox(const cr3bp::Case& c, std::optional<int> nrev, const ApproxO
     const approx::SearchBounds& box = solver.search_bounds();
     std::string spiral;
     if (box.spiral) {
-      spiral = Format(" (from the transverse spiral: %.4f TU, %.2f turns)",
-                      box.spiral->t, box.spiral->turns);
+      spiral = Format(
+          " (from the transverse spiral: %.4f TU, %.2f turns)", box.spiral->t, box.spiral->turns);
     }
-    const std::string n_rev = nrev ? "fixed at " + std::to_string(*nrev)
-                                   : "[" + std::to_string(box.n_rev[0]) + ", " +
-                                         std::to_string(box.n_rev[1]) + "]";
-    std::printf("search box: tf [%.4f, %.4f] TU, N_rev %s%s\n", box.tf[0], box.tf[1],
-                n_rev.c_str(), spiral.c_str());
+    const std::string n_rev =
+        nrev ? "fixed at " + std::to_string(*nrev)
+             : "[" + std::to_string(box.n_rev[0]) + ", " + std::to_string(box.n_rev[1]) + "]";
+    std::printf("search box: tf [%.4f, %.4f] TU, N_rev %s%s\n",
+                box.tf[0],
+                box.tf[1],
+                n_rev.c_str(),
+                spiral.c_str());
     run.solution = solver.Solve(&run.summary, progress);
   } else {
     const approx::ApproxSolutionFile file = ReadApproxSolution(flags.from, c);
     if (file.law.delta.order() != options.order_delta ||
         file.law.phi.order() != options.order_phi) {
-      throw InputError(flags.from + ": fourier orders (" +
-                       std::to_string(file.law.delta.order()) + ", " +
-                       std::to_string(file.law.phi.order()) +
+      throw InputError(flags.from + ": fourier orders (" + std::to_string(file.law.delta.order()) +
+                       ", " + std::to_string(file.law.phi.order()) +
                        ") differ from the case's or --order's");
     }
     if (nrev && *nrev != file.n_rev) {
@@ -145,9 +148,8 @@ void AddShootOptions(CLI::App* cmd, ShootOptions* options) {
                   "insertion phase free)")
       ->check(CLI::Validator(
           [](const std::string& text) -> std::string {
-            return text == "point" || text == "halo"
-                       ? std::string()
-                       : "must be point or halo, got '" + text + "'";
+            return text == "point" || text == "halo" ? std::string()
+                                                     : "must be point or halo, got '" + text + "'";
           },
           "point|halo"));
 }
@@ -229,36 +231,39 @@ void PrintShot(const cr3bp::Case& c, const ShotExtremal& shot) {
         r.min_altitude.moon_km);
     if (s.tau && shot.summary.arrival) {
       const double period = shot.summary.arrival->orbit.period();
-      std::printf("arrival on the halo (period %.9f TU): tau %.9f TU from its reference "
-                  "crossing (%.3f deg of phase), state [%.12f, %.12f, %.12f, %.12f, %.12f, "
-                  "%.12f]; |lambda(tf) . dX_h/dtau| %.3e\n",
-                  period,
-                  *s.tau,
-                  360.0 * *s.tau / period,
-                  r.arrival[0],
-                  r.arrival[1],
-                  r.arrival[2],
-                  r.arrival[3],
-                  r.arrival[4],
-                  r.arrival[5],
-                  std::abs(r.transversality));
+      std::printf(
+          "arrival on the halo (period %.9f TU): tau %.9f TU from its reference "
+          "crossing (%.3f deg of phase), state [%.12f, %.12f, %.12f, %.12f, %.12f, "
+          "%.12f]; |lambda(tf) . dX_h/dtau| %.3e\n",
+          period,
+          *s.tau,
+          360.0 * *s.tau / period,
+          r.arrival[0],
+          r.arrival[1],
+          r.arrival[2],
+          r.arrival[3],
+          r.arrival[4],
+          r.arrival[5],
+          std::abs(r.transversality));
     }
     if (const auto& fixed = shot.summary.fixed_point) {
-      std::printf("fixed point of the same family: tf %.8f TU, m_p %.6f, N_rev %d (%s); the free "
-                  "phase saves %.6e TU (%.1f s)\n",
-                  fixed->tf,
-                  fixed->m_p,
-                  fixed->reintegration.n_rev,
-                  fixed->converged ? "converged" : "not converged",
-                  fixed->tf - s.tf,
-                  (fixed->tf - s.tf) * c.units.tu_s);
+      std::printf(
+          "fixed point of the same family: tf %.8f TU, m_p %.6f, N_rev %d (%s); the free "
+          "phase saves %.6e TU (%.1f s)\n",
+          fixed->tf,
+          fixed->m_p,
+          fixed->reintegration.n_rev,
+          fixed->converged ? "converged" : "not converged",
+          fixed->tf - s.tf,
+          (fixed->tf - s.tf) * c.units.tu_s);
     }
     if (c.approx.min_altitude_km && r.min_altitude.earth_km < *c.approx.min_altitude_km) {
-      std::printf("flag: the extremal's minimum altitude over the Earth, %.1f km, is below the "
-                  "case's %.1f km%s\n",
-                  r.min_altitude.earth_km,
-                  *c.approx.min_altitude_km,
-                  r.min_altitude.earth_km < 0.0 ? " (it passes below the surface)" : "");
+      std::printf(
+          "flag: the extremal's minimum altitude over the Earth, %.1f km, is below the "
+          "case's %.1f km%s\n",
+          r.min_altitude.earth_km,
+          *c.approx.min_altitude_km,
+          r.min_altitude.earth_km < 0.0 ? " (it passes below the surface)" : "");
     }
   }
 }

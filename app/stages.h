@@ -4,11 +4,10 @@
 // The stages that several subcommands run (approx, shoot, scan, verify), each with its command-line
 // options and its lines of output, so that every command prints a stage the same way.
 
-#include <optional>
-#include <string>
-
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
 
 #include "approx/approx_solver.h"
 #include "cr3bp/case.h"

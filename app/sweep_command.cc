@@ -53,7 +53,8 @@ Action AddSweepCommand(CLI::App& app) {
   };
   auto flags = std::make_shared<Flags>();
   CLI::App* cmd = app.add_subcommand(
-      "sweep", "run a plan's tasks (one, a shard or all), resumably; `sweep collect DIR` tabulates");
+      "sweep",
+      "run a plan's tasks (one, a shard or all), resumably; `sweep collect DIR` tabulates");
   cmd->add_option("plan", flags->plan, "the plan file (TOML, sweep/plan.h)");
   cmd->add_option("--out", flags->out, "the results directory (DIR/tasks/<id>/)");
   cmd->add_flag("--list", flags->list, "print the tasks, one line each: id, axes, command");
@@ -137,13 +138,14 @@ Action AddSweepCommand(CLI::App& app) {
     options.retry_failed = flags->retry_failed;
     options.threads = flags->threads;
     const sweep::RunSummary s = sweep::RunTasks(plan, tasks, ids, flags->out, options);
-    std::printf("sweep: %zu task(s) of %d: %d done now, %d failed now, %d complete before, %.1f s\n",
-                ids.size(),
-                count,
-                s.done,
-                s.failed,
-                s.skipped,
-                s.wall_s);
+    std::printf(
+        "sweep: %zu task(s) of %d: %d done now, %d failed now, %d complete before, %.1f s\n",
+        ids.size(),
+        count,
+        s.done,
+        s.failed,
+        s.skipped,
+        s.wall_s);
     if (s.interrupted_by) return 128 + s.interrupted_by;
     return s.failed > 0 ? kExitRunFailed : 0;
   };

@@ -70,8 +70,7 @@ Action AddVerifyCommand(CLI::App& app) {
     budget.Disarm();
 
     WriteFileAtomically((dir / "approx.json").string(), json_io::Dump(run.json));
-    WriteFileAtomically((dir / "approx.csv").string(),
-                        approx::TrajectoryCsv(run.solution, c.mu));
+    WriteFileAtomically((dir / "approx.csv").string(), approx::TrajectoryCsv(run.solution, c.mu));
     // Without an extremal (the costate estimate failed) there is no indirect file: the report's
     // no_extremal says why.
     if (shot.summary.has_solution) {
@@ -86,8 +85,7 @@ Action AddVerifyCommand(CLI::App& app) {
       WriteFileAtomically((dir / "indirect.csv").string(),
                           shooting::TrajectoryCsv(shot.solution.trajectory));
     }
-    WriteFileAtomically((dir / "report.json").string(),
-                        json_io::Dump(validation::ToJson(report)));
+    WriteFileAtomically((dir / "report.json").string(), json_io::Dump(validation::ToJson(report)));
     WriteFileAtomically((dir / "report.md").string(), validation::ToMarkdown(report));
     std::printf("\nwrote approx.json, approx.csv%s%s, report.json, report.md in %s\n",
                 shot.summary.has_solution ? ", indirect.json, indirect.csv" : "",
@@ -116,10 +114,11 @@ Action AddVerifyCommand(CLI::App& app) {
           c, series, dir.string(), validation::PlotOptions{}, halo ? &*halo : nullptr);
       std::printf("%s\n", plots.message.c_str());
     }
-    std::printf("wall time: approximate %.1f s, costate estimate and shooting %.1f s, total %.1f s\n",
-                approx_s,
-                shoot_s,
-                seconds_since(start));
+    std::printf(
+        "wall time: approximate %.1f s, costate estimate and shooting %.1f s, total %.1f s\n",
+        approx_s,
+        shoot_s,
+        seconds_since(start));
     return shot.solution.converged ? 0 : 1;
   };
 }

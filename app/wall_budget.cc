@@ -15,7 +15,8 @@ void AddWallBudgetOption(CLI::App* cmd, std::optional<double>* seconds) {
       [](const std::string& text) {
         char* end = nullptr;
         const double value = std::strtod(text.c_str(), &end);
-        if (!text.empty() && *end == '\0' && value > 0.0 && value <= kMaxWallS) return std::string();
+        if (!text.empty() && *end == '\0' && value > 0.0 && value <= kMaxWallS)
+          return std::string();
         return Format("must be a number of seconds in (0, %g], got '%s'", kMaxWallS, text.c_str());
       },
       "SECONDS");

@@ -7,12 +7,11 @@
 // budget bounds all of it: when it runs out before the outputs are written, the process prints one
 // line on stderr and exits 1 from a watchdog thread, with nothing written.
 
+#include <CLI/CLI.hpp>
 #include <condition_variable>
 #include <mutex>
 #include <optional>
 #include <thread>
-
-#include <CLI/CLI.hpp>
 
 namespace lt3b::app {
 

@@ -1,5 +1,7 @@
 #include "approx/approx_solver.h"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -8,8 +10,6 @@
 #include <map>
 #include <mutex>
 #include <numbers>
-
-#include <omp.h>
 
 #include "cr3bp/dynamics.h"
 #include "cr3bp/format.h"
@@ -84,27 +84,30 @@ bool ApproxSolver::Options::IsValid(std::string* error) const {
 std::string ApproxSolver::Summary::BriefReport() const {
   std::string report = message;
   // The penalty is J - tf: 0 exactly when the swarm's point is within the case's tolerances.
-  report += Format("\n  swarm (%s): N_rev %d, tf %.6f TU, penalty %.3e, max terminal error %.3e, "
-                   "%lld evaluations, %.1f s",
-                   OptimizerName(optimizer).c_str(),
-                   swarm_nrev,
-                   swarm_tf,
-                   swarm.best_value - swarm_tf,
-                   MaxAbs(swarm_terminal_error),
-                   static_cast<long long>(swarm.evaluations),
-                   swarm.wall_s);
+  report += Format(
+      "\n  swarm (%s): N_rev %d, tf %.6f TU, penalty %.3e, max terminal error %.3e, "
+      "%lld evaluations, %.1f s",
+      OptimizerName(optimizer).c_str(),
+      swarm_nrev,
+      swarm_tf,
+      swarm.best_value - swarm_tf,
+      MaxAbs(swarm_terminal_error),
+      static_cast<long long>(swarm.evaluations),
+      swarm.wall_s);
   for (const Screened& s : screening) {
-    report += Format("\n  screening: N_rev %d, swarm J %.4f, tf %.6f", s.n_rev, s.swarm_value, s.tf);
+    report +=
+        Format("\n  screening: N_rev %d, swarm J %.4f, tf %.6f", s.n_rev, s.swarm_value, s.tf);
   }
   if (!polish.stop_reason.empty()) {
-    report += Format("\n  polish: %d Newton iterations, %d descent steps, %d linearisations, "
-                     "projected gradient %.2e, %.1f s (%s)",
-                     polish.newton_iterations,
-                     polish.descent_steps,
-                     polish.linearizations,
-                     polish.projected_gradient,
-                     polish_wall_s,
-                     polish.stop_reason.c_str());
+    report += Format(
+        "\n  polish: %d Newton iterations, %d descent steps, %d linearisations, "
+        "projected gradient %.2e, %.1f s (%s)",
+        polish.newton_iterations,
+        polish.descent_steps,
+        polish.linearizations,
+        polish.projected_gradient,
+        polish_wall_s,
+        polish.stop_reason.c_str());
   }
   return report;
 }
@@ -121,7 +124,8 @@ ApproxSolver::ApproxSolver(const cr3bp::Case& c, const Options& options)
   initial_.head<6>() = cr3bp::SynodicToPolar(c.initial, c.mu);
   initial_[6] = 1.0;
   target_.head<6>() = cr3bp::SynodicToPolar(c.target, c.mu);
-  target_[1] = std::fmod(target_[1] + cr3bp::kTwoPi, cr3bp::kTwoPi);  // thE_f in [0, 2 pi), METHOD.md §3.3
+  target_[1] =
+      std::fmod(target_[1] + cr3bp::kTwoPi, cr3bp::kTwoPi);  // thE_f in [0, 2 pi), METHOD.md §3.3
   target_[6] = 0.0;
 }
 
@@ -235,11 +239,8 @@ bool ApproxSolver::IsFeasible(const ApproxSolution& s) const {
           s.min_altitude.earth_km >= *case_.approx.min_altitude_km - altitude_slack_km);
 }
 
-ApproxSolution ApproxSolver::Polish(int n_rev,
-                                    double tf,
-                                    FourierLaw law,
-                                    Summary* summary,
-                                    const Progress& progress) const {
+ApproxSolution ApproxSolver::Polish(
+    int n_rev, double tf, FourierLaw law, Summary* summary, const Progress& progress) const {
   const auto polish_start = std::chrono::steady_clock::now();
   std::optional<double> required_distance;
   if (case_.approx.min_altitude_km) {
@@ -337,8 +338,8 @@ ApproxSolution ApproxSolver::Solve(Summary* summary, const Progress& progress) c
       std::vector<std::pair<int, const Candidate*>> families;
       for (const auto& [n, candidate] : best_of) families.emplace_back(n, &candidate);
       std::vector<ApproxSolution> screened(families.size());
-      const int threads = options_.dpso.num_threads > 0 ? options_.dpso.num_threads
-                                                         : omp_get_max_threads();
+      const int threads =
+          options_.dpso.num_threads > 0 ? options_.dpso.num_threads : omp_get_max_threads();
 #pragma omp parallel for schedule(dynamic) num_threads(threads)
       for (std::size_t i = 0; i < families.size(); ++i) {
         const std::vector<double>& x = families[i].second->x;
@@ -350,8 +351,7 @@ ApproxSolution ApproxSolver::Solve(Summary* summary, const Progress& progress) c
         const auto [n, candidate] = families[i];
         ApproxSolution& s = screened[i];
         screening_evaluations += s.evaluations;
-        const double screened_tf =
-            IsFeasible(s) ? s.tf : std::numeric_limits<double>::infinity();
+        const double screened_tf = IsFeasible(s) ? s.tf : std::numeric_limits<double>::infinity();
         summary->screening.push_back({n, candidate->value, screened_tf});
         if (progress) {
           progress(Format("screening N_rev %d: swarm J %.4f, tf %.6f after %d polish steps",

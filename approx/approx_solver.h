@@ -19,7 +19,6 @@
 
 namespace lt3b::approx {
 
-
 // The result of the approximate method: what the solution file holds.
 struct ApproxSolution {
   std::string case_name;
@@ -120,8 +119,8 @@ class ApproxSolver {
   // Keeps n_rev; restores feasibility at fixed tf, then minimises tf under the terminal equalities
   // and the perigee altitudes (approx::Polisher). Returns the input re-integrated when feasibility
   // cannot be restored.
-  ApproxSolution Polish(int n_rev, double tf, FourierLaw law, Summary* summary,
-                        const Progress& progress = {}) const;
+  ApproxSolution Polish(
+      int n_rev, double tf, FourierLaw law, Summary* summary, const Progress& progress = {}) const;
 
   // The penalty objective of eq. 35 at a decision vector [N_rev, tf, coefficients]: exposed for
   // tests and benchmarks. Thread-safe.
@@ -150,7 +149,6 @@ class ApproxSolver {
   Penalty PenaltyOf(const std::vector<double>& decision) const;
   FourierLaw LawOf(const double* coefficients) const;
   Dpso::Problem SwarmProblem() const;
-
 
   cr3bp::Case case_;
   Options options_;

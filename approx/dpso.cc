@@ -159,8 +159,8 @@ bool Dpso::Options::IsValid(std::string* error) const {
     return Fail(error, p + "social must be finite and >= 0, got " + Text(social));
   }
   if (!(max_velocity_fraction > 0.0 && max_velocity_fraction <= 1.0)) {
-    return Fail(
-        error, p + "max_velocity_fraction must be in (0, 1], got " + Text(max_velocity_fraction));
+    return Fail(error,
+                p + "max_velocity_fraction must be in (0, 1], got " + Text(max_velocity_fraction));
   }
   if (!in_unit(integer_mutation_probability)) {
     return Fail(error,
@@ -172,8 +172,7 @@ bool Dpso::Options::IsValid(std::string* error) const {
                 p + "stall_iterations must be >= 0, got " + std::to_string(stall_iterations));
   }
   if (!non_negative(stall_tolerance)) {
-    return Fail(error,
-                p + "stall_tolerance must be finite and >= 0, got " + Text(stall_tolerance));
+    return Fail(error, p + "stall_tolerance must be finite and >= 0, got " + Text(stall_tolerance));
   }
   if (num_threads < 0) {
     return Fail(error, p + "num_threads must be >= 0, got " + std::to_string(num_threads));
@@ -205,8 +204,8 @@ bool Dpso::Problem::IsValid(std::string* error) const {
     }
     if (!(lower[j] <= upper[j])) {
       return Fail(error,
-                  p + "lower" + jj + " must be <= upper" + jj + " (" + Text(upper[j]) +
-                      "), got " + Text(lower[j]));
+                  p + "lower" + jj + " must be <= upper" + jj + " (" + Text(upper[j]) + "), got " +
+                      Text(lower[j]));
     }
     if (is_integer[j] && std::ceil(lower[j]) > std::floor(upper[j])) {
       return Fail(error,
@@ -374,8 +373,8 @@ Dpso::Summary Dpso::Minimize(const Problem& problem,
 
   summary.ran = true;
   if (summary.termination == Termination::kInterrupted) {
-    summary.message = "Interrupted by the caller after " + std::to_string(iteration) +
-                      " iterations (interrupt)";
+    summary.message =
+        "Interrupted by the caller after " + std::to_string(iteration) + " iterations (interrupt)";
   } else if (summary.termination == Termination::kStalled) {
     summary.message = std::string("Stalled: the best value did not improve by more than ") +
                       Text(options.stall_tolerance) + " in " +

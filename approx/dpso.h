@@ -134,9 +134,10 @@ class Dpso {
   using Callback = std::function<void(const IterationLog&)>;
 
   // The objective at every position into (*values)[i] (sized by the caller), on num_threads
-  // threads (at most one per position), a non-finite value as +inf; an exception from the objective is rethrown, the one of
-  // the lowest index. Each iteration of Minimize is one call; other optimisers of a Problem
-  // (approx/optimizer.h) evaluate through it too, so that they treat the objective alike.
+  // threads (at most one per position), a non-finite value as +inf; an exception from the objective
+  // is rethrown, the one of the lowest index. Each iteration of Minimize is one call; other
+  // optimisers of a Problem (approx/optimizer.h) evaluate through it too, so that they treat the
+  // objective alike.
   static void Evaluate(const Problem& problem,
                        const std::vector<std::vector<double>>& positions,
                        int num_threads,

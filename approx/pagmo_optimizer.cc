@@ -7,12 +7,6 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#include <random>
-#include <stdexcept>
-#include <string>
-#include <utility>
-#include <vector>
-
 #include <pagmo/algorithm.hpp>
 #include <pagmo/algorithms/cmaes.hpp>
 #include <pagmo/algorithms/pso_gen.hpp>
@@ -22,6 +16,11 @@
 #include <pagmo/population.hpp>
 #include <pagmo/problem.hpp>
 #include <pagmo/types.hpp>
+#include <random>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
 
 namespace lt3b::approx {
 namespace {
@@ -99,9 +98,10 @@ class Run {
       summary_.best_x = std::move(decision);
     }
     if (summary_.evaluations % static_cast<std::int64_t>(population_size_) != 0) return;
-    Dpso::IterationLog entry{
-        static_cast<int>(summary_.log.size()), summary_.best_value, summary_.best_x,
-        summary_.evaluations};
+    Dpso::IterationLog entry{static_cast<int>(summary_.log.size()),
+                             summary_.best_value,
+                             summary_.best_x,
+                             summary_.evaluations};
     if (callback_) callback_(entry);
     summary_.log.push_back(std::move(entry));
   }
@@ -161,8 +161,7 @@ Dpso::Summary PagmoMinimize(Optimizer optimizer,
   if (!budget.IsValid(&error) || !problem.IsValid(&error)) throw std::invalid_argument(error);
   const std::string name = OptimizerName(optimizer);
   if (budget.swarm_size < MinimumPopulation(optimizer)) {
-    throw std::invalid_argument("PagmoMinimize: " + name +
-                                " needs Dpso::Options::swarm_size >= " +
+    throw std::invalid_argument("PagmoMinimize: " + name + " needs Dpso::Options::swarm_size >= " +
                                 std::to_string(MinimumPopulation(optimizer)) + ", got " +
                                 std::to_string(budget.swarm_size));
   }

@@ -1,5 +1,7 @@
 #include "approx/polar_propagator.h"
 
+#include <ceres/jet.h>
+
 #include <algorithm>
 #include <array>
 #include <bit>
@@ -7,8 +9,6 @@
 #include <cstdint>
 #include <limits>
 #include <numbers>
-
-#include <ceres/jet.h>
 
 #include "cr3bp/dynamics.h"
 #include "cr3bp/events.h"
@@ -200,7 +200,8 @@ PolarPropagation PolarPropagator::Run(const FourierLaw& law,
     if (grid != nullptr) watch.grid = *grid;
     watch.observer = [&](double s, const Y& y) {
       if (s != 0.0) out.grid.push_back(s);
-      out.min_earth_distance = std::min(out.min_earth_distance, std::sqrt(EarthDistance2(y.data())));
+      out.min_earth_distance =
+          std::min(out.min_earth_distance, std::sqrt(EarthDistance2(y.data())));
       out.min_moon_distance = std::min(out.min_moon_distance, std::sqrt(MoonDistance2(y.data())));
       if (samples != nullptr) record_sample(s, y.data());
     };

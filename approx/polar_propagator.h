@@ -1,12 +1,11 @@
 #ifndef LT3B_APPROX_POLAR_PROPAGATOR_H_
 #define LT3B_APPROX_POLAR_PROPAGATOR_H_
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "approx/fourier_law.h"
 #include "cr3bp/integrator.h"
@@ -32,7 +31,7 @@ cr3bp::IntegratorOptions PolarIntegratorOptions(double tolerance);
 // the step's interpolated position (O(h^4)).
 struct Perigee {
   double t = 0.0;
-  double distance = 0.0;      // LU
+  double distance = 0.0;        // LU
   Eigen::RowVectorXd gradient;  // d distance / d [tf, coefficients]; empty without sensitivities
 };
 

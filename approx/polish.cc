@@ -1,11 +1,10 @@
 #include "approx/polish.h"
 
+#include <Eigen/Eigenvalues>
+#include <Eigen/QR>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-
-#include <Eigen/Eigenvalues>
-#include <Eigen/QR>
 
 #include "cr3bp/format.h"
 
@@ -230,9 +229,8 @@ bool Polisher::RestoreOnce(Eigen::VectorXd* p,
       step *= 0.5;
       if (step < kMinStep) {
         if (progress) {
-          progress(Format("polish restore%s: failed at lambda %.4f",
-                          move_tf ? " (tf free)" : "",
-                          lambda));
+          progress(Format(
+              "polish restore%s: failed at lambda %.4f", move_tf ? " (tf free)" : "", lambda));
         }
         return false;
       }
@@ -416,8 +414,12 @@ void Polisher::MinimizeTime(Eigen::VectorXd* p, Report* report, const Progress& 
     if (blocking >= 0) trial_pinned.push_back(blocking);
     const double predicted = -(gradient.dot(d) + 0.5 * d.dot(w * d));
     Eigen::VectorXd trial = *p + d;
-    const bool restored = Correct(&trial, kZeroGoal, options_.newton_tolerance,
-                                  options_.newton_max_iterations, /*move_tf=*/true, trial_pinned,
+    const bool restored = Correct(&trial,
+                                  kZeroGoal,
+                                  options_.newton_tolerance,
+                                  options_.newton_max_iterations,
+                                  /*move_tf=*/true,
+                                  trial_pinned,
                                   report);
     const double actual = (*p)[0] - trial[0];
     const double ratio = predicted > 0.0 ? actual / predicted : -1.0;

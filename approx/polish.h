@@ -1,13 +1,12 @@
 #ifndef LT3B_APPROX_POLISH_H_
 #define LT3B_APPROX_POLISH_H_
 
+#include <Eigen/Core>
 #include <array>
 #include <functional>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "approx/fourier_law.h"
 #include "approx/polar_propagator.h"
@@ -95,31 +94,47 @@ class Polisher {
     Eigen::VectorXd values;  // terminal errors minus goal, then perigee distances minus required
     double merit = 0.0;      // max |terminal| and max perigee shortfall
   };
-  bool RestoreOnce(Eigen::VectorXd* p, bool move_tf, Report* report,
+  bool RestoreOnce(Eigen::VectorXd* p,
+                   bool move_tf,
+                   Report* report,
                    const Progress& progress) const;
   Residual Evaluate(const Eigen::VectorXd& p, const TerminalVector& goal) const;
-  bool Correct(Eigen::VectorXd* p, const TerminalVector& goal, double tolerance, int max_iterations,
-               bool move_tf, const std::vector<int>& pinned, Report* report) const;
+  bool Correct(Eigen::VectorXd* p,
+               const TerminalVector& goal,
+               double tolerance,
+               int max_iterations,
+               bool move_tf,
+               const std::vector<int>& pinned,
+               Report* report) const;
   // grid and jacobian: the linearisation at p.
-  Eigen::MatrixXd LagrangianHessian(const Eigen::VectorXd& p, const std::vector<double>& grid,
+  Eigen::MatrixXd LagrangianHessian(const Eigen::VectorXd& p,
+                                    const std::vector<double>& grid,
                                     const Eigen::MatrixXd& jacobian,
                                     const std::vector<int>& rows,
-                                    const Eigen::VectorXd& multipliers, Report* report) const;
+                                    const Eigen::VectorXd& multipliers,
+                                    Report* report) const;
   struct TrustRegionStep {
     Eigen::VectorXd d;
     double reduced_gradient_norm = 0.0;
     bool on_boundary = false;
   };
   // The trust-region step of radius on the model g.d + d.W.d/2 in the null space of a.
-  static TrustRegionStep ReducedStep(const Eigen::MatrixXd& a, const Eigen::VectorXd& gradient,
-                                     const Eigen::MatrixXd& w, double radius);
+  static TrustRegionStep ReducedStep(const Eigen::MatrixXd& a,
+                                     const Eigen::VectorXd& gradient,
+                                     const Eigen::MatrixXd& w,
+                                     double radius);
   static Eigen::MatrixXd Select(const Eigen::MatrixXd& m, const std::vector<int>& rows);
   // Rows: the six terminal errors, then every perigee's distance minus the required one (when
   // there is a requirement); jacobian over [tf, coefficients]; grid: the propagation's steps.
-  bool Linearize(const Eigen::VectorXd& p, Eigen::MatrixXd* jacobian, Eigen::VectorXd* values,
-                 std::vector<int>* perigee_rows, Report* report,
+  bool Linearize(const Eigen::VectorXd& p,
+                 Eigen::MatrixXd* jacobian,
+                 Eigen::VectorXd* values,
+                 std::vector<int>* perigee_rows,
+                 Report* report,
                  std::vector<double>* grid = nullptr) const;
-  void RowsOf(const PolarPropagation& prop, Eigen::MatrixXd* jacobian, Eigen::VectorXd* values,
+  void RowsOf(const PolarPropagation& prop,
+              Eigen::MatrixXd* jacobian,
+              Eigen::VectorXd* values,
               std::vector<int>* perigee_rows) const;
 
   const PolarPropagator* evaluation_;

@@ -49,7 +49,8 @@ TransverseSpiral TransverseThrustSpiral(const cr3bp::Case& c) {
       fail("its propagation stopped at t = " + std::to_string(p.t_end) + " TU (" +
            std::string(ToString(p.status)) + ")");
     }
-    if (horizon >= 0.99 * burnout) fail("it burns the propellant before reaching the target radius");
+    if (horizon >= 0.99 * burnout)
+      fail("it burns the propellant before reaching the target radius");
     horizon = std::min(2.0 * horizon, 0.99 * burnout);
   }
   // r(below) < radius <= r(above): bisect on the end time.

@@ -19,13 +19,16 @@ Json TerminalJson(const TerminalVector& v) {
 
 }  // namespace
 
-Json ToJson(const ApproxSolution& s, const cr3bp::Case& c, const cr3bp::IntegratorOptions& integration) {
+Json ToJson(const ApproxSolution& s,
+            const cr3bp::Case& c,
+            const cr3bp::IntegratorOptions& integration) {
   Json j = json_io::SolutionHeader("approx", c);
   j["description"] =
       "Always-on thrust at engine.tmax / m, m(t) = 1 - (tmax/c) t. Thrust direction in the "
       "Earth-centred rotating polar frame (METHOD.md eq. 28): sin(phi) sin(delta) along the "
       "radial axis, sin(phi) cos(delta) along the transverse axis, cos(phi) along +z, with "
-      "delta(t) = a0/2 + sum a_n cos(n pi t/tf) + b_n sin(n pi t/tf) and phi(t) likewise with c, d. "
+      "delta(t) = a0/2 + sum a_n cos(n pi t/tf) + b_n sin(n pi t/tf) and phi(t) likewise with c, "
+      "d. "
       "terminal_error is final minus target in ECRF (r, theta unwrapped from atan2 of the initial "
       "state with target theta + 2 pi n_rev, z and their rates), normalised units. arrival: "
       "where the end point must be, the fixed target (kind point; the free phase on the halo, "
@@ -61,7 +64,8 @@ Json ToJson(const ApproxSolution& s, const cr3bp::Case& c, const cr3bp::Integrat
   return j;
 }
 
-ApproxSolutionFile ApproxSolutionFromJson(const Json& j, const cr3bp::Case& c,
+ApproxSolutionFile ApproxSolutionFromJson(const Json& j,
+                                          const cr3bp::Case& c,
                                           const std::string& source) {
   const json_io::Reader file(j, source);
   json_io::CheckSolutionHeader(file, "approx", c);
@@ -86,24 +90,35 @@ ApproxSolutionFile ApproxSolutionFromJson(const Json& j, const cr3bp::Case& c,
 }
 
 std::string TrajectoryCsv(const ApproxSolution& s, double mu) {
-  std::string out =
-      "t,x,y,z,vx,vy,vz,rE,thetaE,zE,rE_dot,thetaE_dot,zE_dot,m,delta,phi,ux,uy,uz\n";
-  double theta = s.trajectory.empty()
-                     ? 0.0
-                     : cr3bp::SynodicToPolar(s.trajectory.front().state, mu)[1];
+  std::string out = "t,x,y,z,vx,vy,vz,rE,thetaE,zE,rE_dot,thetaE_dot,zE_dot,m,delta,phi,ux,uy,uz\n";
+  double theta =
+      s.trajectory.empty() ? 0.0 : cr3bp::SynodicToPolar(s.trajectory.front().state, mu)[1];
   for (const cr3bp::TrajectorySample& p : s.trajectory.samples) {
     const cr3bp::Vector6 polar = cr3bp::SynodicToPolar(p.state, mu, theta);
     theta = polar[1];
     const double phase = std::numbers::pi * p.t / s.tf;
-    out += Format("%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,"
-                  "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n",
-                  p.t,
-                  p.state[0], p.state[1], p.state[2], p.state[3], p.state[4], p.state[5],
-                  polar[0], polar[1], polar[2], polar[3], polar[4], polar[5],
-                  p.mass,
-                  s.law.delta.Value(phase),
-                  s.law.phi.Value(phase),
-                  p.thrust[0], p.thrust[1], p.thrust[2]);
+    out += Format(
+        "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,"
+        "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n",
+        p.t,
+        p.state[0],
+        p.state[1],
+        p.state[2],
+        p.state[3],
+        p.state[4],
+        p.state[5],
+        polar[0],
+        polar[1],
+        polar[2],
+        polar[3],
+        polar[4],
+        polar[5],
+        p.mass,
+        s.law.delta.Value(phase),
+        s.law.phi.Value(phase),
+        p.thrust[0],
+        p.thrust[1],
+        p.thrust[2]);
   }
   return out;
 }

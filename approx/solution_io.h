@@ -1,9 +1,8 @@
 #ifndef LT3B_APPROX_SOLUTION_IO_H_
 #define LT3B_APPROX_SOLUTION_IO_H_
 
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "approx/approx_solver.h"
 #include "cr3bp/case.h"
@@ -11,7 +10,8 @@
 namespace lt3b::approx {
 
 // The solution file of `lt3b approx` (README "The approximate solution file").
-nlohmann::json ToJson(const ApproxSolution& solution, const cr3bp::Case& c,
+nlohmann::json ToJson(const ApproxSolution& solution,
+                      const cr3bp::Case& c,
                       const cr3bp::IntegratorOptions& integration);
 
 // The law and its timing read back from a solution file written for case c; InputError names the
@@ -21,7 +21,8 @@ struct ApproxSolutionFile {
   double tf = 0.0;
   FourierLaw law{0, 0};
 };
-ApproxSolutionFile ApproxSolutionFromJson(const nlohmann::json& j, const cr3bp::Case& c,
+ApproxSolutionFile ApproxSolutionFromJson(const nlohmann::json& j,
+                                          const cr3bp::Case& c,
                                           const std::string& source);
 
 // The file's law re-integrated at the approx solver's polish tolerance for case c (its orders

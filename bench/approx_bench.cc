@@ -28,9 +28,9 @@ std::vector<double> TangentialDecision(const cr3bp::Case& c, double n_rev, doubl
 std::vector<double> Decision() { return TangentialDecision(cr3bp::BuiltinCase("10N"), 5, 1.8); }
 
 // Arg: 0 for 10 N (orders 5/8, tf 1.8, ~5 revolutions), 1 for 2 N (orders 5/9, tf 6.9, ~25
-// revolutions), both at the swarm's tolerance. s_per_attempted_step is the evaluation's CPU time over its
-// attempted steps (accepted + rejected, 13 right-hand sides each); the counts come from one
-// propagation with the objective's own propagator settings.
+// revolutions), both at the swarm's tolerance. s_per_attempted_step is the evaluation's CPU time
+// over its attempted steps (accepted + rejected, 13 right-hand sides each); the counts come from
+// one propagation with the objective's own propagator settings.
 void BM_SwarmObjective(benchmark::State& state) {
   const bool two_newton = state.range(0) != 0;
   const cr3bp::Case c = cr3bp::BuiltinCase(two_newton ? "2N" : "10N");
@@ -79,9 +79,9 @@ void BM_Propagation(benchmark::State& state) {
   }
   state.counters["steps"] = static_cast<double>(steps);
   state.counters["rejected"] = static_cast<double>(rejected);
-  state.counters["s_per_step"] = benchmark::Counter(
-      static_cast<double>(steps) * state.iterations(),
-      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["s_per_step"] =
+      benchmark::Counter(static_cast<double>(steps) * state.iterations(),
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 // {-log10 of the tolerance, with sensitivities, on the grid of a first run (the polish's Hessian
 // columns)}: the swarm's 1e-9, the polish's 1e-13, sensitivities at 1e-9 to 1e-12.

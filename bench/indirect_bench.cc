@@ -94,9 +94,9 @@ void BM_StmRightHandSide(benchmark::State& state) {
 }
 BENCHMARK(BM_StmRightHandSide)->ArgName("closed_form")->Arg(0)->Arg(1);
 
-// The committed 10 N extremal (docs/10N/indirect_unconstrained.json), propagated over its tf with every
-// accepted step recorded as the Python module's propagate() records it, and one Derivative and
-// one Jacobian at its start: the C++ side of bench/python_overhead.py, which does the same
+// The committed 10 N extremal (docs/10N/indirect_unconstrained.json), propagated over its tf with
+// every accepted step recorded as the Python module's propagate() records it, and one Derivative
+// and one Jacobian at its start: the C++ side of bench/python_overhead.py, which does the same
 // through the module.
 struct Extremal {
   cr3bp::Case c = cr3bp::BuiltinCase("10N");

@@ -69,9 +69,8 @@ void BM_SingleShoot(benchmark::State& state) {
   const Setup& setup = Load(CaseName(state.range(0)));
   const ShootingSolver solver(ShootingProblem::FromCase(setup.c), ShootingSolver::Options{});
   for (auto _ : state) {
-    const indirect::CostateGuess guess =
-        indirect::EstimateCostates(
-            setup.approx.trajectory, setup.c.engine(), setup.c.mu, setup.c.units.lu_km);
+    const indirect::CostateGuess guess = indirect::EstimateCostates(
+        setup.approx.trajectory, setup.c.engine(), setup.c.mu, setup.c.units.lu_km);
     ShootingSolver::Summary summary;
     const IndirectSolution s = solver.Solve(guess.lambda0, guess.tf, &summary);
     Report(state, s, summary.iterations, summary.wall_s, summary.BriefReport());
@@ -93,9 +92,8 @@ void BM_MultipleShoot(benchmark::State& state) {
   options.segments = static_cast<int>(state.range(1));
   const MultipleShootingSolver solver(ShootingProblem::FromCase(setup.c), options);
   for (auto _ : state) {
-    const indirect::CostateGuess guess =
-        indirect::EstimateCostates(
-            setup.approx.trajectory, setup.c.engine(), setup.c.mu, setup.c.units.lu_km);
+    const indirect::CostateGuess guess = indirect::EstimateCostates(
+        setup.approx.trajectory, setup.c.engine(), setup.c.mu, setup.c.units.lu_km);
     MultipleShootingSolver::Summary summary;
     const IndirectSolution s =
         solver.Solve(guess.lambda0, guess.tf, setup.approx.trajectory, &summary);

@@ -109,11 +109,12 @@ void SetMinAltitude(Case& c, const MinAltitude& km, const std::string& field) {
   // The transfer starts at a perigee: a requirement above it can never be met.
   const double start_km = EarthDistance(c.initial.head<3>(), c.mu) * c.units.lu_km - kEarthRadiusKm;
   if (*value >= start_km) {
-    throw InputError(Format("%s: %g km is above the initial state's altitude (%.1f km), which no "
-                            "thrust law can change",
-                            field.c_str(),
-                            *value,
-                            start_km));
+    throw InputError(
+        Format("%s: %g km is above the initial state's altitude (%.1f km), which no "
+               "thrust law can change",
+               field.c_str(),
+               *value,
+               start_km));
   }
   c.approx.min_altitude_km = value;
 }

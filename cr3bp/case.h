@@ -15,8 +15,8 @@
 
 namespace lt3b::cr3bp {
 
-// Names of the six ECRF terminal quantities, in the order of every six-vector of terminal errors and
-// tolerances: [rE, thE, z, rE', thE', z'].
+// Names of the six ECRF terminal quantities, in the order of every six-vector of terminal errors
+// and tolerances: [rE, thE, z, rE', thE', z'].
 inline constexpr std::array<std::string_view, 6> kTerminalNames = {
     "r", "theta", "z", "rdot", "thetadot", "zdot"};
 
@@ -75,8 +75,8 @@ struct Case {
   double mu = 0.0;
   Units units;
   Spacecraft spacecraft;
-  Vector6 initial = Vector6::Zero();  // synodic
-  Vector6 target = Vector6::Zero();   // synodic
+  Vector6 initial = Vector6::Zero();      // synodic
+  Vector6 target = Vector6::Zero();       // synodic
   std::optional<HaloTarget> target_halo;  // how the file named the target, if as a halo
   ApproxSettings approx;
   std::optional<PublishedResult> published_approx;

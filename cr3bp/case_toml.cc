@@ -389,11 +389,12 @@ ApproxSettings ReadApprox(const TableReader& approx, const Engine& engine) {
     // m = 1 - (tmax/c) t reaches 0 at c/tmax; beyond it thrust/m has no meaning.
     const double burnout = 1.0 / engine.MassFlow();
     if (!(tf[1] < burnout)) {
-      approx.Fail("tf_bounds",
-                  Format("must end before the propellant runs out at c/tmax = %.6g TU, got [%s, %s]",
-                         burnout,
-                         ShortestDecimal(tf[0]).c_str(),
-                         ShortestDecimal(tf[1]).c_str()));
+      approx.Fail(
+          "tf_bounds",
+          Format("must end before the propellant runs out at c/tmax = %.6g TU, got [%s, %s]",
+                 burnout,
+                 ShortestDecimal(tf[0]).c_str(),
+                 ShortestDecimal(tf[1]).c_str()));
     }
     s.tf_bounds = tf;
   }
@@ -487,17 +488,11 @@ Case LoadCase(const std::string& name_or_path) {
 
 Case ParseCaseToml(std::string_view text, const std::string& source) {
   const toml::table document = ParseToml(text, source);
-  const TableReader root(document,
-                         "",
-                         source,
-                         {"name",
-                          "mu",
-                          "units",
-                          "spacecraft",
-                          "boundary",
-                          "target",
-                          "approx",
-                          "published"});
+  const TableReader root(
+      document,
+      "",
+      source,
+      {"name", "mu", "units", "spacecraft", "boundary", "target", "approx", "published"});
   Case c;
   c.name = root.String("name");
   c.mu = root.Number("mu", {.lo = 0.0, .lo_open = true, .hi = 0.5});

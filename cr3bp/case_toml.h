@@ -36,7 +36,8 @@ namespace lt3b::cr3bp {
 //                                      under mu, and boundary.target must then be absent
 //   [approx]                           ApproxSettings
 //   order = [5, 8]                     [Nd, Np], integers in [0, 30]
-//   tf_bounds = [1.2, 2.4]             TU, 0 < lo < hi < c/tmax, or "spiral" (from the thrust level,
+//   tf_bounds = [1.2, 2.4]             TU, 0 < lo < hi < c/tmax, or "spiral" (from the thrust
+//   level,
 //                                      approx::ResolveSearchBounds)
 //   nrev_bounds = [3, 8]               integers in [0, 200], lo < hi, or "spiral"
 //   a0_bounds = [-2.0, 2.0]            rad, lo < hi

@@ -59,8 +59,8 @@ void EffectiveGravityGradient(const T* r, double mu, T* gradient) {
 
 // Eq. 8 with throttle u and unit thrust direction alpha (synodic axes).
 template <typename T>
-void SynodicDerivative(const T* x, const T* alpha, const T& u, const Engine& engine, double mu,
-                       T* dx) {
+void SynodicDerivative(
+    const T* x, const T* alpha, const T& u, const Engine& engine, double mu, T* dx) {
   T g[3];
   EffectiveGravity(x, mu, g);
   const T accel = u * engine.tmax / x[6];
@@ -83,8 +83,12 @@ struct ThrustAngleTrig {
 // Eq. 28: delta the in-plane thrust angle from the transverse direction toward the radial one, phi
 // the angle from +z (METHOD.md §3.1), given by their sin and cos.
 template <typename T>
-void PolarDerivative(const T* x, const ThrustAngleTrig<T>& trig, const T& u, const Engine& engine,
-                     double mu, T* dx) {
+void PolarDerivative(const T* x,
+                     const ThrustAngleTrig<T>& trig,
+                     const T& u,
+                     const Engine& engine,
+                     double mu,
+                     T* dx) {
   using std::cos;
   using std::sin;
   using std::sqrt;
@@ -114,12 +118,12 @@ void PolarDerivative(const T* x, const ThrustAngleTrig<T>& trig, const T& u, con
 
 // Eq. 28 with the thrust angles themselves.
 template <typename T>
-void PolarDerivative(const T* x, const T& delta, const T& phi, const T& u, const Engine& engine,
-                     double mu, T* dx) {
+void PolarDerivative(
+    const T* x, const T& delta, const T& phi, const T& u, const Engine& engine, double mu, T* dx) {
   using std::cos;
   using std::sin;
-  PolarDerivative(x, ThrustAngleTrig<T>{sin(delta), cos(delta), sin(phi), cos(phi)}, u, engine, mu,
-                  dx);
+  PolarDerivative(
+      x, ThrustAngleTrig<T>{sin(delta), cos(delta), sin(phi), cos(phi)}, u, engine, mu, dx);
 }
 
 // The Jacobi constant C = 2 Omega - v^2 with Omega = (x^2 + y^2)/2 + (1-mu)/r1 + mu/r2; conserved

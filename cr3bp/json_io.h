@@ -4,10 +4,9 @@
 // Strict readers for the fields of lt3b's JSON files: each failure is an InputError that names the
 // file and the dotted field, so a hand-edited or foreign file gets a one-line diagnosis.
 
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "cr3bp/case.h"
 #include "cr3bp/state.h"
@@ -26,13 +25,14 @@ class Reader {
   bool Has(const std::string& key) const;
   Reader Object(const std::string& key) const;
   std::vector<Reader> Objects(const std::string& key) const;  // an array of objects
-  double Number(const std::string& key) const;  // finite
-  int Integer(const std::string& key) const;  // fits an int
+  double Number(const std::string& key) const;                // finite
+  int Integer(const std::string& key) const;                  // fits an int
   int Integer(const std::string& key, int lo, int hi) const;  // in [lo, hi]
   bool Boolean(const std::string& key) const;
   std::string String(const std::string& key) const;
-  std::vector<double> Numbers(const std::string& key, std::size_t size) const;  // finite, exact size
-  std::vector<double> Numbers(const std::string& key) const;                    // finite, any size
+  std::vector<double> Numbers(const std::string& key,
+                              std::size_t size) const;        // finite, exact size
+  std::vector<double> Numbers(const std::string& key) const;  // finite, any size
 
   [[noreturn]] void Fail(const std::string& key, const std::string& what) const;
 

@@ -2,7 +2,6 @@
 #define LT3B_CR3BP_STATE_H_
 
 #include <Eigen/Core>
-
 #include <numbers>
 
 namespace lt3b::cr3bp {
@@ -13,9 +12,9 @@ using Vector3 = Eigen::Vector3d;
 using Vector6 = Eigen::Matrix<double, 6, 1>;
 using Matrix6 = Eigen::Matrix<double, 6, 6>;
 
-// A synodic state is [x, y, z, vx, vy, vz] in the barycentric rotating frame (Earth at (-mu, 0, 0)).
-// A polar state is the Earth-centred rotating polar (ECRF) state [rE, thE, z, rE', thE', z'] of
-// METHOD.md §3.1: rE the cylindrical radius from the Earth, thE its polar angle, unwrapped.
+// A synodic state is [x, y, z, vx, vy, vz] in the barycentric rotating frame (Earth at (-mu, 0,
+// 0)). A polar state is the Earth-centred rotating polar (ECRF) state [rE, thE, z, rE', thE', z']
+// of METHOD.md §3.1: rE the cylindrical radius from the Earth, thE its polar angle, unwrapped.
 
 // Returns angle + 2 pi k for the integer k that brings it closest to reference, so that a polar
 // angle computed with atan2 continues the unwrapped history that reference belongs to.

@@ -175,9 +175,7 @@ struct AdjointSystem {
   }
 };
 
-std::string Describe(const char* format, double a, double b = 0.0) {
-  return Format(format, a, b);
-}
+std::string Describe(const char* format, double a, double b = 0.0) { return Format(format, a, b); }
 
 // The trajectory is usable input, or the reason it is not.
 std::string ValidationError(const cr3bp::Trajectory& trajectory, const EstimateOptions& options) {

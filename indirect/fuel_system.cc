@@ -17,11 +17,8 @@ constexpr int kFuelStmSize = kN + kN * kN + kN;
 using FuelStmArray = std::array<double, kFuelStmSize>;
 
 // f and [A | df/deps] in one Jet pass; u fixed when fixed_u >= 0, smoothed at eps otherwise.
-void JetPass(const FuelSystem& system,
-             const double* y,
-             double fixed_u,
-             double* f,
-             Matrix14x15* jacobian) {
+void JetPass(
+    const FuelSystem& system, const double* y, double fixed_u, double* f, Matrix14x15* jacobian) {
   using Jet = ceres::Jet<double, kN + 1>;
   Jet yj[kN];
   for (int i = 0; i < kN; ++i) yj[i] = Jet(y[i], i);
@@ -64,11 +61,8 @@ struct FuelRhs {
 };
 
 template <class Y>
-void Record(const FuelSystem& system,
-            double t,
-            const Y& y,
-            double u,
-            std::vector<FuelSample>* samples) {
+void Record(
+    const FuelSystem& system, double t, const Y& y, double u, std::vector<FuelSample>* samples) {
   FuelSample s;
   s.t = t;
   s.y = Eigen::Map<const StateCostate>(y.data());
@@ -176,9 +170,8 @@ FuelPropagation Run(const FuelPropagator& propagator,
       // A kink of the smoothed throttle: u and f are continuous there, the STM needs nothing.
       if (++kinks > 4 * propagator.max_switches) {
         out.status = PropagationStatus::kNonFinite;
-        out.detail = Format("more than %d throttle kinks by t = %.17g",
-                            4 * propagator.max_switches,
-                            result.t_end);
+        out.detail = Format(
+            "more than %d throttle kinks by t = %.17g", 4 * propagator.max_switches, result.t_end);
         return out;
       }
       t = result.t_end;
@@ -199,8 +192,8 @@ FuelPropagation Run(const FuelPropagator& propagator,
     if (static_cast<int>(out.switches.size()) > propagator.max_switches) {
       out.status = PropagationStatus::kNonFinite;
       out.detail = Format("more than %d switches by t = %.17g (chattering throttle)",
-                                 propagator.max_switches,
-                                 result.t_end);
+                          propagator.max_switches,
+                          result.t_end);
       return out;
     }
     u = u_after;
@@ -291,11 +284,12 @@ FuelPropagation FuelPropagator::Propagate(const StateCostate& y0,
   if (!(system_.eps() >= 0.0) || !(t1 > t0)) {
     FuelPropagation out;
     out.status = PropagationStatus::kInvalidOptions;
-    out.detail = Format("the fuel propagation needs eps >= 0 and t1 > t0, got eps %g, "
-                               "[%g, %g]",
-                               system_.eps(),
-                               t0,
-                               t1);
+    out.detail = Format(
+        "the fuel propagation needs eps >= 0 and t1 > t0, got eps %g, "
+        "[%g, %g]",
+        system_.eps(),
+        t0,
+        t1);
     return out;
   }
   return with_stm ? Run<true>(*this, model_, y0, t0, t1, samples, record_events)

@@ -31,7 +31,6 @@
 // member of its family.
 
 #include <Eigen/Core>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdint>

@@ -123,8 +123,8 @@ Propagation PropagateCostates(const MinTimePropagator& propagator,
     };
   }
   const MinTimeSystem& system = propagator.system();
-  const auto result = cr3bp::Propagate(
-      Rhs{&system}, propagator.model(), y, t0, t1, propagator.options(), watch);
+  const auto result =
+      cr3bp::Propagate(Rhs{&system}, propagator.model(), y, t0, t1, propagator.options(), watch);
   Propagation out;
   CopyInfo(result, &out);
   out.final_state = Eigen::Map<const StateCostate>(result.y.data());

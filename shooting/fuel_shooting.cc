@@ -1,7 +1,6 @@
 #include "shooting/fuel_shooting.h"
 
 #include <Eigen/Dense>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -49,8 +48,7 @@ FuelEvaluation EvaluateFuel(const ShootingProblem& problem,
                             double eps,
                             bool with_jacobian) {
   FuelEvaluation out;
-  if (!(tf > 0.0) || !lambda.allFinite() || !(eps >= 0.0) ||
-      lambda.segment<3>(3).norm() == 0.0) {
+  if (!(tf > 0.0) || !lambda.allFinite() || !(eps >= 0.0) || lambda.segment<3>(3).norm() == 0.0) {
     out.detail = "tf <= 0, eps < 0, a non-finite costate or lv(0) = 0";
     return out;
   }
@@ -120,8 +118,8 @@ FuelReintegration ReintegrateFuel(const ShootingProblem& problem,
   cr3bp::Trajectory path;
   for (const indirect::FuelSample& s : out.samples) {
     out.h_drift = std::max(out.h_drift, std::abs(system.Hamiltonian(s.y) - h0));
-    path.samples.push_back({s.t, s.y.head<6>(), s.y[6],
-                            s.u * indirect::MinTimeSystem::ThrustDirection(s.y)});
+    path.samples.push_back(
+        {s.t, s.y.head<6>(), s.y[6], s.u * indirect::MinTimeSystem::ThrustDirection(s.y)});
   }
   if (!path.empty()) {
     out.n_rev = static_cast<int>(
@@ -174,18 +172,18 @@ std::string_view ToString(FuelTermination termination) {
 
 std::string FuelSummary::BriefReport() const {
   std::string out = Format("Fuel homotopy: %s (%s); last tf %.8f, eps %.3g; %.2f s",
-                                  std::string(ToString(termination)).c_str(),
-                                  message.c_str(),
-                                  last_tf,
-                                  last_eps,
-                                  wall_s);
+                           std::string(ToString(termination)).c_str(),
+                           message.c_str(),
+                           last_tf,
+                           last_eps,
+                           wall_s);
   for (const FuelStage& s : stages) {
     out += Format("\n  %-9s %-28s %3d points, %4d evaluations, %.2f s",
-                         s.name.c_str(),
-                         s.termination.c_str(),
-                         s.points,
-                         s.evaluations,
-                         s.wall_s);
+                  s.name.c_str(),
+                  s.termination.c_str(),
+                  s.points,
+                  s.evaluations,
+                  s.wall_s);
   }
   return out;
 }
@@ -204,9 +202,9 @@ double MinimumTimeScale(const ShootingProblem& problem,
   if (!run.ok() || !run.switches.empty()) return std::numeric_limits<double>::quiet_NaN();
   double q_min = std::numeric_limits<double>::infinity();
   for (const indirect::FuelSample& s : samples) {
-    q_min = std::min(q_min,
-                     problem.engine.c * s.y.segment<3>(indirect::kLv).norm() / s.y[6] +
-                         s.y[indirect::kLm]);
+    q_min = std::min(
+        q_min,
+        problem.engine.c * s.y.segment<3>(indirect::kLv).norm() / s.y[6] + s.y[indirect::kLm]);
   }
   return q_min > 0.0 ? 2.0 / q_min : std::numeric_limits<double>::quiet_NaN();
 }
@@ -314,15 +312,12 @@ StageResult ContinueOnEps(const ShootingProblem& problem,
 
 // The wall-clock guard of a solve that started at start.
 Clock::time_point DeadlineAfter(Clock::time_point start, double max_wall_s) {
-  return start + std::chrono::duration_cast<Clock::duration>(
-                     std::chrono::duration<double>(max_wall_s));
+  return start +
+         std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(max_wall_s));
 }
 
 // The end of a homotopy whose continuation on tf at eps stalled: the last tf it reached.
-void StalledOnTf(const StageResult& rb,
-                 double eps,
-                 Clock::time_point start,
-                 FuelSummary* summary) {
+void StalledOnTf(const StageResult& rb, double eps, Clock::time_point start, FuelSummary* summary) {
   if (rb.w.size() == 8) summary->last_tf = rb.w[7];
   summary->last_eps = eps;
   summary->termination = FuelTermination::kNotConverged;
@@ -470,8 +465,8 @@ bool CheckInput(const FuelOptions& options, double tf, double tf_min, FuelSummar
   }
   if (!std::isfinite(tf) || !std::isfinite(tf_min) || !(tf_min > 0.0) || tf < tf_min) {
     summary->termination = FuelTermination::kInvalidInput;
-    summary->message = Format(
-        "tf must be finite and >= the family's minimum time %.8g, got %.8g", tf_min, tf);
+    summary->message =
+        Format("tf must be finite and >= the family's minimum time %.8g, got %.8g", tf_min, tf);
     return false;
   }
   return true;
@@ -561,8 +556,7 @@ FuelSolution SolveFuelFromMinimumTime(const ShootingProblem& problem,
   }
   const Costate la = s * (ra.w[7] * lhat + q * ra.w.head<6>());
   summary->last_tf = ra.w[6];
-  const StageResult rb =
-      ContinueOnTf(problem, options, la, ra.w[6], tf, 1.0, s, deadline, summary);
+  const StageResult rb = ContinueOnTf(problem, options, la, ra.w[6], tf, 1.0, s, deadline, summary);
   if (!rb.ok) {
     StalledOnTf(rb, 1.0, start, summary);
     out.tf = summary->last_tf;
@@ -616,7 +610,8 @@ std::vector<FuelSweepPoint> SweepFuel(const ShootingProblem& problem,
     FuelSweepPoint point;
     point.solution =
         points.empty()
-            ? SolveFuelFromMinimumTime(problem, lambda_min_time, tf_min, tf, options, &point.summary)
+            ? SolveFuelFromMinimumTime(
+                  problem, lambda_min_time, tf_min, tf, options, &point.summary)
             : SolveFuelFromFuel(problem, points.back().solution, tf, options, &point.summary);
     point.other_family =
         point.solution.converged && point.solution.reintegration.n_rev != family_n_rev;

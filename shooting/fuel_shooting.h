@@ -23,7 +23,6 @@
 // Every continuation is shooting/arclength.h's.
 
 #include <Eigen/Core>
-
 #include <functional>
 #include <limits>
 #include <string>
@@ -62,14 +61,14 @@ FuelEvaluation EvaluateFuel(const ShootingProblem& problem,
 // the solve, multiplier 1.
 struct FuelReintegration {
   indirect::PropagationStatus status = indirect::PropagationStatus::kReachedEnd;
-  double pos_err = 0.0;  // |r(tf) - rf|, LU
-  double vel_err = 0.0;  // |v(tf) - vf|, VU
-  double lm_tf = 0.0;    // lm(tf), 0 by transversality
+  double pos_err = 0.0;       // |r(tf) - rf|, LU
+  double vel_err = 0.0;       // |v(tf) - vf|, VU
+  double lm_tf = 0.0;         // lm(tf), 0 by transversality
   double max_switch_s = 0.0;  // max |S| at the located switches
   // min |dS/dt| at the located switches (0 without switches): the shallowest crossing.
   double min_switch_rate = 0.0;
-  double h_drift = 0.0;       // max |H(t) - H(0)| over the accepted steps
-  double m_final = 0.0;       // mass fraction at tf
+  double h_drift = 0.0;           // max |H(t) - H(0)| over the accepted steps
+  double m_final = 0.0;           // mass fraction at tf
   cr3bp::Altitudes min_altitude;  // over the located periapses and the end points, km
   int n_rev = 0;
   std::vector<indirect::FuelSwitch> switches;
@@ -108,17 +107,17 @@ struct FuelOptions {
 };
 
 enum class FuelTermination {
-  kConverged,          // the bang-bang re-integration meets the tolerances
-  kNotConverged,       // a stage stalled or the last solve misses the target: see message
-  kInvalidInput,       // options, tf below tf_min, a non-finite guess
+  kConverged,     // the bang-bang re-integration meets the tolerances
+  kNotConverged,  // a stage stalled or the last solve misses the target: see message
+  kInvalidInput,  // options, tf below tf_min, a non-finite guess
   kNotRun,
 };
 std::string_view ToString(FuelTermination termination);
 
 struct FuelStage {
-  std::string name;          // "scale", "tf", "eps", "bang-bang"
-  std::string termination;   // the continuation's or Newton's
-  int points = 0;            // continuation points, or Newton iterations
+  std::string name;         // "scale", "tf", "eps", "bang-bang"
+  std::string termination;  // the continuation's or Newton's
+  int points = 0;           // continuation points, or Newton iterations
   int evaluations = 0;
   double wall_s = 0.0;
 };
@@ -127,7 +126,7 @@ struct FuelSummary {
   FuelTermination termination = FuelTermination::kNotRun;
   std::string message = "SolveFuel was not called";
   std::vector<FuelStage> stages;
-  double last_tf = 0.0;   // the last tf and eps the homotopy reached
+  double last_tf = 0.0;  // the last tf and eps the homotopy reached
   double last_eps = 1.0;
   double wall_s = 0.0;
 

@@ -37,10 +37,11 @@ indirect::State GuideState(const cr3bp::Trajectory& guide,
                            double mu) {
   const auto& samples = guide.samples;
   t = std::clamp(t, samples.front().t, samples.back().t);
-  const auto after = std::upper_bound(
-      samples.begin() + 1, samples.end() - 1, t, [](double value, const cr3bp::TrajectorySample& s) {
-        return value < s.t;
-      });
+  const auto after =
+      std::upper_bound(samples.begin() + 1,
+                       samples.end() - 1,
+                       t,
+                       [](double value, const cr3bp::TrajectorySample& s) { return value < s.t; });
   const cr3bp::TrajectorySample& a = *(after - 1);
   const cr3bp::TrajectorySample& b = *after;
   auto derivative = [&](const cr3bp::TrajectorySample& s) {
@@ -73,7 +74,8 @@ SegmentCostFunction::SegmentCostFunction(const ShootingProblem& problem,
                                          End end,
                                          double fraction)
     : problem_(problem),
-      propagator_(indirect::MinTimeSystem(problem.engine, problem.mu, 0.0), propagation, problem.lu_km),
+      propagator_(
+          indirect::MinTimeSystem(problem.engine, problem.mu, 0.0), propagation, problem.lu_km),
       start_(start),
       end_(end),
       fraction_(fraction) {
@@ -200,7 +202,8 @@ bool MultipleShootingSolver::Options::IsValid(std::string* error) const {
   std::string inner;
   if (!shooting.IsValid(&inner)) return fail("shooting: " + inner);
   if (segments < 1) return fail("segments must be >= 1, got " + std::to_string(segments));
-  if (linear_solver_type != ceres::SPARSE_NORMAL_CHOLESKY && linear_solver_type != ceres::DENSE_QR) {
+  if (linear_solver_type != ceres::SPARSE_NORMAL_CHOLESKY &&
+      linear_solver_type != ceres::DENSE_QR) {
     return fail("linear_solver_type must be SPARSE_NORMAL_CHOLESKY or DENSE_QR");
   }
   if (num_threads < 1) return fail("num_threads must be >= 1, got " + std::to_string(num_threads));
@@ -210,28 +213,27 @@ bool MultipleShootingSolver::Options::IsValid(std::string* error) const {
 std::string MultipleShootingSolver::Summary::BriefReport() const {
   const double max_defect =
       node_defects.empty() ? 0.0 : *std::max_element(node_defects.begin(), node_defects.end());
-  return Format("%s: K = %d, %d iterations (%d successful), |residual| %.3e -> %.3e, max node "
-                "defect %.3e, |d[r,v](tf)/dz| %.3e; its single re-integration pos_err %.3e, "
-                "vel_err %.3e; %s; %.3f s (multiple shooting %.3f s, %s); %s",
-                std::string(ToString(status)).c_str(),
-                segments,
-                iterations,
-                successful_iterations,
-                initial_residual_norm,
-                final_residual_norm,
-                max_defect,
-                terminal_sensitivity,
-                ms_pos_err,
-                ms_vel_err,
-                finished_with_single_shooting
-                    ? ("single-shooting finish: " + std::to_string(single.iterations) +
-                       " iterations")
-                          .c_str()
-                    : "no single-shooting finish",
-                wall_s,
-                solve_wall_s,
-                linear_solver.c_str(),
-                message.c_str());
+  return Format(
+      "%s: K = %d, %d iterations (%d successful), |residual| %.3e -> %.3e, max node "
+      "defect %.3e, |d[r,v](tf)/dz| %.3e; its single re-integration pos_err %.3e, "
+      "vel_err %.3e; %s; %.3f s (multiple shooting %.3f s, %s); %s",
+      std::string(ToString(status)).c_str(),
+      segments,
+      iterations,
+      successful_iterations,
+      initial_residual_norm,
+      final_residual_norm,
+      max_defect,
+      terminal_sensitivity,
+      ms_pos_err,
+      ms_vel_err,
+      finished_with_single_shooting
+          ? ("single-shooting finish: " + std::to_string(single.iterations) + " iterations").c_str()
+          : "no single-shooting finish",
+      wall_s,
+      solve_wall_s,
+      linear_solver.c_str(),
+      message.c_str());
 }
 
 MultipleShootingSolver::MultipleShootingSolver(const ShootingProblem& problem,
@@ -251,13 +253,8 @@ IndirectSolution MultipleShootingSolver::Solve(const indirect::Costate& lambda,
   }
   const UnitCostate z = ToUnitForm(lambda);
   std::vector<StateCostate> nodes;
-  if (!InitialNodes(problem_,
-                    options_.shooting.propagation,
-                    z,
-                    tf_guess,
-                    guide,
-                    options_.segments,
-                    &nodes)) {
+  if (!InitialNodes(
+          problem_, options_.shooting.propagation, z, tf_guess, guide, options_.segments, &nodes)) {
     summary->status = ShootingStatus::kInvalidGuess;
     summary->message =
         "the initial nodes: a segment of the guess does not propagate, tf <= 0 or the guide has "
@@ -439,24 +436,23 @@ IndirectSolution MultipleShootingSolver::Solve(const UnitCostate& z_guess,
            r.pos_err < o.position_tolerance && r.vel_err < o.velocity_tolerance;
   };
   solution.converged = meets(check);
-  summary->message =
-      Format("multiple shooting's single re-integration: %s, pos_err %.3e LU, vel_err %.3e VU "
-             "(tolerances %.1e, %.1e); Ceres: %s",
-             std::string(indirect::ToString(check.status)).c_str(),
-             check.pos_err,
-             check.vel_err,
-             o.position_tolerance,
-             o.velocity_tolerance,
-             ceres_summary.message.c_str());
+  summary->message = Format(
+      "multiple shooting's single re-integration: %s, pos_err %.3e LU, vel_err %.3e VU "
+      "(tolerances %.1e, %.1e); Ceres: %s",
+      std::string(indirect::ToString(check.status)).c_str(),
+      check.pos_err,
+      check.vel_err,
+      o.position_tolerance,
+      o.velocity_tolerance,
+      ceres_summary.message.c_str());
 
   if (!solution.converged && options_.finish_with_single_shooting) {
     summary->finished_with_single_shooting = true;
     IndirectSolution finished = single.Solve(solution.unit, tf, &summary->single);
-    const bool better =
-        finished.converged ||
-        (summary->single.status == ShootingStatus::kNotConverged &&
-         std::max(finished.reintegration.pos_err, finished.reintegration.vel_err) <
-             std::max(check.pos_err, check.vel_err));
+    const bool better = finished.converged ||
+                        (summary->single.status == ShootingStatus::kNotConverged &&
+                         std::max(finished.reintegration.pos_err, finished.reintegration.vel_err) <
+                             std::max(check.pos_err, check.vel_err));
     summary->message += "; single-shooting finish: " + summary->single.message +
                         (better ? " (kept)" : " (discarded: no better)");
     if (better) solution = std::move(finished);

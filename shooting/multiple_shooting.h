@@ -107,7 +107,7 @@ class MultipleShootingSolver {
   struct Summary {
     ShootingStatus status = ShootingStatus::kNotConverged;
     std::string message = "Solve was not called";
-    std::string ceres_report;  // Ceres' BriefReport of the multiple-shooting solve
+    std::string ceres_report;   // Ceres' BriefReport of the multiple-shooting solve
     std::string linear_solver;  // as used (a sparse type falls back to DENSE_QR if unavailable)
     int segments = 0;
     int iterations = 0;  // Ceres iterations of the multiple-shooting solve, successful and not

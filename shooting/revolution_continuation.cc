@@ -58,13 +58,12 @@ IndirectSolution SolveByRevolutionContinuation(
   const auto rotated = [&](double p) {
     return RotatedAboutEarth(problem.target, problem.mu, turn * p);
   };
-  const ArclengthProblem curve =
-      TargetCurve(problem, options.propagation, rotated, [&](double p) {
-        const cr3bp::Vector6 t = rotated(p);
-        cr3bp::Vector6 d;
-        d << -t[1] * turn, (t[0] + problem.mu) * turn, 0.0, -t[4] * turn, t[3] * turn, 0.0;
-        return d;
-      });
+  const ArclengthProblem curve = TargetCurve(problem, options.propagation, rotated, [&](double p) {
+    const cr3bp::Vector6 t = rotated(p);
+    cr3bp::Vector6 d;
+    d << -t[1] * turn, (t[0] + problem.mu) * turn, 0.0, -t[4] * turn, t[3] * turn, 0.0;
+    return d;
+  });
   Eigen::VectorXd start(kN + 1);
   start << ToUnitForm(lambda), tf, 0.0;
   ArclengthOptions arclength = continuation.arclength;

@@ -156,13 +156,8 @@ IndirectSolution ShootFromGuess(const ShootingProblem& problem,
     ContinuationSummary& c = summary->continuations.emplace_back();
     ContinuationOptions continuation = options.continuation_options;
     if (options.interrupt) continuation.arclength.interrupt = interrupted;
-    IndirectSolution continued = SolveByTargetContinuation(problem,
-                                                           options.solver,
-                                                           continuation,
-                                                           guess.lambda0,
-                                                           guess.tf,
-                                                           target_n_rev,
-                                                           &c);
+    IndirectSolution continued = SolveByTargetContinuation(
+        problem, options.solver, continuation, guess.lambda0, guess.tf, target_n_rev, &c);
     Report(options, Format("continuation to N_rev %d: ", c.target_n_rev) + c.BriefReport());
     record.iterations += c.iterations;
     record.wall_s += c.wall_s;
@@ -263,13 +258,11 @@ IndirectSolution FreeTheArrivalPhase(const ShootingProblem& problem,
                                      PipelineSummary* summary) {
   const HaloArrival& arrival = problem.arrival.value();
   summary->arrival = arrival;
-  const double transversality = ShootingSolver(problem, options.solver)
-                                    .Reintegrate(fixed_point.lambda0,
-                                                 fixed_point.tf,
-                                                 nullptr,
-                                                 fixed_point.touches,
-                                                 arrival.target_tau)
-                                    .transversality;
+  const double transversality =
+      ShootingSolver(problem, options.solver)
+          .Reintegrate(
+              fixed_point.lambda0, fixed_point.tf, nullptr, fixed_point.touches, arrival.target_tau)
+          .transversality;
   Report(options,
          Format("free arrival phase on the halo (period %.9f TU) from the fixed-point extremal, "
                 "tf %.9f TU, at tau %.9f TU: lambda(tf) . dX_h/dtau there %.3e",
@@ -319,10 +312,11 @@ IndirectSolution FreeTheArrivalPhase(const ShootingProblem& problem,
   if (free.converged && free.tf > fixed_point.tf) {
     free.converged = false;
     record.status = ShootingStatus::kNotConverged;
-    record.message = Format("the free phase ended with tf %.12f TU, longer than the fixed point's "
-                            "%.12f: not the phase optimum of this family; ",
-                            free.tf,
-                            fixed_point.tf) +
+    record.message = Format(
+                         "the free phase ended with tf %.12f TU, longer than the fixed point's "
+                         "%.12f: not the phase optimum of this family; ",
+                         free.tf,
+                         fixed_point.tf) +
                      record.message;
   }
   if (free.tau) {

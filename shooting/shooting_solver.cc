@@ -113,7 +113,8 @@ bool ShootingCostFunction::Evaluate(double const* const* parameters,
   cr3bp::Vector6 along = cr3bp::Vector6::Zero();
   if (free_phase) {
     if (!(z[0] > 0.0)) return false;
-    const std::optional<cr3bp::Vector6> x = problem_.arrival->orbit.StateAt(parameters[tau_block][0]);
+    const std::optional<cr3bp::Vector6> x =
+        problem_.arrival->orbit.StateAt(parameters[tau_block][0]);
     if (!x) return false;
     arrival = *x;
     along = cr3bp::BallisticDerivative(arrival, problem_.mu);
@@ -235,8 +236,7 @@ bool ShootingCostFunction::Evaluate(double const* const* parameters,
     jk.setZero();
     auto touch_columns = jk.topRows(7);
     end_rows(sensitivity.rightCols(2 * k_touches), touch_columns);
-    jk.block(kResidualSize, 0, 2 * k_touches, 2 * k_touches) =
-        touch_rows.rightCols(2 * k_touches);
+    jk.block(kResidualSize, 0, 2 * k_touches, 2 * k_touches) = touch_rows.rightCols(2 * k_touches);
     if (free_phase) {
       jk.row(transversality_row) =
           along.transpose() * sensitivity.block(kLr, 7, 6, 2 * k_touches) / z[0];
@@ -276,17 +276,18 @@ bool ShootingSolver::Options::IsValid(std::string* error) const {
 }
 
 std::string ShootingSolver::Summary::BriefReport() const {
-  return Format("%s: %d iterations (%d successful), |residual| %.3e -> %.3e, %.3f s (solve "
-                "%.3f s, re-integration %.3f s); %s",
-                std::string(ToString(status)).c_str(),
-                iterations,
-                successful_iterations,
-                initial_residual_norm,
-                final_residual_norm,
-                wall_s,
-                solve_wall_s,
-                reintegration_wall_s,
-                message.c_str());
+  return Format(
+      "%s: %d iterations (%d successful), |residual| %.3e -> %.3e, %.3f s (solve "
+      "%.3f s, re-integration %.3f s); %s",
+      std::string(ToString(status)).c_str(),
+      iterations,
+      successful_iterations,
+      initial_residual_norm,
+      final_residual_norm,
+      wall_s,
+      solve_wall_s,
+      reintegration_wall_s,
+      message.c_str());
 }
 
 ShootingSolver::ShootingSolver(const ShootingProblem& problem, const Options& options)
@@ -441,11 +442,12 @@ IndirectSolution ShootingSolver::Solve(const UnitCostate& z_guess,
     touch_gap = std::max(touch_gap, std::abs(t.altitude_km - problem_.min_altitude_km.value()));
     touch_speed = std::max(touch_speed, std::abs(t.ds_dt) / (2.0 * problem_.Bound().radius()));
   }
-  solution.converged =
-      check.status == indirect::PropagationStatus::kReachedEnd &&
-      check.pos_err < options_.position_tolerance && check.vel_err < options_.velocity_tolerance &&
-      touch_gap < options_.touch_altitude_tolerance_km && touch_speed < options_.velocity_tolerance &&
-      std::abs(check.transversality) < options_.transversality_tolerance;
+  solution.converged = check.status == indirect::PropagationStatus::kReachedEnd &&
+                       check.pos_err < options_.position_tolerance &&
+                       check.vel_err < options_.velocity_tolerance &&
+                       touch_gap < options_.touch_altitude_tolerance_km &&
+                       touch_speed < options_.velocity_tolerance &&
+                       std::abs(check.transversality) < options_.transversality_tolerance;
   std::string line =
       Format("re-integration: %s, pos_err %.3e LU, vel_err %.3e VU (tolerances %.1e, %.1e)",
              std::string(indirect::ToString(check.status)).c_str(),
@@ -561,8 +563,7 @@ Reintegration ShootingSolver::Reintegrate(const indirect::Costate& lambda,
         tau ? problem_.arrival->orbit.StateAt(*tau) : std::nullopt;
     if (x) {
       out.arrival = *x;
-      out.transversality =
-          yf.segment<6>(kLr).dot(cr3bp::BallisticDerivative(*x, problem_.mu));
+      out.transversality = yf.segment<6>(kLr).dot(cr3bp::BallisticDerivative(*x, problem_.mu));
     } else {
       // No arrival state to compare with: the check cannot pass.
       out.arrival.setConstant(std::numeric_limits<double>::quiet_NaN());
@@ -596,9 +597,8 @@ IndirectSolution SolveTighter(const ShootingProblem& problem,
     tight.reintegration = cr3bp::IntegratorOptions::WithTolerance(
         std::min(tight.reintegration.rel_tolerance, solve_tolerance / 10.0));
     ShootingSolver::Summary again;
-    solution =
-        ShootingSolver(problem, tight)
-            .Solve(solution.unit, solution.tf, &again, solution.touches, solution.tau);
+    solution = ShootingSolver(problem, tight)
+                   .Solve(solution.unit, solution.tf, &again, solution.touches, solution.tau);
     if (report) {
       report(Format("solve again with the integration at %.0e (check at %.0e): ",
                     solve_tolerance,

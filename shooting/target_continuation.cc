@@ -96,9 +96,10 @@ IndirectSolution SolveByTargetContinuation(const ShootingProblem& problem,
 
   constexpr int kN = kTargetCurveParameter;
   const cr3bp::Vector6 line = to - from;
-  const ArclengthProblem curve = TargetCurve(problem, options.propagation, target_at, [&](double p) {
-    return cr3bp::Vector6(cr3bp::PolarToSynodicJacobian(from + p * line) * line);
-  });
+  const ArclengthProblem curve =
+      TargetCurve(problem, options.propagation, target_at, [&](double p) {
+        return cr3bp::Vector6(cr3bp::PolarToSynodicJacobian(from + p * line) * line);
+      });
   Eigen::VectorXd w0(kN + 1);
   w0 << ToUnitForm(first.lambda0), first.tf, 0.0;
   ArclengthOptions arclength = continuation.arclength;
@@ -107,8 +108,10 @@ IndirectSolution SolveByTargetContinuation(const ShootingProblem& problem,
   arclength.p_min = std::min(arclength.p_min, -1.0);
   arclength.max_wall_s = max_wall_s - elapsed_s();
   if (!(arclength.max_wall_s > 0.0)) {
-    return finish({}, Format("wall-clock guard: %.1f s spent at the start (max_wall_s %.1f s)",
-                             elapsed_s(), max_wall_s));
+    return finish({},
+                  Format("wall-clock guard: %.1f s spent at the start (max_wall_s %.1f s)",
+                         elapsed_s(),
+                         max_wall_s));
   }
   summary->curve = Continue(curve, w0, arclength);
   const ArclengthSummary& c = summary->curve;
@@ -126,11 +129,11 @@ IndirectSolution SolveByTargetContinuation(const ShootingProblem& problem,
       problem, final_options, continuation.tightening, std::move(solution), &summary->last);
   summary->iterations += summary->last.iterations;
   summary->reached_target = solution.converged;
-  return finish(std::move(solution),
-                Format("curve: %zu points, %d turning points; final solve: ",
-                       c.path.size(),
-                       c.turning_points) +
-                    summary->last.BriefReport());
+  return finish(
+      std::move(solution),
+      Format(
+          "curve: %zu points, %d turning points; final solve: ", c.path.size(), c.turning_points) +
+          summary->last.BriefReport());
 }
 
 }  // namespace lt3b::shooting

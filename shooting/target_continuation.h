@@ -48,9 +48,9 @@ struct ContinuationOptions {
 
 struct ContinuationSummary {
   bool reached_target = false;
-  double s = 0.0;  // the curve's last homotopy parameter (1 at the target)
+  double s = 0.0;        // the curve's last homotopy parameter (1 at the target)
   int target_n_rev = 0;  // the revolution count the targets were unwrapped to
-  int iterations = 0;  // Ceres iterations of the solves at the two ends
+  int iterations = 0;    // Ceres iterations of the solves at the two ends
   double wall_s = 0.0;
   std::string message = "SolveByTargetContinuation was not called";
   ArclengthSummary curve;

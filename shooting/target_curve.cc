@@ -11,7 +11,9 @@ ArclengthProblem TargetCurve(const ShootingProblem& problem,
   constexpr int kP = kTargetCurveParameter;
   ArclengthProblem curve;
   curve.unknowns = kP;
-  curve.evaluate = [problem, propagation, target = std::move(target),
+  curve.evaluate = [problem,
+                    propagation,
+                    target = std::move(target),
                     target_derivative = std::move(target_derivative)](
                        const Eigen::VectorXd& w, Eigen::VectorXd* f, Eigen::MatrixXd* jacobian) {
     ShootingProblem p = problem;

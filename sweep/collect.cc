@@ -27,9 +27,12 @@ std::string Or(const std::optional<T>& value, const char* format, const char* ab
 
 std::string StatusText(TaskStatus status) {
   switch (status) {
-    case TaskStatus::kDone: return "done";
-    case TaskStatus::kFailed: return "failed";
-    case TaskStatus::kMissing: break;
+    case TaskStatus::kDone:
+      return "done";
+    case TaskStatus::kFailed:
+      return "failed";
+    case TaskStatus::kMissing:
+      break;
   }
   return "missing";
 }
@@ -91,9 +94,9 @@ void ReadVerify(const json_io::Json& j, const std::string& path, Row* row) {
   row->m_p = report.indirect->m_p;
   row->min_altitude_earth_km = report.indirect->min_altitude.earth_km;
   row->touches = static_cast<int>(report.indirect->touches.size());
-  row->feasible = validation::CheckAltitudes(report.indirect->min_altitude,
-                                            report.required_min_altitude_km) ==
-                  validation::AltitudeStatus::kHeld;
+  row->feasible =
+      validation::CheckAltitudes(report.indirect->min_altitude, report.required_min_altitude_km) ==
+      validation::AltitudeStatus::kHeld;
 }
 
 // scan.json: its "rows" (one per count asked, the guide and what was shot from it) and its
@@ -102,8 +105,9 @@ void ReadVerify(const json_io::Json& j, const std::string& path, Row* row) {
 void ReadScan(const json_io::Json& j, const std::string& path, Row* row) {
   const json_io::Reader file(j, path);
   const std::optional<double> required =
-      file.Field("min_altitude_km").is_null() ? std::nullopt
-                                              : std::optional<double>(file.Number("min_altitude_km"));
+      file.Field("min_altitude_km").is_null()
+          ? std::nullopt
+          : std::optional<double>(file.Number("min_altitude_km"));
   const std::vector<json_io::Reader> guides = file.Objects("rows");
   row->counts = static_cast<int>(guides.size());
   int families = 0;
@@ -156,9 +160,8 @@ void ReadFuel(const json_io::Json& j, const std::string& path, Row* row) {
     AddToReason("fuel: " + file.String("status"), row);
     return;
   }
-  row->feasible =
-      validation::CheckAltitudes({*row->min_altitude_earth_km, altitude.Number("moon")},
-                                 std::nullopt) == validation::AltitudeStatus::kHeld;
+  row->feasible = validation::CheckAltitudes({*row->min_altitude_earth_km, altitude.Number("moon")},
+                                             std::nullopt) == validation::AltitudeStatus::kHeld;
 }
 
 // The figures of a task from its command's result file, when the task left one.
@@ -209,19 +212,29 @@ Column Text(const std::string& header, std::function<std::string(const Row&)> va
 // The columns of the collection's command, in order.
 std::vector<Column> Columns(const Collection& c) {
   std::vector<Column> columns;
-  columns.push_back({"id", "id", true, [](const Row& r) { return std::to_string(r.id); },
+  columns.push_back({"id",
+                     "id",
+                     true,
+                     [](const Row& r) { return std::to_string(r.id); },
                      [](const Row& r) { return std::to_string(r.id); }});
   // thrust_n is always a column (the case's level when it is not an axis), so not repeated.
-  columns.push_back({"thrust_n", "thrust (N)", true,
+  columns.push_back({"thrust_n",
+                     "thrust (N)",
+                     true,
                      [](const Row& r) { return Format("%.17g", r.thrust_n); },
                      [](const Row& r) { return Format("%g", r.thrust_n); }});
   for (std::size_t k = 0; k < c.axis_names.size(); ++k) {
     if (c.axis_names[k] == "thrust_n") continue;
-    columns.push_back({c.axis_names[k], c.axis_names[k], true,
+    columns.push_back({c.axis_names[k],
+                       c.axis_names[k],
+                       true,
                        [k](const Row& r) { return CsvField(r.axes[k].second); },
                        [k](const Row& r) { return MarkdownCell(r.axes[k].second); }});
   }
-  columns.push_back({"case", "case", false, [](const Row& r) { return CsvField(r.case_name); },
+  columns.push_back({"case",
+                     "case",
+                     false,
+                     [](const Row& r) { return CsvField(r.case_name); },
                      [](const Row& r) { return MarkdownCell(r.case_name); }});
   columns.push_back(Text("status", [](const Row& r) { return StatusText(r.status); }));
   const Column approx_tf = Figure("approx_tf", "approx tf", &Row::approx_tf, "%.6f");
@@ -233,22 +246,36 @@ std::vector<Column> Columns(const Collection& c) {
   const Column altitude =
       Figure("min_altitude_earth_km", "min. altitude", &Row::min_altitude_earth_km, "%.1f");
   if (c.command == "scan") {
-    for (const Column& column :
-         {Figure("families", "families", &Row::families, "%d"),
-          Figure("counts", "counts", &Row::counts, "%d"), approx_tf, approx_n_rev, approx_m_p, tf,
-          n_rev, m_p, altitude}) {
+    for (const Column& column : {Figure("families", "families", &Row::families, "%d"),
+                                 Figure("counts", "counts", &Row::counts, "%d"),
+                                 approx_tf,
+                                 approx_n_rev,
+                                 approx_m_p,
+                                 tf,
+                                 n_rev,
+                                 m_p,
+                                 altitude}) {
       columns.push_back(column);
     }
   } else if (c.command == "fuel") {
-    for (const Column& column :
-         {Figure("tf_ratio", "tf / tf_min", &Row::tf_ratio, "%.4f"), tf, n_rev, m_p,
-          Figure("min_time_m_p", "min-time m_p", &Row::min_time_m_p, "%.6f"),
-          Figure("switches", "switches", &Row::switches, "%d"), altitude}) {
+    for (const Column& column : {Figure("tf_ratio", "tf / tf_min", &Row::tf_ratio, "%.4f"),
+                                 tf,
+                                 n_rev,
+                                 m_p,
+                                 Figure("min_time_m_p", "min-time m_p", &Row::min_time_m_p, "%.6f"),
+                                 Figure("switches", "switches", &Row::switches, "%d"),
+                                 altitude}) {
       columns.push_back(column);
     }
   } else {
     for (const Column& column :
-         {approx_tf, approx_n_rev, approx_m_p, tf, n_rev, m_p, altitude,
+         {approx_tf,
+          approx_n_rev,
+          approx_m_p,
+          tf,
+          n_rev,
+          m_p,
+          altitude,
           Figure("touches", "touches", &Row::touches, "%d"),
           Figure("unconstrained_tf", "tf, no bound", &Row::unconstrained_tf, "%.8f"),
           Figure("unconstrained_min_altitude_earth_km",
@@ -258,21 +285,24 @@ std::vector<Column> Columns(const Collection& c) {
       columns.push_back(column);
     }
   }
-  columns.push_back(Text("converged", [](const Row& r) {
-    return r.converged ? (*r.converged ? "yes" : "no") : "-";
-  }));
+  columns.push_back(Text(
+      "converged", [](const Row& r) { return r.converged ? (*r.converged ? "yes" : "no") : "-"; }));
   columns.back().csv = [](const Row& r) {
     return r.converged ? (*r.converged ? "true" : "false") : "";
   };
   columns.push_back(Text("feasible", [](const Row& r) { return r.feasible ? "yes" : "no"; }));
   columns.back().csv = [](const Row& r) { return r.feasible ? "true" : "false"; };
-  columns.push_back({"wall_s", "wall (s)", true, [](const Row& r) { return Or(r.wall_s, "%.3f", ""); },
+  columns.push_back({"wall_s",
+                     "wall (s)",
+                     true,
+                     [](const Row& r) { return Or(r.wall_s, "%.3f", ""); },
                      [](const Row& r) { return Or(r.wall_s, "%.1f", "-"); }});
-  columns.push_back({"reason", "", false,
-                     [](const Row& r) {
-                       return CsvField(r.status == TaskStatus::kDone ? "" : r.reason);
-                     },
-                     nullptr});
+  columns.push_back(
+      {"reason",
+       "",
+       false,
+       [](const Row& r) { return CsvField(r.status == TaskStatus::kDone ? "" : r.reason); },
+       nullptr});
   return columns;
 }
 
@@ -363,15 +393,15 @@ std::string ToMarkdown(const Collection& c) {
   for (const Row& r : c.rows) {
     (r.status == TaskStatus::kDone ? done : r.status == TaskStatus::kFailed ? failed : missing)++;
   }
-  std::string out = "# lt3b sweep: " + c.command + ", plan " + c.hash + "\n\n" +
-                    Format("%zu tasks: %d done, %d failed, %d missing", c.rows.size(), done, failed,
-                           missing) +
-                    (c.temporaries ? Format(" (%d temporary directories: running, or killed)",
-                                            c.temporaries)
-                                   : std::string()) +
-                    ". tf in TU, m_p the consumed mass fraction, altitude over the Earth in km "
-                    "(the extremal's lowest); feasible: converged, above the required altitude "
-                    "and outside both primaries." + CommandLegend(c.command) + "\n\n";
+  std::string out =
+      "# lt3b sweep: " + c.command + ", plan " + c.hash + "\n\n" +
+      Format("%zu tasks: %d done, %d failed, %d missing", c.rows.size(), done, failed, missing) +
+      (c.temporaries ? Format(" (%d temporary directories: running, or killed)", c.temporaries)
+                     : std::string()) +
+      ". tf in TU, m_p the consumed mass fraction, altitude over the Earth in km "
+      "(the extremal's lowest); feasible: converged, above the required altitude "
+      "and outside both primaries." +
+      CommandLegend(c.command) + "\n\n";
   const std::vector<Column> columns = Columns(c);
   std::string header = "|", rule = "|";
   for (const Column& column : columns) {
@@ -403,8 +433,9 @@ std::string ToMarkdown(const Collection& c) {
   if (fastest.empty()) {
     out += "None: no task has a converged extremal above the required altitude.\n";
   } else {
-    out += "| thrust (N) | tf (TU) | N_rev | m_p | T * tf (N TU) | task |\n"
-           "|---:|---:|---:|---:|---:|---:|\n";
+    out +=
+        "| thrust (N) | tf (TU) | N_rev | m_p | T * tf (N TU) | task |\n"
+        "|---:|---:|---:|---:|---:|---:|\n";
     double lo = INFINITY, hi = -INFINITY;
     for (const Row* r : fastest) {
       const double product = r->thrust_n * *r->tf;
@@ -418,11 +449,12 @@ std::string ToMarkdown(const Collection& c) {
                     product,
                     r->id);
     }
-    out += Format("\nT * tf over these levels: %.4f to %.4f N TU (the largest %.1f %% above the "
-                  "smallest); a constant product would mean tf proportional to 1 / T.\n",
-                  lo,
-                  hi,
-                  100.0 * (hi - lo) / lo);
+    out += Format(
+        "\nT * tf over these levels: %.4f to %.4f N TU (the largest %.1f %% above the "
+        "smallest); a constant product would mean tf proportional to 1 / T.\n",
+        lo,
+        hi,
+        100.0 * (hi - lo) / lo);
   }
   return out;
 }
@@ -444,8 +476,8 @@ validation::PlotResult PlotTrades(const Collection& c, const validation::PlotOpt
     ++points;
     data += Format("%.10g ", r.thrust_n) + value(r.approx_tf) + " " + value(r.tf) + " " +
             product(r.thrust_n, r.approx_tf) + " " + product(r.thrust_n, r.tf) + " " +
-            value(r.approx_m_p) + " " +
-            value(r.m_p) + " " + value(r.n_rev) + " " + std::to_string(r.id) + "\n";
+            value(r.approx_m_p) + " " + value(r.m_p) + " " + value(r.n_rev) + " " +
+            std::to_string(r.id) + "\n";
   }
   validation::PlotResult result;
   if (points == 0) {
@@ -479,13 +511,16 @@ validation::PlotResult PlotTrades(const Collection& c, const validation::PlotOpt
        "set multiplot layout 1,2 title 'lt3b sweep: flight time against thrust'\n"
        "set grid\nset logscale xy\nset key top right box opaque\n"
        // Tight to the data with a margin: a log axis otherwise widens to whole decades.
-       "set autoscale fix\nset offsets graph 0.05, graph 0.05, graph 0.1, graph 0.1\n" + kLogTics +
-       "set xlabel 'thrust T [N]'\nset ylabel 't_f [TU]'\n"
-       "plot " + file + " index 0 using 1:3 with points " + extremal + ", " + file +
+       "set autoscale fix\nset offsets graph 0.05, graph 0.05, graph 0.1, graph 0.1\n" +
+           kLogTics +
+           "set xlabel 'thrust T [N]'\nset ylabel 't_f [TU]'\n"
+           "plot " +
+           file + " index 0 using 1:3 with points " + extremal + ", " + file +
            " index 0 using 1:2 with points " + approx + ", " + file +
            " index 1 using 1:2 with linespoints lt 3 pt 5 title 'fastest feasible'\n"
            "unset logscale y\nset ytics autofreq\nset ylabel 'T t_f [N TU]'\n"
-           "plot " + file + " index 0 using 1:5 with points " + extremal + ", " + file +
+           "plot " +
+           file + " index 0 using 1:5 with points " + extremal + ", " + file +
            " index 0 using 1:4 with points " + approx + ", " + file +
            " index 1 using 1:4 with linespoints lt 3 pt 5 title 'fastest feasible'\n"
            "unset multiplot\n"},
@@ -494,19 +529,24 @@ validation::PlotResult PlotTrades(const Collection& c, const validation::PlotOpt
        600,
        "set title 'lt3b sweep: propellant against thrust'\nset grid\nset logscale x\n" +
            kThrustTics + "set autoscale xfix\nset offsets graph 0.05, graph 0.05, 0, 0\n" +
-       "set key top left box opaque\nset xlabel 'thrust T [N]'\n"
-       "set ylabel 'propellant m_p (fraction of the initial mass)'\n"
-       "plot " + file + " index 0 using 1:7 with points " + extremal + ", " + file +
+           "set key top left box opaque\nset xlabel 'thrust T [N]'\n"
+           "set ylabel 'propellant m_p (fraction of the initial mass)'\n"
+           "plot " +
+           file + " index 0 using 1:7 with points " + extremal + ", " + file +
            " index 0 using 1:6 with points " + approx + "\n"},
       {"trade_fastest",
        1000,
        600,
        "set title 'lt3b sweep: the fastest feasible extremal per thrust level'\nset grid\n"
        "set logscale xy\nset key top right box opaque\nset xlabel 'thrust T [N]'\n"
-       "set ylabel 't_f [TU]'\nset autoscale fix\n" + kLogTics +
-       "set offsets graph 0.05, graph 0.1, graph 0.2, graph 0.05\n"
-       "plot " + file + " index 1 using 1:2 with linespoints lt 3 pt 5 ps 1.3 title "
-       "'fastest feasible extremal', " + file +
+       "set ylabel 't_f [TU]'\nset autoscale fix\n" +
+           kLogTics +
+           "set offsets graph 0.05, graph 0.1, graph 0.2, graph 0.05\n"
+           "plot " +
+           file +
+           " index 1 using 1:2 with linespoints lt 3 pt 5 ps 1.3 title "
+           "'fastest feasible extremal', " +
+           file +
            " index 1 using 1:2:(sprintf('N_{rev} %d', $3)) with labels offset 0,1.2 notitle\n"}};
   validation::GnuplotJob job;
   std::string script =

@@ -76,8 +76,9 @@ class PlanReader {
         return s->get();
       }
       Fail(key,
-           command == "scan" ? "must be an integer in [0, 200] or a range \"A..B\", got " + Text(node)
-                             : "must be an integer in [0, 200], got " + Text(node));
+           command == "scan"
+               ? "must be an integer in [0, 200] or a range \"A..B\", got " + Text(node)
+               : "must be an integer in [0, 200], got " + Text(node));
     }
     // min_altitude_km
     if (const auto* s = node.as_string(); s && s->get() == "off") return "off";
@@ -146,13 +147,14 @@ Plan ParsePlan(std::string_view text, const std::string& source, const std::stri
   plan.source = source;
   plan.command = reader.String(root.get("command"), "command");
   if (std::find(kCommands.begin(), kCommands.end(), plan.command) == kCommands.end()) {
-    reader.Fail("command", "must be \"verify\", \"scan\" or \"fuel\", got \"" + plan.command + "\"");
+    reader.Fail("command",
+                "must be \"verify\", \"scan\" or \"fuel\", got \"" + plan.command + "\"");
   }
   const std::string case_name = reader.String(root.get("case"), "case");
   std::string case_identity;
   if (IsCaseFile(case_name)) {
-    const fs::path path = fs::path(case_name).is_absolute() ? fs::path(case_name)
-                                                            : fs::path(base_dir) / case_name;
+    const fs::path path =
+        fs::path(case_name).is_absolute() ? fs::path(case_name) : fs::path(base_dir) / case_name;
     plan.case_arg = fs::absolute(path).lexically_normal().string();
     std::string content;
     try {
@@ -190,9 +192,8 @@ Plan ParsePlan(std::string_view text, const std::string& source, const std::stri
       if (values->empty()) reader.Fail(key, "is empty: an axis needs at least one value");
       Axis axis{std::string(name), {}};
       for (std::size_t i = 0; i < values->size(); ++i) {
-        const std::string value =
-            reader.AxisValue(*values->get(i), axis.name, key + "[" + std::to_string(i) + "]",
-                             plan.command);
+        const std::string value = reader.AxisValue(
+            *values->get(i), axis.name, key + "[" + std::to_string(i) + "]", plan.command);
         if (std::find(axis.values.begin(), axis.values.end(), value) != axis.values.end()) {
           reader.Fail(key, "lists " + value + " twice");
         }
@@ -215,8 +216,8 @@ Plan ParsePlan(std::string_view text, const std::string& source, const std::stri
           std::find(kAxisNames.begin(), kAxisNames.end(), axis_name) != kAxisNames.end()) {
         reader.Fail(field, "is the sweep's own (out, case and the axes are set per task)");
       }
-      if (name.empty() || name.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789-") !=
-                              std::string::npos) {
+      if (name.empty() ||
+          name.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789-") != std::string::npos) {
         reader.Fail(field, "is not an option name (lower-case letters, digits, _ or -)");
       }
       std::string value;

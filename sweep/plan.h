@@ -39,9 +39,9 @@ struct Axis {
 };
 
 struct Plan {
-  std::string source;     // the plan file, for messages
-  std::string command;    // one of kCommands
-  std::string case_arg;   // what --case gets: the built-in name, or the case file's absolute path
+  std::string source;      // the plan file, for messages
+  std::string command;     // one of kCommands
+  std::string case_arg;    // what --case gets: the built-in name, or the case file's absolute path
   std::vector<Axis> axes;  // in kAxisNames order, only those the plan gives
   // {"--no-plots", ""} for a flag, {"--threads", "2"} for a value; sorted by name.
   std::vector<std::pair<std::string, std::string>> options;
@@ -54,8 +54,8 @@ struct Plan {
 struct Task {
   int id = 0;
   std::vector<std::pair<std::string, std::string>> axes;  // {name, value}, kAxisNames order
-  std::string case_name;   // the resolved case's name ("7N")
-  double thrust_n = 0.0;   // the resolved case's thrust
+  std::string case_name;                                  // the resolved case's name ("7N")
+  double thrust_n = 0.0;                                  // the resolved case's thrust
   // The command and its options without --out (Plan::OutArgs adds it).
   std::vector<std::string> args;
   // "thrust_n=5 seed=1"; "(no axes)" for a plan without any.

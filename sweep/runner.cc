@@ -13,9 +13,8 @@
 #include <deque>
 #include <filesystem>
 #include <fstream>
-#include <thread>
-
 #include <nlohmann/json.hpp>
+#include <thread>
 
 #include "cr3bp/file_io.h"
 #include "cr3bp/input_error.h"
@@ -82,11 +81,16 @@ std::string FailureLine(const fs::path& log) {
 
 std::string ExitMeaning(int code) {
   switch (code) {
-    case 1: return "a numerical failure";
-    case 2: return "bad input";
-    case 3: return "an internal error";
-    case 127: return "the program could not be run";
-    default: return "exit " + std::to_string(code);
+    case 1:
+      return "a numerical failure";
+    case 2:
+      return "bad input";
+    case 3:
+      return "an internal error";
+    case 127:
+      return "the program could not be run";
+    default:
+      return "exit " + std::to_string(code);
   }
 }
 
@@ -128,7 +132,8 @@ class Runner {
           pending.size(),
           options_.jobs);
 
-    struct sigaction action{}, old_term{}, old_int{};
+    struct sigaction action {
+    }, old_term{}, old_int{};
     action.sa_handler = OnStopSignal;
     sigemptyset(&action.sa_mask);
     action.sa_flags = 0;  // no SA_RESTART: a signal ends the sleep between polls at once
@@ -258,7 +263,8 @@ class Runner {
       ::dup2(log_fd, 1);
       ::dup2(log_fd, 2);
       ::execv(argv[0], argv.data());
-      const std::string why = "lt3b sweep: cannot run " + program + ": " + std::strerror(errno) + "\n";
+      const std::string why =
+          "lt3b sweep: cannot run " + program + ": " + std::strerror(errno) + "\n";
       (void)!::write(2, why.data(), why.size());
       ::_exit(127);
     }
@@ -373,7 +379,8 @@ std::string PlanJson(const Plan& plan, const std::vector<Task>& tasks) {
                       {"case", plan.case_arg},
                       {"axes", nlohmann::json::array()},
                       {"tasks", nlohmann::json::array()}};
-  for (const Axis& axis : plan.axes) j["axes"].push_back({{"name", axis.name}, {"values", axis.values}});
+  for (const Axis& axis : plan.axes)
+    j["axes"].push_back({{"name", axis.name}, {"values", axis.values}});
   for (const Task& task : tasks) {
     nlohmann::json t = {{"id", task.id},
                         {"label", task.Label()},

@@ -51,7 +51,7 @@ struct RunOptions {
   // image its parent runs, so a rebuild of lt3b during a sweep cannot change (or, half linked,
   // break) the program of its later tasks.
   std::string executable;
-  int jobs = 1;            // tasks at a time, >= 1
+  int jobs = 1;  // tasks at a time, >= 1
   bool retry_failed = false;
   // Passed to the command as --threads unless the plan's options set it (Slurm: CPUs per task).
   std::optional<int> threads;
@@ -61,9 +61,9 @@ struct RunOptions {
 };
 
 struct RunSummary {
-  int done = 0;     // ran now and done
-  int failed = 0;   // ran now and failed
-  int skipped = 0;  // complete before (done or failed)
+  int done = 0;            // ran now and done
+  int failed = 0;          // ran now and failed
+  int skipped = 0;         // complete before (done or failed)
   int interrupted_by = 0;  // the signal (SIGTERM, SIGINT) that stopped the run, 0 if none
   double wall_s = 0.0;
 };

@@ -2,10 +2,10 @@
 // and its continuation on the bound (shooting/altitude_continuation.h).
 //
 // A constructed problem whose touch solution is known: the committed 10 N extremal
-// (docs/10N/indirect_unconstrained.json) is propagated to its lowest perigee t_p, at radius r_p; there its lr
-// jumps by 2 nu d (nu chosen, d = r - r_E), and the propagation goes on to tf. lm(0) is then
-// shifted so that lm(tf) = 0 (lm enters no other equation, so the path does not move) and the
-// whole costate, nu with it, scaled so that H(0) = 0 with the cost multiplier 1 (the path does
+// (docs/10N/indirect_unconstrained.json) is propagated to its lowest perigee t_p, at radius r_p;
+// there its lr jumps by 2 nu d (nu chosen, d = r - r_E), and the propagation goes on to tf. lm(0)
+// is then shifted so that lm(tf) = 0 (lm enters no other equation, so the path does not move) and
+// the whole costate, nu with it, scaled so that H(0) = 0 with the cost multiplier 1 (the path does
 // not move either). With the bound's radius R = r_p and the end point as the target, (lambda(0),
 // tf, t_p, nu) meets every condition exactly: a perigee (dS/dt = 0) at R before the jump, the jump
 // along dS/dr, lm(tf) = 0, H(0) = 0 and H continuous across t_p (dS/dt = 0 there).
@@ -353,7 +353,7 @@ TEST(AltitudeContinuationTest, AddsATouchOnTheWayAndStallsWithoutTheChange) {
   ASSERT_EQ(summary.changes.size(), 1u);
   EXPECT_EQ(summary.changes[0].rfind("added a touch", 0), 0u) << summary.changes[0];
   ASSERT_EQ(s.touches.size(), 2u);
-  EXPECT_LT(s.touches[0].t, 0.1);  // the first perigee, added
+  EXPECT_LT(s.touches[0].t, 0.1);   // the first perigee, added
   EXPECT_GT(s.touches[1].t, 0.17);  // the lowest, where the continuation started
   for (const Touch& t : s.touches) EXPECT_GT(t.nu, 0.0);
   for (double km : s.reintegration.perigee_km) EXPECT_GT(km, *c.approx.min_altitude_km - 1e-6);

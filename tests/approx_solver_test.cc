@@ -1,9 +1,9 @@
 #include "approx/approx_solver.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <numbers>
-
-#include <gtest/gtest.h>
 
 #include "cr3bp/case.h"
 
@@ -101,8 +101,8 @@ TEST(ApproxSolverTest, FailedPropagationIsPenalised) {
 TEST(ApproxSolverTest, AltitudePenaltyIsRelativeToTheRequirement) {
   ReachableCase rc;
   const ApproxSolver free_solver(rc.c, rc.options);
-  const ApproxSolution path = free_solver.Evaluate(
-      static_cast<int>(rc.decision[0]), rc.decision[1], rc.LawOf(rc.decision));
+  const ApproxSolution path =
+      free_solver.Evaluate(static_cast<int>(rc.decision[0]), rc.decision[1], rc.LawOf(rc.decision));
   cr3bp::Case constrained = rc.c;
   const double required = path.min_altitude.earth_km + 100.0;
   constrained.approx.min_altitude_km = required;

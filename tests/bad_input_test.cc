@@ -1,13 +1,13 @@
 // Bad input below the command line (issue 8): the readers of files and JSON fields that every
 // subcommand shares. The command-line classes, with their exit code, are in cli_test.cc.
 
+#include <gtest/gtest.h>
+
 #include <filesystem>
 #include <fstream>
 #include <functional>
-#include <string>
-
-#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "cr3bp/case.h"
 #include "cr3bp/case_toml.h"

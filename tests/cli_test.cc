@@ -2,17 +2,16 @@
 // what is allowed, exit code 2, and no output file written (issue 8). Each test is one class of
 // bad input, from the command line, a case file or a solution file.
 
+#include <gtest/gtest.h>
+
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
-#include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
-
 #include "approx/optimizer.h"
-
 #include "tests/run_lt3b.h"
 
 namespace {
@@ -111,12 +110,15 @@ TEST(CliTest, MalformedNrevRangeIsBadInput) {
 // CLI11 alone reads "-1" into the unsigned seed as 2^64 - 1, and 2^64 as well, and runs the swarm
 // with it. Every subcommand that takes a seed reads it through app/options.h.
 TEST(CliTest, SeedOutsideUint64IsBadInput) {
-  for (const std::string command :
-       {"approx --case 10N", "scan --case 10N --nrev 4..5", "verify --case 10N", "fuel --case 10N"}) {
+  for (const std::string command : {"approx --case 10N",
+                                    "scan --case 10N --nrev 4..5",
+                                    "verify --case 10N",
+                                    "fuel --case 10N"}) {
     ExpectBadInput(command + " --seed -1", "--seed: must be an integer in [0, 2^64 - 1], got '-1'");
     ExpectBadInput(command + " --seed 18446744073709551616",
                    "--seed: must be an integer in [0, 2^64 - 1], got '18446744073709551616'");
-    ExpectBadInput(command + " --seed 1e3", "--seed: must be an integer in [0, 2^64 - 1], got '1e3'");
+    ExpectBadInput(command + " --seed 1e3",
+                   "--seed: must be an integer in [0, 2^64 - 1], got '1e3'");
   }
 }
 
@@ -124,13 +126,13 @@ TEST(CliTest, SeedOutsideUint64IsBadInput) {
 TEST(CliTest, UnknownCaseIsTheSameLineInEverySubcommand) {
   const std::string approx = std::string(LT3B_SOURCE_DIR) + "/tests/data/10N_seed1_approx.json";
   for (const std::string& command : std::vector<std::string>{"approx",
-                                                            "guess --from " + approx,
-                                                            "shoot --from " + approx,
-                                                            "verify",
-                                                            "scan --nrev 4..5",
-                                                            "fuel",
-                                                            "halo",
-                                                            "plot " + approx}) {
+                                                             "guess --from " + approx,
+                                                             "shoot --from " + approx,
+                                                             "verify",
+                                                             "scan --nrev 4..5",
+                                                             "fuel",
+                                                             "halo",
+                                                             "plot " + approx}) {
     ExpectBadInput(command + " --case 11N",
                    "unknown built-in case '11N' (built-in cases: 10N, 5N, 2N; or give the path of "
                    "a .toml case file)");
@@ -149,8 +151,9 @@ TEST(CliTest, NonPositiveWallBudgetIsBadInput) {
 }
 
 TEST(CliTest, UnknownOptimizerIsBadInput) {
-  ExpectBadInput("approx --case 10N --optimizer bogus",
-                 "--optimizer: must be one of " + lt3b::approx::OptimizerNameList() + ", got bogus");
+  ExpectBadInput(
+      "approx --case 10N --optimizer bogus",
+      "--optimizer: must be one of " + lt3b::approx::OptimizerNameList() + ", got bogus");
 }
 
 TEST(CliTest, PagmoOptimizerWithoutPagmoIsBadInput) {
@@ -173,7 +176,8 @@ TEST(CliTest, OutputDirectoryThatIsAFileIsBadInput) {
 // ---- case files ----
 
 TEST(CliTest, CaseFileErrorsNameTheFileAndField) {
-  const std::string path = EditedCase("lt3b_cli_bad_case.toml", "thrust_n = 10.0", "thrust_n = -10.0");
+  const std::string path =
+      EditedCase("lt3b_cli_bad_case.toml", "thrust_n = 10.0", "thrust_n = -10.0");
   ExpectBadInput("approx --case " + path,
                  path + ": spacecraft.thrust_n must be a finite number > 0, got -10.0");
 }
@@ -188,13 +192,13 @@ TEST(CliTest, CaseWithTargetInsideTheEarthIsBadInput) {
                                       "0.8233851820674670, 0.0, -0.0222775562732323,",
                                       "0.0, 0.0, 0.0,");
   ExpectBadInput("approx --case " + path,
-                 path + ": boundary.target must not lie inside the Earth (radius 6378.137 km), "
-                        "got a position 4670.744 km from its centre");
+                 path +
+                     ": boundary.target must not lie inside the Earth (radius 6378.137 km), "
+                     "got a position 4670.744 km from its centre");
 }
 
 TEST(CliTest, CaseWithNanStateIsBadInput) {
-  const std::string path =
-      EditedCase("lt3b_cli_nan_state.toml", "-0.0194885114586668,", "nan,");
+  const std::string path = EditedCase("lt3b_cli_nan_state.toml", "-0.0194885114586668,", "nan,");
   ExpectBadInput("approx --case " + path,
                  path + ": boundary.initial[0] must be a finite number, got nan");
 }
@@ -204,8 +208,9 @@ TEST(CliTest, CaseWithTimesBeyondThePropellantIsBadInput) {
   const std::string path =
       EditedCase("lt3b_cli_burnout.toml", "tf_bounds = [1.2, 2.4]", "tf_bounds = [1.2, 12.0]");
   ExpectBadInput("approx --case " + path,
-                 path + ": approx.tf_bounds must end before the propellant runs out at c/tmax = "
-                        "11.7468 TU, got [1.2, 12]");
+                 path +
+                     ": approx.tf_bounds must end before the propellant runs out at c/tmax = "
+                     "11.7468 TU, got [1.2, 12]");
 }
 
 // It used to abort in the swarm's allocation (bad_alloc, exit 134).
@@ -240,17 +245,19 @@ TEST(CliTest, SolutionFileThatIsADirectoryIsBadInput) {
 TEST(CliTest, TruncatedSolutionFileIsBadInput) {
   const std::string path = Write("lt3b_cli_truncated.json", "{\"kind\": \"approx\", \"tf\": ");
   ExpectBadInput("shoot --case 10N --from " + path,
-                 path + ": not valid JSON ([json.exception.parse_error.101] parse error at line "
-                        "1, column 26: syntax error while parsing value - unexpected end of "
-                        "input; expected '[', '{', or a literal)");
+                 path +
+                     ": not valid JSON ([json.exception.parse_error.101] parse error at line "
+                     "1, column 26: syntax error while parsing value - unexpected end of "
+                     "input; expected '[', '{', or a literal)");
 }
 
 // nlohmann::json throws out_of_range, not parse_error, for a number beyond a double.
 TEST(CliTest, NumberBeyondADoubleIsBadInput) {
   const std::string path = Write("lt3b_cli_overflow.json", "{\"tf\": 1e999}");
   ExpectBadInput("shoot --case 10N --from " + path,
-                 path + ": not valid JSON ([json.exception.out_of_range.406] number overflow "
-                        "parsing '1e999')");
+                 path +
+                     ": not valid JSON ([json.exception.out_of_range.406] number overflow "
+                     "parsing '1e999')");
 }
 
 TEST(CliTest, SolutionFileThatIsNotAnObjectIsBadInput) {
@@ -273,8 +280,9 @@ TEST(CliTest, SolutionFileOfAnotherKindIsBadInput) {
 TEST(CliTest, SolutionTimeBeyondThePropellantIsBadInput) {
   const std::string path = EditedApprox("lt3b_cli_tf.json", [](auto& j) { j["tf"] = 20.0; });
   ExpectBadInput("approx --case 10N --from " + path,
-                 path + ": tf must be < 11.7468 TU, when the propellant of case 10N runs out "
-                        "(c/tmax), got 20");
+                 path +
+                     ": tf must be < 11.7468 TU, when the propellant of case 10N runs out "
+                     "(c/tmax), got 20");
 }
 
 TEST(CliTest, SolutionNrevBeyondAnIntIsBadInput) {
@@ -287,15 +295,13 @@ TEST(CliTest, SolutionNrevBeyondAnIntIsBadInput) {
 TEST(CliTest, SolutionWithoutFourierTermsIsBadInput) {
   const std::string path = EditedApprox(
       "lt3b_cli_fourier.json", [](auto& j) { j["fourier"]["a"] = nlohmann::json::array(); });
-  ExpectBadInput("guess --case 10N --from " + path,
-                 path + ": fourier.a must hold 1 to 31 numbers");
+  ExpectBadInput("guess --case 10N --from " + path, path + ": fourier.a must hold 1 to 31 numbers");
 }
 
 TEST(CliTest, SolutionWithWrongVectorLengthIsBadInput) {
   const std::string path =
       EditedApprox("lt3b_cli_initial.json", [](auto& j) { j["initial"].erase(5); });
-  ExpectBadInput("shoot --case 10N --from " + path,
-                 path + ": initial must hold 6 numbers, got 5");
+  ExpectBadInput("shoot --case 10N --from " + path, path + ": initial must hold 6 numbers, got 5");
 }
 
 TEST(CliTest, SolutionWithOtherOrdersThanTheCaseIsBadInput) {
@@ -312,8 +318,9 @@ TEST(CliTest, IndirectFileWithZeroPrimerIsBadInput) {
   j["lambda0"] = {1.0, 2.0, 3.0, 0.0, 0.0, 0.0, 0.5};
   const std::string path = Write("lt3b_cli_indirect.json", j.dump());
   ExpectBadInput("plot --case 10N " + path,
-                 path + ": lambda0 lv = lambda0[3:6] must not be zero: it sets the thrust "
-                        "direction");
+                 path +
+                     ": lambda0 lv = lambda0[3:6] must not be zero: it sets the thrust "
+                     "direction");
 }
 
 TEST(CliTest, ApproxFileGivenAsGuessNamesItsFlag) {
@@ -323,8 +330,8 @@ TEST(CliTest, ApproxFileGivenAsGuessNamesItsFlag) {
 }
 
 TEST(CliTest, GuessFileGivenAsApproxNamesItsFlag) {
-  const std::string path = EditedApprox("lt3b_cli_guess_kind.json",
-                                        [](auto& j) { j["kind"] = "costate_guess"; });
+  const std::string path =
+      EditedApprox("lt3b_cli_guess_kind.json", [](auto& j) { j["kind"] = "costate_guess"; });
   ExpectBadInput("shoot --case 10N --from " + path,
                  path + ": a costate guess (kind costate_guess) goes to --guess, not --from");
 }
@@ -401,8 +408,8 @@ TEST(CliTest, RunPastItsWallBudgetWritesNothing) {
   std::filesystem::create_directories(dir);
   const std::string prior = "{\"written\": \"by an earlier run\"}\n";
   Write("lt3b_cli_budget/report.json", prior);
-  const auto run = RunLt3b("verify --case 10N --quiet --no-plots --max-wall-s 0.5 --out " +
-                          dir.string());
+  const auto run =
+      RunLt3b("verify --case 10N --quiet --no-plots --max-wall-s 0.5 --out " + dir.string());
   EXPECT_EQ(run.exit_code, 1);
   EXPECT_EQ(run.stderr_text,
             "lt3b: error: the wall-clock budget ran out (--max-wall-s 0.5); nothing written\n");

@@ -15,8 +15,8 @@ namespace {
 
 using ::testing::AllOf;
 using ::testing::Contains;
-using ::testing::HasSubstr;
 using ::testing::ElementsAre;
+using ::testing::HasSubstr;
 using ::testing::IsEmpty;
 
 // The check figures of METHOD.md §2 are printed to 3 decimals: half a unit of the last one.

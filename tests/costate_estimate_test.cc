@@ -64,7 +64,8 @@ TEST(CostateEstimateTest, DefaultsAreValid) {
   bad = EstimateOptions{};
   bad.propagation.abs_tolerance = 0.0;
   EXPECT_FALSE(bad.IsValid(&error));
-  EXPECT_EQ(error, "EstimateOptions::propagation: IntegratorOptions::abs_tolerance must be > 0, got 0");
+  EXPECT_EQ(error,
+            "EstimateOptions::propagation: IntegratorOptions::abs_tolerance must be > 0, got 0");
 }
 
 // Trapezoidal weights sum to the duration; the "most of the arc" angle is the time-weighted
@@ -102,7 +103,8 @@ TEST(CostateEstimateTest, RecoversTheCostatesOfAnExtremal) {
   for (bool refine : {false, true}) {
     EstimateOptions options;
     options.refine = refine;
-    const CostateGuess guess = EstimateCostates(e.samples, f.c.engine(), f.c.mu, f.c.units.lu_km, options);
+    const CostateGuess guess =
+        EstimateCostates(e.samples, f.c.engine(), f.c.mu, f.c.units.lu_km, options);
     ASSERT_EQ(guess.status, EstimateStatus::kSuccess) << guess.message;
     const Costate expected = e.y0.tail<7>();
     const double error = (guess.lambda0 - expected).cwiseAbs().maxCoeff() / expected.norm();
@@ -151,8 +153,9 @@ TEST(CostateEstimateTest, SpiralIsFitToAFewDegreesAndTheRefinementPays) {
   State x0;
   x0 << f.c.initial, 1.0;
   cr3bp::Trajectory spiral;
-  const StatePropagation run = MinTimePropagator(f.system, cr3bp::IntegratorOptions{}, f.c.units.lu_km)
-                                   .PropagateState(x0, 0.0, kTf, along_inertial_velocity, &spiral);
+  const StatePropagation run =
+      MinTimePropagator(f.system, cr3bp::IntegratorOptions{}, f.c.units.lu_km)
+          .PropagateState(x0, 0.0, kTf, along_inertial_velocity, &spiral);
   ASSERT_EQ(run.status, PropagationStatus::kReachedEnd);
   const CostateGuess guess = EstimateCostates(spiral, f.c.engine(), f.c.mu, f.c.units.lu_km);
   ASSERT_EQ(guess.status, EstimateStatus::kSuccess) << guess.message;

@@ -1,9 +1,9 @@
 #include "cr3bp/dynamics.h"
 
+#include <gtest/gtest.h>
+
 #include <array>
 #include <cmath>
-
-#include <gtest/gtest.h>
 
 #include "cr3bp/case.h"
 #include "cr3bp/odeint.h"
@@ -23,7 +23,11 @@ template <typename System>
 State Integrate(System system, State x, double t1) {
   odeint::integrate_adaptive(
       odeint::make_controlled(1e-13, 1e-13, odeint::runge_kutta_fehlberg78<State>()),
-      system, x, 0.0, t1, 1e-4);
+      system,
+      x,
+      0.0,
+      t1,
+      1e-4);
   return x;
 }
 
@@ -45,7 +49,8 @@ TEST(DynamicsTest, SynodicAndPolarEquationsAgreeOnAThrustingArc) {
       [&](const State& x, State& dx, double t) {
         PolarDerivative(x.data(), Delta(t), Phi(t), 1.0, engine, c.mu, dx.data());
       },
-      PolarStart(c), t_end);
+      PolarStart(c),
+      t_end);
 
   State synodic_start;
   for (int i = 0; i < 6; ++i) synodic_start[i] = c.initial[i];
@@ -56,7 +61,8 @@ TEST(DynamicsTest, SynodicAndPolarEquationsAgreeOnAThrustingArc) {
         const Vector3 alpha = PolarThrustDirection(theta, Delta(t), Phi(t));
         SynodicDerivative(x.data(), alpha.data(), 1.0, engine, c.mu, dx.data());
       },
-      synodic_start, t_end);
+      synodic_start,
+      t_end);
 
   Vector6 p;
   for (int i = 0; i < 6; ++i) p[i] = polar_end[i];
@@ -80,7 +86,8 @@ TEST(DynamicsTest, JacobiConstantHoldsOnABallisticArc) {
         const double zero[3] = {0.0, 0.0, 0.0};
         SynodicDerivative(x.data(), zero, 0.0, c.engine(), c.mu, dx.data());
       },
-      x0, 2.0);
+      x0,
+      2.0);
   Vector6 s0, s1;
   for (int i = 0; i < 6; ++i) {
     s0[i] = x0[i];
@@ -99,7 +106,8 @@ TEST(DynamicsTest, MassFollowsTheLinearLaw) {
       [&](const State& s, State& dx, double t) {
         PolarDerivative(s.data(), Delta(t), Phi(t), 1.0, engine, c.mu, dx.data());
       },
-      PolarStart(c), t_end);
+      PolarStart(c),
+      t_end);
   EXPECT_NEAR(x[6], 1.0 - engine.MassFlow() * t_end, kMassLaw);
 }
 

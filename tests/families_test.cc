@@ -43,11 +43,13 @@ TEST(FamiliesTest, OneExtremalPerSolutionInRevolutionOrder) {
 }
 
 TEST(FamiliesTest, TwoExtremalsOfOneCountWithDifferentTimesBothStay) {
-  EXPECT_EQ(DistinctExtremals({Extremal(5, 1.63737321, -30.1), Extremal(5, 1.70, 10.0)}).size(), 2u);
+  EXPECT_EQ(DistinctExtremals({Extremal(5, 1.63737321, -30.1), Extremal(5, 1.70, 10.0)}).size(),
+            2u);
 }
 
 TEST(FamiliesTest, ThePublishedIndirectTenNewtonIsReproducedAndIsNotTheFastest) {
-  const PublishedAssessment a = AssessPublished(PublishedKind::kIndirect, Published(1.8065, 5), TenNewtonScan(), 200.0);
+  const PublishedAssessment a =
+      AssessPublished(PublishedKind::kIndirect, Published(1.8065, 5), TenNewtonScan(), 200.0);
   ASSERT_TRUE(a.reproduced);
   EXPECT_EQ(a.reproduced->n_rev, 7);
   ASSERT_TRUE(a.same_count);
@@ -60,13 +62,15 @@ TEST(FamiliesTest, ThePublishedIndirectTenNewtonIsReproducedAndIsNotTheFastest) 
   // 1.8065 against 1.63737321: 100 (1.8065 - 1.63737321) / 1.63737321 = +10.3292 %.
   EXPECT_THAT(a.statements[1], HasSubstr("+10.3292 % from our extremal of the same count"));
   // 100 (1.54475301 - 1.8065) / 1.8065 = -14.4892 %.
-  EXPECT_THAT(a.statements[2], HasSubstr("N_rev 4, tf 1.544753 TU, 400.0 km over the Earth: -14.4892 %"));
+  EXPECT_THAT(a.statements[2],
+              HasSubstr("N_rev 4, tf 1.544753 TU, 400.0 km over the Earth: -14.4892 %"));
 }
 
 TEST(FamiliesTest, APublishedTimeBelowItsFamilysExtremalIsNotAchievable) {
   // 1.60 against the N_rev 5 extremal 1.63737321: 100 (1.63737321 - 1.60) / 1.63737321 = 2.2825 %
   // below.
-  const PublishedAssessment a = AssessPublished(PublishedKind::kApproximate, Published(1.60, 5), TenNewtonScan(), 200.0);
+  const PublishedAssessment a =
+      AssessPublished(PublishedKind::kApproximate, Published(1.60, 5), TenNewtonScan(), 200.0);
   EXPECT_FALSE(a.reproduced);
   ASSERT_GE(a.statements.size(), 1u);
   EXPECT_THAT(a.statements[0], HasSubstr("2.2825 % below our extremal of the same count"));
@@ -76,22 +80,27 @@ TEST(FamiliesTest, APublishedTimeBelowItsFamilysExtremalIsNotAchievable) {
 TEST(FamiliesTest, WithoutAnAltitudeLimitTheFastestMayPassTheLimitOfAnother) {
   // With the limit at the surface N_rev 4 is still the fastest; raise the limit past 400 km and
   // nothing holds, the fastest of all being named with the warning.
-  const PublishedAssessment held = AssessPublished(PublishedKind::kApproximate, Published(1.8265, 5), TenNewtonScan(), std::nullopt);
+  const PublishedAssessment held = AssessPublished(
+      PublishedKind::kApproximate, Published(1.8265, 5), TenNewtonScan(), std::nullopt);
   ASSERT_TRUE(held.fastest);
   EXPECT_EQ(held.fastest->n_rev, 4);
   // The paper's approximate 1.8265 against our N_rev 5 extremal 1.63737321: +11.5506 % above it,
   // the extremal 100 (1.8265 - 1.63737321) / 1.8265 = 10.3546 % faster.
   EXPECT_THAT(held.statements[0], HasSubstr("+11.5506 % from our extremal of the same count"));
-  EXPECT_THAT(held.statements[0], HasSubstr("achievable in that family, the extremal being 10.3546 % faster"));
-  const PublishedAssessment none = AssessPublished(PublishedKind::kApproximate, Published(1.8265, 5), TenNewtonScan(), 500.0);
+  EXPECT_THAT(held.statements[0],
+              HasSubstr("achievable in that family, the extremal being 10.3546 % faster"));
+  const PublishedAssessment none =
+      AssessPublished(PublishedKind::kApproximate, Published(1.8265, 5), TenNewtonScan(), 500.0);
   EXPECT_FALSE(none.fastest);
   ASSERT_TRUE(none.fastest_any);
   EXPECT_EQ(none.fastest_any->n_rev, 4);
-  EXPECT_THAT(none.statements.back(), HasSubstr("no converged extremal stays 500 km over the Earth; the fastest, N_rev 4"));
+  EXPECT_THAT(none.statements.back(),
+              HasSubstr("no converged extremal stays 500 km over the Earth; the fastest, N_rev 4"));
 }
 
 TEST(FamiliesTest, ACountWithoutAnExtremalIsSaid) {
-  const PublishedAssessment a = AssessPublished(PublishedKind::kApproximate, Published(3.02396, 10), TenNewtonScan(), 200.0);
+  const PublishedAssessment a =
+      AssessPublished(PublishedKind::kApproximate, Published(3.02396, 10), TenNewtonScan(), 200.0);
   EXPECT_FALSE(a.same_count);
   EXPECT_THAT(a.statements[0], HasSubstr("no converged extremal of N_rev 10 was found"));
 }

@@ -1,10 +1,10 @@
 #include "approx/fourier_law.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <numbers>
 #include <random>
-
-#include <gtest/gtest.h>
 
 namespace lt3b::approx {
 namespace {

@@ -79,11 +79,11 @@ TEST(FreePhaseTest, JacobianMatchesCentralDifferences) {
   // this plain one: the two end points differ by ~2e-11 on this 1 TU arc (measured).
   constexpr double kSameIntegration = 1e-10;
   EXPECT_LT((r.head<6>() - (run.final_state.head<6>() - *x_h)).norm(), kSameIntegration);
-  EXPECT_NEAR(r[kResidualSize],
-              run.final_state.segment<6>(indirect::kLr).dot(
-                  cr3bp::BallisticDerivative(*x_h, problem.mu)) /
-                  z[0],
-              kSameIntegration * std::abs(r[kResidualSize]) + kSameIntegration);
+  EXPECT_NEAR(
+      r[kResidualSize],
+      run.final_state.segment<6>(indirect::kLr).dot(cr3bp::BallisticDerivative(*x_h, problem.mu)) /
+          z[0],
+      kSameIntegration * std::abs(r[kResidualSize]) + kSameIntegration);
 
   auto residual_at = [&](const UnitCostate& zz, double t, double phase) {
     Rows out;
@@ -260,17 +260,17 @@ TEST(FreePhaseTest, TransversalityIsMinusTheSlopeOfTfAlongTheHalo) {
     ShootingProblem p = fixed;
     p.target = halo.orbit.StateAt(tau).value();
     ShootingSolver::Summary summary;
-    const IndirectSolution s = ShootingSolver(p, ShootingSolver::Options{}).Solve(lambda, tf, &summary);
+    const IndirectSolution s =
+        ShootingSolver(p, ShootingSolver::Options{}).Solve(lambda, tf, &summary);
     EXPECT_TRUE(s.converged) << "tau " << tau << ": " << summary.message;
     return s;
   };
   const IndirectSolution at_zero = tf_to(0.0, file.lambda0, file.tf);
   ShootingProblem free = fixed;
   free.arrival = halo;
-  const double transversality =
-      ShootingSolver(free, ShootingSolver::Options{})
-          .Reintegrate(at_zero.lambda0, at_zero.tf, nullptr, {}, 0.0)
-          .transversality;
+  const double transversality = ShootingSolver(free, ShootingSolver::Options{})
+                                    .Reintegrate(at_zero.lambda0, at_zero.tf, nullptr, {}, 0.0)
+                                    .transversality;
   const double slope = CentralDifference(
       [&](double h) { return tf_to(h, at_zero.lambda0, at_zero.tf).tf; }, kTauStep);
   std::printf("at tau 0: dtf/dtau %.9e by fixed-point solves, -lambda(tf) . f %.9e\n",

@@ -1,9 +1,9 @@
 // lt3b fuel's bad input (issue 18): one line on stderr naming the field, exit 2, nothing written.
 
+#include <gtest/gtest.h>
+
 #include <filesystem>
 #include <string>
-
-#include <gtest/gtest.h>
 
 #include "tests/run_lt3b.h"
 
@@ -31,8 +31,7 @@ TEST(FuelCliTest, NonFiniteTfRatioIsBadInput) {
 
 TEST(FuelCliTest, AFileOfAnotherCaseIsBadInput) {
   const std::string other = std::string(LT3B_SOURCE_DIR) + "/docs/5N/indirect.json";
-  ExpectBadInput("--from " + other + " --tf-ratio 1.1",
-                 other + ": engine does not match case 10N");
+  ExpectBadInput("--from " + other + " --tf-ratio 1.1", other + ": engine does not match case 10N");
 }
 
 // The fuel problem has no altitude bound: an extremal with touches is not its start.

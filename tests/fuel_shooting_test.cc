@@ -51,8 +51,8 @@ TEST(FuelShootingTest, DefaultsAreValid) {
 }
 
 // Central differences of the residuals against EvaluateFuel's Jacobian, relative to the column.
-double WorstColumnError(const Extremal& e, const indirect::Costate& lambda, double tf, double eps,
-                        int* switches) {
+double WorstColumnError(
+    const Extremal& e, const indirect::Costate& lambda, double tf, double eps, int* switches) {
   const cr3bp::IntegratorOptions o = cr3bp::IntegratorOptions::WithTolerance(1e-14);
   const FuelEvaluation base = EvaluateFuel(e.problem, o, lambda, tf, eps, true);
   EXPECT_TRUE(base.ok) << base.detail;
@@ -76,13 +76,17 @@ double WorstColumnError(const Extremal& e, const indirect::Costate& lambda, doub
   const double h = 1e-7;
   check(base.d_tf,
         (EvaluateFuel(e.problem, o, lambda, tf + h, eps, false).residual -
-         EvaluateFuel(e.problem, o, lambda, tf - h, eps, false).residual) / (2 * h),
-        "tf", 0);
+         EvaluateFuel(e.problem, o, lambda, tf - h, eps, false).residual) /
+            (2 * h),
+        "tf",
+        0);
   if (eps > 0.0) {
     check(base.d_eps,
           (EvaluateFuel(e.problem, o, lambda, tf, eps + h, false).residual -
-           EvaluateFuel(e.problem, o, lambda, tf, eps - h, false).residual) / (2 * h),
-          "eps", 0);
+           EvaluateFuel(e.problem, o, lambda, tf, eps - h, false).residual) /
+              (2 * h),
+          "eps",
+          0);
   }
   return worst;
 }
@@ -93,8 +97,8 @@ constexpr double kJacobianTolerance = 1e-4;
 
 TEST(FuelShootingTest, SmoothJacobianMatchesCentralDifferences) {
   const Extremal e = TenNRev5();
-  const double k_star = MinimumTimeScale(
-      e.problem, cr3bp::IntegratorOptions::WithTolerance(1e-13), e.lambda, e.tf);
+  const double k_star =
+      MinimumTimeScale(e.problem, cr3bp::IntegratorOptions::WithTolerance(1e-13), e.lambda, e.tf);
   ASSERT_TRUE(std::isfinite(k_star));
   int switches = 0;
   // Below k* the throttle is partial near the minimum of c |lv| / m + lm.
@@ -105,8 +109,8 @@ TEST(FuelShootingTest, SmoothJacobianMatchesCentralDifferences) {
 
 TEST(FuelShootingTest, BangBangJacobianMatchesCentralDifferences) {
   const Extremal e = TenNRev5();
-  const double k_star = MinimumTimeScale(
-      e.problem, cr3bp::IntegratorOptions::WithTolerance(1e-13), e.lambda, e.tf);
+  const double k_star =
+      MinimumTimeScale(e.problem, cr3bp::IntegratorOptions::WithTolerance(1e-13), e.lambda, e.tf);
   int switches = 0;
   const double worst = WorstColumnError(e, 0.4 * k_star * e.lambda, e.tf, 0.0, &switches);
   std::printf("bang-bang across %d switches: worst column %.2e\n", switches, worst);
@@ -185,8 +189,8 @@ TEST(FuelShootingTest, TheCommittedFuelExtremalReintegratesAndResolves) {
   indirect::Costate lambda;
   for (int i = 0; i < 7; ++i) lambda[i] = j.at("lambda0").at(i).get<double>();
   const double tf = j.at("tf").get<double>();
-  const FuelReintegration r = ReintegrateFuel(
-      e.problem, cr3bp::IntegratorOptions::WithTolerance(1e-14), lambda, tf, 0.0);
+  const FuelReintegration r =
+      ReintegrateFuel(e.problem, cr3bp::IntegratorOptions::WithTolerance(1e-14), lambda, tf, 0.0);
   EXPECT_LT(r.pos_err, 1e-8);
   EXPECT_LT(r.vel_err, 1e-8);
   EXPECT_LT(std::abs(r.lm_tf), 1e-8);

@@ -47,8 +47,7 @@ TEST(FuelSystemTest, SmoothThrottleIsTheClosedFormAndMinimisesH) {
     const FuelSystem system(c.engine(), c.mu, 0.5, lambda0);
     for (double eps : {1.0, 0.3, 1e-3}) {
       for (double s : {-2.0, -1.0, -0.4, -1e-4, 0.0, 2e-4, 0.25, 0.9, 3.0}) {
-        const double closed =
-            std::clamp((lambda0 * eps - s) / (2.0 * lambda0 * eps), 0.0, 1.0);
+        const double closed = std::clamp((lambda0 * eps - s) / (2.0 * lambda0 * eps), 0.0, 1.0);
         EXPECT_DOUBLE_EQ(system.SmoothThrottle(s, eps), closed) << s << " " << eps;
         double best_u = 0.0, best = 0.0;
         for (int k = 0; k <= kGrid; ++k) {
@@ -88,9 +87,9 @@ TEST(FuelSystemTest, SwitchingGradientAndRateMatchCentralDifferences) {
   system.DerivativeAt(y.data(), 0.0, f0.data());
   system.DerivativeAt(y.data(), 1.0, f1.data());
   EXPECT_NEAR(grad.dot(f0), grad.dot(f1), 1e-12 * std::abs(grad.dot(f0)));
-  const FuelPropagator propagator(
-      FuelSystem(c.engine(), c.mu, 0.0), cr3bp::IntegratorOptions::WithTolerance(1e-14),
-      c.units.lu_km);
+  const FuelPropagator propagator(FuelSystem(c.engine(), c.mu, 0.0),
+                                  cr3bp::IntegratorOptions::WithTolerance(1e-14),
+                                  c.units.lu_km);
   // S'' is ~3e5 here (lr' ~ 1e4 at the perigee): a one-sided second-order difference at
   // dt = 1e-7 has truncation ~dt^2 S''' / 3 ~ 1e-5 and round-off ~1e-16 / dt ~ 1e-9.
   const double dt = 1e-7;
@@ -100,10 +99,10 @@ TEST(FuelSystemTest, SwitchingGradientAndRateMatchCentralDifferences) {
   const FuelPropagation fwd2 = propagator.Propagate(y, 0.0, 2 * dt, false);
   ASSERT_TRUE(fwd2.ok());
   // One-sided second-order difference: (-3 S0 + 4 S1 - S2) / (2 dt), error ~dt^2 S'''.
-  const double fd_rate = (-3.0 * system.SwitchingFunction(y) +
-                          4.0 * system.SwitchingFunction(fwd.final_state) -
-                          system.SwitchingFunction(fwd2.final_state)) /
-                         (2.0 * dt);
+  const double fd_rate =
+      (-3.0 * system.SwitchingFunction(y) + 4.0 * system.SwitchingFunction(fwd.final_state) -
+       system.SwitchingFunction(fwd2.final_state)) /
+      (2.0 * dt);
   EXPECT_NEAR(system.SwitchingRate(y), fd_rate, 1e-4 * std::abs(fd_rate));
 }
 
@@ -158,11 +157,11 @@ TEST(FuelSystemTest, SmoothJacobianMatchesCentralDifferences) {
 
 // Central differences of the end point of a propagation against its STM (and d/deps).
 struct StmCheck {
-  double worst = 0.0;       // max over columns of |STM col - FD col| / max(1, |FD col|)
-  double worst_eps = 0.0;   // the same for d y / d eps
+  double worst = 0.0;      // max over columns of |STM col - FD col| / max(1, |FD col|)
+  double worst_eps = 0.0;  // the same for d y / d eps
 };
-StmCheck CheckStm(const cr3bp::Case& c, double eps, const StateCostate& y0, double tf,
-                  int* switches) {
+StmCheck CheckStm(
+    const cr3bp::Case& c, double eps, const StateCostate& y0, double tf, int* switches) {
   const cr3bp::IntegratorOptions o = cr3bp::IntegratorOptions::WithTolerance(1e-14);
   const FuelPropagator propagator(FuelSystem(c.engine(), c.mu, eps), o, c.units.lu_km);
   const FuelPropagation run = propagator.Propagate(y0, 0.0, tf, true);
@@ -249,7 +248,8 @@ TEST(FuelSystemTest, HamiltonianIsConstantAlongASmoothExtremal) {
   ASSERT_TRUE(run.ok()) << run.detail;
   const double h0 = system.Hamiltonian(y0);
   double drift = 0.0;
-  for (const FuelSample& s : samples) drift = std::max(drift, std::abs(system.Hamiltonian(s.y) - h0));
+  for (const FuelSample& s : samples)
+    drift = std::max(drift, std::abs(system.Hamiltonian(s.y) - h0));
   std::printf("H drift over %zu samples: %.2e (H = %.6g)\n", samples.size(), drift, h0);
   // RKF78 1e-13 over 0.5 TU: the state's error ~1e-12 relative; H is O(1e2) here.
   EXPECT_LT(drift, 1e-9 * std::max(1.0, std::abs(h0)));
@@ -270,8 +270,8 @@ TEST(FuelSystemTest, AtTheMinimumTimeTheFuelExtremalIsTheMinimumTimeOne) {
   const MinTimeSystem min_time(c.engine(), c.mu, 1.0);
   const MinTimePropagator mt(min_time, o, c.units.lu_km);
   double q_min = std::numeric_limits<double>::infinity();
-  const Propagation mt_run = mt.Propagate(
-      y0, 0.0, file.tf, nullptr, std::span<const double>(), StopVisitor());
+  const Propagation mt_run =
+      mt.Propagate(y0, 0.0, file.tf, nullptr, std::span<const double>(), StopVisitor());
   ASSERT_EQ(mt_run.status, PropagationStatus::kReachedEnd);
   {
     const FuelSystem probe(c.engine(), c.mu, 1.0);

@@ -444,7 +444,8 @@ TEST(MinTimeSystemTest, FailuresAreStatusesNotCrashes) {
     std::mt19937_64 engine(1);
     StateCostate y;
     y << Fixture::WithMass(f.c.initial, 1.0), RandomDirection(engine);
-    const Propagation r = MinTimePropagator(f.system, o, f.c.units.lu_km).PropagateWithStm(y, 0.0, 1.8);
+    const Propagation r =
+        MinTimePropagator(f.system, o, f.c.units.lu_km).PropagateWithStm(y, 0.0, 1.8);
     EXPECT_EQ(r.status, PropagationStatus::kTooManySteps);
     EXPECT_EQ(r.steps, 10);
   }

@@ -52,13 +52,18 @@ Extremal DrawExtremal(std::uint64_t seed, double tf, int segments) {
   // The guide is sampled without the stops, so that its samples miss the nodes as an
   // approximate solution's do.
   propagator.Propagate(start.y0, 0.0, tf, &e.path);
-  const Propagation run = propagator.Propagate(
-      start.y0, 0.0, tf, nullptr, stops, [&](int i, const StateCostate& y, const indirect::Matrix14*) {
-        if (i + 1 == segments) return;
-        StateCostate node = y;
-        node.tail<7>() *= unit_scale;
-        e.nodes.push_back(node);
-      });
+  const Propagation run =
+      propagator.Propagate(start.y0,
+                           0.0,
+                           tf,
+                           nullptr,
+                           stops,
+                           [&](int i, const StateCostate& y, const indirect::Matrix14*) {
+                             if (i + 1 == segments) return;
+                             StateCostate node = y;
+                             node.tail<7>() *= unit_scale;
+                             e.nodes.push_back(node);
+                           });
   e.problem = ShootingProblem::FromCase(c);
   e.problem.target = run.final_state.head<6>();
   e.lambda = start.y0.tail<7>();
@@ -183,7 +188,8 @@ TEST(MultipleShootingSolverTest, BlockJacobiansMatchCentralDifferences) {
   tf_step[0] = kRelativeStep;
   UnitCostate zz = z;
   std::vector<StateCostate> y = e.nodes;
-  check(Segment(e.problem, propagation, Segment::Start::kInitialState, Segment::End::kNode, kFraction),
+  check(Segment(
+            e.problem, propagation, Segment::Start::kInitialState, Segment::End::kNode, kFraction),
         {zz.data(), &tf, y[0].data()},
         {z_steps(), tf_step, node_steps(y[0])},
         "first segment");

@@ -77,9 +77,8 @@ std::vector<std::vector<double>> DataRows(const fs::path& file) {
 TEST_F(PlotTest, WritesValidPngAndSvgFiles) {
   if (!HaveGnuplot()) GTEST_SKIP() << "gnuplot is not installed";
   const cr3bp::Case c = cr3bp::BuiltinCase("10N");
-  const std::vector<PlotSeries> series = {
-      {"approx 'one'", Ellipse(c, 300, 0.06, 0.5, 3.0), {}},
-      {"indirect_two", Ellipse(c, 200, 0.07, 0.4, 3.0), {}}};
+  const std::vector<PlotSeries> series = {{"approx 'one'", Ellipse(c, 300, 0.06, 0.5, 3.0), {}},
+                                          {"indirect_two", Ellipse(c, 200, 0.07, 0.4, 3.0), {}}};
   const PlotResult result = PlotSolutions(c, series, dir_.string());
   ASSERT_TRUE(result.gnuplot_found);
   EXPECT_EQ(result.message, "10 plots in " + dir_.string());
@@ -164,8 +163,8 @@ TEST_F(PlotTest, MissingGnuplotSkipsWithoutThrowing) {
   PlotOptions options;
   options.gnuplot = "lt3b-no-such-gnuplot";
   PlotResult result;
-  EXPECT_NO_THROW(
-      result = PlotSolutions(c, {{"one", Ellipse(c, 10, 0.06, 0.5, 1.0), {}}}, dir_.string(), options));
+  EXPECT_NO_THROW(result = PlotSolutions(
+                      c, {{"one", Ellipse(c, 10, 0.06, 0.5, 1.0), {}}}, dir_.string(), options));
   EXPECT_FALSE(result.gnuplot_found);
   EXPECT_EQ(result.message, "gnuplot not found: plots skipped");
   EXPECT_TRUE(result.files.empty());

@@ -1,12 +1,12 @@
 #include "approx/polar_propagator.h"
 
+#include <gtest/gtest.h>
+
 #include <array>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
 #include <utility>
-
-#include <gtest/gtest.h>
 
 #include "cr3bp/case.h"
 #include "cr3bp/dynamics.h"
@@ -27,8 +27,23 @@ struct Fixture {
     x0.head<6>() = cr3bp::SynodicToPolar(c.initial, c.mu);
     x0[6] = 1.0;
     // Near-tangential thrust with some variation in every coefficient.
-    const std::vector<double> coefficients = {0.2, 0.1, -0.05, 0.03, 0.08, -0.02, 0.04,
-                                              3.0, 0.1, -0.1, 0.05, 0.02, 0.07, -0.03, 0.01, 0.02, -0.04};
+    const std::vector<double> coefficients = {0.2,
+                                              0.1,
+                                              -0.05,
+                                              0.03,
+                                              0.08,
+                                              -0.02,
+                                              0.04,
+                                              3.0,
+                                              0.1,
+                                              -0.1,
+                                              0.05,
+                                              0.02,
+                                              0.07,
+                                              -0.03,
+                                              0.01,
+                                              0.02,
+                                              -0.04};
     law.SetCoefficients(coefficients.data());
   }
   PolarPropagator Propagator(double tolerance) const {
@@ -109,10 +124,14 @@ TEST(PolarPropagatorTest, TighterToleranceConvergesToTheReference) {
   const Fixture f;
   const double tf = 1.8;
   const PolarState reference = f.Propagator(1e-14).Propagate(f.law, tf, f.x0, false).final_state;
-  const double loose = (f.Propagator(1e-8).Propagate(f.law, tf, f.x0, false).final_state -
-                        reference).cwiseAbs().maxCoeff();
-  const double tight = (f.Propagator(1e-12).Propagate(f.law, tf, f.x0, false).final_state -
-                        reference).cwiseAbs().maxCoeff();
+  const double loose =
+      (f.Propagator(1e-8).Propagate(f.law, tf, f.x0, false).final_state - reference)
+          .cwiseAbs()
+          .maxCoeff();
+  const double tight =
+      (f.Propagator(1e-12).Propagate(f.law, tf, f.x0, false).final_state - reference)
+          .cwiseAbs()
+          .maxCoeff();
   EXPECT_LT(tight, 1e-10);
   EXPECT_LT(tight, 1e-2 * loose);
 }
@@ -137,12 +156,19 @@ TEST(PolarPropagatorTest, MatchesEq28WithTheLawEvaluatedAtEveryStage) {
           1e-13, 1e-13, boost::numeric::odeint::runge_kutta_fehlberg78<State>()),
       [&](const State& y, State& dyds, double s) {
         const double phase = std::numbers::pi * s;
-        cr3bp::PolarDerivative(
-            y.data(), f.law.delta.Value(phase), f.law.phi.Value(phase), 1.0, engine, f.c.mu,
-            dyds.data());
+        cr3bp::PolarDerivative(y.data(),
+                               f.law.delta.Value(phase),
+                               f.law.phi.Value(phase),
+                               1.0,
+                               engine,
+                               f.c.mu,
+                               dyds.data());
         for (double& v : dyds) v *= tf;
       },
-      x, 0.0, 1.0, 1e-5);
+      x,
+      0.0,
+      1.0,
+      1e-5);
   for (int i = 0; i < 7; ++i) EXPECT_NEAR(p.final_state[i], x[i], kAgreement) << i;
 }
 
@@ -257,8 +283,8 @@ TEST(PolarPropagatorTest, DifferencesOnOneCoarseGridGiveTheDerivative) {
     };
     auto forward_difference = [&](const PolarPropagator& propagator) {
       const PolarPropagation base = propagator.Propagate(f.law, tf, f.x0, true);
-      return Eigen::MatrixXd(
-          (at(kStep, propagator, &base.grid).sensitivity - base.sensitivity) / kStep);
+      return Eigen::MatrixXd((at(kStep, propagator, &base.grid).sensitivity - base.sensitivity) /
+                             kStep);
     };
     const Eigen::MatrixXd on_coarse = forward_difference(coarse);
     const Eigen::MatrixXd on_fine = forward_difference(fine);

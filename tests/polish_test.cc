@@ -1,8 +1,8 @@
 #include "approx/polish.h"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "cr3bp/case.h"
 #include "cr3bp/units.h"
@@ -47,14 +47,15 @@ struct SyntheticProblem {
 
   Polisher MakePolisher(std::optional<double> required_distance = std::nullopt,
                         const Polisher::Options& options = {}) const {
-    return Polisher(&evaluation,
-                    &sensitivity,
-                    initial,
-                    kOrderDelta,
-                    kOrderPhi,
-                    [this](const PolarState& x) { return Error(x); },
-                    required_distance,
-                    options);
+    return Polisher(
+        &evaluation,
+        &sensitivity,
+        initial,
+        kOrderDelta,
+        kOrderPhi,
+        [this](const PolarState& x) { return Error(x); },
+        required_distance,
+        options);
   }
 
   // Terminal error and lowest perigee by an independent re-integration at 1e-14.

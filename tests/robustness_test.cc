@@ -2,18 +2,18 @@
 // trajectories that end in a primary or turn non-finite, shooting from random costates under its
 // wall-clock guard, the propagation's own guard, and `lt3b verify` from a nonsense law.
 
+#include <gtest/gtest.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 
 #include "approx/approx_solver.h"
 #include "cr3bp/case.h"
@@ -137,8 +137,8 @@ TEST(RobustnessTest, ApproxObjectiveOfNonFiniteLawIsTheFailurePenalty) {
   const cr3bp::Case c = cr3bp::BuiltinCase("10N");
   const approx::ApproxSolver::Options options = approx::ApproxSolver::Options::FromCase(c);
   const approx::ApproxSolver solver(c, options);
-  for (const double bad : {std::numeric_limits<double>::quiet_NaN(),
-                           std::numeric_limits<double>::infinity()}) {
+  for (const double bad :
+       {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
     std::vector<double> x = Decision(options, 1.7);
     x[4] = bad;
     EXPECT_EQ(solver.Objective(x), 1.7 + options.failure_penalty) << bad;

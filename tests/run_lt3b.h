@@ -31,8 +31,8 @@ struct Lt3bRun {
 inline Lt3bRun RunLt3b(const std::string& arguments) {
   // Named after the test: ctest -j runs the tests of one executable side by side.
   const std::string base = ::testing::TempDir() + "lt3b_run_" +
-                           ::testing::UnitTest::GetInstance()->current_test_suite()->name() +
-                           "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name();
+                           ::testing::UnitTest::GetInstance()->current_test_suite()->name() + "_" +
+                           ::testing::UnitTest::GetInstance()->current_test_info()->name();
   const std::string out = base + "_stdout.txt";
   const std::string err = base + "_stderr.txt";
   const std::string command = std::string(LT3B_EXE) + " " + arguments + " > " + out + " 2> " + err;

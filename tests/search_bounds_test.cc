@@ -28,8 +28,8 @@ void ExpectSpiralReintegrates(const cr3bp::Case& c) {
   indirect::State x0;
   x0 << c.initial, 1.0;
   cr3bp::Trajectory path;
-  const indirect::StatePropagation run =
-      indirect::MinTimePropagator(system, options, c.units.lu_km).PropagateState(x0, 0.0, spiral.t, transverse, &path);
+  const indirect::StatePropagation run = indirect::MinTimePropagator(system, options, c.units.lu_km)
+                                             .PropagateState(x0, 0.0, spiral.t, transverse, &path);
   ASSERT_EQ(run.status, cr3bp::PropagationStatus::kReachedEnd);
 
   const cr3bp::Vector6 target = cr3bp::SynodicToPolar(c.target, c.mu);

@@ -13,9 +13,9 @@
 namespace lt3b::shooting {
 namespace {
 
+using cr3bp::IntegratorOptions;
 using indirect::Costate;
 using indirect::Propagation;
-using cr3bp::IntegratorOptions;
 using indirect::PropagationStatus;
 using indirect::StateCostate;
 using lt3b::testing::CentralDifference;
@@ -42,9 +42,9 @@ TEST(ShootingSolverTest, DefaultsAreValid) {
   bad = ShootingSolver::Options{};
   bad.reintegration.abs_tolerance = 0.0;
   EXPECT_FALSE(bad.IsValid(&error));
-  EXPECT_EQ(
-      error,
-      "ShootingSolver::Options::reintegration: IntegratorOptions::abs_tolerance must be > 0, got 0");
+  EXPECT_EQ(error,
+            "ShootingSolver::Options::reintegration: IntegratorOptions::abs_tolerance must be > 0, "
+            "got 0");
   // trust_region_strategy has no invalid value to test: Ceres' enum holds only its two strategies
   // (casting any other integer into it is undefined behaviour, which UBSan reports).
   bad = ShootingSolver::Options{};

@@ -29,7 +29,8 @@ TEST(SolutionIoTest, RoundTripsTheLawExactly) {
   const cr3bp::Case c = cr3bp::BuiltinCase("10N");
   const ApproxSolution s = Sample(c);
   const std::string text = json_io::Dump(ToJson(s, c, PolarIntegratorOptions(1e-13)));
-  const ApproxSolutionFile back = ApproxSolutionFromJson(json_io::Parse(text, "s.json"), c, "s.json");
+  const ApproxSolutionFile back =
+      ApproxSolutionFromJson(json_io::Parse(text, "s.json"), c, "s.json");
   EXPECT_EQ(back.n_rev, s.n_rev);
   EXPECT_EQ(back.tf, s.tf);
   EXPECT_EQ(back.law.Coefficients(), s.law.Coefficients());
@@ -38,9 +39,25 @@ TEST(SolutionIoTest, RoundTripsTheLawExactly) {
 TEST(SolutionIoTest, WritesTheDocumentedFields) {
   const cr3bp::Case c = cr3bp::BuiltinCase("10N");
   const nlohmann::json j = ToJson(Sample(c), c, PolarIntegratorOptions(1e-13));
-  for (const char* key : {"kind", "case", "mu", "engine", "initial", "target", "tf", "n_rev", "m_p",
-                          "fourier", "terminal_error", "tolerance", "min_altitude_km", "order",
-                          "polished", "seed", "optimizer", "evaluations", "wall_s"}) {
+  for (const char* key : {"kind",
+                          "case",
+                          "mu",
+                          "engine",
+                          "initial",
+                          "target",
+                          "tf",
+                          "n_rev",
+                          "m_p",
+                          "fourier",
+                          "terminal_error",
+                          "tolerance",
+                          "min_altitude_km",
+                          "order",
+                          "polished",
+                          "seed",
+                          "optimizer",
+                          "evaluations",
+                          "wall_s"}) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
   EXPECT_EQ(j["kind"], "approx");
@@ -62,16 +79,21 @@ TEST(SolutionIoTest, RejectsMalformedFiles) {
     const char* message;
   };
   const std::vector<Bad> cases = {
-      {"kind", [](auto& j) { j["kind"] = "indirect"; },
+      {"kind",
+       [](auto& j) { j["kind"] = "indirect"; },
        "f.json: kind must be \"approx\", got \"indirect\""},
       {"missing tf", [](auto& j) { j.erase("tf"); }, "f.json: tf is missing"},
       {"negative tf", [](auto& j) { j["tf"] = -1.0; }, "f.json: tf must be > 0, got -1.000000"},
       {"string n_rev", [](auto& j) { j["n_rev"] = "5"; }, "f.json: n_rev must be an integer"},
       {"other case", [](auto& j) { j["mu"] = 0.0121; }, "f.json: mu does not match case 10N"},
-      {"short b", [](auto& j) { j["fourier"]["b"] = {0.1}; },
+      {"short b",
+       [](auto& j) { j["fourier"]["b"] = {0.1}; },
        "f.json: fourier.b must hold 2 numbers, got 1"},
       {"target", [](auto& j) { j["target"][0] = 0.9; }, "f.json: target does not match case 10N"},
-      {"initial length", [](auto& j) { j["initial"] = {1, 2, 3}; },
+      {"initial length",
+       [](auto& j) {
+         j["initial"] = {1, 2, 3};
+       },
        "f.json: initial must hold 6 numbers, got 3"},
   };
   for (const Bad& bad : cases) {

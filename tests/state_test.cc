@@ -1,10 +1,10 @@
 #include "cr3bp/state.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <numbers>
 #include <random>
-
-#include <gtest/gtest.h>
 
 #include "cr3bp/case.h"
 
@@ -73,9 +73,10 @@ TEST(StateTest, ThrustDirectionIsUnitAndFollowsTheAngles) {
   EXPECT_NEAR(PolarThrustDirection(theta, 0.3, 1.1).norm(), 1.0, kUnit);
   EXPECT_LT((PolarThrustDirection(theta, 0.0, std::numbers::pi / 2) - TransverseAxis(theta)).norm(),
             kUnit);
-  EXPECT_LT((PolarThrustDirection(theta, std::numbers::pi / 2, std::numbers::pi / 2) -
-             RadialAxis(theta)).norm(),
-            kUnit);
+  EXPECT_LT(
+      (PolarThrustDirection(theta, std::numbers::pi / 2, std::numbers::pi / 2) - RadialAxis(theta))
+          .norm(),
+      kUnit);
   EXPECT_LT((PolarThrustDirection(theta, 0.4, 0.0) - Vector3::UnitZ()).norm(), kUnit);
 }
 

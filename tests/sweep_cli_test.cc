@@ -2,13 +2,13 @@
 // 2, nothing written), a local run of real verify tasks with --jobs 2, its rerun (nothing runs
 // again) and `sweep collect`; a scan plan and a fuel plan of seconds, collected.
 
+#include <gtest/gtest.h>
+
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <string>
-
-#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "cr3bp/case.h"
 #include "cr3bp/format.h"
@@ -51,8 +51,9 @@ const std::string kHead = "command = \"verify\"\ncase = \"10N\"\n";
 
 TEST_F(SweepCliTest, BadPlansWriteNothing) {
   std::string plan = WritePlan(kHead + "[axes]\nspeed = [1]\n");
-  ExpectBadInput("sweep " + plan + " --out " + out_,
-                 plan + ": axes.speed is not an axis (axes: thrust_n, seed, nrev, min_altitude_km)");
+  ExpectBadInput(
+      "sweep " + plan + " --out " + out_,
+      plan + ": axes.speed is not an axis (axes: thrust_n, seed, nrev, min_altitude_km)");
   plan = WritePlan(kHead + "[axes]\nseed = []\n");
   ExpectBadInput("sweep " + plan + " --out " + out_,
                  plan + ": axes.seed is empty: an axis needs at least one value");
@@ -97,7 +98,8 @@ TEST_F(SweepCliTest, AnotherPlansDirectoryIsRefusedUnchanged) {
 TEST_F(SweepCliTest, ThrustOutsideTheRangeIsBadInput) {
   ExpectBadInput("verify --case 10N --thrust-n 60 --out " + out_,
                  "--thrust-n must be a thrust in (0.5, 50] N, got 60");
-  ExpectBadInput("approx --case 10N --thrust-n 0.5", "--thrust-n must be a thrust in (0.5, 50] N, got 0.5");
+  ExpectBadInput("approx --case 10N --thrust-n 0.5",
+                 "--thrust-n must be a thrust in (0.5, 50] N, got 0.5");
   EXPECT_FALSE(fs::exists(out_));
 }
 
@@ -114,13 +116,15 @@ TEST_F(SweepCliTest, ListPrintsOneLinePerTaskWithStableIds) {
 
 TEST_F(SweepCliTest, LocalRunRerunAndCollect) {
   // Two real verify tasks from the stored 10 N approximate solution (shooting only, ~1 s each).
-  const std::string plan = WritePlan(kHead + "[axes]\nseed = [1, 2]\n[options]\nno_plots = true\n" +
-                                     "from = \"" LT3B_SOURCE_DIR "/tests/data/10N_seed1_approx.json\"\n");
+  const std::string plan =
+      WritePlan(kHead + "[axes]\nseed = [1, 2]\n[options]\nno_plots = true\n" +
+                "from = \"" LT3B_SOURCE_DIR "/tests/data/10N_seed1_approx.json\"\n");
   const Lt3bRun first = RunLt3b("sweep " + plan + " --out " + out_ + " --jobs 2");
   ASSERT_EQ(first.exit_code, 0) << first.stderr_text;
   EXPECT_NE(first.stderr_text.find("sweep: task 0: == approximate solution =="), std::string::npos)
       << first.stderr_text;
-  EXPECT_NE(first.stderr_text.find("sweep: done 2, running 0, failed 0, left 0"), std::string::npos);
+  EXPECT_NE(first.stderr_text.find("sweep: done 2, running 0, failed 0, left 0"),
+            std::string::npos);
   for (const char* id : {"0", "1"}) {
     EXPECT_EQ(ReadText(out_ + "/tasks/" + id + "/status"), "done\n");
     EXPECT_TRUE(fs::exists(out_ + "/tasks/" + id + "/indirect.json"));
@@ -129,7 +133,8 @@ TEST_F(SweepCliTest, LocalRunRerunAndCollect) {
 
   const Lt3bRun again = RunLt3b("sweep " + plan + " --out " + out_);
   ASSERT_EQ(again.exit_code, 0) << again.stderr_text;
-  EXPECT_NE(again.stdout_text.find("0 done now, 0 failed now, 2 complete before"), std::string::npos)
+  EXPECT_NE(again.stdout_text.find("0 done now, 0 failed now, 2 complete before"),
+            std::string::npos)
       << again.stdout_text;
   EXPECT_EQ(fs::last_write_time(out_ + "/tasks/0/status"), status_time);
 
@@ -150,7 +155,8 @@ TEST_F(SweepCliTest, LocalRunRerunAndCollect) {
 // says: its counts, its families, and its fastest feasible family when it has one.
 TEST_F(SweepCliTest, ScanPlanIsCollectedFromItsScanJson) {
   const std::string plan = WritePlan(
-      "command = \"scan\"\ncase = \"" LT3B_SOURCE_DIR "/tests/data/sweep_small.toml\"\n"
+      "command = \"scan\"\ncase = \"" LT3B_SOURCE_DIR
+      "/tests/data/sweep_small.toml\"\n"
       "[axes]\nnrev = [5]\n[options]\norder = \"2,3\"\nmax_iterations = 30\nno_rotation = true\n"
       "quiet = true\nthreads = 1\n");
   const Lt3bRun run = RunLt3b("sweep " + plan + " --out " + out_);
@@ -200,8 +206,8 @@ TEST_F(SweepCliTest, FuelPlanIsCollectedFromItsFuelJson) {
   EXPECT_EQ(*row.switches, 0);
   // RKF78 integrates the mass, linear in t at full thrust, to round-off over 1.6 TU.
   constexpr double kLinearMassTolerance = 1e-12;
-  EXPECT_NEAR(*row.m_p, lt3b::cr3bp::BuiltinCase("10N").engine().MassFlow() * tf_min,
-              kLinearMassTolerance);
+  EXPECT_NEAR(
+      *row.m_p, lt3b::cr3bp::BuiltinCase("10N").engine().MassFlow() * tf_min, kLinearMassTolerance);
   // This family without the bound passes below the Earth's surface (docs/10N/report.md), and the
   // fuel problem has no bound: not feasible.
   // Two re-integrations of one path at 1e-13 and 1e-14 locate its perigee to ~1e-9 km; 1e-6 km

@@ -40,8 +40,16 @@ TEST(SweepPlanTest, TasksAreTheProductLastAxisFastest) {
   EXPECT_EQ(tasks[5].Label(), "thrust_n=2.5 seed=2");
   EXPECT_EQ(tasks[5].case_name, "2.5N");
   EXPECT_EQ(tasks[5].thrust_n, 2.5);
-  const std::vector<std::string> args = {"verify", "--case", "10N", "--thrust-n", "2.5",
-                                         "--seed", "2", "--max-iterations", "40", "--no-plots"};
+  const std::vector<std::string> args = {"verify",
+                                         "--case",
+                                         "10N",
+                                         "--thrust-n",
+                                         "2.5",
+                                         "--seed",
+                                         "2",
+                                         "--max-iterations",
+                                         "40",
+                                         "--no-plots"};
   EXPECT_EQ(tasks[5].args, args);
   for (int i = 0; i < 6; ++i) EXPECT_EQ(tasks[static_cast<std::size_t>(i)].id, i);
 }
@@ -109,10 +117,12 @@ TEST(SweepPlanTest, BadInputNamesTheField) {
               "plan.toml: axes.nrev[0] must be an integer in [0, 200], got \"4..6\"");
   ExpectError(head + "[axes]\nmin_altitude_km = [\"on\"]\n",
               "plan.toml: axes.min_altitude_km[0] must be a number >= 0 or \"off\", got \"on\"");
-  ExpectError(head + "[options]\nout = \"x\"\n",
-              "plan.toml: options.out is the sweep's own (out, case and the axes are set per task)");
-  ExpectError(head + "[options]\nseed = 3\n",
-              "plan.toml: options.seed is the sweep's own (out, case and the axes are set per task)");
+  ExpectError(
+      head + "[options]\nout = \"x\"\n",
+      "plan.toml: options.out is the sweep's own (out, case and the axes are set per task)");
+  ExpectError(
+      head + "[options]\nseed = 3\n",
+      "plan.toml: options.seed is the sweep's own (out, case and the axes are set per task)");
   ExpectError(head + "colour = 1\n",
               "plan.toml: colour is not a plan key (keys: command, case, [axes], [options])");
   ExpectError("command = \"fly\"\ncase = \"10N\"\n",

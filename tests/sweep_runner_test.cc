@@ -3,6 +3,7 @@
 // long run to interrupt, a kill from outside, a crash), so that every path of the runner is
 // exercised in milliseconds. tests/sweep_cli_test.cc runs the real lt3b.
 
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -10,10 +11,8 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
-#include <thread>
-
-#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <thread>
 
 #include "cr3bp/case.h"
 #include "cr3bp/file_io.h"
@@ -50,38 +49,43 @@ class SweepRunnerTest : public ::testing::Test {
     // --thrust-n T copies the committed docs/<T>N/report.json, as verify would write it, or for
     // a scan docs/<T>N/scan.json to the --out file, for fuel docs/<T>N/fuel/fuel.json.
     script_ = (root_ / "fake_lt3b").string();
-    std::ofstream(script_) << "#!/bin/sh\n"
-                              "command=$1; out=; seed=; thrust=\n"
-                              "while [ $# -gt 0 ]; do\n"
-                              "  case \"$1\" in --out) out=$2; shift;; --seed) seed=$2; shift;;\n"
-                              "  --thrust-n) thrust=$2; shift;; esac; shift\n"
-                              "done\n"
-                              "echo \"$seed\" >> '" + counter_.string() + "'\n"
-                              "echo '== stage one =='\n"
-                              "docs='" LT3B_SOURCE_DIR "/docs/'\"$thrust\"N\n"
-                              "case $command in\n"
-                              "  scan) cp \"$docs/scan.json\" \"$out\"; exit 0;;\n"
-                              "  fuel) cp \"$docs/fuel/fuel.json\" \"$out/\"; exit 0;;\n"
-                              "esac\n"
-                              "[ -n \"$thrust\" ] && cp \"$docs/report.json\" \"$out/\"\n"
-                              "case $seed in\n"
-                              "  1) echo result > \"$out/result.txt\"; exit 0;;\n"
-                              "  2) echo 'lt3b: error: no convergence' >&2; exit 1;;\n"
-                              "  3) exec sleep 30;;\n"
-                              "  4) kill -9 $$;;\n"
-                              "  5) kill -SEGV $$;;\n"
-                              "  6) cp '" + (root_ / "no_extremal.json").string() + "' \"$out/report.json\"\n"
-                              "     echo 'indirect (ours): NOT converged, no extremal: invalid guess'\n"
-                              "     exit 1;;\n"
-                              "esac\n";
+    std::ofstream(script_)
+        << "#!/bin/sh\n"
+           "command=$1; out=; seed=; thrust=\n"
+           "while [ $# -gt 0 ]; do\n"
+           "  case \"$1\" in --out) out=$2; shift;; --seed) seed=$2; shift;;\n"
+           "  --thrust-n) thrust=$2; shift;; esac; shift\n"
+           "done\n"
+           "echo \"$seed\" >> '" +
+               counter_.string() +
+               "'\n"
+               "echo '== stage one =='\n"
+               "docs='" LT3B_SOURCE_DIR
+               "/docs/'\"$thrust\"N\n"
+               "case $command in\n"
+               "  scan) cp \"$docs/scan.json\" \"$out\"; exit 0;;\n"
+               "  fuel) cp \"$docs/fuel/fuel.json\" \"$out/\"; exit 0;;\n"
+               "esac\n"
+               "[ -n \"$thrust\" ] && cp \"$docs/report.json\" \"$out/\"\n"
+               "case $seed in\n"
+               "  1) echo result > \"$out/result.txt\"; exit 0;;\n"
+               "  2) echo 'lt3b: error: no convergence' >&2; exit 1;;\n"
+               "  3) exec sleep 30;;\n"
+               "  4) kill -9 $$;;\n"
+               "  5) kill -SEGV $$;;\n"
+               "  6) cp '" +
+               (root_ / "no_extremal.json").string() +
+               "' \"$out/report.json\"\n"
+               "     echo 'indirect (ours): NOT converged, no extremal: invalid guess'\n"
+               "     exit 1;;\n"
+               "esac\n";
     fs::permissions(script_, fs::perms::owner_all);
   }
   void TearDown() override { fs::remove_all(root_); }
 
   Plan MakePlan(const std::string& axes, const std::string& command = "verify") {
-    return ParsePlan("command = \"" + command + "\"\ncase = \"10N\"\n[axes]\n" + axes,
-                     "plan.toml",
-                     ".");
+    return ParsePlan(
+        "command = \"" + command + "\"\ncase = \"10N\"\n[axes]\n" + axes, "plan.toml", ".");
   }
   RunSummary Run(const Plan& plan, bool retry_failed = false) {
     const std::vector<Task> tasks = Tasks(plan);
@@ -120,7 +124,8 @@ TEST_F(SweepRunnerTest, DoneAndFailedAreCompleteAndSkippedOnRerun) {
   EXPECT_NE(ReadText(fs::path(dir_) / "tasks/0/log").find("== stage one =="), std::string::npos);
   EXPECT_EQ(ReadText(fs::path(dir_) / "tasks/1/status"),
             "failed: a numerical failure: lt3b: error: no convergence\n");
-  const nlohmann::json record = nlohmann::json::parse(ReadText(fs::path(dir_) / "tasks/1/task.json"));
+  const nlohmann::json record =
+      nlohmann::json::parse(ReadText(fs::path(dir_) / "tasks/1/task.json"));
   EXPECT_EQ(record["exit_code"], 1);
   EXPECT_EQ(record["axes"]["seed"], "2");
   EXPECT_EQ(Temporaries(), 0);
@@ -283,7 +288,8 @@ TEST_F(SweepRunnerTest, CollectReadsAScanAsItsFastestFeasibleFamily) {
   Run(MakePlan("thrust_n = [10]\nnrev = [\"3..8\"]\n", "scan"));
   const Collection c = Collect(dir_);
   ASSERT_EQ(c.rows.size(), 1u);
-  const nlohmann::json scan = nlohmann::json::parse(ReadText(LT3B_SOURCE_DIR "/docs/10N/scan.json"));
+  const nlohmann::json scan =
+      nlohmann::json::parse(ReadText(LT3B_SOURCE_DIR "/docs/10N/scan.json"));
   // The scan's own verdict, against which collect's reading (by CheckAltitudes) is checked.
   const int fastest = scan["fastest_feasible_n_rev"];
   const Row& row = c.rows[0];

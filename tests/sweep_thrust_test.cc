@@ -1,8 +1,8 @@
 // Thrust as a case parameter (issue 21, item 1): cr3bp::CaseAtThrust and lt3b's --thrust-n.
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "approx/search_bounds.h"
 #include "cr3bp/case.h"

@@ -1,10 +1,10 @@
 // lt3b verify end to end from a stored approximate solution: the files it writes and what they
 // say, checked against the re-integration rule and the arithmetic of the report.
 
+#include <gtest/gtest.h>
+
 #include <filesystem>
 #include <string>
-
-#include <gtest/gtest.h>
 
 #include "cr3bp/case.h"
 #include "cr3bp/file_io.h"
@@ -57,9 +57,9 @@ TEST(VerifyTest, FromAStoredApproxSolutionItConvergesAndReportsIt) {
 TEST(VerifyTest, AnUnreadableApproxFileIsBadInput) {
   const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "lt3b_verify_bad";
   std::filesystem::remove_all(dir);
-  EXPECT_EQ(
-      testing::RunLt3b("verify --case 10N --from /nonexistent.json --out " + dir.string()).exit_code,
-      2);
+  EXPECT_EQ(testing::RunLt3b("verify --case 10N --from /nonexistent.json --out " + dir.string())
+                .exit_code,
+            2);
   EXPECT_FALSE(std::filesystem::exists(dir));
 }
 

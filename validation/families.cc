@@ -10,7 +10,8 @@ namespace lt3b::validation {
 namespace {
 
 std::string Describe(const FamilyExtremal& e) {
-  return Format("N_rev %d, tf %.6f TU, %.1f km over the Earth", e.n_rev, e.tf, e.min_altitude.earth_km);
+  return Format(
+      "N_rev %d, tf %.6f TU, %.1f km over the Earth", e.n_rev, e.tf, e.min_altitude.earth_km);
 }
 
 bool Holds(const FamilyExtremal& e, const std::optional<double>& required_km) {
@@ -55,9 +56,10 @@ PublishedAssessment AssessPublished(PublishedKind kind,
   }
   if (a.fastest && a.fastest_any && a.fastest_any->tf == a.fastest->tf) a.fastest_any.reset();
 
-  const std::string subject =
-      Format("the published %s tf %.6f TU (paper's N_rev %d)", std::string(ToString(kind)).c_str(), published.tf,
-             published.n_rev);
+  const std::string subject = Format("the published %s tf %.6f TU (paper's N_rev %d)",
+                                     std::string(ToString(kind)).c_str(),
+                                     published.tf,
+                                     published.n_rev);
   std::vector<std::string>& say = a.statements;
   if (a.reproduced) {
     say.push_back(Format("%s is our extremal of %s (%+.4f %%)",
@@ -65,60 +67,68 @@ PublishedAssessment AssessPublished(PublishedKind kind,
                          Describe(*a.reproduced).c_str(),
                          PercentError(published.tf, a.reproduced->tf)));
   }
-  const bool same_count_reproduced = a.reproduced && a.same_count && a.reproduced->tf == a.same_count->tf;
+  const bool same_count_reproduced =
+      a.reproduced && a.same_count && a.reproduced->tf == a.same_count->tf;
   if (a.same_count && !same_count_reproduced) {
     const double pct = PercentError(published.tf, a.same_count->tf);
-    const std::string against = Format("our extremal of the same count (%s)",
-                                       Describe(*a.same_count).c_str());
+    const std::string against =
+        Format("our extremal of the same count (%s)", Describe(*a.same_count).c_str());
     if (kind == PublishedKind::kIndirect) {
-      say.push_back(Format("%s is %+.4f %% from %s: another extremal, unless the paper counts "
-                           "revolutions otherwise",
-                           subject.c_str(),
-                           pct,
-                           against.c_str()));
+      say.push_back(
+          Format("%s is %+.4f %% from %s: another extremal, unless the paper counts "
+                 "revolutions otherwise",
+                 subject.c_str(),
+                 pct,
+                 against.c_str()));
     } else if (published.tf < a.same_count->tf * (1.0 - kSameExtremalTfTolerance)) {
-      say.push_back(Format("%s is %.4f %% below %s: no path of that family is faster than its "
-                           "minimum-time extremal, so the published value is not achievable with "
-                           "N_rev %d as we count revolutions (METHOD.md section 3.3)",
-                           subject.c_str(),
-                           -pct,
-                           against.c_str(),
-                           published.n_rev));
+      say.push_back(
+          Format("%s is %.4f %% below %s: no path of that family is faster than its "
+                 "minimum-time extremal, so the published value is not achievable with "
+                 "N_rev %d as we count revolutions (METHOD.md section 3.3)",
+                 subject.c_str(),
+                 -pct,
+                 against.c_str(),
+                 published.n_rev));
     } else {
-      say.push_back(Format("%s is %+.4f %% from %s: achievable in that family, the extremal "
-                           "being %.4f %% faster",
-                           subject.c_str(),
-                           pct,
-                           against.c_str(),
-                           -PercentError(a.same_count->tf, published.tf)));
+      say.push_back(
+          Format("%s is %+.4f %% from %s: achievable in that family, the extremal "
+                 "being %.4f %% faster",
+                 subject.c_str(),
+                 pct,
+                 against.c_str(),
+                 -PercentError(a.same_count->tf, published.tf)));
     }
   } else if (!a.same_count) {
-    say.push_back(Format("no converged extremal of N_rev %d was found: %s is not compared within "
-                         "its own count",
-                         published.n_rev,
-                         subject.c_str()));
+    say.push_back(
+        Format("no converged extremal of N_rev %d was found: %s is not compared within "
+               "its own count",
+               published.n_rev,
+               subject.c_str()));
   }
   const std::string limit = required_km ? Format("%g km over the Earth", *required_km)
                                         : std::string("above the Earth's surface");
   if (a.fastest) {
-    say.push_back(Format("the fastest extremal that stays %s is %s: %+.4f %% against the "
-                         "published tf",
-                         limit.c_str(),
-                         Describe(*a.fastest).c_str(),
-                         PercentError(a.fastest->tf, published.tf)));
+    say.push_back(
+        Format("the fastest extremal that stays %s is %s: %+.4f %% against the "
+               "published tf",
+               limit.c_str(),
+               Describe(*a.fastest).c_str(),
+               PercentError(a.fastest->tf, published.tf)));
     if (a.fastest_any) {
-      say.push_back(Format("faster still is %s (%+.4f %% against the published tf), but it "
-                           "does not stay %s",
-                           Describe(*a.fastest_any).c_str(),
-                           PercentError(a.fastest_any->tf, published.tf),
-                           limit.c_str()));
+      say.push_back(
+          Format("faster still is %s (%+.4f %% against the published tf), but it "
+                 "does not stay %s",
+                 Describe(*a.fastest_any).c_str(),
+                 PercentError(a.fastest_any->tf, published.tf),
+                 limit.c_str()));
     }
   } else if (a.fastest_any) {
-    say.push_back(Format("no converged extremal stays %s; the fastest, %s (%+.4f %% against the "
-                         "published tf), does not",
-                         limit.c_str(),
-                         Describe(*a.fastest_any).c_str(),
-                         PercentError(a.fastest_any->tf, published.tf)));
+    say.push_back(
+        Format("no converged extremal stays %s; the fastest, %s (%+.4f %% against the "
+               "published tf), does not",
+               limit.c_str(),
+               Describe(*a.fastest_any).c_str(),
+               PercentError(a.fastest_any->tf, published.tf)));
   } else {
     say.push_back("no converged extremal was found");
   }

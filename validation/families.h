@@ -18,7 +18,7 @@ namespace lt3b::validation {
 
 // A converged extremal of a scan.
 struct FamilyExtremal {
-  int n_rev = 0;  // the extremal's own count (METHOD.md §3.3), not the one its seed was fixed at
+  int n_rev = 0;    // the extremal's own count (METHOD.md §3.3), not the one its seed was fixed at
   double tf = 0.0;  // TU
   double m_p = 0.0;
   cr3bp::Altitudes min_altitude;
@@ -39,9 +39,9 @@ std::string_view ToString(PublishedKind kind);  // "approximate", "indirect"
 struct PublishedAssessment {
   PublishedKind kind = PublishedKind::kApproximate;
   cr3bp::PublishedResult published;
-  std::optional<FamilyExtremal> reproduced;  // the extremal whose tf is the published one
-  std::optional<FamilyExtremal> same_count;  // the extremal with N_rev = published.n_rev
-  std::optional<FamilyExtremal> fastest;     // fastest that holds the required altitude
+  std::optional<FamilyExtremal> reproduced;   // the extremal whose tf is the published one
+  std::optional<FamilyExtremal> same_count;   // the extremal with N_rev = published.n_rev
+  std::optional<FamilyExtremal> fastest;      // fastest that holds the required altitude
   std::optional<FamilyExtremal> fastest_any;  // fastest of all, when it is not `fastest`
   // The verdict in plain words, one sentence each, for the scan's table and report.
   std::vector<std::string> statements;

@@ -60,12 +60,14 @@ Json FuelToJson(const shooting::FuelSolution& s,
       "lm' = -u tmax |lv| / m^2. Boundary conditions: r(tf), v(tf) = target, lm(tf) = 0. "
       "reintegration: the extremal integrated again from lambda0 with the sign rule (" +
       std::string(cr3bp::ToString(reintegration.stepper)) +
-      Format(", relative and absolute tolerance %g per component), switches located as events; "
-             "converged means pos_err, vel_err, |lm_tf| <= %g. dS_dt at each switch, and "
-             "min_switch_rate over them: an integration error dS in S moves a switch by "
-             "dS / |dS/dt|, so the end point is most sensitive to the integration where that rate "
-             "is small.",
-             reintegration.rel_tolerance, shooting::FuelOptions{}.position_tolerance);
+      Format(
+          ", relative and absolute tolerance %g per component), switches located as events; "
+          "converged means pos_err, vel_err, |lm_tf| <= %g. dS_dt at each switch, and "
+          "min_switch_rate over them: an integration error dS in S moves a switch by "
+          "dS / |dS/dt|, so the end point is most sensitive to the integration where that rate "
+          "is small.",
+          reintegration.rel_tolerance,
+          shooting::FuelOptions{}.position_tolerance);
   j["source"] = source;
   j["converged"] = s.converged;
   j["status"] = std::string(shooting::ToString(summary.termination));
@@ -78,8 +80,7 @@ Json FuelToJson(const shooting::FuelSolution& s,
   j["lambda0"] = std::vector<double>(s.lambda0.data(), s.lambda0.data() + 7);
   Json switches = Json::array();
   for (const indirect::FuelSwitch& w : s.reintegration.switches) {
-    switches.push_back(
-        {{"t", w.t}, {"to", w.to_on ? "on" : "off"}, {"S", w.s}, {"dS_dt", w.rate}});
+    switches.push_back({{"t", w.t}, {"to", w.to_on ? "on" : "off"}, {"S", w.s}, {"dS_dt", w.rate}});
   }
   j["switches"] = switches;
   const double m_p = 1.0 - s.reintegration.m_final;
@@ -87,14 +88,14 @@ Json FuelToJson(const shooting::FuelSolution& s,
   j["m_final_kg"] = s.reintegration.m_final * c.spacecraft.mass_kg;
   j["min_time_m_p"] = c.engine().MassFlow() * s.family_tf_min;
   j["n_rev"] = s.reintegration.n_rev;
-  j["reintegration"] = {{"pos_err", s.reintegration.pos_err},
-                        {"vel_err", s.reintegration.vel_err},
-                        {"lm_tf", s.reintegration.lm_tf},
-                        {"max_switch_S", s.reintegration.max_switch_s},
-                        {"min_switch_rate", s.reintegration.switches.empty()
-                                                ? Json(nullptr)
-                                                : Json(s.reintegration.min_switch_rate)},
-                        {"H_drift", s.reintegration.h_drift}};
+  j["reintegration"] = {
+      {"pos_err", s.reintegration.pos_err},
+      {"vel_err", s.reintegration.vel_err},
+      {"lm_tf", s.reintegration.lm_tf},
+      {"max_switch_S", s.reintegration.max_switch_s},
+      {"min_switch_rate",
+       s.reintegration.switches.empty() ? Json(nullptr) : Json(s.reintegration.min_switch_rate)},
+      {"H_drift", s.reintegration.h_drift}};
   j["min_altitude_km"] = {{"earth", s.reintegration.min_altitude.earth_km},
                           {"moon", s.reintegration.min_altitude.moon_km}};
   Json stages = Json::array();
@@ -127,16 +128,18 @@ std::string FuelReportMarkdown(const shooting::FuelSolution& s, const cr3bp::Cas
   out += Format("| N_rev | | %d |\n", s.reintegration.n_rev);
   out += Format("| min altitude over the Earth (km) | | %.1f |\n",
                 s.reintegration.min_altitude.earth_km);
-  out += Format("\nconverged: %s; re-integration |r - rf| %.1e LU, |v - vf| %.1e VU, lm(tf) %.1e, "
-                "max |S| at switches %.1e, min |dS/dt| at switches %s /TU\n",
-                s.converged ? "yes" : "no",
-                s.reintegration.pos_err,
-                s.reintegration.vel_err,
-                s.reintegration.lm_tf,
-                s.reintegration.max_switch_s,
-                MinSwitchRate(s.reintegration).c_str());
-  out += "\n## Burns and coasts\n\n| arc | from (TU) | to (TU) | duration (TU) | duration (h) |\n"
-         "|---|---|---|---|---|\n";
+  out += Format(
+      "\nconverged: %s; re-integration |r - rf| %.1e LU, |v - vf| %.1e VU, lm(tf) %.1e, "
+      "max |S| at switches %.1e, min |dS/dt| at switches %s /TU\n",
+      s.converged ? "yes" : "no",
+      s.reintegration.pos_err,
+      s.reintegration.vel_err,
+      s.reintegration.lm_tf,
+      s.reintegration.max_switch_s,
+      MinSwitchRate(s.reintegration).c_str());
+  out +=
+      "\n## Burns and coasts\n\n| arc | from (TU) | to (TU) | duration (TU) | duration (h) |\n"
+      "|---|---|---|---|---|\n";
   for (const Arc& a : Arcs(s)) {
     out += Format("| %s | %.6f | %.6f | %.6f | %.2f |\n",
                   a.on ? "burn" : "coast",
@@ -152,7 +155,16 @@ std::string FuelSamplesCsv(const shooting::FuelSolution& s) {
   std::string out = "t,x,y,z,vx,vy,vz,m,u,S\n";
   for (const indirect::FuelSample& p : s.reintegration.samples) {
     out += Format("%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n",
-                  p.t, p.y[0], p.y[1], p.y[2], p.y[3], p.y[4], p.y[5], p.y[6], p.u, p.s);
+                  p.t,
+                  p.y[0],
+                  p.y[1],
+                  p.y[2],
+                  p.y[3],
+                  p.y[4],
+                  p.y[5],
+                  p.y[6],
+                  p.u,
+                  p.s);
   }
   return out;
 }
@@ -163,52 +175,53 @@ PlotResult PlotFuel(const cr3bp::Case& c, const std::string& dir) {
   GnuplotJob job;
   job.images = {"fuel_throttle.png", "fuel_trajectory.png", "fuel_mass.png"};
   job.script_file = "fuel.gp";
-  job.files = {{"fuel.gp",
-                Format("set datafile separator ','\nset terminal pngcairo size 1000,700\n"
-                       "set output '%s.tmp'\nset multiplot layout 2,1\nset xlabel 't (TU)'\n"
-                       "set ylabel 'u'\nset yrange [-0.1:1.1]\nplot 'fuel.csv' every ::1 using 1:9 "
-                       "with lines lc rgb 'red' title 'throttle'\nset ylabel 'S'\nset autoscale y\n"
-                       "plot 'fuel.csv' every ::1 using 1:10 with lines lc rgb 'blue' title "
-                       "'switching function', 0 with lines lc rgb 'black' notitle\nunset multiplot\n"
-                       "set output '%s.tmp'\nset size ratio -1\nset xlabel 'x_E (LU)'\n"
-                       "set ylabel 'y (LU)'\nplot 'fuel.csv' every ::1 using ($2+%.12g):($9 > 0.5 "
-                       "? $3 : 1/0) with points pt 7 ps 0.3 lc rgb 'red' title 'burn', 'fuel.csv' "
-                       "every ::1 using ($2+%.12g):($9 > 0.5 ? 1/0 : $3) with points pt 7 ps 0.3 "
-                       "lc rgb 'blue' title 'coast'\nset size noratio\nset output '%s.tmp'\n"
-                       "set xlabel 't (TU)'\nset ylabel 'mass fraction'\nplot 'fuel.csv' every ::1 "
-                       "using 1:8 with lines lc rgb 'black' title 'm'\nunset output\n",
-                       job.images[0].c_str(),
-                       job.images[1].c_str(),
-                       c.mu,
-                       c.mu,
-                       job.images[2].c_str())}};
+  job.files = {
+      {"fuel.gp",
+       Format("set datafile separator ','\nset terminal pngcairo size 1000,700\n"
+              "set output '%s.tmp'\nset multiplot layout 2,1\nset xlabel 't (TU)'\n"
+              "set ylabel 'u'\nset yrange [-0.1:1.1]\nplot 'fuel.csv' every ::1 using 1:9 "
+              "with lines lc rgb 'red' title 'throttle'\nset ylabel 'S'\nset autoscale y\n"
+              "plot 'fuel.csv' every ::1 using 1:10 with lines lc rgb 'blue' title "
+              "'switching function', 0 with lines lc rgb 'black' notitle\nunset multiplot\n"
+              "set output '%s.tmp'\nset size ratio -1\nset xlabel 'x_E (LU)'\n"
+              "set ylabel 'y (LU)'\nplot 'fuel.csv' every ::1 using ($2+%.12g):($9 > 0.5 "
+              "? $3 : 1/0) with points pt 7 ps 0.3 lc rgb 'red' title 'burn', 'fuel.csv' "
+              "every ::1 using ($2+%.12g):($9 > 0.5 ? 1/0 : $3) with points pt 7 ps 0.3 "
+              "lc rgb 'blue' title 'coast'\nset size noratio\nset output '%s.tmp'\n"
+              "set xlabel 't (TU)'\nset ylabel 'mass fraction'\nplot 'fuel.csv' every ::1 "
+              "using 1:8 with lines lc rgb 'black' title 'm'\nunset output\n",
+              job.images[0].c_str(),
+              job.images[1].c_str(),
+              c.mu,
+              c.mu,
+              job.images[2].c_str())}};
   return RunGnuplot(job, dir);
 }
 
 std::string FuelSolutionText(const shooting::FuelSolution& s, const cr3bp::Case& c) {
   const double m_p = 1.0 - s.reintegration.m_final;
-  return Format("%s: tf %.8f TU (%.4f days, %.4f tf_min), eps %g, m_p %.6f (min-time %.6f), "
-              "final mass %.3f kg, %zu switches, N_rev %d, min altitude %.1f km\n"
-              "  re-integration |r - rf| %.2e LU, |v - vf| %.2e VU, lm(tf) %.2e, max |S| at "
-              "switches %.2e, H drift %.1e",
-              s.converged ? "converged" : "not converged",
-              s.tf,
-              s.tf * c.units.tu_s * kDaysPerTu,
-              s.family_tf_min > 0 ? s.tf / s.family_tf_min : 0.0,
-              s.eps,
-              m_p,
-              c.engine().MassFlow() * s.family_tf_min,
-              s.reintegration.m_final * c.spacecraft.mass_kg,
-              s.reintegration.switches.size(),
-              s.reintegration.n_rev,
-              s.reintegration.min_altitude.earth_km,
-              s.reintegration.pos_err,
-              s.reintegration.vel_err,
-              s.reintegration.lm_tf,
-              s.reintegration.max_switch_s,
-              s.reintegration.h_drift);
+  return Format(
+      "%s: tf %.8f TU (%.4f days, %.4f tf_min), eps %g, m_p %.6f (min-time %.6f), "
+      "final mass %.3f kg, %zu switches, N_rev %d, min altitude %.1f km\n"
+      "  re-integration |r - rf| %.2e LU, |v - vf| %.2e VU, lm(tf) %.2e, max |S| at "
+      "switches %.2e, H drift %.1e",
+      s.converged ? "converged" : "not converged",
+      s.tf,
+      s.tf * c.units.tu_s * kDaysPerTu,
+      s.family_tf_min > 0 ? s.tf / s.family_tf_min : 0.0,
+      s.eps,
+      m_p,
+      c.engine().MassFlow() * s.family_tf_min,
+      s.reintegration.m_final * c.spacecraft.mass_kg,
+      s.reintegration.switches.size(),
+      s.reintegration.n_rev,
+      s.reintegration.min_altitude.earth_km,
+      s.reintegration.pos_err,
+      s.reintegration.vel_err,
+      s.reintegration.lm_tf,
+      s.reintegration.max_switch_s,
+      s.reintegration.h_drift);
 }
-
 
 std::string FuelSweepMarkdown(const std::vector<shooting::FuelSweepPoint>& points,
                               const cr3bp::Case& c,
@@ -216,21 +229,30 @@ std::string FuelSweepMarkdown(const std::vector<shooting::FuelSweepPoint>& point
                               double tf_min,
                               const std::string& source) {
   // The heading is what READMEs quote the table by (scripts/docs).
-  std::string table =
-      Format("## Propellant against flight time, case %s, N_rev %d family (tf_min %.8f TU, from "
-             "%s)\n\n",
-             c.name.c_str(), family_n_rev, tf_min, source.c_str());
-  table += "| tf / tf_min | tf (TU) | tf (days) | m_p | final mass (kg) | switches | "
-           "min abs dS/dt at a switch (/TU) | N_rev | converged | wall (s) |\n"
-           "|---|---|---|---|---|---|---|---|---|---|\n";
+  std::string table = Format(
+      "## Propellant against flight time, case %s, N_rev %d family (tf_min %.8f TU, from "
+      "%s)\n\n",
+      c.name.c_str(),
+      family_n_rev,
+      tf_min,
+      source.c_str());
+  table +=
+      "| tf / tf_min | tf (TU) | tf (days) | m_p | final mass (kg) | switches | "
+      "min abs dS/dt at a switch (/TU) | N_rev | converged | wall (s) |\n"
+      "|---|---|---|---|---|---|---|---|---|---|\n";
   for (const shooting::FuelSweepPoint& p : points) {
     const shooting::FuelSolution& s = p.solution;
     table += Format("| %.4f | %.8f | %.4f | %.6f | %.3f | %zu | %s | %d | %s | %.1f |\n",
-                    s.tf / tf_min, s.tf, s.tf * c.units.tu_s * kDaysPerTu,
+                    s.tf / tf_min,
+                    s.tf,
+                    s.tf * c.units.tu_s * kDaysPerTu,
                     1.0 - s.reintegration.m_final,
                     s.reintegration.m_final * c.spacecraft.mass_kg,
-                    s.reintegration.switches.size(), MinSwitchRate(s.reintegration).c_str(),
-                    s.reintegration.n_rev, s.converged ? "yes" : "no", p.summary.wall_s);
+                    s.reintegration.switches.size(),
+                    MinSwitchRate(s.reintegration).c_str(),
+                    s.reintegration.n_rev,
+                    s.converged ? "yes" : "no",
+                    p.summary.wall_s);
   }
   return table;
 }

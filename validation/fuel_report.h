@@ -6,7 +6,6 @@
 // fields are shooting/README.md's ("Minimum fuel", the file).
 
 #include <nlohmann/json.hpp>
-
 #include <string>
 #include <vector>
 

@@ -220,15 +220,15 @@ std::vector<Figure> Figures(const cr3bp::Case& c,
            PlotCommand(
                "plot",
                with(with(curves("2:3"),
-                    {marker(Format("(0):(0):(%.9g)", earth_radius),
-                            "circles fs solid 0.8 lc rgb '#2a6fbf' title 'Earth (true size)'"),
-                     marker(Format("(1):(0):(%.9g)", moon_radius),
-                            "circles fs solid 0.8 lc rgb '#777777' title 'Moon (true size)'"),
-                     // The Moon is 4 pixels wide at this scale: a ring shows where it is.
-                     marker("(1):(0)", "points pt 6 ps 1.5 lc rgb '#777777' notitle"),
-                     marker(Format("(%.9g):(0)", l1), l1_style),
-                     marker(Format("(%.9g):(%.9g)", target[0], target[1]), target_style)}),
-                   with(touches_xy, halo_xy)))});
+                         {marker(Format("(0):(0):(%.9g)", earth_radius),
+                                 "circles fs solid 0.8 lc rgb '#2a6fbf' title 'Earth (true size)'"),
+                          marker(Format("(1):(0):(%.9g)", moon_radius),
+                                 "circles fs solid 0.8 lc rgb '#777777' title 'Moon (true size)'"),
+                          // The Moon is 4 pixels wide at this scale: a ring shows where it is.
+                          marker("(1):(0)", "points pt 6 ps 1.5 lc rgb '#777777' notitle"),
+                          marker(Format("(%.9g):(0)", l1), l1_style),
+                          marker(Format("(%.9g):(%.9g)", target[0], target[1]), target_style)}),
+                    with(touches_xy, halo_xy)))});
   figures.push_back(
       {"trajectory_3d",
        1100,
@@ -238,13 +238,14 @@ std::vector<Figure> Figures(const cr3bp::Case& c,
            "set xlabel 'x_E [LU]'\nset ylabel 'y [LU]'\nset zlabel 'z [LU]' rotate parallel\n" +
            PlotCommand(
                "splot",
-               with(with(curves("2:3:4"),
-                         {marker("(0):(0):(0)", "points pt 7 ps 2.5 lc rgb '#2a6fbf' title 'Earth'"),
-                          marker("(1):(0):(0)", "points pt 7 ps 1.5 lc rgb '#777777' title 'Moon'"),
-                          marker(Format("(%.9g):(0):(0)", l1), l1_style),
-                          marker(Format("(%.9g):(%.9g):(%.9g)", target[0], target[1], target[2]),
-                                 target_style)}),
-                    halo_3d))});
+               with(
+                   with(curves("2:3:4"),
+                        {marker("(0):(0):(0)", "points pt 7 ps 2.5 lc rgb '#2a6fbf' title 'Earth'"),
+                         marker("(1):(0):(0)", "points pt 7 ps 1.5 lc rgb '#777777' title 'Moon'"),
+                         marker(Format("(%.9g):(0):(0)", l1), l1_style),
+                         marker(Format("(%.9g):(%.9g):(%.9g)", target[0], target[1], target[2]),
+                                target_style)}),
+                   halo_3d))});
   figures.push_back({"thrust",
                      1100,
                      950,
@@ -267,19 +268,20 @@ std::vector<Figure> Figures(const cr3bp::Case& c,
   // scale and are left out.
   std::vector<std::string> bound;
   if (c.approx.min_altitude_km && *c.approx.min_altitude_km >= 1.0) {
-    bound.push_back(Format("%.9g with lines dt 2 lw 2 lc rgb 'black' title %s",
-                           *c.approx.min_altitude_km,
-                           GnuplotQuoted(Format("bound, %g km", *c.approx.min_altitude_km)).c_str()));
+    bound.push_back(
+        Format("%.9g with lines dt 2 lw 2 lc rgb 'black' title %s",
+               *c.approx.min_altitude_km,
+               GnuplotQuoted(Format("bound, %g km", *c.approx.min_altitude_km)).c_str()));
   }
-  figures.push_back({"altitude",
-                     1100,
-                     600,
-                     "set title " + title + "\n" + common + time_axis +
-                         "set key top left box opaque\nset logscale y\n"
-                         "set ylabel 'altitude over the Earth [km]'\n" +
-                         PlotCommand("plot",
-                                     with(with(curves("1:($9 >= 1 ? $9 : 1/0)"), bound),
-                                          touches_altitude))});
+  figures.push_back(
+      {"altitude",
+       1100,
+       600,
+       "set title " + title + "\n" + common + time_axis +
+           "set key top left box opaque\nset logscale y\n"
+           "set ylabel 'altitude over the Earth [km]'\n" +
+           PlotCommand("plot",
+                       with(with(curves("1:($9 >= 1 ? $9 : 1/0)"), bound), touches_altitude))});
   return figures;
 }
 
@@ -370,7 +372,9 @@ PlotResult PlotSolutions(const cr3bp::Case& c,
   return RunGnuplot(job, out_dir, options);
 }
 
-PlotResult RunGnuplot(const GnuplotJob& job, const std::string& out_dir, const PlotOptions& options) {
+PlotResult RunGnuplot(const GnuplotJob& job,
+                      const std::string& out_dir,
+                      const PlotOptions& options) {
   PlotResult result;
   const std::string gnuplot = FindProgram(options.gnuplot);
   result.gnuplot_found = !gnuplot.empty();

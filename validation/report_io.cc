@@ -125,7 +125,8 @@ double Tf(const Reader& r, const Report& report) {
   // Relative 1e-12: both were written with 17 digits from the same tf and tu_s.
   if (std::abs(days - report.Days(tf)) > 1e-12 * report.Days(tf)) {
     r.Fail("tf_days",
-           "must be tf tu_s / 86400 = " + ShortestDecimal(report.Days(tf)) + ", got " + ShortestDecimal(days));
+           "must be tf tu_s / 86400 = " + ShortestDecimal(report.Days(tf)) + ", got " +
+               ShortestDecimal(days));
   }
   return tf;
 }
@@ -468,7 +469,8 @@ Report ReportFromJson(const Json& j, const std::string& source) {
       return NoExtremal{o.String("status"), o.String("message"), o.Number("wall_s")};
     });
     if (r.no_extremal && r.indirect) {
-      file.Fail("no_extremal", "must be null when indirect is given (a run has an extremal or not)");
+      file.Fail("no_extremal",
+                "must be null when indirect is given (a run has an extremal or not)");
     }
   }
   if (file.Has("indirect_unconstrained")) {

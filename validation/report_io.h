@@ -4,9 +4,8 @@
 // The report on disk (report.json, report.md) and on the terminal. validation/README.md lists the
 // JSON keys.
 
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "validation/compare.h"
 

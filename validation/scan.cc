@@ -36,8 +36,7 @@ const shooting::IndirectSolution& FamilyMember(const ScanRow& row) {
 }
 
 bool Feasible(const shooting::IndirectSolution& s, const std::optional<double>& min_altitude_km) {
-  return s.converged && validation::CheckAltitudes(s.reintegration.min_altitude,
-                                                   min_altitude_km) ==
+  return s.converged && validation::CheckAltitudes(s.reintegration.min_altitude, min_altitude_km) ==
                             validation::AltitudeStatus::kHeld;
 }
 
@@ -87,45 +86,52 @@ std::string Markdown(const cr3bp::Case& c,
                      const std::vector<validation::PublishedAssessment>& assessments,
                      const std::string& altitude) {
   std::string md = "# Case " + c.name + ": one minimum-time extremal per revolution count\n\n";
-  md += "Made by `lt3b scan`: each row's approximate solution has N_rev fixed (min altitude off), "
-        "the shooting starts from it; `N_rev (ext.)` is the extremal's own count (METHOD.md "
-        "section 3.3), which may differ; an approximate solution that misses the terminal state "
-        "is marked (infeasible). An extremal is feasible when it stays above " + altitude + ".\n\n";
+  md +=
+      "Made by `lt3b scan`: each row's approximate solution has N_rev fixed (min altitude off), "
+      "the shooting starts from it; `N_rev (ext.)` is the extremal's own count (METHOD.md "
+      "section 3.3), which may differ; an approximate solution that misses the terminal state "
+      "is marked (infeasible). An extremal is feasible when it stays above " +
+      altitude + ".\n\n";
   md += "## The approximate guides\n\n";
-  md += "| N_rev | approx tf | tf (TU) | m_p | Earth alt. km | N_rev (ext.) | converged | method | "
-        "file |\n";
+  md +=
+      "| N_rev | approx tf | tf (TU) | m_p | Earth alt. km | N_rev (ext.) | converged | method | "
+      "file |\n";
   md += "|---|---|---|---|---|---|---|---|---|\n";
   for (const ScanRow& row : rows) {
     const shooting::IndirectSolution& s = row.solution;
-    md += row.shot ? Format("| %d | %s | %.8f | %.6f | %.1f | %d | %s | %s | %s |\n",
-                            row.n_rev,
-                            ApproxCell(row).c_str(),
-                            s.tf,
-                            s.m_p,
-                            s.reintegration.min_altitude.earth_km,
-                            s.reintegration.n_rev,
-                            s.converged ? "yes" : "no",
-                            row.method.c_str(),
-                            row.file.c_str())
-                   : Format("| %d | %s | - | - | - | - | no | | |\n",
-                            row.n_rev,
-                            ApproxCell(row).c_str());
+    md +=
+        row.shot
+            ? Format("| %d | %s | %.8f | %.6f | %.1f | %d | %s | %s | %s |\n",
+                     row.n_rev,
+                     ApproxCell(row).c_str(),
+                     s.tf,
+                     s.m_p,
+                     s.reintegration.min_altitude.earth_km,
+                     s.reintegration.n_rev,
+                     s.converged ? "yes" : "no",
+                     row.method.c_str(),
+                     row.file.c_str())
+            : Format("| %d | %s | - | - | - | - | no | | |\n", row.n_rev, ApproxCell(row).c_str());
   }
   md += "\n## The families (converged extremals by their own N_rev)\n\n";
-  md += "Each count of the range that no guide reached is reached, where it can be, by rotating "
-        "the target about the Earth by a whole turn from the nearest family (pseudo-arclength "
-        "continuation, shooting/README.md).\n\n";
+  md +=
+      "Each count of the range that no guide reached is reached, where it can be, by rotating "
+      "the target about the Earth by a whole turn from the nearest family (pseudo-arclength "
+      "continuation, shooting/README.md).\n\n";
   const bool bounded = c.approx.min_altitude_km.has_value();
   if (bounded) {
-    md += "The first columns are each family's extremal as it knows itself, without the "
-          "bound; the next are the extremal of the same family under the bound (" + altitude +
-          "), reached by continuation on the bound with touch points (shooting/README.md, "
-          "\"The altitude bound\"): its tf, its touches and what the bound costs. \"same\" "
-          "means no perigee passes below the bound. The file is the bounded one; a family "
-          "with touches has its unconstrained file beside it.\n\n";
-    md += "| N_rev | tf (TU) | m_p | Earth alt. km | bounded tf (TU) | touches | cost (s) | "
-          "bounded m_p | converged | route | file |\n"
-          "|---|---|---|---|---|---|---|---|---|---|---|\n";
+    md +=
+        "The first columns are each family's extremal as it knows itself, without the "
+        "bound; the next are the extremal of the same family under the bound (" +
+        altitude +
+        "), reached by continuation on the bound with touch points (shooting/README.md, "
+        "\"The altitude bound\"): its tf, its touches and what the bound costs. \"same\" "
+        "means no perigee passes below the bound. The file is the bounded one; a family "
+        "with touches has its unconstrained file beside it.\n\n";
+    md +=
+        "| N_rev | tf (TU) | m_p | Earth alt. km | bounded tf (TU) | touches | cost (s) | "
+        "bounded m_p | converged | route | file |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|\n";
   } else {
     md += "| N_rev | tf (TU) | m_p | Earth alt. km | route | file |\n|---|---|---|---|---|---|\n";
   }
@@ -222,7 +228,8 @@ ScanRow ShootGuide(const cr3bp::Case& judged,
     shot.record.source = approx_file;
     files->emplace_back(approx_file,
                         json_io::Dump(approx::ToJson(guide, seeding, approx.polish_propagation)));
-    files->emplace_back(row.file, json_io::Dump(shooting::ToJson(row.solution, shot.record, judged)));
+    files->emplace_back(row.file,
+                        json_io::Dump(shooting::ToJson(row.solution, shot.record, judged)));
     if (row.unconstrained) {
       files->emplace_back(
           UnconstrainedFile(row.file),
@@ -235,44 +242,44 @@ ScanRow ShootGuide(const cr3bp::Case& judged,
 std::string GuidesText(const std::vector<ScanRow>& rows) {
   std::string text;
   text += Format("\n%6s %21s %12s %9s %12s %12s %10s %9s\n",
-              "N_rev",
-              "approx tf",
-              "tf (TU)",
-              "m_p",
-              "Earth alt km",
-              "N_rev (ext.)",
-              "converged",
-              "");
+                 "N_rev",
+                 "approx tf",
+                 "tf (TU)",
+                 "m_p",
+                 "Earth alt km",
+                 "N_rev (ext.)",
+                 "converged",
+                 "");
   for (const ScanRow& row : rows) {
     const shooting::IndirectSolution& s = row.solution;
     if (!row.shot) {
       text += Format("%6d %21s %12s %9s %12s %12s %10s\n",
-                  row.n_rev,
-                  ApproxCell(row).c_str(),
-                  "-",
-                  "-",
-                  "-",
-                  "-",
-                  "no");
+                     row.n_rev,
+                     ApproxCell(row).c_str(),
+                     "-",
+                     "-",
+                     "-",
+                     "-",
+                     "no");
       continue;
     }
     text += Format("%6d %21s %12.8f %9.6f %12.1f %12d %10s %9s\n",
-                row.n_rev,
-                ApproxCell(row).c_str(),
-                s.tf,
-                s.m_p,
-                s.reintegration.min_altitude.earth_km,
-                s.reintegration.n_rev,
-                s.converged ? "yes" : "no",
-                row.method.c_str());
+                   row.n_rev,
+                   ApproxCell(row).c_str(),
+                   s.tf,
+                   s.m_p,
+                   s.reintegration.min_altitude.earth_km,
+                   s.reintegration.n_rev,
+                   s.converged ? "yes" : "no",
+                   row.method.c_str());
   }
   return text;
 }
 
 std::string FamiliesText(const std::vector<ScanFamily>& families,
-                   std::optional<int> fastest,
-                   bool bounded,
-                   double tu_s) {
+                         std::optional<int> fastest,
+                         bool bounded,
+                         double tu_s) {
   std::string text =
       Format("\n%6s %12s %9s %12s %10s", "N_rev", "tf (TU)", "m_p", "Earth alt km", "converged");
   if (bounded) text += Format(" %12s %7s %10s %9s", "bounded tf", "touches", "cost (s)", "conv.");
@@ -280,25 +287,25 @@ std::string FamiliesText(const std::vector<ScanFamily>& families,
   for (const ScanFamily& row : families) {
     const shooting::IndirectSolution& s = row.family.solution;
     text += Format("%6d %12.8f %9.6f %12.1f %10s",
-                row.family.n_rev,
-                s.tf,
-                s.m_p,
-                s.reintegration.min_altitude.earth_km,
-                s.converged ? "yes" : "no");
+                   row.family.n_rev,
+                   s.tf,
+                   s.m_p,
+                   s.reintegration.min_altitude.earth_km,
+                   s.converged ? "yes" : "no");
     if (bounded) {
       if (row.bound_active) {
         text += Format(" %12.8f %7zu %10.1f %9s",
-                    row.bounded.tf,
-                    row.bounded.touches.size(),
-                    (row.bounded.tf - s.tf) * tu_s,
-                    row.bounded.converged ? "yes" : "no");
+                       row.bounded.tf,
+                       row.bounded.touches.size(),
+                       (row.bounded.tf - s.tf) * tu_s,
+                       row.bounded.converged ? "yes" : "no");
       } else {
         text += Format(" %12s %7s %10s %9s", "(same)", "0", "0", "yes");
       }
     }
     text += Format("  %s%s\n",
-                row.family.route.c_str(),
-                fastest && *fastest == row.family.n_rev ? "  <- fastest feasible" : "");
+                   row.family.route.c_str(),
+                   fastest && *fastest == row.family.n_rev ? "  <- fastest feasible" : "");
   }
   return text;
 }
@@ -421,13 +428,8 @@ ScanResult Scan(const cr3bp::Case& judged, const ScanOptions& options) {
   if (!options.rotation || interrupted()) {
     filled.families = known;
   } else {
-    filled = shooting::FillByRotation(problem,
-                                      pipeline.solver,
-                                      rotation,
-                                      known,
-                                      first,
-                                      last,
-                                      options.progress);
+    filled = shooting::FillByRotation(
+        problem, pipeline.solver, rotation, known, first, last, options.progress);
   }
   // The counts of the range that no route reached, and why.
   for (int n = first; n <= last; ++n) {
@@ -497,13 +499,12 @@ ScanResult Scan(const cr3bp::Case& judged, const ScanOptions& options) {
       summary.record.source = row.file;
       row.free_phase = shooting::FreeTheArrivalPhase(free, pipeline, row.bounded, &summary);
       if (!options.file_stem.empty()) {
-        row.free_phase_file = options.file_stem + Format("_n%d_halo_indirect.json", row.family.n_rev);
-        scan.files.emplace_back(row.free_phase_file,
-                                json_io::Dump(shooting::ToJson(*row.free_phase,
-                                                               summary.record,
-                                                               judged,
-                                                               &*scan.arrival,
-                                                               &*summary.fixed_point)));
+        row.free_phase_file =
+            options.file_stem + Format("_n%d_halo_indirect.json", row.family.n_rev);
+        scan.files.emplace_back(
+            row.free_phase_file,
+            json_io::Dump(shooting::ToJson(
+                *row.free_phase, summary.record, judged, &*scan.arrival, &*summary.fixed_point)));
       }
     }
   }
@@ -526,9 +527,8 @@ ScanResult Scan(const cr3bp::Case& judged, const ScanOptions& options) {
 nlohmann::json ToJson(const cr3bp::Case& c, const ScanResult& scan) {
   json_io::Json j;
   j["case"] = c.name;
-  j["min_altitude_km"] = c.approx.min_altitude_km
-                             ? json_io::Json(*c.approx.min_altitude_km)
-                             : json_io::Json(nullptr);
+  j["min_altitude_km"] =
+      c.approx.min_altitude_km ? json_io::Json(*c.approx.min_altitude_km) : json_io::Json(nullptr);
   j["rows"] = json_io::Json::array();
   for (const ScanRow& row : scan.rows) {
     const shooting::IndirectSolution& s = row.solution;
@@ -600,8 +600,9 @@ nlohmann::json ToJson(const cr3bp::Case& c, const ScanResult& scan) {
     j["rotations_failed"].push_back(std::move(entry));
   }
   j["unreached"] = scan.unreached;
-  j["fastest_feasible_n_rev"] = scan.fastest_feasible_n_rev ? json_io::Json(*scan.fastest_feasible_n_rev)
-                                                        : json_io::Json(nullptr);
+  j["fastest_feasible_n_rev"] = scan.fastest_feasible_n_rev
+                                    ? json_io::Json(*scan.fastest_feasible_n_rev)
+                                    : json_io::Json(nullptr);
   j["published"] = json_io::Json::array();
   for (const validation::PublishedAssessment& a : scan.assessments) {
     j["published"].push_back({{"kind", validation::ToString(a.kind)},
@@ -642,8 +643,8 @@ std::string ToText(const cr3bp::Case& c, const ScanResult& scan) {
     text += "no converged extremal stays above " + altitude + "\n";
   }
   for (const PublishedAssessment& a : scan.assessments) {
-    text += "\nthe published " + std::string(ToString(a.kind)) + " result (" +
-            a.published.source + "):\n";
+    text += "\nthe published " + std::string(ToString(a.kind)) + " result (" + a.published.source +
+            "):\n";
     for (const std::string& statement : a.statements) text += "- " + statement + "\n";
   }
   text += FreePhaseTable(scan, c.units.tu_s);

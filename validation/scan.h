@@ -16,12 +16,11 @@
 //    (shooting::FreeTheArrivalPhase); the steps above, and the fastest, are the fixed point's.
 
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "approx/optimizer.h"
 #include "cr3bp/case.h"
@@ -57,7 +56,7 @@ struct ScanRow {
   int n_rev = 0;  // the count the guide was fixed at
   bool approx_feasible = false;
   double approx_tf = 0.0;
-  bool shot = false;  // the pipeline produced an extremal (converged or not)
+  bool shot = false;                    // the pipeline produced an extremal (converged or not)
   shooting::IndirectSolution solution;  // under the case's bound when it has one
   // The family's extremal that knows no bound, when the bound made a difference.
   std::optional<shooting::IndirectSolution> unconstrained;

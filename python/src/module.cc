@@ -734,8 +734,7 @@ PYBIND11_MODULE(_lt3b, m) {
       .def_property_readonly(
           "unconstrained",
           [](const IndirectResult& r) {
-            return r.unconstrained ? std::optional<IndirectResult>(*r.unconstrained)
-                                   : std::nullopt;
+            return r.unconstrained ? std::optional<IndirectResult>(*r.unconstrained) : std::nullopt;
           },
           "the extremal without the bound when the bound made a difference (verify's "
           "indirect_unconstrained.json), else None; None for a result read from a file")
@@ -794,10 +793,9 @@ PYBIND11_MODULE(_lt3b, m) {
           "families", [](const ScanResult& r) { return FromJson(r.document.at("families")); })
       .def_property_readonly(
           "unreached", [](const ScanResult& r) { return FromJson(r.document.at("unreached")); })
-      .def_property_readonly("fastest_feasible_n_rev",
-                             [](const ScanResult& r) {
-                               return FromJson(r.document.at("fastest_feasible_n_rev"));
-                             })
+      .def_property_readonly(
+          "fastest_feasible_n_rev",
+          [](const ScanResult& r) { return FromJson(r.document.at("fastest_feasible_n_rev")); })
       .def_property_readonly(
           "files",
           [](const ScanResult& r) {
