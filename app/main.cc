@@ -39,6 +39,9 @@ int main(int argc, char** argv) {
   } catch (const lt3b::InputError& e) {
     std::fprintf(stderr, "lt3b: error: %s\n", e.what());
     return lt3b::app::kExitBadInput;
+  } catch (const lt3b::RunFailure& e) {
+    std::fprintf(stderr, "lt3b: error: %s\n", e.what());
+    return lt3b::app::kExitRunFailed;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "lt3b: internal error: %s\n", e.what());
     return lt3b::app::kExitUnforeseen;

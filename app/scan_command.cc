@@ -72,6 +72,7 @@ Action AddScanCommand(CLI::App& app) {
         std::fprintf(stderr, "%s\n", line.c_str());
       };
     }
+    options.shoot.WithArrival(judged);  // a target off any halo fails before the first guide
     const validation::ScanResult scan = validation::Scan(judged, options);
     budget.Disarm();
     std::printf("%s", validation::ToText(judged, scan).c_str());

@@ -44,6 +44,9 @@ Action AddVerifyCommand(CLI::App& app) {
     const std::filesystem::path dir = flags->out.empty() ? "out/" + c.name : flags->out;
     // Bad input is reported before anything is created.
     if (!flags->approx.from.empty()) ReadApproxSolution(flags->approx.from, c);
+    // The arrival's halo is corrected before anything is created or long runs, so that a target
+    // that is not on one fails at once.
+    flags->shoot.WithArrival(c);
     std::error_code error;
     std::filesystem::create_directories(dir, error);
     if (error) throw InputError("--out: cannot create " + dir.string() + ": " + error.message());

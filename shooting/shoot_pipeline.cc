@@ -35,9 +35,14 @@ ShootingProblem ShootSettings::WithArrival(const cr3bp::Case& c) const {
     throw InputError("--arrival must be point or halo, got '" + arrival + "'");
   }
   const cr3bp::CaseHalo halo = cr3bp::CorrectCaseTarget(c, cr3bp::HaloCorrectorOptions{}, c.mu);
+  if (halo.correction.summary.status == cr3bp::HaloStatus::kNotAPerpendicularCrossing) {
+    throw InputError("--arrival halo: case " + c.name +
+                     ": boundary.target is not a perpendicular y = 0 crossing: " +
+                     halo.correction.summary.message);
+  }
   if (!halo.correction.summary.IsSolutionUsable()) {
-    throw std::runtime_error("--arrival halo: the case's target does not correct onto a halo: " +
-                             halo.correction.summary.BriefReport());
+    throw RunFailure("--arrival halo: the case's target does not correct onto a halo: " +
+                     halo.correction.summary.message);
   }
   problem.arrival = HaloArrival{halo.correction.orbit, halo.target_tau};
   return problem;

@@ -68,7 +68,8 @@ struct ShootSettings {
   PipelineOptions ToPipelineOptions() const;
   // The problem of case c with this arrival: for "halo" the target corrected onto its halo
   // (cr3bp::CorrectCaseTarget, as `lt3b halo --case` does). Throws InputError naming --arrival
-  // for any other value, and std::runtime_error when the halo's correction fails.
+  // for any other value or a target that is not a perpendicular y = 0 crossing, and RunFailure
+  // (cr3bp/input_error.h) when the halo's correction does not converge.
   ShootingProblem WithArrival(const cr3bp::Case& c) const;
 };
 

@@ -3,7 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -139,6 +141,38 @@ TEST(HaloCommandTest, CaseTargetThatIsBothAStateAndAHaloIsBadInput) {
       << "\n[target]\nhalo = { lagrange = \"L1\", branch = \"south\", az_km = 8000, phase = 0 }\n";
   ExpectBadInput("halo --case " + path,
                  path + ": boundary.target and target.halo both name the target: give one of them");
+}
+
+// --arrival halo on a case whose target corrects onto no halo (a crossing far from L1, which
+// `lt3b halo --case` does not converge from either): one line and exit 1, before the swarm runs,
+// and no output.
+TEST(HaloCommandTest, ArrivalOnATargetOffAnyHaloFailsBeforeTheSwarm) {
+  const std::string path = TempPath(".toml");
+  const std::string out = TempPath("_out");
+  std::filesystem::remove_all(out);
+  std::string text = ReadText(std::string(LT3B_SOURCE_DIR) + "/cases/10N.toml");
+  const std::string target = "target = [0.8233851820674670, 0.0, -0.0222775562732323,";
+  const std::string velocity = "0.0, 0.1341841702624370, 0.0]";
+  ASSERT_NE(text.find(target), std::string::npos);
+  ASSERT_NE(text.find(velocity), std::string::npos);
+  text.replace(text.find(target), target.size(), "target = [0.5, 0.0, -0.3,");
+  text.replace(text.find(velocity), velocity.size(), "0.0, 0.9, 0.0]");
+  std::ofstream(path, std::ios::binary) << text;
+  for (const std::string command : {"verify", "scan"}) {
+    SCOPED_TRACE(command);
+    const Lt3bRun run = RunLt3b(command + " --case " + path + " --arrival halo --out " + out +
+                                (command == "scan" ? "/scan.json --nrev 5..5" : " --no-plots"));
+    EXPECT_EQ(run.exit_code, 1);
+    EXPECT_EQ(
+        run.stderr_text.rfind(
+            "lt3b: error: --arrival halo: the case's target does not correct onto a halo: ", 0),
+        0u)
+        << run.stderr_text;
+    EXPECT_EQ(std::count(run.stderr_text.begin(), run.stderr_text.end(), '\n'), 1)
+        << run.stderr_text;
+    EXPECT_EQ(run.stdout_text.find("approximate solution"), std::string::npos);
+    EXPECT_FALSE(std::filesystem::exists(out));
+  }
 }
 
 }  // namespace
