@@ -15,8 +15,6 @@ namespace {
 
 using json_io::Json;
 
-constexpr double kDaysPerTu = 1.0 / 86400.0;
-
 struct Arc {
   bool on = false;
   double t0 = 0.0;
@@ -73,7 +71,7 @@ Json FuelToJson(const shooting::FuelSolution& s,
   j["status"] = std::string(shooting::ToString(summary.termination));
   j["message"] = summary.message;
   j["tf"] = s.tf;
-  j["tf_days"] = s.tf * c.units.tu_s * kDaysPerTu;
+  j["tf_days"] = s.tf * c.units.TimeUnitDays();
   j["tf_ratio"] = s.family_tf_min > 0.0 ? s.tf / s.family_tf_min : 0.0;
   j["family_tf_min"] = s.family_tf_min;
   j["eps"] = s.eps;
@@ -114,7 +112,7 @@ Json FuelToJson(const shooting::FuelSolution& s,
 }
 
 std::string FuelReportMarkdown(const shooting::FuelSolution& s, const cr3bp::Case& c) {
-  const double day = c.units.tu_s * kDaysPerTu;
+  const double day = c.units.TimeUnitDays();
   const double m_p = 1.0 - s.reintegration.m_final;
   const double mt_m_p = c.engine().MassFlow() * s.family_tf_min;
   std::string out = "# Minimum-fuel transfer, case " + c.name + "\n\n";
@@ -207,7 +205,7 @@ std::string FuelSolutionText(const shooting::FuelSolution& s, const cr3bp::Case&
       "switches %.2e, H drift %.1e",
       s.converged ? "converged" : "not converged",
       s.tf,
-      s.tf * c.units.tu_s * kDaysPerTu,
+      s.tf * c.units.TimeUnitDays(),
       s.family_tf_min > 0 ? s.tf / s.family_tf_min : 0.0,
       s.eps,
       m_p,
@@ -245,7 +243,7 @@ std::string FuelSweepMarkdown(const std::vector<shooting::FuelSweepPoint>& point
     table += Format("| %.4f | %.8f | %.4f | %.6f | %.3f | %zu | %s | %d | %s | %.1f |\n",
                     s.tf / tf_min,
                     s.tf,
-                    s.tf * c.units.tu_s * kDaysPerTu,
+                    s.tf * c.units.TimeUnitDays(),
                     1.0 - s.reintegration.m_final,
                     s.reintegration.m_final * c.spacecraft.mass_kg,
                     s.reintegration.switches.size(),
