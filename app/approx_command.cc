@@ -22,6 +22,7 @@ Action AddApproxCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("approx", "Fourier/DPSO approximate solution, then polish");
   AddCaseOptions(cmd, &flags->case_options);
   AddApproxOptions(cmd, &flags->approx);
+  AddArrivalOption(cmd, &flags->approx.arrival);
   cmd->add_option("--out", flags->out, "write the solution JSON here");
   cmd->add_option("--csv", flags->csv, "write the trajectory CSV here");
   AddWallBudgetOption(cmd, &flags->max_wall_s);

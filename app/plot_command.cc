@@ -25,20 +25,24 @@ std::string Describe(const std::string& path, const char* kind, double tf, int n
          Format(": %s, tf %.5f TU, N_rev %d", kind, tf, n_rev);
 }
 
+// A free-phase file's halo and arrival point, into *halo unless an earlier file set it.
+void DrawArrival(const std::optional<json_io::HaloArrivalRecord>& arrival,
+                 const cr3bp::Case& c,
+                 std::optional<validation::HaloDrawing>* halo) {
+  if (!arrival || *halo) return;
+  cr3bp::HaloCorrectorOptions options;
+  options.lu_km = c.units.lu_km;
+  const cr3bp::HaloOrbit orbit(c.mu, arrival->halo_initial, arrival->halo_period, options);
+  *halo = validation::DrawHalo(orbit, orbit.StateAt(arrival->tau));
+}
+
 // An indirect file (lt3b shoot --out) re-integrated from its lambda0 and tf.
-// A free-phase file's halo is set into *halo (the first such file's).
 validation::PlotSeries IndirectSeries(const std::string& path,
                                       const json_io::Json& document,
                                       const cr3bp::Case& c,
                                       std::optional<validation::HaloDrawing>* halo) {
   const shooting::IndirectSolutionFile file = shooting::IndirectSolutionFromJson(document, c, path);
-  if (file.arrival && !*halo) {
-    cr3bp::HaloCorrectorOptions options;
-    options.lu_km = c.units.lu_km;
-    const cr3bp::HaloOrbit orbit(
-        c.mu, file.arrival->halo_initial, file.arrival->halo_period, options);
-    *halo = validation::DrawHalo(orbit, orbit.StateAt(file.arrival->tau));
-  }
+  DrawArrival(file.arrival, c, halo);
   const double tf = file.tf;
   const shooting::ShootingSolver solver(shooting::ShootingProblem::FromCase(c),
                                         shooting::ShootingSolver::Options{});
@@ -69,8 +73,12 @@ cr3bp::Case FileCase(const json_io::Json& document, const std::string& path) {
   }
 }
 
-validation::PlotSeries ApproxSeries(const std::string& path, const cr3bp::Case& c) {
+// An approx file (lt3b approx --out) re-integrated from its law, at its arrival phase.
+validation::PlotSeries ApproxSeries(const std::string& path,
+                                    const cr3bp::Case& c,
+                                    std::optional<validation::HaloDrawing>* halo) {
   const approx::ApproxSolutionFile file = ReadApproxSolution(path, c);
+  DrawArrival(file.arrival, c, halo);
   return {
       Describe(path, "approx", file.tf, file.n_rev), approx::Reintegrate(c, file).trajectory, {}};
 }
@@ -109,7 +117,7 @@ Action AddPlotCommand(CLI::App& app) {
       const json_io::Reader file(documents[i], path);
       const std::string kind = file.String("kind");
       if (kind == "approx") {
-        series.push_back(ApproxSeries(path, c));
+        series.push_back(ApproxSeries(path, c, &halo));
       } else if (kind == "indirect") {
         series.push_back(IndirectSeries(path, documents[i], c, &halo));
       } else {

@@ -6,6 +6,7 @@
 #include "app/options.h"
 #include "approx/solution_io.h"
 #include "cr3bp/format.h"
+#include "cr3bp/halo.h"
 #include "cr3bp/input_error.h"
 #include "shooting/solution_io.h"
 
@@ -53,6 +54,7 @@ ApproxRun RunApprox(const cr3bp::Case& c, std::optional<int> nrev, const ApproxO
   options.polish = !flags.no_polish;
   options.dpso.num_threads = flags.threads;
   options.optimizer = flags.optimizer;
+  options.arrival = cr3bp::ResolveArrival(c, flags.arrival);
   if (options.dpso.swarm_size < approx::MinimumPopulation(flags.optimizer)) {
     throw InputError("--optimizer " + approx::OptimizerName(flags.optimizer) +
                      " needs a population of at least " +
@@ -92,9 +94,12 @@ ApproxRun RunApprox(const cr3bp::Case& c, std::optional<int> nrev, const ApproxO
       throw InputError(flags.from + ": n_rev is " + std::to_string(file.n_rev) +
                        ", but --nrev asks for " + std::to_string(*nrev));
     }
+    // A free-phase file goes on from its phase; a fixed-point one from the fixed target's.
+    const std::optional<double> tau =
+        file.arrival && options.arrival ? std::optional<double>(file.arrival->tau) : std::nullopt;
     run.solution = options.polish
-                       ? solver.Polish(file.n_rev, file.tf, file.law, &run.summary, progress)
-                       : solver.Evaluate(file.n_rev, file.tf, file.law);
+                       ? solver.Polish(file.n_rev, file.tf, file.law, tau, &run.summary, progress)
+                       : solver.Evaluate(file.n_rev, file.tf, file.law, tau);
     run.summary.feasible = solver.IsFeasible(run.solution);
     run.summary.message = run.summary.feasible ? "feasible" : "infeasible";
   }
@@ -118,7 +123,18 @@ ApproxRun RunApprox(const cr3bp::Case& c, std::optional<int> nrev, const ApproxO
               s.min_altitude.moon_km,
               static_cast<long long>(s.evaluations),
               s.wall_s);
-  run.json = approx::ToJson(s, c, options.polish_propagation);
+  if (s.tau) {
+    const double period = options.arrival->orbit.period();
+    std::printf(
+        "arrival on the halo (period %.9f TU): tau %.9f TU from its reference crossing (%.3f deg "
+        "of phase), %.6f TU from the fixed target's\n",
+        period,
+        *s.tau,
+        360.0 * *s.tau / period,
+        *s.tau - options.arrival->target_tau);
+  }
+  run.json = approx::ToJson(
+      s, c, options.polish_propagation, options.arrival ? &*options.arrival : nullptr);
   return run;
 }
 
@@ -141,9 +157,13 @@ void AddShootOptions(CLI::App* cmd, ShootOptions* options) {
   cmd->add_flag("--no-continuation",
                 options->no_continuation,
                 "stop after the direct solve, without the target-state continuation");
+  AddArrivalOption(cmd, &options->arrival);
+}
+
+void AddArrivalOption(CLI::App* cmd, std::string* arrival) {
   // A validator, so that a bad value is refused before any stage runs.
   cmd->add_option("--arrival",
-                  options->arrival,
+                  *arrival,
                   "point (the fixed target, default) or halo (anywhere on the target's halo, the "
                   "insertion phase free)")
       ->check(CLI::Validator(

@@ -22,7 +22,11 @@ struct ApproxOptions {
   bool quiet = false;
   int threads = 0;
   approx::Optimizer optimizer = approx::Optimizer::kDpso;
+  // "point" or "halo" (cr3bp::ResolveArrival); --arrival on approx, the shoot flag's on verify.
+  std::string arrival = "point";
 };
+// --arrival point|halo, refused before any stage runs when it is neither.
+void AddArrivalOption(CLI::App* cmd, std::string* arrival);
 // --optimizer and --threads: what every command that runs the swarm takes (scan offers no more).
 void AddSwarmOptions(CLI::App* cmd, ApproxOptions* options);
 // AddSwarmOptions, --from, --no-polish and --quiet.

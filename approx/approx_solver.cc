@@ -2,6 +2,7 @@
 
 #include <omp.h>
 
+#include <Eigen/LU>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -83,17 +84,20 @@ bool ApproxSolver::Options::IsValid(std::string* error) const {
 
 std::string ApproxSolver::Summary::BriefReport() const {
   std::string report = message;
-  // The penalty is J - tf: 0 exactly when the swarm's point is within the case's tolerances.
-  report += Format(
-      "\n  swarm (%s): N_rev %d, tf %.6f TU, penalty %.3e, max terminal error %.3e, "
-      "%lld evaluations, %.1f s",
-      OptimizerName(optimizer).c_str(),
-      swarm_nrev,
-      swarm_tf,
-      swarm.best_value - swarm_tf,
-      MaxAbs(swarm_terminal_error),
-      static_cast<long long>(swarm.evaluations),
-      swarm.wall_s);
+  // The penalty is J - tf: 0 exactly when the swarm's point is within the case's tolerances. A
+  // polish of a given law (ApproxSolver::Polish alone) has no swarm to report.
+  if (swarm.evaluations > 0) {
+    report += Format(
+        "\n  swarm (%s): N_rev %d, tf %.6f TU, penalty %.3e, max terminal error %.3e, "
+        "%lld evaluations, %.1f s",
+        OptimizerName(optimizer).c_str(),
+        swarm_nrev,
+        swarm_tf,
+        swarm.best_value - swarm_tf,
+        MaxAbs(swarm_terminal_error),
+        static_cast<long long>(swarm.evaluations),
+        swarm.wall_s);
+  }
   for (const Screened& s : screening) {
     report +=
         Format("\n  screening: N_rev %d, swarm J %.4f, tf %.6f", s.n_rev, s.swarm_value, s.tf);
@@ -135,9 +139,42 @@ FourierLaw ApproxSolver::LawOf(const double* coefficients) const {
   return law;
 }
 
-TerminalVector ApproxSolver::TerminalError(const PolarState& final_state, int n_rev) const {
+std::optional<double> ApproxSolver::TauOf(const std::vector<double>& decision) const {
+  if (!options_.arrival) return std::nullopt;
+  return decision.back();
+}
+
+std::optional<double> ApproxSolver::PhaseOrTarget(std::optional<double> tau) const {
+  if (!options_.arrival) return std::nullopt;
+  return tau ? *tau : options_.arrival->target_tau;
+}
+
+TerminalVector ApproxSolver::TerminalError(const PolarState& final_state,
+                                           int n_rev,
+                                           std::optional<double> tau,
+                                           Eigen::MatrixXd* jacobian) const {
+  cr3bp::Vector6 target = target_.head<6>();
+  if (options_.arrival) {
+    if (!tau) throw std::invalid_argument("ApproxSolver::TerminalError: the free phase needs tau");
+    const std::optional<cr3bp::Vector6> x = options_.arrival->orbit.StateAt(*tau);
+    if (!x) {
+      TerminalVector unreachable;
+      unreachable.fill(std::numeric_limits<double>::infinity());
+      if (jacobian != nullptr) jacobian->setZero(6, 1);
+      return unreachable;
+    }
+    // The branch of the fixed target's angle: along the halo the angle stays within a few
+    // degrees of it, so N_rev keeps its meaning for every phase.
+    target = cr3bp::SynodicToPolar(*x, case_.mu, target_[1]);
+    if (jacobian != nullptr) {
+      // X_h moves with the ballistic field, dX_h/dtau = f(X_h), and the polar target with it
+      // through the inverse of d synodic / d polar.
+      *jacobian = -cr3bp::PolarToSynodicJacobian(target).partialPivLu().solve(
+          cr3bp::BallisticDerivative(*x, case_.mu));
+    }
+  }
   TerminalVector e;
-  for (int i = 0; i < 6; ++i) e[i] = final_state[i] - target_[i];
+  for (int i = 0; i < 6; ++i) e[i] = final_state[i] - target[i];
   e[1] -= cr3bp::kTwoPi * n_rev;
   return e;
 }
@@ -161,7 +198,8 @@ ApproxSolver::Penalty ApproxSolver::PenaltyOf(const std::vector<double>& decisio
   Penalty penalty;
   penalty.finished = true;
   // Eq. 32 for |e_i| <= zeta_i: a dead zone, then the violation relative to the tolerance.
-  const TerminalVector e = TerminalError(prop.final_state, n_rev);
+  const TerminalVector e = TerminalError(prop.final_state, n_rev, TauOf(decision));
+  if (!std::isfinite(MaxAbs(e))) return failed(tf);
   double sum = 0.0;
   for (int i = 0; i < 6; ++i) {
     const double v = std::max(std::abs(e[i]) / case_.approx.tolerance[i] - 1.0, 0.0);
@@ -205,12 +243,27 @@ Dpso::Problem ApproxSolver::SwarmProblem() const {
   };
   add_series(options_.order_delta, s.a0_bounds);
   add_series(options_.order_phi, s.c0_bounds);
+  if (options_.arrival) {
+    const double half_period = 0.5 * options_.arrival->orbit.period();
+    add(options_.arrival->target_tau - half_period,
+        options_.arrival->target_tau + half_period,
+        false);
+  }
   problem.objective = [this](const std::vector<double>& x) { return Objective(x); };
   return problem;
 }
 
-ApproxSolution ApproxSolver::Evaluate(int n_rev, double tf, const FourierLaw& law) const {
+ApproxSolution ApproxSolver::Evaluate(int n_rev,
+                                      double tf,
+                                      const FourierLaw& law,
+                                      std::optional<double> tau) const {
   ApproxSolution solution;
+  solution.tau = PhaseOrTarget(tau);
+  if (solution.tau) {
+    solution.arrival_state =
+        options_.arrival->orbit.StateAt(*solution.tau)
+            .value_or(cr3bp::Vector6::Constant(std::numeric_limits<double>::quiet_NaN()));
+  }
   solution.case_name = case_.name;
   solution.n_rev = n_rev;
   solution.tf = tf;
@@ -223,7 +276,7 @@ ApproxSolution ApproxSolver::Evaluate(int n_rev, double tf, const FourierLaw& la
   if (prop.status != PropagationStatus::kReachedEnd) {
     solution.terminal_error.fill(std::numeric_limits<double>::infinity());
   } else {
-    solution.terminal_error = TerminalError(prop.final_state, n_rev);
+    solution.terminal_error = TerminalError(prop.final_state, n_rev, solution.tau);
   }
   solution.min_altitude.earth_km =
       prop.min_earth_distance * case_.units.lu_km - cr3bp::kEarthRadiusKm;
@@ -239,8 +292,12 @@ bool ApproxSolver::IsFeasible(const ApproxSolution& s) const {
           s.min_altitude.earth_km >= *case_.approx.min_altitude_km - altitude_slack_km);
 }
 
-ApproxSolution ApproxSolver::Polish(
-    int n_rev, double tf, FourierLaw law, Summary* summary, const Progress& progress) const {
+ApproxSolution ApproxSolver::Polish(int n_rev,
+                                    double tf,
+                                    FourierLaw law,
+                                    std::optional<double> tau,
+                                    Summary* summary,
+                                    const Progress& progress) const {
   const auto polish_start = std::chrono::steady_clock::now();
   std::optional<double> required_distance;
   if (case_.approx.min_altitude_km) {
@@ -252,26 +309,37 @@ ApproxSolution ApproxSolver::Polish(
       initial_,
       options_.order_delta,
       options_.order_phi,
-      [this, n_rev](const PolarState& final_state) { return TerminalError(final_state, n_rev); },
+      [this, n_rev](
+          const PolarState& final_state, const double* parameters, Eigen::MatrixXd* jacobian) {
+        const std::optional<double> phase =
+            options_.arrival ? std::optional<double>(parameters[0]) : std::nullopt;
+        return TerminalError(final_state, n_rev, phase, jacobian);
+      },
       required_distance,
       options_.polisher);
-  Eigen::VectorXd p(1 + law.size());
+  const std::optional<double> phase = PhaseOrTarget(tau);
+  Eigen::VectorXd p(1 + law.size() + (phase ? 1 : 0));
   p[0] = tf;
   const std::vector<double> coefficients = law.Coefficients();
   std::copy(coefficients.begin(), coefficients.end(), p.data() + 1);
+  if (phase) p[p.size() - 1] = *phase;
+  const auto phase_of = [&](const Eigen::VectorXd& q) {
+    return phase ? std::optional<double>(q[q.size() - 1]) : std::nullopt;
+  };
   Polisher::Report report;
   ApproxSolution solution;
   if (polisher.Restore(&p, &report, progress)) {
     polisher.MinimizeTime(&p, &report, progress);
-    solution = Evaluate(n_rev, p[0], polisher.LawOf(p));
+    solution = Evaluate(n_rev, p[0], polisher.LawOf(p), phase_of(p));
     solution.polished = IsFeasible(solution);
   } else {
     report.stop_reason = "feasibility could not be restored at the swarm's tf";
-    solution = Evaluate(n_rev, tf, law);
+    solution = Evaluate(n_rev, tf, law, phase);
   }
   summary->polish = report;
   summary->polish_wall_s = Seconds(polish_start);
   solution.evaluations = report.linearizations;
+  solution.wall_s = summary->polish_wall_s;
   return solution;
 }
 
@@ -318,9 +386,10 @@ ApproxSolution ApproxSolver::Solve(Summary* summary, const Progress& progress) c
   int n_rev = static_cast<int>(std::lround(best[0]));
   double tf = best[1];
   FourierLaw law = LawOf(best.data() + 2);
+  std::optional<double> tau = TauOf(best);
   summary->swarm_nrev = n_rev;
   summary->swarm_tf = tf;
-  summary->swarm_terminal_error = Evaluate(n_rev, tf, law).terminal_error;
+  summary->swarm_terminal_error = Evaluate(n_rev, tf, law, tau).terminal_error;
 
   // An interrupted swarm's best so far is returned as it is: the caller wants control back, not
   // the seconds the screening and the polish would take.
@@ -344,7 +413,8 @@ ApproxSolution ApproxSolver::Solve(Summary* summary, const Progress& progress) c
       for (std::size_t i = 0; i < families.size(); ++i) {
         const std::vector<double>& x = families[i].second->x;
         Summary scratch;
-        screened[i] = screener.Polish(families[i].first, x[1], LawOf(x.data() + 2), &scratch);
+        screened[i] =
+            screener.Polish(families[i].first, x[1], LawOf(x.data() + 2), TauOf(x), &scratch);
       }
       double best_tf = std::numeric_limits<double>::infinity();
       for (std::size_t i = 0; i < families.size(); ++i) {
@@ -365,13 +435,14 @@ ApproxSolution ApproxSolver::Solve(Summary* summary, const Progress& progress) c
           n_rev = n;
           tf = s.tf;
           law = std::move(s.law);
+          tau = s.tau;
         }
       }
     }
   }
 
-  ApproxSolution solution =
-      polish ? Polish(n_rev, tf, std::move(law), summary, progress) : Evaluate(n_rev, tf, law);
+  ApproxSolution solution = polish ? Polish(n_rev, tf, std::move(law), tau, summary, progress)
+                                   : Evaluate(n_rev, tf, law, tau);
   solution.seed = options_.dpso.seed;
   solution.optimizer = options_.optimizer;
   solution.evaluations += summary->swarm.evaluations + screening_evaluations;

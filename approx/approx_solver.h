@@ -15,6 +15,7 @@
 #include "approx/polish.h"
 #include "approx/search_bounds.h"
 #include "cr3bp/case.h"
+#include "cr3bp/halo.h"
 #include "cr3bp/trajectory.h"
 
 namespace lt3b::approx {
@@ -27,7 +28,11 @@ struct ApproxSolution {
   double m_p = 0.0;  // consumed mass fraction, (tmax / c) tf for always-on thrust
   FourierLaw law{0, 0};
   TerminalVector terminal_error{};  // final minus target, ECRF, normalised units
-  TerminalVector tolerance{};       // zeta of the swarm's dead-zone penalty
+  // With the insertion phase free (ApproxSolver::Options::arrival): the arrival phase, TU from
+  // the halo's reference crossing, and the target there, X_h(tau), synodic.
+  std::optional<double> tau;
+  cr3bp::Vector6 arrival_state = cr3bp::Vector6::Zero();
+  TerminalVector tolerance{};  // zeta of the swarm's dead-zone penalty
   cr3bp::Altitudes min_altitude;
   std::optional<double> required_min_altitude_km;
   bool polished = false;
@@ -48,6 +53,11 @@ class ApproxSolver {
     int order_phi = 8;    // Np of eq. 24
     // Fixes N_rev instead of leaving it to the swarm.
     std::optional<int> fixed_nrev;
+    // Set: the insertion phase free on this halo (--arrival halo). The phase tau is the decision
+    // vector's last entry (the swarm's box: half a period either side of the fixed target's
+    // phase), the target is X_h(tau), and N_rev counts turns to its polar angle taken on the
+    // branch nearest the fixed target's (approx/README.md, "The free insertion phase").
+    std::optional<cr3bp::HaloArrival> arrival;
     // Swarm evaluations stall at ~1e-2 of terminal error, so a looser integration costs nothing in
     // the answer; the polish integrates at polish_propagation.
     cr3bp::IntegratorOptions swarm_propagation = PolarIntegratorOptions(1e-9);
@@ -117,23 +127,37 @@ class ApproxSolver {
   ApproxSolution Solve(Summary* summary, const Progress& progress = {}) const;
 
   // Keeps n_rev; restores feasibility at fixed tf, then minimises tf under the terminal equalities
-  // and the perigee altitudes (approx::Polisher). Returns the input re-integrated when feasibility
-  // cannot be restored.
-  ApproxSolution Polish(
-      int n_rev, double tf, FourierLaw law, Summary* summary, const Progress& progress = {}) const;
+  // and the perigee altitudes (approx::Polisher), tau free too with Options::arrival (nullopt:
+  // from the fixed target's phase). Returns the input re-integrated when feasibility cannot be
+  // restored.
+  ApproxSolution Polish(int n_rev,
+                        double tf,
+                        FourierLaw law,
+                        std::optional<double> tau,
+                        Summary* summary,
+                        const Progress& progress = {}) const;
 
-  // The penalty objective of eq. 35 at a decision vector [N_rev, tf, coefficients]: exposed for
-  // tests and benchmarks. Thread-safe.
+  // The penalty objective of eq. 35 at a decision vector [N_rev, tf, coefficients] (then tau,
+  // with Options::arrival): exposed for tests and benchmarks. Thread-safe.
   double Objective(const std::vector<double>& decision) const;
 
-  // Terminal errors (final minus target, N_rev turns) of a propagated final state.
-  TerminalVector TerminalError(const PolarState& final_state, int n_rev) const;
+  // Terminal errors (final minus target, N_rev turns) of a propagated final state; the target is
+  // X_h(tau) with Options::arrival (tau required then), and jacobian, if not null, receives
+  // d error / d tau (6 x 1). Infinite errors when X_h(tau) cannot be propagated.
+  TerminalVector TerminalError(const PolarState& final_state,
+                               int n_rev,
+                               std::optional<double> tau = std::nullopt,
+                               Eigen::MatrixXd* jacobian = nullptr) const;
 
   // Every terminal error below Options::feasibility_tolerance and the minimum altitude held.
   bool IsFeasible(const ApproxSolution& solution) const;
 
-  // Re-integrates a law at the polish tolerance and fills the solution's derived fields.
-  ApproxSolution Evaluate(int n_rev, double tf, const FourierLaw& law) const;
+  // Re-integrates a law at the polish tolerance and fills the solution's derived fields; tau as
+  // for Polish.
+  ApproxSolution Evaluate(int n_rev,
+                          double tf,
+                          const FourierLaw& law,
+                          std::optional<double> tau = std::nullopt) const;
 
   const PolarState& initial_polar() const { return initial_; }
   const PolarState& target_polar() const { return target_; }
@@ -148,6 +172,10 @@ class ApproxSolver {
   };
   Penalty PenaltyOf(const std::vector<double>& decision) const;
   FourierLaw LawOf(const double* coefficients) const;
+  // The decision's arrival phase: its last entry with Options::arrival, else none.
+  std::optional<double> TauOf(const std::vector<double>& decision) const;
+  // tau, or the fixed target's phase when tau is none, with Options::arrival; none without.
+  std::optional<double> PhaseOrTarget(std::optional<double> tau) const;
   Dpso::Problem SwarmProblem() const;
 
   cr3bp::Case case_;

@@ -48,6 +48,7 @@ Polisher::Polisher(const PolarPropagator* evaluation,
       initial_(initial),
       order_delta_(order_delta),
       order_phi_(order_phi),
+      law_size_(static_cast<int>(FourierLaw(order_delta, order_phi).Coefficients().size())),
       terminal_error_(std::move(terminal_error)),
       required_distance_(required_distance),
       options_(options) {
@@ -66,7 +67,7 @@ Polisher::Residual Polisher::Evaluate(const Eigen::VectorXd& p, const TerminalVe
   const PolarPropagation prop = evaluation_->Propagate(LawOf(p), p[0], initial_, false);
   if (prop.status != PropagationStatus::kReachedEnd) return r;
   r.ok = true;
-  const TerminalVector e = terminal_error_(prop.final_state);
+  const TerminalVector e = terminal_error_(prop.final_state, p.data() + 1 + law_size_, nullptr);
   r.values.resize(6 + (required_distance_ ? prop.perigees.size() : 0));
   for (int i = 0; i < 6; ++i) {
     r.values[i] = e[i] - goal[i];
@@ -88,12 +89,13 @@ bool Polisher::Linearize(const Eigen::VectorXd& p,
   ++report->linearizations;
   PolarPropagation prop = sensitivity_->Propagate(LawOf(p), p[0], initial_, true);
   if (prop.status != PropagationStatus::kReachedEnd) return false;
-  RowsOf(prop, jacobian, values, perigee_rows);
+  RowsOf(prop, p, jacobian, values, perigee_rows);
   if (grid != nullptr) *grid = std::move(prop.grid);
   return true;
 }
 
 void Polisher::RowsOf(const PolarPropagation& prop,
+                      const Eigen::VectorXd& p,
                       Eigen::MatrixXd* jacobian,
                       Eigen::VectorXd* values,
                       std::vector<int>* perigee_rows) const {
@@ -104,14 +106,20 @@ void Polisher::RowsOf(const PolarPropagation& prop,
     }
   }
   const int rows = 6 + static_cast<int>(perigee_rows->size());
-  jacobian->resize(rows, prop.sensitivity.cols());
+  const int law_columns = static_cast<int>(prop.sensitivity.cols());
+  const int target_columns = static_cast<int>(p.size()) - law_columns;
+  jacobian->setZero(rows, p.size());
   values->resize(rows);
-  jacobian->topRows(6) = prop.sensitivity.topRows(6);
-  const TerminalVector e = terminal_error_(prop.final_state);
+  jacobian->topLeftCorner(6, law_columns) = prop.sensitivity.topRows(6);
+  Eigen::MatrixXd target_jacobian;
+  const TerminalVector e = terminal_error_(
+      prop.final_state, p.data() + law_columns, target_columns > 0 ? &target_jacobian : nullptr);
+  if (target_columns > 0) jacobian->topRightCorner(6, target_columns) = target_jacobian;
   for (int i = 0; i < 6; ++i) (*values)[i] = e[i];
+  // A perigee depends on the law and tf alone: its target columns stay zero.
   for (std::size_t j = 0; j < perigee_rows->size(); ++j) {
     const Perigee& perigee = prop.perigees[(*perigee_rows)[j]];
-    jacobian->row(6 + j) = perigee.gradient;
+    jacobian->block(6 + j, 0, 1, law_columns) = perigee.gradient;
     (*values)[6 + j] = perigee.distance - *required_distance_;
   }
 }
@@ -192,7 +200,7 @@ bool Polisher::RestoreOnce(Eigen::VectorXd* p,
                            const Progress& progress) const {
   const PolarPropagation start = evaluation_->Propagate(LawOf(*p), (*p)[0], initial_, false);
   if (start.status != PropagationStatus::kReachedEnd) return false;
-  const TerminalVector e0 = terminal_error_(start.final_state);
+  const TerminalVector e0 = terminal_error_(start.final_state, p->data() + 1 + law_size_, nullptr);
   // Continuation on the target: the goal moves from the law's own end point (lambda = 0) to the
   // real target (lambda = 1) along a straight line in ECRF, with Newton corrections on the way.
   // Far from the target one Newton run leaves the region where the linearisation holds; a lambda
@@ -270,7 +278,7 @@ Eigen::MatrixXd Polisher::LagrangianHessian(const Eigen::VectorXd& p,
       continue;
     }
     // Its rows must pair up with the linearisation's (the same perigees).
-    RowsOf(prop, &a, &values, &perigee_rows);
+    RowsOf(prop, shifted, &a, &values, &perigee_rows);
     if (a.rows() != jacobian.rows()) {
       failed[j] = 1;
       continue;

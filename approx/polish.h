@@ -15,7 +15,9 @@ namespace lt3b::approx {
 
 using TerminalVector = std::array<double, 6>;  // in the order of cr3bp::kTerminalNames
 
-// The local polish of an approximate solution, on p = [tf, coefficients in FourierLaw order]:
+// The local polish of an approximate solution, on p = [tf, coefficients in FourierLaw order,
+// target parameters] (the target parameters: the arrival phase tau of a free insertion on a halo,
+// or none for the paper's fixed target):
 //   1. Restore: at fixed tf, minimum-norm Newton steps on the six terminal errors (and on any
 //      perigee below the minimum altitude), with continuation on the target when the start is far;
 //      if tf is too short for that, the same over [tf, coefficients].
@@ -66,7 +68,11 @@ class Polisher {
     std::string stop_reason;
   };
 
-  using TerminalErrorFn = std::function<TerminalVector(const PolarState&)>;
+  // The six terminal errors of a final state against the target that the target parameters
+  // (parameters[0..k), k = p.size() - 1 - the law's size) pick, and, when jacobian is not null,
+  // their derivative with respect to those parameters (6 x k).
+  using TerminalErrorFn = std::function<TerminalVector(
+      const PolarState& final_state, const double* parameters, Eigen::MatrixXd* jacobian)>;
   using Progress = std::function<void(const std::string&)>;
 
   // evaluation: the propagator terminal errors are judged by; sensitivity: the one for Jacobians.
@@ -125,7 +131,7 @@ class Polisher {
                                      double radius);
   static Eigen::MatrixXd Select(const Eigen::MatrixXd& m, const std::vector<int>& rows);
   // Rows: the six terminal errors, then every perigee's distance minus the required one (when
-  // there is a requirement); jacobian over [tf, coefficients]; grid: the propagation's steps.
+  // there is a requirement); jacobian over p; grid: the propagation's steps.
   bool Linearize(const Eigen::VectorXd& p,
                  Eigen::MatrixXd* jacobian,
                  Eigen::VectorXd* values,
@@ -133,6 +139,7 @@ class Polisher {
                  Report* report,
                  std::vector<double>* grid = nullptr) const;
   void RowsOf(const PolarPropagation& prop,
+              const Eigen::VectorXd& p,
               Eigen::MatrixXd* jacobian,
               Eigen::VectorXd* values,
               std::vector<int>* perigee_rows) const;
@@ -142,6 +149,7 @@ class Polisher {
   PolarState initial_;
   int order_delta_;
   int order_phi_;
+  int law_size_;  // the coefficients' count: the target parameters start at p[1 + law_size_]
   TerminalErrorFn terminal_error_;
   std::optional<double> required_distance_;
   Options options_;

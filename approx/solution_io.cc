@@ -21,7 +21,8 @@ Json TerminalJson(const TerminalVector& v) {
 
 Json ToJson(const ApproxSolution& s,
             const cr3bp::Case& c,
-            const cr3bp::IntegratorOptions& integration) {
+            const cr3bp::IntegratorOptions& integration,
+            const cr3bp::HaloArrival* arrival) {
   Json j = json_io::SolutionHeader("approx", c);
   j["description"] =
       "Always-on thrust at engine.tmax / m, m(t) = 1 - (tmax/c) t. Thrust direction in the "
@@ -31,14 +32,14 @@ Json ToJson(const ApproxSolution& s,
       "d. "
       "terminal_error is final minus target in ECRF (r, theta unwrapped from atan2 of the initial "
       "state with target theta + 2 pi n_rev, z and their rates), normalised units. arrival: "
-      "where the end point must be, the fixed target (kind point; the free phase on the halo, "
-      "kind halo, is the indirect file's only so far).";
+      "where the end point must be: the fixed target (kind point), or X_h(tau) on the halo "
+      "(kind halo: the insertion phase free; X_h(tau) is halo_initial propagated tau TU along "
+      "the ballistic CR3BP, and the target of terminal_error is its ECRF state, theta on the "
+      "branch nearest the fixed target's).";
   // The indirect file's arrival record, so that both kinds of file say where they arrive.
-  j["arrival"] = {{"kind", "point"},
-                  {"tau", nullptr},
-                  {"state", std::vector<double>(c.target.data(), c.target.data() + 6)},
-                  {"halo_initial", nullptr},
-                  {"halo_period", nullptr}};
+  j["arrival"] = arrival != nullptr && s.tau
+                     ? json_io::HaloArrivalJson(*arrival, *s.tau, s.arrival_state)
+                     : json_io::PointArrivalJson(c.target);
   j["tf"] = s.tf;
   j["n_rev"] = s.n_rev;
   j["m_p"] = s.m_p;
@@ -86,6 +87,7 @@ ApproxSolutionFile ApproxSolutionFromJson(const Json& j,
   out.law.delta.sin_terms = b;
   out.law.phi.cos_terms = c_terms;
   out.law.phi.sin_terms = d;
+  out.arrival = json_io::ReadArrival(file);
   return out;
 }
 
@@ -127,7 +129,16 @@ ApproxSolution Reintegrate(const cr3bp::Case& c, const ApproxSolutionFile& file)
   ApproxSolver::Options options = ApproxSolver::Options::FromCase(c);
   options.order_delta = file.law.delta.order();
   options.order_phi = file.law.phi.order();
-  return ApproxSolver(c, options).Evaluate(file.n_rev, file.tf, file.law);
+  std::optional<double> tau;
+  if (file.arrival) {
+    cr3bp::HaloCorrectorOptions halo;
+    halo.lu_km = c.units.lu_km;
+    options.arrival = cr3bp::HaloArrival{
+        cr3bp::HaloOrbit(c.mu, file.arrival->halo_initial, file.arrival->halo_period, halo),
+        file.arrival->target_tau};
+    tau = file.arrival->tau;
+  }
+  return ApproxSolver(c, options).Evaluate(file.n_rev, file.tf, file.law, tau);
 }
 
 }  // namespace lt3b::approx

@@ -222,6 +222,18 @@ struct CaseHalo {
 };
 CaseHalo CorrectCaseTarget(const Case& c, HaloCorrectorOptions options, double mu);
 
+// The halo a problem arrives on with the insertion phase free (--arrival halo, issue 19), and the
+// phase of its fixed target on it, where a free-phase solve starts.
+struct HaloArrival {
+  HaloOrbit orbit;
+  double target_tau = 0.0;  // TU from orbit.initial() along the ballistic flow
+};
+// The arrival that --arrival names for case c: none for "point" (the paper's fixed target), the
+// case's halo (CorrectCaseTarget, as `lt3b halo --case` reports it) for "halo". Throws InputError
+// naming --arrival for any other value or a target that is not a perpendicular y = 0 crossing,
+// and RunFailure (cr3bp/input_error.h) when the correction does not converge.
+std::optional<HaloArrival> ResolveArrival(const Case& c, const std::string& arrival);
+
 }  // namespace lt3b::cr3bp
 
 #endif  // LT3B_CR3BP_HALO_H_

@@ -122,6 +122,40 @@ Json ToJson(const cr3bp::Vector6& v) { return Json(std::vector<double>(v.data(),
 
 Json ToJson(const cr3bp::Engine& engine) { return {{"tmax", engine.tmax}, {"c", engine.c}}; }
 
+Json PointArrivalJson(const cr3bp::Vector6& target) {
+  return {{"kind", "point"},
+          {"tau", nullptr},
+          {"state", ToJson(target)},
+          {"halo_initial", nullptr},
+          {"halo_period", nullptr}};
+}
+
+Json HaloArrivalJson(const cr3bp::HaloArrival& arrival, double tau, const cr3bp::Vector6& state) {
+  return {{"kind", "halo"},
+          {"tau", tau},
+          {"phase_deg", 360.0 * tau / arrival.orbit.period()},
+          {"state", ToJson(state)},
+          {"halo_initial", ToJson(arrival.orbit.initial())},
+          {"halo_period", arrival.orbit.period()},
+          {"target_tau", arrival.target_tau}};
+}
+
+std::optional<HaloArrivalRecord> ReadArrival(const Reader& file) {
+  if (!file.Has("arrival")) return std::nullopt;
+  const Reader arrival = file.Object("arrival");
+  const std::string kind = arrival.String("kind");
+  if (kind == "point") return std::nullopt;
+  if (kind != "halo") arrival.Fail("kind", "must be \"point\" or \"halo\", got \"" + kind + "\"");
+  HaloArrivalRecord halo;
+  halo.tau = arrival.Number("tau");
+  const std::vector<double> x = arrival.Numbers("halo_initial", 6);
+  halo.halo_initial = Eigen::Map<const cr3bp::Vector6>(x.data());
+  halo.halo_period = arrival.Number("halo_period");
+  if (!(halo.halo_period > 0.0)) arrival.Fail("halo_period", "must be > 0");
+  halo.target_tau = arrival.Number("target_tau");
+  return halo;
+}
+
 Json SolutionHeader(const std::string& kind, const cr3bp::Case& c) {
   Json j;
   j["kind"] = kind;

@@ -5,10 +5,12 @@
 // file and the dotted field, so a hand-edited or foreign file gets a one-line diagnosis.
 
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "cr3bp/case.h"
+#include "cr3bp/halo.h"
 #include "cr3bp/state.h"
 #include "cr3bp/units.h"
 
@@ -48,6 +50,21 @@ Json Parse(const std::string& text, const std::string& source);
 
 Json ToJson(const cr3bp::Vector6& v);
 Json ToJson(const cr3bp::Engine& engine);
+
+// The "arrival" of every solution file: where its end point must be. Kind "point": the fixed
+// target, state. Kind "halo": the insertion phase free on a halo, the end point X_h(tau) with tau
+// in TU from halo_initial along the ballistic flow (so that another tool re-derives it from these
+// numbers alone), phase_deg = 360 tau / halo_period, and target_tau the fixed target's phase.
+Json PointArrivalJson(const cr3bp::Vector6& target);
+Json HaloArrivalJson(const cr3bp::HaloArrival& arrival, double tau, const cr3bp::Vector6& state);
+// A file's arrival read back: none for kind "point" or a file written before arrivals existed.
+struct HaloArrivalRecord {
+  double tau = 0.0;
+  cr3bp::Vector6 halo_initial = cr3bp::Vector6::Zero();
+  double halo_period = 0.0;
+  double target_tau = 0.0;
+};
+std::optional<HaloArrivalRecord> ReadArrival(const Reader& file);
 
 // The header every solution file starts with: kind, case, mu, units, engine, initial, target.
 Json SolutionHeader(const std::string& kind, const cr3bp::Case& c);

@@ -5,7 +5,6 @@
 #include <utility>
 
 #include "cr3bp/format.h"
-#include "cr3bp/input_error.h"
 
 namespace lt3b::shooting {
 namespace {
@@ -30,21 +29,7 @@ PipelineOptions ShootSettings::ToPipelineOptions() const {
 
 ShootingProblem ShootSettings::WithArrival(const cr3bp::Case& c) const {
   ShootingProblem problem = ShootingProblem::FromCase(c);
-  if (arrival == "point") return problem;
-  if (arrival != "halo") {
-    throw InputError("--arrival must be point or halo, got '" + arrival + "'");
-  }
-  const cr3bp::CaseHalo halo = cr3bp::CorrectCaseTarget(c, cr3bp::HaloCorrectorOptions{}, c.mu);
-  if (halo.correction.summary.status == cr3bp::HaloStatus::kNotAPerpendicularCrossing) {
-    throw InputError("--arrival halo: case " + c.name +
-                     ": boundary.target is not a perpendicular y = 0 crossing: " +
-                     halo.correction.summary.message);
-  }
-  if (!halo.correction.summary.IsSolutionUsable()) {
-    throw RunFailure("--arrival halo: the case's target does not correct onto a halo: " +
-                     halo.correction.summary.message);
-  }
-  problem.arrival = HaloArrival{halo.correction.orbit, halo.target_tau};
+  problem.arrival = cr3bp::ResolveArrival(c, arrival);
   return problem;
 }
 

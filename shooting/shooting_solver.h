@@ -50,12 +50,7 @@ using JacobianZ = Eigen::Matrix<double, kResidualSize, kUnitCostateSize, Eigen::
 using JacobianTf = Eigen::Matrix<double, kResidualSize, 1>;
 
 // Arrival anywhere on a halo orbit: x(tf) = X_h(tau) with the phase tau free.
-struct HaloArrival {
-  cr3bp::HaloOrbit orbit;
-  // The phase of the problem's fixed target on the orbit (cr3bp::CaseHalo::target_tau), where a
-  // free-phase solve starts from the fixed-point extremal.
-  double target_tau = 0.0;
-};
+using HaloArrival = cr3bp::HaloArrival;
 
 // The boundary-value problem: from initial (at m = 1) to target, both synodic.
 struct ShootingProblem {

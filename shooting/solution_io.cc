@@ -87,19 +87,9 @@ Json ToJson(const IndirectSolution& s,
                         {"H_drift", s.reintegration.h_drift}};
   if (arrival != nullptr && s.tau) {
     j["reintegration"]["transversality"] = s.reintegration.transversality;
-    j["arrival"] = {{"kind", "halo"},
-                    {"tau", *s.tau},
-                    {"phase_deg", 360.0 * *s.tau / arrival->orbit.period()},
-                    {"state", Array(s.reintegration.arrival)},
-                    {"halo_initial", Array(arrival->orbit.initial())},
-                    {"halo_period", arrival->orbit.period()},
-                    {"target_tau", arrival->target_tau}};
+    j["arrival"] = json_io::HaloArrivalJson(*arrival, *s.tau, s.reintegration.arrival);
   } else {
-    j["arrival"] = {{"kind", "point"},
-                    {"tau", nullptr},
-                    {"state", Array(c.target)},
-                    {"halo_initial", nullptr},
-                    {"halo_period", nullptr}};
+    j["arrival"] = json_io::PointArrivalJson(c.target);
   }
   if (fixed_point != nullptr) {
     j["fixed_point"] = {{"tf", fixed_point->tf},
@@ -152,21 +142,7 @@ IndirectSolutionFile IndirectSolutionFromJson(const Json& j,
     }
   }
   // Files written before the free phase existed have no arrival: a fixed point.
-  if (file.Has("arrival")) {
-    const json_io::Reader arrival = file.Object("arrival");
-    const std::string kind = arrival.String("kind");
-    if (kind == "halo") {
-      IndirectSolutionFile::HaloArrivalFile halo;
-      halo.tau = arrival.Number("tau");
-      const std::vector<double> x = arrival.Numbers("halo_initial", 6);
-      halo.halo_initial = Eigen::Map<const cr3bp::Vector6>(x.data());
-      halo.halo_period = arrival.Number("halo_period");
-      if (!(halo.halo_period > 0.0)) arrival.Fail("halo_period", "must be > 0");
-      out.arrival = halo;
-    } else if (kind != "point") {
-      arrival.Fail("kind", "must be \"point\" or \"halo\", got \"" + kind + "\"");
-    }
-  }
+  out.arrival = json_io::ReadArrival(file);
   return out;
 }
 

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "cr3bp/case.h"
+#include "cr3bp/json_io.h"
 #include "cr3bp/trajectory.h"
 #include "shooting/altitude_continuation.h"
 #include "shooting/shooting_solver.h"
@@ -58,14 +59,9 @@ struct IndirectSolutionFile {
   int n_rev = 0;
   bool converged = false;
   std::vector<Touch> touches;  // of the altitude bound, nu with the cost multiplier 1
-  // A free arrival phase's "arrival" (kind "halo"): tau, halo_initial and halo_period, from
-  // which X_h(tau) is re-derived; none for a fixed point.
-  struct HaloArrivalFile {
-    double tau = 0.0;
-    cr3bp::Vector6 halo_initial = cr3bp::Vector6::Zero();
-    double halo_period = 0.0;
-  };
-  std::optional<HaloArrivalFile> arrival;
+  // A free arrival phase's "arrival" (kind "halo"), from which X_h(tau) is re-derived; none for
+  // a fixed point.
+  std::optional<json_io::HaloArrivalRecord> arrival;
 };
 IndirectSolutionFile IndirectSolutionFromJson(const nlohmann::json& j,
                                               const cr3bp::Case& c,

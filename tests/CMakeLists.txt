@@ -73,3 +73,13 @@ add_test(NAME readme_quotes_test
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/docs --check README.md
                  shooting/README.md)
 set_tests_properties(readme_quotes_test PROPERTIES LABELS fast TIMEOUT ${fast_timeout})
+
+# The committed approximate solutions, fixed point and free phase, re-integrated by scipy's DOP853
+# from their numbers alone (scripts/check_approx.py): their end points where their files say.
+foreach(file 10N/approx.json 10N/halo-arrival/approx/approx.json)
+  string(MAKE_C_IDENTIFIER ${file} id)
+  add_test(NAME check_approx_${id}
+           COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check_approx.py
+                   ${PROJECT_SOURCE_DIR}/docs/${file})
+  set_tests_properties(check_approx_${id} PROPERTIES LABELS fast TIMEOUT ${fast_timeout})
+endforeach()

@@ -199,7 +199,7 @@ TEST(ApproxSolverTest, PolishMakesTheTerminalStateExact) {
   for (std::size_t k = 2; k < start.size(); ++k) start[k] += 0.01;
   ApproxSolver::Summary summary;
   const ApproxSolution s =
-      solver.Polish(static_cast<int>(start[0]), start[1], rc.LawOf(start), &summary);
+      solver.Polish(static_cast<int>(start[0]), start[1], rc.LawOf(start), std::nullopt, &summary);
   EXPECT_TRUE(solver.IsFeasible(s)) << summary.polish.stop_reason;
   EXPECT_TRUE(s.polished);
   EXPECT_LE(s.tf, start[1]);

@@ -56,7 +56,7 @@ TEST(CliTest, UnknownCaseNameIsBadInput) {
 
 // Refused at parsing, before any stage runs (verify's swarm would take minutes first).
 TEST(CliTest, UnknownArrivalIsBadInput) {
-  for (const char* command : {"shoot", "verify", "scan --nrev 5"}) {
+  for (const char* command : {"approx", "shoot", "verify", "scan --nrev 5"}) {
     ExpectBadInput(std::string(command) + " --case 10N --arrival foo",
                    "--arrival: must be point or halo, got 'foo'");
   }

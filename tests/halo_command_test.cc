@@ -158,10 +158,13 @@ TEST(HaloCommandTest, ArrivalOnATargetOffAnyHaloFailsBeforeTheSwarm) {
   text.replace(text.find(target), target.size(), "target = [0.5, 0.0, -0.3,");
   text.replace(text.find(velocity), velocity.size(), "0.0, 0.9, 0.0]");
   std::ofstream(path, std::ios::binary) << text;
-  for (const std::string command : {"verify", "scan"}) {
+  for (const std::string command : {"approx", "verify", "scan"}) {
     SCOPED_TRACE(command);
-    const Lt3bRun run = RunLt3b(command + " --case " + path + " --arrival halo --out " + out +
-                                (command == "scan" ? "/scan.json --nrev 5..5" : " --no-plots"));
+    const std::string tail = command == "scan"     ? "/scan.json --nrev 5..5"
+                             : command == "verify" ? " --no-plots"
+                                                   : "";
+    const Lt3bRun run =
+        RunLt3b(command + " --case " + path + " --arrival halo --out " + out + tail);
     EXPECT_EQ(run.exit_code, 1);
     EXPECT_EQ(
         run.stderr_text.rfind(
@@ -171,6 +174,7 @@ TEST(HaloCommandTest, ArrivalOnATargetOffAnyHaloFailsBeforeTheSwarm) {
     EXPECT_EQ(std::count(run.stderr_text.begin(), run.stderr_text.end(), '\n'), 1)
         << run.stderr_text;
     EXPECT_EQ(run.stdout_text.find("approximate solution"), std::string::npos);
+    EXPECT_EQ(run.stdout_text.find("search box"), std::string::npos);
     EXPECT_FALSE(std::filesystem::exists(out));
   }
 }

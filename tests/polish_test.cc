@@ -53,7 +53,7 @@ struct SyntheticProblem {
         initial,
         kOrderDelta,
         kOrderPhi,
-        [this](const PolarState& x) { return Error(x); },
+        [this](const PolarState& x, const double*, Eigen::MatrixXd*) { return Error(x); },
         required_distance,
         options);
   }
