@@ -52,7 +52,8 @@ TEST(ApproxFreePhaseTest, PhaseColumnMatchesCentralDifferences) {
     const Eigen::Matrix<double, 6, 1> numeric = CentralDifference(
         [&](double h) {
           const TerminalVector e = solver.TerminalError(final_state, 0, tau + h);
-          return Eigen::Matrix<double, 6, 1>(Eigen::Map<const Eigen::Matrix<double, 6, 1>>(e.data()));
+          return Eigen::Matrix<double, 6, 1>(
+              Eigen::Map<const Eigen::Matrix<double, 6, 1>>(e.data()));
         },
         kStep);
     const double scale = numeric.cwiseAbs().maxCoeff();
@@ -103,8 +104,7 @@ TEST(ApproxFreePhaseTest, PolishWithTheFreePhaseEndsOnTheHaloAtTau) {
   fc.options.polisher.max_descent_steps = 4;
   const ApproxSolver solver(fc.c, fc.options);
   ApproxSolver::Summary summary;
-  const ApproxSolution s =
-      solver.Polish(file.n_rev, file.tf, file.law, std::nullopt, &summary);
+  const ApproxSolution s = solver.Polish(file.n_rev, file.tf, file.law, std::nullopt, &summary);
   ASSERT_TRUE(solver.IsFeasible(s)) << summary.polish.stop_reason;
   ASSERT_TRUE(s.tau);
   EXPECT_EQ(s.n_rev, file.n_rev);

@@ -111,6 +111,8 @@ class ApproxResult:
     @property
     def polished(self) -> bool: ...
     @property
+    def arrival(self) -> Optional[dict[str, Any]]: ...
+    @property
     def max_terminal_error(self) -> float: ...
     @property
     def feasible(self) -> bool: ...
@@ -182,6 +184,8 @@ class IndirectResult:
     @property
     def reintegration(self) -> dict[str, float]: ...
     @property
+    def arrival(self) -> Optional[dict[str, Any]]: ...
+    @property
     def touches(self) -> list[dict[str, Any]]: ...
     @property
     def unconstrained(self) -> Optional[IndirectResult]: ...
@@ -227,6 +231,7 @@ def scan(
     threads: int = 0,
     rotation: bool = True,
     max_iterations: int = ...,
+    arrival: str = "point",
     progress: Optional[Callable[[str], None]] = None,
 ) -> ScanResult: ...
 
@@ -239,6 +244,7 @@ def approx(
     min_altitude_km: Optional[MinAltitude] = None,
     polish: bool = True,
     threads: int = 0,
+    arrival: str = "point",
     progress: Optional[Callable[[str], None]] = None,
 ) -> ApproxResult: ...
 def guess(case: Case, approx: ApproxResult, *, refine: bool = True) -> CostateGuess: ...
@@ -253,6 +259,7 @@ def shoot(
     solve_tolerance: Optional[float] = None,
     check_tolerance: Optional[float] = None,
     min_altitude_km: Optional[MinAltitude] = None,
+    arrival: str = "point",
     progress: Optional[Callable[[str], None]] = None,
 ) -> IndirectResult: ...
 def verify(
@@ -265,6 +272,7 @@ def verify(
     max_iterations: int = ...,
     continuation: bool = True,
     min_altitude_km: Optional[MinAltitude] = None,
+    arrival: str = "point",
 ) -> VerifyResult: ...
 
 class Cr3bpSystem:

@@ -22,6 +22,7 @@
 #include "cr3bp/case.h"
 #include "cr3bp/case_toml.h"
 #include "cr3bp/dynamics.h"
+#include "cr3bp/halo.h"
 #include "cr3bp/input_error.h"
 #include "cr3bp/integrator.h"
 #include "cr3bp/json_io.h"
@@ -68,6 +69,16 @@ Trajectory ToPython(const cr3bp::Trajectory& trajectory) {
 
 // The document's value at key, as a Python object (numbers, strings, lists, dicts, None).
 py::object FromJson(const Json& j) { return py::module_::import("json").attr("loads")(j.dump()); }
+
+// A result file's "arrival" as a dict; None for files written before arrivals existed.
+template <typename Result>
+py::object ArrivalOf(const Result& r) {
+  return r.document.contains("arrival") ? FromJson(r.document.at("arrival")) : py::none();
+}
+constexpr const char* kArrivalDoc =
+    "where the end point must be, the file's arrival: kind 'point' (the fixed target, state) or "
+    "'halo' (the insertion phase free: tau in TU from halo_initial along the ballistic flow, "
+    "phase_deg, state = X_h(tau), halo_period, target_tau)";
 
 struct ApproxResult {
   Json document;  // the approximate solution file
@@ -198,12 +209,22 @@ cr3bp::Case Overridden(cr3bp::Case c,
   return c;
 }
 
+// The arrival keyword's value checked with the keyword's own name (cr3bp::ResolveArrival names the
+// command line's flag).
+const std::string& CheckedArrival(const std::string& arrival) {
+  if (arrival != "point" && arrival != "halo") {
+    throw InputError("arrival must be 'point' or 'halo', got '" + arrival + "'");
+  }
+  return arrival;
+}
+
 ApproxResult RunApprox(cr3bp::Case c,
                        std::optional<std::uint64_t> seed,
                        std::optional<int> nrev,
                        bool polish,
                        int threads,
-                       const std::function<void(const std::string&)>& progress) {
+                       const std::function<void(const std::string&)>& progress,
+                       const std::string& arrival) {
   if (seed) c.approx.seed = *seed;
   if (nrev && (*nrev < 0 || *nrev > json_io::kMaxNrev)) {
     throw InputError("nrev must be an integer in [0, " + std::to_string(json_io::kMaxNrev) +
@@ -213,6 +234,7 @@ ApproxResult RunApprox(cr3bp::Case c,
   options.fixed_nrev = nrev;
   options.polish = polish;
   options.dpso.num_threads = threads;
+  options.arrival = cr3bp::ResolveArrival(c, CheckedArrival(arrival));
   std::string error;
   if (!options.IsValid(&error)) throw InputError(error);
   approx::ApproxSolver::Progress report;
@@ -234,7 +256,8 @@ ApproxResult RunApprox(cr3bp::Case c,
   interruption.RaiseIfSignalled();
   r.feasible = summary.feasible;
   r.message = summary.BriefReport();
-  r.document = approx::ToJson(r.solution, c, options.polish_propagation);
+  r.document = approx::ToJson(
+      r.solution, c, options.polish_propagation, options.arrival ? &*options.arrival : nullptr);
   return r;
 }
 
@@ -260,8 +283,10 @@ shooting::ShootSettings Settings(int max_iterations,
                                  bool continuation,
                                  int segments,
                                  std::optional<double> solve_tolerance,
-                                 std::optional<double> check_tolerance) {
+                                 std::optional<double> check_tolerance,
+                                 const std::string& arrival) {
   shooting::ShootSettings s;
+  s.arrival = CheckedArrival(arrival);
   s.max_iterations = max_iterations;
   s.dogleg = dogleg;
   s.no_continuation = !continuation;
@@ -290,7 +315,7 @@ IndirectResult RunShoot(const cr3bp::Case& c,
   Interruption interruption;
   options.interrupt = interruption.Predicate();
   IndirectResult r;
-  const shooting::ShootingProblem problem = shooting::ShootingProblem::FromCase(c);
+  const shooting::ShootingProblem problem = settings.WithArrival(c);
   if (const auto* guess = std::get_if<const GuessResult*>(&from)) {
     if ((*guess)->guess.status != indirect::EstimateStatus::kSuccess) {
       throw InputError("the costate guess failed (" +
@@ -315,7 +340,11 @@ IndirectResult RunShoot(const cr3bp::Case& c,
   }
   interruption.RaiseIfSignalled();
   summary->record.source = r.source;
-  r.document = shooting::ToJson(r.solution, summary->record, c);
+  r.document = shooting::ToJson(r.solution,
+                                summary->record,
+                                c,
+                                summary->arrival ? &*summary->arrival : nullptr,
+                                summary->fixed_point ? &*summary->fixed_point : nullptr);
   if (summary->unconstrained) {
     IndirectResult u;
     u.source = r.source;
@@ -638,6 +667,7 @@ PYBIND11_MODULE(_lt3b, m) {
                              [field](const ApproxResult& r) { return field(r.document, "seed"); })
       .def_property_readonly(
           "polished", [field](const ApproxResult& r) { return field(r.document, "polished"); })
+      .def_property_readonly("arrival", &ArrivalOf<ApproxResult>, kArrivalDoc)
       .def_property_readonly("max_terminal_error",
                              [](const ApproxResult& r) { return r.solution.MaxTerminalError(); })
       .def_readonly(
@@ -722,6 +752,7 @@ PYBIND11_MODULE(_lt3b, m) {
       .def_property_readonly(
           "reintegration",
           [field](const IndirectResult& r) { return field(r.document, "reintegration"); })
+      .def_property_readonly("arrival", &ArrivalOf<IndirectResult>, kArrivalDoc)
       .def_property_readonly(
           "touches",
           [](const IndirectResult& r) {
@@ -815,10 +846,12 @@ PYBIND11_MODULE(_lt3b, m) {
          int threads,
          bool rotation,
          int max_iterations,
+         const std::string& arrival,
          const std::function<void(const std::string&)>& progress) {
         cr3bp::Case c = Overridden(given_case, std::nullopt, min_altitude_km);
         if (seed) c.approx.seed = *seed;
         validation::ScanOptions options;
+        options.shoot.arrival = CheckedArrival(arrival);
         options.first_n_rev = nrev[0];
         options.last_n_rev = nrev[1];
         options.threads = threads;
@@ -854,11 +887,14 @@ PYBIND11_MODULE(_lt3b, m) {
       py::arg("threads") = 0,
       py::arg("rotation") = true,
       py::arg("max_iterations") = shooting::ShootSettings{}.max_iterations,
+      py::arg("arrival") = "point",
       py::arg("progress") = py::none(),
       "`lt3b scan --nrev A..B`: nrev = (A, B). Each count's approximate guide and the extremal "
       "shot from it, the counts no guide reached by rotation from their neighbours "
       "(rotation=False: not), each family under the case's bound (min_altitude_km, km or 'off', "
-      "overrides it), and the fastest feasible. progress(line) receives the stage lines and the "
+      "overrides it), and the fastest feasible; arrival='halo' frees each family's insertion "
+      "phase on the target's halo, as --arrival halo does. progress(line) receives the stage lines "
+      "and the "
       "swarm's and curves' progress. The GIL is released while it runs; Ctrl-C stops it at the "
       "next iteration or step and raises KeyboardInterrupt.");
 
@@ -871,9 +907,10 @@ PYBIND11_MODULE(_lt3b, m) {
          const std::optional<cr3bp::MinAltitude>& min_altitude_km,
          bool polish,
          int threads,
+         const std::string& arrival,
          const std::function<void(const std::string&)>& progress) {
         return RunApprox(
-            Overridden(c, order, min_altitude_km), seed, nrev, polish, threads, progress);
+            Overridden(c, order, min_altitude_km), seed, nrev, polish, threads, progress, arrival);
       },
       py::arg("case"),
       py::kw_only(),
@@ -883,11 +920,14 @@ PYBIND11_MODULE(_lt3b, m) {
       py::arg("min_altitude_km") = py::none(),
       py::arg("polish") = true,
       py::arg("threads") = 0,
+      py::arg("arrival") = "point",
       py::arg("progress") = py::none(),
       "The approximate solution by the swarm (and the polish unless polish=False): "
       "`lt3b approx`. seed, nrev, order (ND, NP) and min_altitude_km (km, or 'off' for the "
       "unconstrained problem) override the case's, as --seed, --nrev, --order and "
-      "--min-altitude-km do; None keeps the case's. progress(line) receives the solver's "
+      "--min-altitude-km do; None keeps the case's. arrival='halo' frees the insertion phase on "
+      "the target's halo (--arrival halo); the result's arrival says where it arrives. "
+      "progress(line) receives the solver's "
       "progress lines. The GIL is released while it runs; Ctrl-C stops the swarm at its next "
       "iteration and raises KeyboardInterrupt.");
   m.def("guess",
@@ -909,15 +949,20 @@ PYBIND11_MODULE(_lt3b, m) {
          std::optional<double> solve_tolerance,
          std::optional<double> check_tolerance,
          const std::optional<cr3bp::MinAltitude>& min_altitude_km,
+         const std::string& arrival,
          const std::function<void(const std::string&)>& progress) {
         shooting::PipelineSummary summary;
-        return RunShoot(
-            Overridden(c, std::nullopt, min_altitude_km),
-            from,
-            Settings(
-                max_iterations, dogleg, continuation, segments, solve_tolerance, check_tolerance),
-            progress,
-            &summary);
+        return RunShoot(Overridden(c, std::nullopt, min_altitude_km),
+                        from,
+                        Settings(max_iterations,
+                                 dogleg,
+                                 continuation,
+                                 segments,
+                                 solve_tolerance,
+                                 check_tolerance,
+                                 arrival),
+                        progress,
+                        &summary);
       },
       py::arg("case"),
       py::arg("guess_or_approx"),
@@ -929,11 +974,15 @@ PYBIND11_MODULE(_lt3b, m) {
       py::arg("solve_tolerance") = py::none(),
       py::arg("check_tolerance") = py::none(),
       py::arg("min_altitude_km") = py::none(),
+      py::arg("arrival") = "point",
       py::arg("progress") = py::none(),
       "The minimum-time extremal by Ceres shooting: `lt3b shoot --guess` from a CostateGuess, "
       "`lt3b shoot --from` from an ApproxResult (costate estimate first). min_altitude_km (km, "
       "or 'off') overrides the case's bound; an extremal below it is continued onto it, and the "
-      "one without it is the result's unconstrained. progress(line) receives the stages' lines "
+      "one without it is the result's unconstrained. arrival='halo' frees the insertion phase on "
+      "the target's halo from the fixed-point extremal (--arrival halo): the result's arrival "
+      "holds tau and the state, its to_dict()['fixed_point'] the extremal it was freed from. "
+      "progress(line) receives the stages' lines "
       "that `lt3b shoot` prints. Non-convergence is the result's status. Ctrl-C stops it at the "
       "next stage or continuation step and raises KeyboardInterrupt.");
   m.def(
@@ -945,25 +994,29 @@ PYBIND11_MODULE(_lt3b, m) {
          int threads,
          int max_iterations,
          bool continuation,
-         const std::optional<cr3bp::MinAltitude>& min_altitude_km) {
+         const std::optional<cr3bp::MinAltitude>& min_altitude_km,
+         const std::string& arrival) {
         const cr3bp::Case c = Overridden(given_case, std::nullopt, min_altitude_km);
+        CheckedArrival(arrival);
         VerifyResult r;
         // A given solution is taken as it is, as `verify --from` takes it (no polish), and
         // judged under the bound of this run.
         if (approx == nullptr) {
-          r.approx = RunApprox(c, seed, nrev, true, threads, {});
+          // The approximate stage keeps the fixed point, as `lt3b verify --arrival halo` does
+          // (shooting/README.md, "The free insertion phase").
+          r.approx = RunApprox(c, seed, nrev, true, threads, {}, "point");
         } else if (min_altitude_km) {
           r.approx = ApproxFromJson(c, json_io::Dump(approx->document), approx->source);
         } else {
           r.approx = *approx;
         }
         shooting::PipelineSummary summary;
-        r.indirect =
-            RunShoot(c,
-                     &r.approx,
-                     Settings(max_iterations, false, continuation, 1, std::nullopt, std::nullopt),
-                     {},
-                     &summary);
+        r.indirect = RunShoot(
+            c,
+            &r.approx,
+            Settings(max_iterations, false, continuation, 1, std::nullopt, std::nullopt, arrival),
+            {},
+            &summary);
         r.report = validation::VerifyReport(c, r.approx.solution, r.indirect.solution, summary);
         return r;
       },
@@ -976,9 +1029,11 @@ PYBIND11_MODULE(_lt3b, m) {
       py::arg("max_iterations") = shooting::ShootSettings{}.max_iterations,
       py::arg("continuation") = true,
       py::arg("min_altitude_km") = py::none(),
+      py::arg("arrival") = "point",
       "`lt3b verify`: the approximate solution (approx, or the swarm's), the extremal shot from "
       "it, and the report against the published values. min_altitude_km (km, or 'off') "
-      "overrides the case's, as --min-altitude-km does. Ctrl-C stops it at the next swarm "
+      "overrides the case's, as --min-altitude-km does; arrival='halo' frees the extremal's "
+      "insertion phase, as --arrival halo does. Ctrl-C stops it at the next swarm "
       "iteration or continuation step and raises KeyboardInterrupt.");
 
   py::class_<Cr3bpSystem>(m,
