@@ -22,7 +22,7 @@ Action AddApproxCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("approx", "Fourier/DPSO approximate solution, then polish");
   AddCaseOptions(cmd, &flags->case_options);
   AddApproxOptions(cmd, &flags->approx);
-  AddArrivalOption(cmd, &flags->approx.arrival);
+  AddArrivalOption(cmd, &flags->approx.settings.arrival);
   cmd->add_option("--out", flags->out, "write the solution JSON here");
   cmd->add_option("--csv", flags->csv, "write the trajectory CSV here");
   AddWallBudgetOption(cmd, &flags->max_wall_s);
@@ -38,7 +38,7 @@ Action AddApproxCommand(CLI::App& app) {
     }
     // A polish that did not reach feasibility is a numerical failure; swarm-only runs make no
     // claim of exactness.
-    return (run.options.polish && !run.summary.feasible) ? 1 : 0;
+    return (run.options.polish && !run.summary.IsSolutionUsable()) ? 1 : 0;
   };
 }
 

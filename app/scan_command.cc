@@ -61,8 +61,8 @@ Action AddScanCommand(CLI::App& app) {
     validation::ScanOptions options;
     options.first_n_rev = first;
     options.last_n_rev = last;
-    options.threads = flags->approx.threads;
-    options.optimizer = flags->approx.optimizer;
+    options.threads = flags->approx.settings.threads;
+    options.optimizer = flags->approx.settings.optimizer;
     options.shoot = flags->shoot;
     options.rotation = !flags->no_rotation;
     if (!stem.empty()) options.file_stem = stem.filename().string();

@@ -30,43 +30,34 @@ void AddSwarmOptions(CLI::App* cmd, ApproxOptions* options) {
   cmd->add_option_function<std::string>(
          "--optimizer",
          [options](const std::string& name) {
-           options->optimizer = *approx::OptimizerFromName(name);
+           options->settings.optimizer = *approx::OptimizerFromName(name);
          },
          "swarm optimiser: " + approx::OptimizerNameList() +
              " (all but dpso need a build with pagmo; default dpso)")
       ->check(known);
-  cmd->add_option("--threads", options->threads, "swarm threads (0 = all cores)")
+  cmd->add_option("--threads", options->settings.threads, "swarm threads (0 = all cores)")
       ->check(CLI::Range(0, 256));
 }
 
 void AddApproxOptions(CLI::App* cmd, ApproxOptions* options) {
   cmd->add_option("--from", options->from, "skip the swarm: polish this approx solution file");
-  cmd->add_flag("--no-polish", options->no_polish, "swarm only, the paper's method");
+  cmd->add_flag("--no-polish{false}", options->settings.polish, "swarm only, the paper's method");
   AddSwarmOptions(cmd, options);
   cmd->add_flag("--quiet", options->quiet, "no progress on stderr");
 }
 
 ApproxRun RunApprox(const cr3bp::Case& c, std::optional<int> nrev, const ApproxOptions& flags) {
   ApproxRun run;
-  run.options = approx::ApproxSolver::Options::FromCase(c);
-  approx::ApproxSolver::Options& options = run.options;
-  options.fixed_nrev = nrev;
-  options.polish = !flags.no_polish;
-  options.dpso.num_threads = flags.threads;
-  options.optimizer = flags.optimizer;
-  options.arrival = cr3bp::ResolveArrival(c, flags.arrival);
-  if (options.dpso.swarm_size < approx::MinimumPopulation(flags.optimizer)) {
-    throw InputError("--optimizer " + approx::OptimizerName(flags.optimizer) +
-                     " needs a population of at least " +
-                     std::to_string(approx::MinimumPopulation(flags.optimizer)) +
-                     ", but the case's swarm_size is " + std::to_string(options.dpso.swarm_size));
-  }
-  const approx::ApproxSolver solver(c, options);
+  approx::ApproxSettings settings = flags.settings;
+  settings.nrev = nrev;
+  run.options = settings.ToOptions(c);
+  const approx::ApproxSolver::Options& options = run.options;
   approx::ApproxSolver::Progress progress;
   if (!flags.quiet) {
     progress = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
   }
   if (flags.from.empty()) {
+    const approx::ApproxSolver solver(c, options);
     const approx::SearchBounds& box = solver.search_bounds();
     std::string spiral;
     if (box.spiral) {
@@ -83,33 +74,16 @@ ApproxRun RunApprox(const cr3bp::Case& c, std::optional<int> nrev, const ApproxO
                 spiral.c_str());
     run.solution = solver.Solve(&run.summary, progress);
   } else {
-    const approx::ApproxSolutionFile file = ReadApproxSolution(flags.from, c);
-    if (file.law.delta.order() != options.order_delta ||
-        file.law.phi.order() != options.order_phi) {
-      throw InputError(flags.from + ": fourier orders (" + std::to_string(file.law.delta.order()) +
-                       ", " + std::to_string(file.law.phi.order()) +
-                       ") differ from the case's or --order's");
-    }
-    if (nrev && *nrev != file.n_rev) {
-      throw InputError(flags.from + ": n_rev is " + std::to_string(file.n_rev) +
-                       ", but --nrev asks for " + std::to_string(*nrev));
-    }
-    // A free-phase file goes on from its phase; a fixed-point one from the fixed target's.
-    const std::optional<double> tau =
-        file.arrival && options.arrival ? std::optional<double>(file.arrival->tau) : std::nullopt;
-    run.solution = options.polish
-                       ? solver.Polish(file.n_rev, file.tf, file.law, tau, &run.summary, progress)
-                       : solver.Evaluate(file.n_rev, file.tf, file.law, tau);
-    run.summary.feasible = solver.IsFeasible(run.solution);
-    run.summary.message = run.summary.feasible ? "feasible" : "infeasible";
+    run.solution = approx::PolishFile(
+        c, ReadApproxSolution(flags.from, c), flags.from, options, &run.summary, progress);
   }
   const approx::ApproxSolution& s = run.solution;
   if (!flags.from.empty() && !options.polish) {
     std::printf("%s, re-integrated as it is: %s\n",
                 flags.from.c_str(),
-                run.summary.feasible ? "feasible" : "infeasible");
+                std::string(approx::ToString(run.summary.termination)).c_str());
   } else {
-    std::printf("%s\n", run.summary.BriefReport().c_str());
+    std::printf("%s\n", run.summary.FullReport().c_str());
   }
   std::printf("case %s: N_rev %d, tf %.6f TU (%.4f days), m_p %.6f, max terminal error %.3e\n",
               c.name.c_str(),

@@ -18,14 +18,11 @@ namespace lt3b::app {
 
 struct ApproxOptions {
   std::string from;  // polish this solution file instead of running the swarm
-  bool no_polish = false;
   bool quiet = false;
-  int threads = 0;
-  approx::Optimizer optimizer = approx::Optimizer::kDpso;
-  // "point" or "halo" (cr3bp::ResolveArrival); --arrival on approx, the shoot flag's on verify.
-  std::string arrival = "point";
+  approx::ApproxSettings settings;  // --no-polish, --threads, --optimizer, --arrival
 };
-// --arrival point|halo, refused before any stage runs when it is neither.
+// --arrival point|halo, refused before any stage runs when it is neither. `approx` binds it to
+// its settings; the stages after the approximate one (shoot, verify, scan) to ShootOptions.
 void AddArrivalOption(CLI::App* cmd, std::string* arrival);
 // --optimizer and --threads: what every command that runs the swarm takes (scan offers no more).
 void AddSwarmOptions(CLI::App* cmd, ApproxOptions* options);

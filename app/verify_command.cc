@@ -59,7 +59,7 @@ Action AddVerifyCommand(CLI::App& app) {
     std::printf("== approximate solution ==\n");
     ApproxOptions approx = flags->approx;
     // A solution file is taken as it is: --from replaces the whole approximate stage.
-    if (!approx.from.empty()) approx.no_polish = true;
+    if (!approx.from.empty()) approx.settings.polish = false;
     const ApproxRun run = RunApprox(c, flags->case_options.nrev, approx);
     const double approx_s = seconds_since(start);
     std::printf("\n== indirect solution, shot from it ==\n");

@@ -14,6 +14,7 @@
 
 #include "cr3bp/dynamics.h"
 #include "cr3bp/format.h"
+#include "cr3bp/input_error.h"
 
 namespace lt3b::approx {
 namespace {
@@ -40,6 +41,24 @@ ApproxSolver::Options ApproxSolver::Options::FromCase(const cr3bp::Case& c) {
   o.dpso.max_iterations = c.approx.iterations;
   o.dpso.seed = c.approx.seed;
   return o;
+}
+
+ApproxSolver::Options ApproxSettings::ToOptions(const cr3bp::Case& c) const {
+  ApproxSolver::Options options = ApproxSolver::Options::FromCase(c);
+  options.fixed_nrev = nrev;
+  options.polish = polish;
+  options.dpso.num_threads = threads;
+  options.optimizer = optimizer;
+  if (options.dpso.swarm_size < MinimumPopulation(optimizer)) {
+    throw InputError("--optimizer " + OptimizerName(optimizer) +
+                     " needs a population of at least " +
+                     std::to_string(MinimumPopulation(optimizer)) +
+                     ", but the case's swarm_size is " + std::to_string(options.dpso.swarm_size));
+  }
+  options.arrival = cr3bp::ResolveArrival(c, arrival);
+  std::string error;
+  if (!options.IsValid(&error)) throw InputError(error);
+  return options;
 }
 
 bool ApproxSolver::Options::IsValid(std::string* error) const {
@@ -82,8 +101,34 @@ bool ApproxSolver::Options::IsValid(std::string* error) const {
   return true;
 }
 
+std::string_view ToString(ApproxSolver::Termination termination) {
+  switch (termination) {
+    case ApproxSolver::Termination::kNotRun:
+      return "not run: neither Solve nor Polish was called";
+    case ApproxSolver::Termination::kFeasible:
+      return "feasible: terminal state met, altitude held";
+    case ApproxSolver::Termination::kInfeasible:
+      return "infeasible: a terminal error or the altitude bound not met";
+    case ApproxSolver::Termination::kSwarmOnly:
+      return "swarm only: terminal state within the swarm's tolerances at best";
+    case ApproxSolver::Termination::kInterrupted:
+      return "interrupted: the swarm's best point so far, not polished";
+  }
+  return "unknown";
+}
+
 std::string ApproxSolver::Summary::BriefReport() const {
-  std::string report = message;
+  std::string report(ToString(termination));
+  if (polish.stop != Polisher::Stop::kNotRun) {
+    report += Format("; polish: %d descent steps, %s",
+                     polish.descent_steps,
+                     std::string(ToString(polish.stop)).c_str());
+  }
+  return report;
+}
+
+std::string ApproxSolver::Summary::FullReport() const {
+  std::string report(ToString(termination));
   // The penalty is J - tf: 0 exactly when the swarm's point is within the case's tolerances. A
   // polish of a given law (ApproxSolver::Polish alone) has no swarm to report.
   if (swarm.evaluations > 0) {
@@ -102,7 +147,7 @@ std::string ApproxSolver::Summary::BriefReport() const {
     report +=
         Format("\n  screening: N_rev %d, swarm J %.4f, tf %.6f", s.n_rev, s.swarm_value, s.tf);
   }
-  if (!polish.stop_reason.empty()) {
+  if (polish.stop != Polisher::Stop::kNotRun) {
     report += Format(
         "\n  polish: %d Newton iterations, %d descent steps, %d linearisations, "
         "projected gradient %.2e, %.1f s (%s)",
@@ -111,7 +156,7 @@ std::string ApproxSolver::Summary::BriefReport() const {
         polish.linearizations,
         polish.projected_gradient,
         polish_wall_s,
-        polish.stop_reason.c_str());
+        std::string(ToString(polish.stop)).c_str());
   }
   return report;
 }
@@ -333,11 +378,12 @@ ApproxSolution ApproxSolver::Polish(int n_rev,
     solution = Evaluate(n_rev, p[0], polisher.LawOf(p), phase_of(p));
     solution.polished = IsFeasible(solution);
   } else {
-    report.stop_reason = "feasibility could not be restored at the swarm's tf";
+    report.stop = Polisher::Stop::kRestoreFailed;
     solution = Evaluate(n_rev, tf, law, phase);
   }
   summary->polish = report;
   summary->polish_wall_s = Seconds(polish_start);
+  summary->termination = IsFeasible(solution) ? Termination::kFeasible : Termination::kInfeasible;
   solution.evaluations = report.linearizations;
   solution.wall_s = summary->polish_wall_s;
   return solution;
@@ -447,15 +493,11 @@ ApproxSolution ApproxSolver::Solve(Summary* summary, const Progress& progress) c
   solution.optimizer = options_.optimizer;
   solution.evaluations += summary->swarm.evaluations + screening_evaluations;
   solution.wall_s = Seconds(start);
-  summary->feasible = IsFeasible(solution);
   if (interrupted) {
-    summary->message = "interrupted: the swarm's best point so far, not polished";
-  } else {
-    summary->message = summary->feasible ? "feasible: terminal state met, altitude held"
-                                         : (options_.polish ? "infeasible after the polish"
-                                                            : "swarm only: terminal state within "
-                                                              "the swarm's tolerances at best");
-  }
+    summary->termination = Termination::kInterrupted;
+  } else if (!options_.polish) {
+    summary->termination = IsFeasible(solution) ? Termination::kFeasible : Termination::kSwarmOnly;
+  }  // else Polish set it
   return solution;
 }
 

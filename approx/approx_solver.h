@@ -6,6 +6,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "approx/dpso.h"
@@ -95,10 +96,18 @@ class ApproxSolver {
     bool IsValid(std::string* error) const;
   };
 
+  // How a solve ended.
+  enum class Termination {
+    kNotRun,       // neither Solve nor Polish was called
+    kFeasible,     // every terminal error below feasibility_tolerance and the altitude held
+    kInfeasible,   // polished or evaluated, and a terminal error or the altitude not met
+    kSwarmOnly,    // Options::polish off: the swarm's point, within its own tolerances at best
+    kInterrupted,  // the swarm was interrupted: its best point so far, not polished
+  };
+
   // What happened, stage by stage.
   struct Summary {
-    std::string message = "Solve was not called";
-    bool feasible = false;  // every terminal error within newton_tolerance and the altitude held
+    Termination termination = Termination::kNotRun;
     Optimizer optimizer = Optimizer::kDpso;
     Dpso::Summary swarm;
     double swarm_tf = 0.0;
@@ -114,7 +123,12 @@ class ApproxSolver {
     };
     std::vector<Screened> screening;
     double polish_wall_s = 0.0;
+
+    bool IsSolutionUsable() const { return termination == Termination::kFeasible; }
+    // One line: the termination and the polish's stop.
     std::string BriefReport() const;
+    // The termination, then a line for the swarm, each screened count and the polish.
+    std::string FullReport() const;
   };
 
   // Progress lines for a human; called serially.
@@ -187,6 +201,24 @@ class ApproxSolver {
   PolarPropagator sensitivity_propagator_;
   SearchBounds bounds_;
 };
+
+// The settings a user gives the solver on top of the case's (`lt3b approx`'s flags, the Python
+// module's keywords), turned into Options in one place.
+struct ApproxSettings {
+  std::optional<int> nrev;  // fixes N_rev (Options::fixed_nrev)
+  bool polish = true;
+  int threads = 0;  // the swarm's and the screening's (0: all cores)
+  Optimizer optimizer = Optimizer::kDpso;
+  std::string arrival = "point";  // "point" or "halo" (cr3bp::ResolveArrival)
+
+  // Options::FromCase(c) with these. Throws InputError naming --optimizer when the case's swarm
+  // is smaller than the optimiser's population, or --arrival (cr3bp::ResolveArrival), and
+  // RunFailure when the case's target corrects onto no halo.
+  ApproxSolver::Options ToOptions(const cr3bp::Case& c) const;
+};
+
+// "feasible: terminal state met, altitude held", ...: the first line of the reports.
+std::string_view ToString(ApproxSolver::Termination termination);
 
 }  // namespace lt3b::approx
 

@@ -15,6 +15,26 @@ constexpr TerminalVector kZeroGoal{};
 
 }  // namespace
 
+std::string_view ToString(Polisher::Stop stop) {
+  switch (stop) {
+    case Polisher::Stop::kNotRun:
+      return "not run";
+    case Polisher::Stop::kRestoreFailed:
+      return "feasibility could not be restored at the swarm's tf";
+    case Polisher::Stop::kKktPoint:
+      return "KKT point: reduced gradient below tolerance";
+    case Polisher::Stop::kStalled:
+      return "stalled: tf fell by less than stall_tolerance over stall_steps";
+    case Polisher::Stop::kStepLimit:
+      return "step limit";
+    case Polisher::Stop::kMinimumRadius:
+      return "no feasible reduction of tf within the minimum trust radius";
+    case Polisher::Stop::kPropagationFailed:
+      return "propagation failed at a feasible point";
+  }
+  return "unknown";
+}
+
 bool Polisher::Options::IsValid(std::string* error) const {
   auto fail = [&](const std::string& message) {
     *error = "Polisher::Options::" + message;
@@ -343,7 +363,7 @@ Polisher::TrustRegionStep Polisher::ReducedStep(const Eigen::MatrixXd& a,
 void Polisher::MinimizeTime(Eigen::VectorXd* p, Report* report, const Progress& progress) const {
   const int n = static_cast<int>(p->size());
   double radius = options_.initial_radius;
-  report->stop_reason = "step limit";
+  report->stop = Stop::kStepLimit;
   Eigen::VectorXd gradient = Eigen::VectorXd::Zero(n);
   gradient[0] = 1.0;
   std::vector<int> pinned;  // perigee rows held at the minimum: the working set
@@ -356,7 +376,7 @@ void Polisher::MinimizeTime(Eigen::VectorXd* p, Report* report, const Progress& 
     std::vector<int> perigee_rows;
     std::vector<double> grid;
     if (!Linearize(*p, &jacobian, &values, &perigee_rows, report, &grid)) {
-      report->stop_reason = "propagation failed at a feasible point";
+      report->stop = Stop::kPropagationFailed;
       break;
     }
     // Working set: the terminal rows and the perigees at the minimum. A perigee leaves it only
@@ -401,7 +421,7 @@ void Polisher::MinimizeTime(Eigen::VectorXd* p, Report* report, const Progress& 
     }
     report->projected_gradient = trs.reduced_gradient_norm;
     if (report->projected_gradient < options_.stationarity_tolerance) {
-      report->stop_reason = "KKT point: reduced gradient below tolerance";
+      report->stop = Stop::kKktPoint;
       break;
     }
     Eigen::VectorXd d = trs.d;
@@ -442,7 +462,7 @@ void Polisher::MinimizeTime(Eigen::VectorXd* p, Report* report, const Progress& 
       if (k > static_cast<std::size_t>(options_.stall_steps) &&
           accepted_tf[k - 1 - options_.stall_steps] - accepted_tf[k - 1] <
               options_.stall_tolerance) {
-        report->stop_reason = "stalled: tf fell by less than stall_tolerance over stall_steps";
+        report->stop = Stop::kStalled;
         break;
       }
       if (ratio > 0.75 && trs.on_boundary) radius = std::min(2.0 * radius, options_.max_radius);
@@ -458,7 +478,7 @@ void Polisher::MinimizeTime(Eigen::VectorXd* p, Report* report, const Progress& 
     } else {
       radius *= 0.25;
       if (radius < options_.min_radius) {
-        report->stop_reason = "no feasible reduction of tf within the minimum trust radius";
+        report->stop = Stop::kMinimumRadius;
         break;
       }
     }
@@ -467,7 +487,7 @@ void Polisher::MinimizeTime(Eigen::VectorXd* p, Report* report, const Progress& 
     progress(Format("polish: tf %.9f after %d steps (%s)",
                     (*p)[0],
                     report->descent_steps,
-                    report->stop_reason.c_str()));
+                    std::string(ToString(report->stop)).c_str()));
   }
 }
 

@@ -6,6 +6,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "approx/fourier_law.h"
@@ -60,12 +61,22 @@ class Polisher {
     bool IsValid(std::string* error) const;
   };
 
+  // Why the polish stopped; every stop leaves p feasible except kRestoreFailed.
+  enum class Stop {
+    kNotRun,             // MinimizeTime was not called
+    kRestoreFailed,      // Restore could not make the start feasible (the caller's report)
+    kKktPoint,           // projected gradient below stationarity_tolerance
+    kStalled,            // tf fell by less than stall_tolerance over stall_steps
+    kStepLimit,          // max_descent_steps taken
+    kMinimumRadius,      // no feasible reduction of tf within min_radius
+    kPropagationFailed,  // a propagation failed at a feasible point
+  };
   struct Report {
     int newton_iterations = 0;
     int descent_steps = 0;
     int linearizations = 0;  // propagations with sensitivities
     double projected_gradient = 0.0;
-    std::string stop_reason;
+    Stop stop = Stop::kNotRun;
   };
 
   // The six terminal errors of a final state against the target that the target parameters
@@ -154,6 +165,9 @@ class Polisher {
   std::optional<double> required_distance_;
   Options options_;
 };
+
+// "KKT point: reduced gradient below tolerance", "stalled: ...", ...: the line the reports print.
+std::string_view ToString(Polisher::Stop stop);
 
 }  // namespace lt3b::approx
 

@@ -4,6 +4,7 @@
 #include <numbers>
 
 #include "cr3bp/format.h"
+#include "cr3bp/input_error.h"
 #include "cr3bp/json_io.h"
 
 namespace lt3b::approx {
@@ -139,6 +140,32 @@ ApproxSolution Reintegrate(const cr3bp::Case& c, const ApproxSolutionFile& file)
     tau = file.arrival->tau;
   }
   return ApproxSolver(c, options).Evaluate(file.n_rev, file.tf, file.law, tau);
+}
+
+ApproxSolution PolishFile(const cr3bp::Case& c,
+                          const ApproxSolutionFile& file,
+                          const std::string& source,
+                          const ApproxSolver::Options& options,
+                          ApproxSolver::Summary* summary,
+                          const ApproxSolver::Progress& progress) {
+  if (file.law.delta.order() != options.order_delta || file.law.phi.order() != options.order_phi) {
+    throw InputError(source + ": fourier orders (" + std::to_string(file.law.delta.order()) + ", " +
+                     std::to_string(file.law.phi.order()) +
+                     ") differ from the case's or --order's");
+  }
+  if (options.fixed_nrev && *options.fixed_nrev != file.n_rev) {
+    throw InputError(source + ": n_rev is " + std::to_string(file.n_rev) +
+                     ", but --nrev asks for " + std::to_string(*options.fixed_nrev));
+  }
+  const ApproxSolver solver(c, options);
+  const std::optional<double> tau =
+      file.arrival && options.arrival ? std::optional<double>(file.arrival->tau) : std::nullopt;
+  if (options.polish) return solver.Polish(file.n_rev, file.tf, file.law, tau, summary, progress);
+  *summary = ApproxSolver::Summary{};
+  ApproxSolution solution = solver.Evaluate(file.n_rev, file.tf, file.law, tau);
+  summary->termination = solver.IsFeasible(solution) ? ApproxSolver::Termination::kFeasible
+                                                     : ApproxSolver::Termination::kInfeasible;
+  return solution;
 }
 
 }  // namespace lt3b::approx

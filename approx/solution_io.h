@@ -35,6 +35,17 @@ ApproxSolutionFile ApproxSolutionFromJson(const nlohmann::json& j,
 // plots take.
 ApproxSolution Reintegrate(const cr3bp::Case& c, const ApproxSolutionFile& file);
 
+// The file's law polished again under options (Options::polish off: re-integrated as it is), N_rev
+// kept; a free-phase file goes on from its phase when options.arrival is set. InputError names the
+// file (source) when its Fourier orders differ from options' or its n_rev from
+// options.fixed_nrev.
+ApproxSolution PolishFile(const cr3bp::Case& c,
+                          const ApproxSolutionFile& file,
+                          const std::string& source,
+                          const ApproxSolver::Options& options,
+                          ApproxSolver::Summary* summary,
+                          const ApproxSolver::Progress& progress = {});
+
 // t, synodic state, ECRF state, m, delta, phi and the unit thrust vector (synodic), one row per
 // trajectory sample.
 std::string TrajectoryCsv(const ApproxSolution& solution, double mu);

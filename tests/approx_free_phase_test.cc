@@ -105,7 +105,7 @@ TEST(ApproxFreePhaseTest, PolishWithTheFreePhaseEndsOnTheHaloAtTau) {
   const ApproxSolver solver(fc.c, fc.options);
   ApproxSolver::Summary summary;
   const ApproxSolution s = solver.Polish(file.n_rev, file.tf, file.law, std::nullopt, &summary);
-  ASSERT_TRUE(solver.IsFeasible(s)) << summary.polish.stop_reason;
+  ASSERT_TRUE(solver.IsFeasible(s)) << ToString(summary.polish.stop);
   ASSERT_TRUE(s.tau);
   EXPECT_EQ(s.n_rev, file.n_rev);
   EXPECT_LT(s.tf, file.tf);

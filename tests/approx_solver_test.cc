@@ -154,7 +154,7 @@ TEST(ApproxSolverTest, ScreeningAndPolishAreDeterministicAcrossThreadCounts) {
   ASSERT_EQ(two.screening.size(), 2u);
   EXPECT_TRUE(std::isfinite(one.screening[0].tf));
   for (int i = 0; i < 2; ++i) EXPECT_EQ(one.screening[i].tf, two.screening[i].tf) << i;
-  EXPECT_TRUE(one.feasible);
+  EXPECT_TRUE(one.IsSolutionUsable()) << one.FullReport();
   EXPECT_EQ(a.n_rev, b.n_rev);
   EXPECT_EQ(a.tf, b.tf);
   EXPECT_EQ(a.law.Coefficients(), b.law.Coefficients());
@@ -182,7 +182,8 @@ TEST(ApproxSolverTest, AnInterruptedSwarmIsReturnedUnpolished) {
   EXPECT_EQ(summary.swarm.iterations, 2);
   EXPECT_TRUE(summary.screening.empty());
   EXPECT_FALSE(s.polished);
-  EXPECT_EQ(summary.message, "interrupted: the swarm's best point so far, not polished");
+  EXPECT_EQ(summary.termination, ApproxSolver::Termination::kInterrupted);
+  EXPECT_EQ(summary.polish.stop, Polisher::Stop::kNotRun);
   const std::vector<double>& best = reference.swarm.log[2].best_x;
   EXPECT_EQ(summary.swarm.best_x, best);
   EXPECT_EQ(s.n_rev, std::lround(best[0]));
@@ -200,7 +201,7 @@ TEST(ApproxSolverTest, PolishMakesTheTerminalStateExact) {
   ApproxSolver::Summary summary;
   const ApproxSolution s =
       solver.Polish(static_cast<int>(start[0]), start[1], rc.LawOf(start), std::nullopt, &summary);
-  EXPECT_TRUE(solver.IsFeasible(s)) << summary.polish.stop_reason;
+  EXPECT_TRUE(solver.IsFeasible(s)) << ToString(summary.polish.stop);
   EXPECT_TRUE(s.polished);
   EXPECT_LE(s.tf, start[1]);
 

@@ -114,7 +114,7 @@ TEST(PolisherTest, MinimizeTimeLowersTfAndStaysFeasible) {
   Eigen::VectorXd p = problem.reference;
   Polisher::Report report;
   polisher.MinimizeTime(&p, &report);
-  EXPECT_GT(report.descent_steps, 0) << report.stop_reason;
+  EXPECT_GT(report.descent_steps, 0) << ToString(report.stop);
   EXPECT_LT(p[0], SyntheticProblem::kTf - 1e-4);
   EXPECT_LT(problem.ReintegratedError(p), kFeasible);
 }
@@ -134,7 +134,7 @@ TEST(PolisherTest, PerigeeConstraintIsHeldDuringTheDescent) {
   Eigen::VectorXd p = problem.reference;
   Polisher::Report report;
   polisher.MinimizeTime(&p, &report);
-  EXPECT_GT(report.descent_steps, 0) << report.stop_reason;
+  EXPECT_GT(report.descent_steps, 0) << ToString(report.stop);
   EXPECT_LT(p[0], SyntheticProblem::kTf);
   double after = 0.0;
   // This law's perigees pass 4500 km from the Earth's centre, where 1e-13 and 1e-14 integrations

@@ -186,10 +186,10 @@ ScanRow ShootGuide(const cr3bp::Case& judged,
   approx::ApproxSolver::Summary summary;
   const approx::ApproxSolution guide =
       approx::ApproxSolver(seeding, approx).Solve(&summary, options.progress);
-  row.approx_feasible = summary.feasible;
+  row.approx_feasible = summary.IsSolutionUsable();
   row.approx_tf = guide.tf;
   Say(options.report,
-      summary.BriefReport() +
+      summary.FullReport() +
           Format("\nguide N_rev %d: tf %.6f TU, m_p %.6f, max terminal error %.3e, minimum "
                  "altitude Earth %.1f km",
                  n,

@@ -218,25 +218,17 @@ const std::string& CheckedArrival(const std::string& arrival) {
   return arrival;
 }
 
+// settings.arrival is checked by CheckedArrival first, so that a bad value names the keyword.
 ApproxResult RunApprox(cr3bp::Case c,
                        std::optional<std::uint64_t> seed,
-                       std::optional<int> nrev,
-                       bool polish,
-                       int threads,
-                       const std::function<void(const std::string&)>& progress,
-                       const std::string& arrival) {
+                       const approx::ApproxSettings& settings,
+                       const std::function<void(const std::string&)>& progress) {
   if (seed) c.approx.seed = *seed;
-  if (nrev && (*nrev < 0 || *nrev > json_io::kMaxNrev)) {
+  if (settings.nrev && (*settings.nrev < 0 || *settings.nrev > json_io::kMaxNrev)) {
     throw InputError("nrev must be an integer in [0, " + std::to_string(json_io::kMaxNrev) +
-                     "], got " + std::to_string(*nrev));
+                     "], got " + std::to_string(*settings.nrev));
   }
-  approx::ApproxSolver::Options options = approx::ApproxSolver::Options::FromCase(c);
-  options.fixed_nrev = nrev;
-  options.polish = polish;
-  options.dpso.num_threads = threads;
-  options.arrival = cr3bp::ResolveArrival(c, CheckedArrival(arrival));
-  std::string error;
-  if (!options.IsValid(&error)) throw InputError(error);
+  approx::ApproxSolver::Options options = settings.ToOptions(c);
   approx::ApproxSolver::Progress report;
   if (progress) {
     report = [&progress](const std::string& line) {
@@ -254,8 +246,8 @@ ApproxResult RunApprox(cr3bp::Case c,
     r.solution = solver.Solve(&summary, report);
   }
   interruption.RaiseIfSignalled();
-  r.feasible = summary.feasible;
-  r.message = summary.BriefReport();
+  r.feasible = summary.IsSolutionUsable();
+  r.message = summary.FullReport();
   r.document = approx::ToJson(
       r.solution, c, options.polish_propagation, options.arrival ? &*options.arrival : nullptr);
   return r;
@@ -909,8 +901,12 @@ PYBIND11_MODULE(_lt3b, m) {
          int threads,
          const std::string& arrival,
          const std::function<void(const std::string&)>& progress) {
-        return RunApprox(
-            Overridden(c, order, min_altitude_km), seed, nrev, polish, threads, progress, arrival);
+        approx::ApproxSettings settings;
+        settings.nrev = nrev;
+        settings.polish = polish;
+        settings.threads = threads;
+        settings.arrival = CheckedArrival(arrival);
+        return RunApprox(Overridden(c, order, min_altitude_km), seed, settings, progress);
       },
       py::arg("case"),
       py::kw_only(),
@@ -1004,7 +1000,10 @@ PYBIND11_MODULE(_lt3b, m) {
         if (approx == nullptr) {
           // The approximate stage keeps the fixed point, as `lt3b verify --arrival halo` does
           // (shooting/README.md, "The free insertion phase").
-          r.approx = RunApprox(c, seed, nrev, true, threads, {}, "point");
+          approx::ApproxSettings settings;
+          settings.nrev = nrev;
+          settings.threads = threads;
+          r.approx = RunApprox(c, seed, settings, {});
         } else if (min_altitude_km) {
           r.approx = ApproxFromJson(c, json_io::Dump(approx->document), approx->source);
         } else {
