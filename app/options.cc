@@ -13,26 +13,14 @@
 namespace lt3b::app {
 
 std::pair<int, int> ParseNrevRange(const std::string& text) {
-  using json_io::kMaxNrev;
-  const auto parse = [&](const std::string& part) {
-    char* end = nullptr;
-    const long value = std::strtol(part.c_str(), &end, 10);
-    if (part.empty() || *end != '\0' || value < 0 || value > kMaxNrev) {
-      throw InputError("--nrev must be A..B or A with integers in [0, 200], got '" + text + "'");
-    }
-    return static_cast<int>(value);
-  };
-  const auto dots = text.find("..");
-  if (dots == std::string::npos) {
-    const int n = parse(text);
-    return {n, n};
+  const std::optional<std::pair<int, int>> range = json_io::NrevRangeFromText(text);
+  if (!range) {
+    throw InputError("--nrev must be A..B or A with integers in [0, 200], got '" + text + "'");
   }
-  const int first = parse(text.substr(0, dots));
-  const int last = parse(text.substr(dots + 2));
-  if (first > last) {
+  if (range->first > range->second) {
     throw InputError("--nrev A..B needs A <= B, got '" + text + "'");
   }
-  return {first, last};
+  return *range;
 }
 
 CLI::Option* AddCaseOption(CLI::App* cmd, std::string* case_name, const std::string& default_help) {

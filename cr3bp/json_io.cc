@@ -204,6 +204,27 @@ double FinalTime(const Reader& file, const cr3bp::Case& c) {
   return tf;
 }
 
+std::optional<std::pair<int, int>> NrevRangeFromText(const std::string& text) {
+  const auto count = [](const std::string& part) -> std::optional<int> {
+    if (part.empty() || part.find_first_not_of("0123456789") != std::string::npos ||
+        part.size() > 3) {
+      return std::nullopt;
+    }
+    const int value = std::stoi(part);
+    if (value > kMaxNrev) return std::nullopt;
+    return value;
+  };
+  const auto dots = text.find("..");
+  const std::optional<int> first = count(text.substr(0, dots));
+  if (dots == std::string::npos) {
+    if (!first) return std::nullopt;
+    return std::pair<int, int>{*first, *first};
+  }
+  const std::optional<int> last = count(text.substr(dots + 2));
+  if (!first || !last) return std::nullopt;
+  return std::pair<int, int>{*first, *last};
+}
+
 std::string Dump(const Json& j) {
   return j.dump(2, ' ', false, Json::error_handler_t::replace) + "\n";
 }

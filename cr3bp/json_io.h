@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "cr3bp/case.h"
@@ -76,6 +77,9 @@ double FinalTime(const Reader& file, const cr3bp::Case& c);
 // The largest revolution count a file or the command line may ask for: far beyond any transfer
 // the propellant allows, small enough that 2 pi N_rev keeps its precision.
 inline constexpr int kMaxNrev = 200;
+// "A..B" or "A", counts in [0, kMaxNrev], as {A, B} ({A, A} for "A"); A > B is returned as it is,
+// for the caller's own message. nullopt for anything else.
+std::optional<std::pair<int, int>> NrevRangeFromText(const std::string& text);
 
 // Pretty-printed with full precision (17 significant digits round-trip every double). Invalid
 // UTF-8 in a string (a path from the command line, say) is replaced, not an exception.

@@ -16,14 +16,12 @@
 #include "cr3bp/file_io.h"
 #include "cr3bp/format.h"
 #include "cr3bp/input_error.h"
+#include "cr3bp/json_io.h"
 
 namespace lt3b::sweep {
 namespace {
 
 namespace fs = std::filesystem;
-
-// The revolution counts lt3b's files accept (json_io::kMaxNrev).
-constexpr std::int64_t kMaxNrev = 200;
 
 // A case argument is a file when LoadCase would read it as one (cr3bp/case_toml.h).
 bool IsCaseFile(const std::string& name) {
@@ -69,7 +67,7 @@ class PlanReader {
       return std::to_string(i->get());
     }
     if (axis == "nrev") {
-      if (const auto* i = node.as_integer(); i && i->get() >= 0 && i->get() <= kMaxNrev) {
+      if (const auto* i = node.as_integer(); i && i->get() >= 0 && i->get() <= json_io::kMaxNrev) {
         return std::to_string(i->get());
       }
       if (const auto* s = node.as_string(); s && command == "scan" && IsNrevRange(s->get())) {
@@ -97,15 +95,8 @@ class PlanReader {
     return out.str();
   }
   static bool IsNrevRange(const std::string& s) {
-    const auto dots = s.find("..");
-    if (dots == std::string::npos) return false;
-    const auto count = [](const std::string& part, long* value) {
-      if (part.empty() || part.find_first_not_of("0123456789") != std::string::npos) return false;
-      *value = std::strtol(part.c_str(), nullptr, 10);
-      return *value <= kMaxNrev;
-    };
-    long a = 0, b = 0;
-    return count(s.substr(0, dots), &a) && count(s.substr(dots + 2), &b) && a <= b;
+    const std::optional<std::pair<int, int>> range = json_io::NrevRangeFromText(s);
+    return s.find("..") != std::string::npos && range && range->first <= range->second;
   }
 
   std::string source_;
