@@ -339,6 +339,18 @@ std::string FreePhaseTable(const ScanResult& scan, double tu_s) {
                  h.converged ? "yes" : "no",
                  row.free_phase_file.c_str());
   }
+  for (const ScanFamily& row : scan.families) {
+    if (scan.fastest_free_phase_n_rev == row.family.n_rev) {
+      md += Format(
+          "\nFastest converged free-phase extremal that holds the altitude: N_rev %d, tf "
+          "%.8f TU.\n",
+          row.family.n_rev,
+          row.free_phase->tf);
+    }
+  }
+  if (!scan.fastest_free_phase_n_rev) {
+    md += "\nNo converged free-phase extremal holds the altitude.\n";
+  }
   return md;
 }
 
@@ -520,6 +532,14 @@ ScanResult Scan(const cr3bp::Case& judged, const ScanOptions& options) {
       }
     }
   }
+  double fastest_free_tf = 0.0;
+  for (const ScanFamily& row : scan.families) {
+    if (row.free_phase && Feasible(*row.free_phase, judged.approx.min_altitude_km) &&
+        (!scan.fastest_free_phase_n_rev || row.free_phase->tf < fastest_free_tf)) {
+      scan.fastest_free_phase_n_rev = row.family.n_rev;
+      fastest_free_tf = row.free_phase->tf;
+    }
+  }
   scan.assessments = Assess(judged, scan.families);
   return scan;
 }
@@ -600,6 +620,11 @@ nlohmann::json ToJson(const cr3bp::Case& c, const ScanResult& scan) {
     j["rotations_failed"].push_back(std::move(entry));
   }
   j["unreached"] = scan.unreached;
+  if (scan.arrival) {
+    j["fastest_free_phase_n_rev"] = scan.fastest_free_phase_n_rev
+                                        ? json_io::Json(*scan.fastest_free_phase_n_rev)
+                                        : json_io::Json(nullptr);
+  }
   j["fastest_feasible_n_rev"] = scan.fastest_feasible_n_rev
                                     ? json_io::Json(*scan.fastest_feasible_n_rev)
                                     : json_io::Json(nullptr);

@@ -86,6 +86,9 @@ struct ScanResult {
   std::vector<std::string> unreached;
   std::vector<shooting::Family> rotations_failed;
   std::optional<int> fastest_feasible_n_rev;  // its extremal: FastestFeasible()
+  // With the arrival phase free: the family whose converged free-phase extremal is the fastest
+  // that holds the case's altitude (its ScanFamily::free_phase).
+  std::optional<int> fastest_free_phase_n_rev;
   std::vector<PublishedAssessment> assessments;
   // The rows' and families' files, (name, text), named from ScanOptions::file_stem.
   std::vector<std::pair<std::string, std::string>> files;
