@@ -13,7 +13,8 @@
 //    shooting::RespectAltitudeBound), and the fastest feasible one;
 // 4. the published results against the families (validation/families.h);
 // 5. with shoot.arrival "halo", each family's free-phase extremal from its bounded one
-//    (shooting::FreeTheArrivalPhase); the steps above, and the fastest, are the fixed point's.
+//    (shooting::FreeTheArrivalPhase), and the fastest of those that holds the altitude; the
+//    steps above, and their fastest, are the fixed point's.
 
 #include <functional>
 #include <nlohmann/json.hpp>
