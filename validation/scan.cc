@@ -532,14 +532,18 @@ nlohmann::json ToJson(const cr3bp::Case& c, const ScanResult& scan) {
   j["rows"] = json_io::Json::array();
   for (const ScanRow& row : scan.rows) {
     const shooting::IndirectSolution& s = row.solution;
+    // A row that was not shot has no extremal: its figures are null, not an empty solution's 0s.
+    const auto figure = [&](auto value) {
+      return row.shot ? json_io::Json(value) : json_io::Json();
+    };
     j["rows"].push_back({{"n_rev", row.n_rev},
-                         {"extremal_n_rev", s.reintegration.n_rev},
+                         {"extremal_n_rev", figure(s.reintegration.n_rev)},
                          {"approx_tf", row.approx_tf},
                          {"approx_feasible", row.approx_feasible},
-                         {"tf", s.tf},
-                         {"m_p", s.m_p},
-                         {"min_altitude_km", s.reintegration.min_altitude.earth_km},
-                         {"min_altitude_moon_km", s.reintegration.min_altitude.moon_km},
+                         {"tf", figure(s.tf)},
+                         {"m_p", figure(s.m_p)},
+                         {"min_altitude_km", figure(s.reintegration.min_altitude.earth_km)},
+                         {"min_altitude_moon_km", figure(s.reintegration.min_altitude.moon_km)},
                          {"converged", s.converged},
                          {"method", row.method},
                          {"file", row.file}});
