@@ -161,7 +161,7 @@ Action AddFuelCommand(CLI::App& app) {
     for (const double ratio : ratios) tfs.push_back(flags->tf.empty() ? ratio * tf_min : tf_abs);
     const auto progress = [&c, family_n_rev](const shooting::FuelSweepPoint& p) {
       std::printf("%s\n%s\n",
-                  p.summary.BriefReport().c_str(),
+                  p.summary.FullReport().c_str(),
                   validation::FuelSolutionText(p.solution, c).c_str());
       if (!p.solution.converged) {
         std::printf(

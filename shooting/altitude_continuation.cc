@@ -71,6 +71,32 @@ std::string AltitudeContinuationSummary::BriefReport() const {
   return out;
 }
 
+std::string AltitudeContinuationSummary::FullReport() const {
+  std::string out = Format(
+      "Altitude-bound continuation summary\n"
+      "  termination   %s\n"
+      "  message       %s\n"
+      "  bound         from %.6f km to %.6f km\n"
+      "  stretches     %zu\n"
+      "  wall time     %.3f s\n"
+      "  final solve   %s",
+      std::string(ToString(termination)).c_str(),
+      message.c_str(),
+      start_bound_km,
+      reached_bound_km,
+      stretches.size(),
+      wall_s,
+      final_solve.BriefReport().c_str());
+  for (const std::string& change : changes) out += "\n  change        " + change;
+  for (const AltitudePathPoint& point : path) {
+    out += Format("\n  point         bound %.6f km, tf %.9f TU, %zu touches",
+                  point.bound_km,
+                  point.tf,
+                  point.touches.size());
+  }
+  return out;
+}
+
 IndirectSolution SolveWithAltitudeBound(const ShootingProblem& problem,
                                         const ShootingSolver::Options& options,
                                         const Tightening& tightening,

@@ -76,6 +76,8 @@ struct AltitudeContinuationSummary {
             final_solve.status == ShootingStatus::kConverged);
   }
   std::string BriefReport() const;
+  // BriefReport's figures one a line, the active-set changes and the accepted points.
+  std::string FullReport() const;
 };
 
 // The extremal of problem (which must have min_altitude_km) with its active touches, from the

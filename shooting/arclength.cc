@@ -82,6 +82,33 @@ std::string ArclengthSummary::BriefReport() const {
       message.c_str());
 }
 
+std::string ArclengthSummary::FullReport() const {
+  std::string out = Format(
+      "Arclength continuation summary\n"
+      "  termination      %s\n"
+      "  message          %s\n"
+      "  points           %zu (%d turning points, %d rejected steps)\n"
+      "  evaluations      %d\n"
+      "  wall time        %.3f s",
+      std::string(ToString(termination)).c_str(),
+      message.c_str(),
+      path.size(),
+      turning_points,
+      rejected_steps,
+      evaluations,
+      wall_s);
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    const ArclengthPoint& point = path[i];
+    out += Format("\n  point %3zu  p %.9f, step %.3e, %d corrector iterations%s",
+                  i,
+                  point.w[point.w.size() - 1],
+                  point.step,
+                  point.corrector_iterations,
+                  point.turning ? ", past a turning point" : "");
+  }
+  return out;
+}
+
 namespace {
 
 struct Corrected {

@@ -101,6 +101,8 @@ struct ArclengthSummary {
 
   bool IsSolutionUsable() const { return termination == ArclengthTermination::kReachedTarget; }
   std::string BriefReport() const;
+  // BriefReport's figures one a line, then one line per accepted point.
+  std::string FullReport() const;
 };
 
 // Follows the curve through start (corrected onto it at its own p first) until p = p_target.

@@ -171,12 +171,16 @@ std::string_view ToString(FuelTermination termination) {
 }
 
 std::string FuelSummary::BriefReport() const {
-  std::string out = Format("Fuel homotopy: %s (%s); last tf %.8f, eps %.3g; %.2f s",
-                           std::string(ToString(termination)).c_str(),
-                           message.c_str(),
-                           last_tf,
-                           last_eps,
-                           wall_s);
+  return Format("Fuel homotopy: %s (%s); last tf %.8f, eps %.3g; %.2f s",
+                std::string(ToString(termination)).c_str(),
+                message.c_str(),
+                last_tf,
+                last_eps,
+                wall_s);
+}
+
+std::string FuelSummary::FullReport() const {
+  std::string out = BriefReport();
   for (const FuelStage& s : stages) {
     out += Format("\n  %-9s %-28s %3d points, %4d evaluations, %.2f s",
                   s.name.c_str(),

@@ -132,6 +132,8 @@ struct FuelSummary {
 
   bool IsSolutionUsable() const { return termination == FuelTermination::kConverged; }
   std::string BriefReport() const;
+  // BriefReport, then one line per stage.
+  std::string FullReport() const;
 };
 
 struct FuelSolution {

@@ -12,6 +12,34 @@
 
 namespace lt3b::shooting {
 
+std::string_view ToString(RevolutionContinuationTermination termination) {
+  switch (termination) {
+    case RevolutionContinuationTermination::kNotRun:
+      return "not run";
+    case RevolutionContinuationTermination::kConverged:
+      return "converged";
+    case RevolutionContinuationTermination::kCurveStopped:
+      return "curve stopped";
+    case RevolutionContinuationTermination::kNotConverged:
+      return "not converged";
+  }
+  return "unknown";
+}
+
+std::string RevolutionContinuationSummary::FullReport() const {
+  return Format(
+      "Revolution continuation summary\n"
+      "  termination   %s\n"
+      "  N_rev         %d -> %d\n"
+      "  curve         %s\n"
+      "  final solve   %s",
+      std::string(ToString(termination)).c_str(),
+      from_n_rev,
+      from_n_rev + direction,
+      curve.BriefReport().c_str(),
+      final_solve.BriefReport().c_str());
+}
+
 std::string RevolutionContinuationSummary::BriefReport() const {
   std::string report = Format(
       "N_rev %d -> %d: curve %s", from_n_rev, from_n_rev + direction, curve.BriefReport().c_str());
@@ -71,14 +99,18 @@ IndirectSolution SolveByRevolutionContinuation(
   arclength.direction = 1.0;
   arclength.p_min = std::min(arclength.p_min, -1.0);
   summary->curve = Continue(curve, start, arclength, progress);
-  if (!summary->curve.IsSolutionUsable()) return {};
+  if (!summary->curve.IsSolutionUsable()) {
+    summary->termination = RevolutionContinuationTermination::kCurveStopped;
+    return {};
+  }
   const Eigen::VectorXd& end = summary->curve.path.back().w;
   const UnitCostate z = end.head<kUnitCostateSize>();
   IndirectSolution solution =
       ShootingSolver(problem, options).Solve(z, end[kUnitCostateSize], &summary->final_solve);
   solution = SolveTighter(
       problem, options, continuation.tightening, std::move(solution), &summary->final_solve);
-  summary->converged = solution.converged;
+  summary->termination = solution.converged ? RevolutionContinuationTermination::kConverged
+                                            : RevolutionContinuationTermination::kNotConverged;
   return solution;
 }
 

@@ -14,6 +14,7 @@
 
 #include <functional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "shooting/arclength.h"
@@ -28,14 +29,26 @@ struct RevolutionContinuationOptions {
   Tightening tightening;
 };
 
+enum class RevolutionContinuationTermination {
+  kNotRun,        // SolveByRevolutionContinuation was not called
+  kConverged,     // the final solve at the real target converged
+  kCurveStopped,  // the curve ended before p = 1 (curve.termination says why)
+  kNotConverged,  // the curve reached p = 1; the final solve there did not converge
+};
+std::string_view ToString(RevolutionContinuationTermination termination);
+
 struct RevolutionContinuationSummary {
+  RevolutionContinuationTermination termination = RevolutionContinuationTermination::kNotRun;
   int from_n_rev = 0;
   int direction = 0;
   ArclengthSummary curve;
-  ShootingSolver::Summary final_solve;  // Solve was not called unless the curve reached p = 1
-  bool converged = false;
+  ShootingSolver::Summary final_solve;  // not run unless the curve reached p = 1
 
+  bool IsSolutionUsable() const {
+    return termination == RevolutionContinuationTermination::kConverged;
+  }
   std::string BriefReport() const;
+  std::string FullReport() const;
 };
 
 // The target rotated by angle phi about the Earth (see above).

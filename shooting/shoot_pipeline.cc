@@ -166,7 +166,7 @@ IndirectSolution ShootFromGuess(const ShootingProblem& problem,
     Report(options, Format("continuation to N_rev %d: ", c.target_n_rev) + c.BriefReport());
     record.iterations += c.iterations;
     record.wall_s += c.wall_s;
-    if (c.reached_target) {
+    if (c.IsSolutionUsable()) {
       solution = std::move(continued);
       record.method = "target continuation";
       record.status = c.last.status;

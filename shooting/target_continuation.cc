@@ -21,13 +21,55 @@ bool ContinuationOptions::IsValid(std::string* error) const {
   return false;
 }
 
+std::string_view ToString(ContinuationTermination termination) {
+  switch (termination) {
+    case ContinuationTermination::kNotRun:
+      return "not run";
+    case ContinuationTermination::kReachedTarget:
+      return "reached the target";
+    case ContinuationTermination::kInvalidOptions:
+      return "invalid options";
+    case ContinuationTermination::kGuessDoesNotPropagate:
+      return "guess does not propagate";
+    case ContinuationTermination::kStartNotSolved:
+      return "start not solved";
+    case ContinuationTermination::kTimedOut:
+      return "timed out";
+    case ContinuationTermination::kCurveStopped:
+      return "curve stopped";
+    case ContinuationTermination::kNotConverged:
+      return "not converged";
+  }
+  return "unknown";
+}
+
 std::string ContinuationSummary::BriefReport() const {
   return Format("%s at s = %.4f: %d Ceres iterations, %.3f s; ",
-                reached_target ? "reached the target" : "stopped",
+                IsSolutionUsable() ? "reached the target" : "stopped",
                 s,
                 iterations,
                 wall_s) +
          message;
+}
+
+std::string ContinuationSummary::FullReport() const {
+  return Format(
+      "Target continuation summary\n"
+      "  termination   %s\n"
+      "  message       %s\n"
+      "  s             %.6f (target N_rev %d)\n"
+      "  iterations    %d (Ceres, the solves at both ends)\n"
+      "  wall time     %.3f s\n"
+      "  curve         %s\n"
+      "  last solve    %s",
+      std::string(ToString(termination)).c_str(),
+      message.c_str(),
+      s,
+      target_n_rev,
+      iterations,
+      wall_s,
+      curve.BriefReport().c_str(),
+      last.BriefReport().c_str());
 }
 
 IndirectSolution SolveByTargetContinuation(const ShootingProblem& problem,
@@ -44,6 +86,7 @@ IndirectSolution SolveByTargetContinuation(const ShootingProblem& problem,
   *summary = ContinuationSummary{};
   std::string error;
   if (!continuation.IsValid(&error)) {
+    summary->termination = ContinuationTermination::kInvalidOptions;
     summary->message = error;
     return {};
   }
@@ -58,6 +101,7 @@ IndirectSolution SolveByTargetContinuation(const ShootingProblem& problem,
   cr3bp::Trajectory path;
   const indirect::Propagation run = propagator.Propagate(y0, 0.0, tf, &path);
   if (run.status != indirect::PropagationStatus::kReachedEnd) {
+    summary->termination = ContinuationTermination::kGuessDoesNotPropagate;
     summary->message =
         "the guess's extremal does not reach tf: " + std::string(indirect::ToString(run.status));
     return {};
@@ -72,7 +116,10 @@ IndirectSolution SolveByTargetContinuation(const ShootingProblem& problem,
   const auto target_at = [&](double s) {
     return cr3bp::PolarToSynodic(from + s * (to - from), problem.mu);
   };
-  const auto finish = [&](IndirectSolution solution, const std::string& message) {
+  const auto finish = [&](ContinuationTermination termination,
+                          IndirectSolution solution,
+                          const std::string& message) {
+    summary->termination = termination;
     summary->message = message;
     summary->wall_s = elapsed_s();
     return solution;
@@ -91,7 +138,9 @@ IndirectSolution SolveByTargetContinuation(const ShootingProblem& problem,
       ShootingSolver(at_start, start_options).Solve(lambda, tf, &summary->last);
   summary->iterations += summary->last.iterations;
   if (!first.converged) {
-    return finish({}, "the solve at the guess's own end point failed: " + summary->last.message);
+    return finish(ContinuationTermination::kStartNotSolved,
+                  {},
+                  "the solve at the guess's own end point failed: " + summary->last.message);
   }
 
   constexpr int kN = kTargetCurveParameter;
@@ -108,7 +157,8 @@ IndirectSolution SolveByTargetContinuation(const ShootingProblem& problem,
   arclength.p_min = std::min(arclength.p_min, -1.0);
   arclength.max_wall_s = max_wall_s - elapsed_s();
   if (!(arclength.max_wall_s > 0.0)) {
-    return finish({},
+    return finish(ContinuationTermination::kTimedOut,
+                  {},
                   Format("wall-clock guard: %.1f s spent at the start (max_wall_s %.1f s)",
                          elapsed_s(),
                          max_wall_s));
@@ -116,7 +166,9 @@ IndirectSolution SolveByTargetContinuation(const ShootingProblem& problem,
   summary->curve = Continue(curve, w0, arclength);
   const ArclengthSummary& c = summary->curve;
   if (!c.path.empty()) summary->s = c.path.back().w[kN];
-  if (!c.IsSolutionUsable()) return finish({}, "the curve " + c.BriefReport());
+  if (!c.IsSolutionUsable()) {
+    return finish(ContinuationTermination::kCurveStopped, {}, "the curve " + c.BriefReport());
+  }
 
   // The curve's end is at s = 1 to the corrector's tolerance; the caller's options judge it.
   const Eigen::VectorXd& end = c.path.back().w;
@@ -128,8 +180,9 @@ IndirectSolution SolveByTargetContinuation(const ShootingProblem& problem,
   solution = SolveTighter(
       problem, final_options, continuation.tightening, std::move(solution), &summary->last);
   summary->iterations += summary->last.iterations;
-  summary->reached_target = solution.converged;
   return finish(
+      solution.converged ? ContinuationTermination::kReachedTarget
+                         : ContinuationTermination::kNotConverged,
       std::move(solution),
       Format(
           "curve: %zu points, %d turning points; final solve: ", c.path.size(), c.turning_points) +

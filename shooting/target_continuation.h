@@ -14,6 +14,7 @@
 
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include "indirect/min_time_system.h"
 #include "shooting/arclength.h"
@@ -46,8 +47,20 @@ struct ContinuationOptions {
   bool IsValid(std::string* error) const;
 };
 
+enum class ContinuationTermination {
+  kNotRun,                 // SolveByTargetContinuation was not called
+  kReachedTarget,          // the final solve at the real target converged
+  kInvalidOptions,         // ContinuationOptions::IsValid failed
+  kGuessDoesNotPropagate,  // the guess's extremal does not reach tf
+  kStartNotSolved,         // the solve at the guess's own end point did not converge
+  kTimedOut,               // max_wall_s was spent before the curve started
+  kCurveStopped,           // the curve ended before s = 1 (curve.termination says why)
+  kNotConverged,           // the curve reached s = 1; the final solve there did not converge
+};
+std::string_view ToString(ContinuationTermination termination);
+
 struct ContinuationSummary {
-  bool reached_target = false;
+  ContinuationTermination termination = ContinuationTermination::kNotRun;
   double s = 0.0;        // the curve's last homotopy parameter (1 at the target)
   int target_n_rev = 0;  // the revolution count the targets were unwrapped to
   int iterations = 0;    // Ceres iterations of the solves at the two ends
@@ -56,14 +69,16 @@ struct ContinuationSummary {
   ArclengthSummary curve;
   ShootingSolver::Summary last;  // of the last solve: at the target, or at the start if it failed
 
+  bool IsSolutionUsable() const { return termination == ContinuationTermination::kReachedTarget; }
   std::string BriefReport() const;
+  std::string FullReport() const;
 };
 
 // From lambda (multiplier 1) and tf, whose extremal ends at its own point, to problem.target
 // reached with n_rev revolutions, or without n_rev with the count nearest that end point's
 // unwrapped angle (the line then turns the angle by less than half a revolution). Returns the
 // final solve's extremal when the curve reached s = 1 (converged only if
-// summary->reached_target), an empty one otherwise; summary says where the curve stopped.
+// summary->IsSolutionUsable()), an empty one otherwise; summary says where the curve stopped.
 IndirectSolution SolveByTargetContinuation(const ShootingProblem& problem,
                                            const ShootingSolver::Options& options,
                                            const ContinuationOptions& continuation,

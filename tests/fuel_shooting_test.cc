@@ -95,6 +95,20 @@ double WorstColumnError(
 // relative) gives ~1e-7 relative, the switch location (1e-13 in time) ~1e-6.
 constexpr double kJacobianTolerance = 1e-4;
 
+// BriefReport is one line, as every Summary's; FullReport adds one line per stage.
+TEST(FuelShootingTest, TheBriefReportIsOneLineAndTheFullOneListsTheStages) {
+  FuelSummary summary;
+  EXPECT_EQ(summary.BriefReport(),
+            "Fuel homotopy: not run (SolveFuel was not called); last tf 0.00000000, eps 1; 0.00 s");
+  summary.stages.push_back({"scale", "reached the target", 3, 10, 0.25});
+  summary.stages.push_back({"bang-bang", "converged", 4, 5, 0.5});
+  EXPECT_EQ(summary.BriefReport().find('\n'), std::string::npos);
+  EXPECT_EQ(summary.FullReport(),
+            summary.BriefReport() +
+                "\n  scale     reached the target             3 points,   10 evaluations, 0.25 s"
+                "\n  bang-bang converged                      4 points,    5 evaluations, 0.50 s");
+}
+
 TEST(FuelShootingTest, SmoothJacobianMatchesCentralDifferences) {
   const Extremal e = TenNRev5();
   const double k_star =

@@ -66,7 +66,13 @@ TEST(RevolutionContinuationTest, FillsBothNeighboursOfTheTenNewtonExtremal) {
     // Converged extremals (re-integrated to 1e-9) of one family: tf to the scan's 8 decimals.
     EXPECT_NEAR(f.solution.tf, expected_tf[k], 5e-9) << k;
     EXPECT_EQ(f.route, k == 1 ? "guide" : "rotation from N_rev 5") << k;
+    // The guide's was never run; a rotation's says it converged.
+    EXPECT_EQ(f.rotation.termination,
+              k == 1 ? RevolutionContinuationTermination::kNotRun
+                     : RevolutionContinuationTermination::kConverged)
+        << k;
     if (k != 1) {
+      EXPECT_TRUE(f.rotation.IsSolutionUsable());
       EXPECT_TRUE(f.rotation.curve.IsSolutionUsable());
       EXPECT_EQ(f.rotation.curve.path.back().w[kUnitCostateSize + 1], 1.0);
     }

@@ -145,7 +145,7 @@ TEST(ShootPipelineTest, TheFiveNewtonSpiralConvergesByContinuationToItsOwnCount)
                                                        &summary);
   std::printf("%s\n", summary.BriefReport().c_str());
   EXPECT_EQ(summary.target_n_rev, 8);
-  ASSERT_TRUE(summary.reached_target) << summary.BriefReport();
+  ASSERT_TRUE(summary.IsSolutionUsable()) << summary.BriefReport();
   ASSERT_TRUE(s.converged);
   EXPECT_LT(s.reintegration.pos_err, 1e-9);
   EXPECT_LT(s.reintegration.vel_err, 1e-9);

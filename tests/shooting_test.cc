@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <random>
 
 #include "cr3bp/case.h"
@@ -233,7 +234,8 @@ TEST(TargetContinuationTest, ReachesTheTargetFromAFarGuess) {
   const IndirectSolution s = SolveByTargetContinuation(
       e.problem, options, ContinuationOptions{}, guess, e.tf, n_rev, &summary);
   std::printf("%s\n", summary.BriefReport().c_str());
-  ASSERT_TRUE(summary.reached_target) << summary.message;
+  ASSERT_TRUE(summary.IsSolutionUsable()) << summary.message;
+  EXPECT_EQ(summary.termination, ContinuationTermination::kReachedTarget);
   EXPECT_TRUE(s.converged);
   EXPECT_TRUE(NearRelative(s.tf, e.tf, kRecovery));
   for (int i = 0; i < 7; ++i) {
@@ -251,6 +253,29 @@ TEST(TargetContinuationTest, DefaultsAreValid) {
   EXPECT_EQ(error,
             "ContinuationOptions::arclength: ArclengthOptions::initial_step must be in "
             "[min_step, max_step], got 0.05");
+}
+
+// A target continuation's summary carries its end as a status, as every Summary does: not run
+// until called, and a bad option is its own status before anything is propagated.
+TEST(TargetContinuationTest, TheSummarySaysHowItEnded) {
+  const ContinuationSummary not_run;
+  EXPECT_EQ(not_run.termination, ContinuationTermination::kNotRun);
+  EXPECT_FALSE(not_run.IsSolutionUsable());
+  EXPECT_EQ(not_run.BriefReport(),
+            "stopped at s = 0.0000: 0 Ceres iterations, 0.000 s; SolveByTargetContinuation was not "
+            "called");
+  EXPECT_NE(not_run.FullReport().find("\n  termination   not run\n"), std::string::npos);
+
+  const Extremal e = DrawExtremal(kSeed, kTf);
+  ContinuationOptions bad;
+  bad.start_tolerance = 0.0;
+  ContinuationSummary summary;
+  const IndirectSolution s = SolveByTargetContinuation(
+      e.problem, ShootingSolver::Options{}, bad, e.lambda, e.tf, std::nullopt, &summary);
+  EXPECT_FALSE(s.converged);
+  EXPECT_EQ(summary.termination, ContinuationTermination::kInvalidOptions);
+  EXPECT_FALSE(summary.IsSolutionUsable());
+  EXPECT_EQ(summary.message, "ContinuationOptions::start_tolerance must be > 0, got 0");
 }
 
 TEST(ShootingSolverTest, InvalidGuessIsAStatus) {
