@@ -97,13 +97,9 @@ void BM_MultipleShoot(benchmark::State& state) {
     MultipleShootingSolver::Summary summary;
     const IndirectSolution s =
         solver.Solve(guess.lambda0, guess.tf, setup.approx.trajectory, &summary);
-    Report(state,
-           s,
-           summary.iterations + summary.single.iterations,
-           summary.wall_s,
-           summary.BriefReport());
-    state.counters["ms_iterations"] = summary.iterations;
-    state.counters["ms_pos_err"] = summary.ms_pos_err;
+    Report(state, s, summary.iterations, summary.wall_s, summary.BriefReport());
+    state.counters["ms_iterations"] = summary.multiple->iterations;
+    state.counters["ms_pos_err"] = summary.multiple->pos_err;
   }
 }
 BENCHMARK(BM_MultipleShoot)

@@ -7,6 +7,7 @@ lt3b_add_stage(shooting
   shoot_pipeline.cc
   shooting_solver.cc
   solution_io.cc
+  solve_support.cc
   target_continuation.cc
   target_curve.cc
   touch_set.cc

@@ -72,13 +72,15 @@ SegmentCostFunction::SegmentCostFunction(const ShootingProblem& problem,
                                          const cr3bp::IntegratorOptions& propagation,
                                          Start start,
                                          End end,
-                                         double fraction)
+                                         double fraction,
+                                         Clock::time_point deadline)
     : problem_(problem),
       propagator_(
           indirect::MinTimeSystem(problem.engine, problem.mu, 0.0), propagation, problem.lu_km),
       start_(start),
       end_(end),
-      fraction_(fraction) {
+      fraction_(fraction),
+      deadline_(deadline) {
   set_num_residuals(end == End::kNode ? kStateCostateSize : kTargetResidualSize);
   std::vector<int32_t>* sizes = mutable_parameter_block_sizes();
   sizes->push_back(start == Start::kInitialState ? kUnitCostateSize : kStateCostateSize);
@@ -99,8 +101,11 @@ bool SegmentCostFunction::Evaluate(double const* const* parameters,
   if (!(tf > 0.0) || !y0.allFinite() || y0.segment<3>(kLv).norm() == 0.0) return false;
   const bool want_stm = jacobians != nullptr;
   const double duration = fraction_ * tf;
-  const indirect::Propagation run = want_stm ? propagator_.PropagateWithStm(y0, 0.0, duration)
-                                             : propagator_.Propagate(y0, 0.0, duration);
+  cr3bp::IntegratorOptions options = propagator_.options();
+  if (!internal::WithinDeadline(deadline_, &options)) return false;
+  const indirect::MinTimePropagator propagator(propagator_.system(), options, problem_.lu_km);
+  const indirect::Propagation run = want_stm ? propagator.PropagateWithStm(y0, 0.0, duration)
+                                             : propagator.Propagate(y0, 0.0, duration);
   if (run.status != indirect::PropagationStatus::kReachedEnd) return false;
   const StateCostate& yf = run.final_state;
 
@@ -210,32 +215,6 @@ bool MultipleShootingSolver::Options::IsValid(std::string* error) const {
   return true;
 }
 
-std::string MultipleShootingSolver::Summary::BriefReport() const {
-  const double max_defect =
-      node_defects.empty() ? 0.0 : *std::max_element(node_defects.begin(), node_defects.end());
-  return Format(
-      "%s: K = %d, %d iterations (%d successful), |residual| %.3e -> %.3e, max node "
-      "defect %.3e, |d[r,v](tf)/dz| %.3e; its single re-integration pos_err %.3e, "
-      "vel_err %.3e; %s; %.3f s (multiple shooting %.3f s, %s); %s",
-      std::string(ToString(status)).c_str(),
-      segments,
-      iterations,
-      successful_iterations,
-      initial_residual_norm,
-      final_residual_norm,
-      max_defect,
-      terminal_sensitivity,
-      ms_pos_err,
-      ms_vel_err,
-      finished_with_single_shooting
-          ? ("single-shooting finish: " + std::to_string(single.iterations) + " iterations").c_str()
-          : "no single-shooting finish",
-      wall_s,
-      solve_wall_s,
-      linear_solver.c_str(),
-      message.c_str());
-}
-
 MultipleShootingSolver::MultipleShootingSolver(const ShootingProblem& problem,
                                                const Options& options)
     : problem_(problem), options_(options) {}
@@ -245,6 +224,7 @@ IndirectSolution MultipleShootingSolver::Solve(const indirect::Costate& lambda,
                                                const cr3bp::Trajectory& guide,
                                                Summary* summary) const {
   *summary = Summary{};
+  summary->multiple.emplace().segments = options_.segments;
   std::string error;
   if (!options_.IsValid(&error)) {
     summary->status = ShootingStatus::kInvalidOptions;
@@ -270,6 +250,8 @@ IndirectSolution MultipleShootingSolver::Solve(const UnitCostate& z_guess,
                                                Summary* summary) const {
   const auto start = std::chrono::steady_clock::now();
   *summary = Summary{};
+  MultipleShootingDetails& details = summary->multiple.emplace();
+  details.segments = options_.segments;
   IndirectSolution solution;
   std::string error;
   if (!options_.IsValid(&error)) {
@@ -278,36 +260,42 @@ IndirectSolution MultipleShootingSolver::Solve(const UnitCostate& z_guess,
     return solution;
   }
   const int k_segments = options_.segments;
-  summary->segments = k_segments;
   if (static_cast<int>(nodes_guess.size()) != k_segments - 1) {
     summary->status = ShootingStatus::kInvalidGuess;
     summary->message = "expected " + std::to_string(k_segments - 1) + " interior nodes, got " +
                        std::to_string(nodes_guess.size());
     return solution;
   }
+  const ShootingSolver::Options& o = options_.shooting;
+  const internal::WallGuard guard(start, o.max_wall_s);
 
   // The unknowns, at addresses that stay put while Ceres works on them.
   UnitCostate z = z_guess.normalized();
   double tf = tf_guess;
   std::vector<StateCostate> nodes = nodes_guess;
 
-  // The blocks: start conditions, then segment k from (z or Y_k) to (Y_{k+1} or the target).
+  // The blocks: start conditions, then segment k from (z or Y_k) to (Y_{k+1} or the target), their
+  // propagations cut off at deadline.
   struct Block {
     std::unique_ptr<ceres::CostFunction> cost;
     std::vector<double*> parameters;
   };
-  std::vector<Block> blocks;
-  blocks.push_back({std::make_unique<StartConditionsCostFunction>(problem_), {z.data()}});
-  const double fraction = 1.0 / k_segments;
-  for (int k = 0; k < k_segments; ++k) {
-    using Segment = SegmentCostFunction;
-    const Segment::Start from = k == 0 ? Segment::Start::kInitialState : Segment::Start::kNode;
-    const Segment::End to = k == k_segments - 1 ? Segment::End::kTarget : Segment::End::kNode;
-    Block b{std::make_unique<Segment>(problem_, options_.shooting.propagation, from, to, fraction),
-            {k == 0 ? z.data() : nodes[k - 1].data(), &tf}};
-    if (to == Segment::End::kNode) b.parameters.push_back(nodes[k].data());
-    blocks.push_back(std::move(b));
-  }
+  const auto make_blocks = [&](std::chrono::steady_clock::time_point deadline) {
+    std::vector<Block> blocks;
+    blocks.push_back({std::make_unique<StartConditionsCostFunction>(problem_), {z.data()}});
+    const double fraction = 1.0 / k_segments;
+    for (int k = 0; k < k_segments; ++k) {
+      using Segment = SegmentCostFunction;
+      const Segment::Start from = k == 0 ? Segment::Start::kInitialState : Segment::Start::kNode;
+      const Segment::End to = k == k_segments - 1 ? Segment::End::kTarget : Segment::End::kNode;
+      Block b{std::make_unique<Segment>(problem_, o.propagation, from, to, fraction, deadline),
+              {k == 0 ? z.data() : nodes[k - 1].data(), &tf}};
+      if (to == Segment::End::kNode) b.parameters.push_back(nodes[k].data());
+      blocks.push_back(std::move(b));
+    }
+    return blocks;
+  };
+  const std::vector<Block> blocks = make_blocks(guard.deadline());
   // Residuals (and, when asked, the Jacobian blocks) of every block at the current unknowns.
   struct Evaluation {
     std::vector<Eigen::VectorXd> residuals;
@@ -317,13 +305,13 @@ IndirectSolution MultipleShootingSolver::Solve(const UnitCostate& z_guess,
     int failed_block = -1;
     double norm = 0.0;
   };
-  auto evaluate = [&](bool with_jacobians) {
+  auto evaluate = [](const std::vector<Block>& at, bool with_jacobians) {
     Evaluation e;
-    e.residuals.resize(blocks.size());
-    e.jacobians.resize(blocks.size());
+    e.residuals.resize(at.size());
+    e.jacobians.resize(at.size());
     double squared = 0.0;
-    for (std::size_t b = 0; b < blocks.size(); ++b) {
-      const ceres::CostFunction& cost = *blocks[b].cost;
+    for (std::size_t b = 0; b < at.size(); ++b) {
+      const ceres::CostFunction& cost = *at[b].cost;
       e.residuals[b].resize(cost.num_residuals());
       std::vector<double*> jacobian_pointers;
       if (with_jacobians) {
@@ -332,7 +320,7 @@ IndirectSolution MultipleShootingSolver::Solve(const UnitCostate& z_guess,
           jacobian_pointers.push_back(e.jacobians[b].back().data());
         }
       }
-      if (!cost.Evaluate(blocks[b].parameters.data(),
+      if (!cost.Evaluate(at[b].parameters.data(),
                          e.residuals[b].data(),
                          with_jacobians ? jacobian_pointers.data() : nullptr)) {
         if (e.failed_block < 0) e.failed_block = static_cast<int>(b);
@@ -344,11 +332,12 @@ IndirectSolution MultipleShootingSolver::Solve(const UnitCostate& z_guess,
     return e;
   };
 
-  const Evaluation initial = evaluate(false);
+  const Evaluation initial = evaluate(blocks, false);
   if (initial.failed_block >= 0) {
-    summary->status = ShootingStatus::kInvalidGuess;
+    summary->status = guard.TimedOut() ? ShootingStatus::kTimedOut : ShootingStatus::kInvalidGuess;
     summary->message =
-        initial.failed_block == 0
+        guard.TimedOut() ? guard.Message() + " in the guess's first propagation"
+        : initial.failed_block == 0
             ? std::string("the guess has |lv(0)| = 0 or is not finite")
             : "segment " + std::to_string(initial.failed_block - 1) +
                   " of the guess does not propagate: tf <= 0, |lv| = 0, non-finite or a primary "
@@ -363,9 +352,8 @@ IndirectSolution MultipleShootingSolver::Solve(const UnitCostate& z_guess,
   ceres::Problem problem(problem_options);
   for (const Block& b : blocks) problem.AddResidualBlock(b.cost.get(), nullptr, b.parameters);
 
-  const ShootingSolver::Options& o = options_.shooting;
-  ceres::Solver::Options ceres_options;
-  ceres_options.trust_region_strategy_type = o.trust_region_strategy;
+  ResidualCallback callback(o.residual_tolerance);
+  ceres::Solver::Options ceres_options = internal::CeresOptions(o, guard, &callback);
   ceres_options.linear_solver_type = options_.linear_solver_type;
   if (options_.linear_solver_type == ceres::SPARSE_NORMAL_CHOLESKY) {
     if (ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::SUITE_SPARSE)) {
@@ -376,40 +364,34 @@ IndirectSolution MultipleShootingSolver::Solve(const UnitCostate& z_guess,
       ceres_options.linear_solver_type = ceres::DENSE_QR;
     }
   }
-  summary->linear_solver = ceres::LinearSolverTypeToString(ceres_options.linear_solver_type);
+  details.linear_solver = ceres::LinearSolverTypeToString(ceres_options.linear_solver_type);
   if (ceres_options.linear_solver_type == ceres::SPARSE_NORMAL_CHOLESKY) {
-    summary->linear_solver += std::string(" (") +
-                              ceres::SparseLinearAlgebraLibraryTypeToString(
-                                  ceres_options.sparse_linear_algebra_library_type) +
-                              ")";
+    details.linear_solver += std::string(" (") +
+                             ceres::SparseLinearAlgebraLibraryTypeToString(
+                                 ceres_options.sparse_linear_algebra_library_type) +
+                             ")";
   }
-  ceres_options.max_num_iterations = o.max_iterations;
-  ceres_options.initial_trust_region_radius = o.initial_trust_region_radius;
-  ceres_options.function_tolerance = o.function_tolerance;
-  ceres_options.gradient_tolerance = o.gradient_tolerance;
-  ceres_options.parameter_tolerance = o.parameter_tolerance;
-  ceres_options.logging_type = ceres::SILENT;
   ceres_options.num_threads = options_.num_threads;
-  ResidualCallback callback(o.residual_tolerance);
-  ceres_options.callbacks.push_back(&callback);
   ceres::Solver::Summary ceres_summary;
   ceres::Solve(ceres_options, &problem, &ceres_summary);
-  summary->solve_wall_s = Seconds(start);
-  summary->ceres_report = ceres_summary.BriefReport();
-  summary->iterations = ceres_summary.num_successful_steps + ceres_summary.num_unsuccessful_steps;
-  summary->successful_iterations = ceres_summary.num_successful_steps;
+  internal::RecordCeres(ceres_summary, start, summary);
+  details.iterations = summary->iterations;
+  details.successful_iterations = summary->successful_iterations;
+  const bool solve_timed_out = guard.TimedOut();
 
-  // With the STMs, as Ceres evaluated its iterates (see ShootingSolver::Solve).
-  const Evaluation final_point = evaluate(true);
+  // With the STMs, as Ceres evaluated its iterates (see ShootingSolver::Solve), and a fresh
+  // allowance: past the solve's deadline the segments would refuse to propagate.
+  const Evaluation final_point =
+      evaluate(make_blocks(guard.DeadlineFrom(std::chrono::steady_clock::now())), true);
   summary->final_residual_norm = final_point.norm;
   if (final_point.failed_block < 0) {
     for (int k = 1; k < k_segments; ++k) {
-      summary->node_defects.push_back(final_point.residuals[k].norm());  // segment k - 1's end
+      details.node_defects.push_back(final_point.residuals[k].norm());  // segment k - 1's end
     }
     // d y(end of segment k) / dz along the chain: segment 0's z block, then each STM.
     Eigen::MatrixXd chain = final_point.jacobians[1][0];
     for (int k = 1; k < k_segments; ++k) chain = final_point.jacobians[k + 1][0] * chain;
-    summary->terminal_sensitivity =
+    details.terminal_sensitivity =
         Eigen::JacobiSVD<Eigen::MatrixXd>(chain.topRows(6)).singularValues()[0];
     const Eigen::VectorXd& terminal = final_point.residuals.back();
     solution.residual << terminal, final_point.residuals[0][0];
@@ -417,47 +399,41 @@ IndirectSolution MultipleShootingSolver::Solve(const UnitCostate& z_guess,
   solution.unit = z.normalized();
   solution.tf = tf;
   solution.m_p = problem_.engine.MassFlow() * tf;
-  if (!(z[0] > 0.0)) {
-    summary->status = ShootingStatus::kBadMultiplier;
-    summary->message = "Ceres ended at cost multiplier " + std::to_string(z[0]) + " (" +
-                       ceres_summary.message + ")";
-    summary->wall_s = Seconds(start);
-    return solution;
-  }
+  if (internal::EndsAtBadMultiplier(z[0], ceres_summary, start, summary)) return solution;
   solution.lambda0 = ToMultiplierOne(solution.unit);
 
   const ShootingSolver single(problem_, o);
+  const auto check_start = std::chrono::steady_clock::now();
   solution.reintegration = single.Reintegrate(solution.lambda0, tf, &solution.trajectory);
+  summary->reintegration_wall_s = Seconds(check_start);
   const Reintegration& check = solution.reintegration;
-  summary->ms_pos_err = check.pos_err;
-  summary->ms_vel_err = check.vel_err;
-  auto meets = [&](const Reintegration& r) {
-    return r.status == indirect::PropagationStatus::kReachedEnd &&
-           r.pos_err < o.position_tolerance && r.vel_err < o.velocity_tolerance;
-  };
-  solution.converged = meets(check);
-  summary->message = Format(
-      "multiple shooting's single re-integration: %s, pos_err %.3e LU, vel_err %.3e VU "
-      "(tolerances %.1e, %.1e); Ceres: %s",
-      std::string(indirect::ToString(check.status)).c_str(),
-      check.pos_err,
-      check.vel_err,
-      o.position_tolerance,
-      o.velocity_tolerance,
-      ceres_summary.message.c_str());
+  details.pos_err = check.pos_err;
+  details.vel_err = check.vel_err;
+  const ConvergenceCheck judged = CheckConvergence(problem_, o, check);
+  solution.converged = judged.converged;
+  summary->message = "multiple shooting's single " + judged.message + "; " +
+                     (solve_timed_out && !solution.converged ? guard.Message() + "; " : "") +
+                     "Ceres: " + ceres_summary.message;
 
-  if (!solution.converged && options_.finish_with_single_shooting) {
-    summary->finished_with_single_shooting = true;
-    IndirectSolution finished = single.Solve(solution.unit, tf, &summary->single);
+  if (!solution.converged && !solve_timed_out && options_.finish_with_single_shooting) {
+    details.finished_with_single_shooting = true;
+    ShootingSolver::Summary finish;
+    IndirectSolution finished = single.Solve(solution.unit, tf, &finish);
+    details.finish_status = finish.status;
+    details.finish_iterations = finish.iterations;
+    summary->iterations += finish.iterations;
+    summary->successful_iterations += finish.successful_iterations;
     const bool better = finished.converged ||
-                        (summary->single.status == ShootingStatus::kNotConverged &&
+                        (finish.status == ShootingStatus::kNotConverged &&
                          std::max(finished.reintegration.pos_err, finished.reintegration.vel_err) <
                              std::max(check.pos_err, check.vel_err));
-    summary->message += "; single-shooting finish: " + summary->single.message +
+    summary->message += "; single-shooting finish: " + finish.message +
                         (better ? " (kept)" : " (discarded: no better)");
     if (better) solution = std::move(finished);
   }
-  summary->status = solution.converged ? ShootingStatus::kConverged : ShootingStatus::kNotConverged;
+  summary->status = solution.converged ? ShootingStatus::kConverged
+                    : solve_timed_out  ? ShootingStatus::kTimedOut
+                                       : ShootingStatus::kNotConverged;
   summary->wall_s = Seconds(start);
   return solution;
 }

@@ -14,6 +14,7 @@
 #include <ceres/ceres.h>
 
 #include <Eigen/Core>
+#include <chrono>
 #include <string>
 #include <vector>
 
@@ -29,17 +30,20 @@ namespace lt3b::shooting {
 // y(end) - Y_{k+1}, 14) or at the target (residuals r - rf, v - vf, lm: 7). The Jacobian: the STM
 // from the start, the flow f(y(end)) times fraction for tf (the system is autonomous, so only the
 // duration depends on tf), -I for the next node. Evaluate returns false, as Ceres expects of an
-// infeasible point, when tf <= 0, |lv| = 0 at the start or the propagation does not reach the end.
+// infeasible point, when tf <= 0, |lv| = 0 at the start, the propagation does not reach the end or
+// the deadline has passed (the propagation is cut off at it, as ShootingCostFunction's).
 class SegmentCostFunction : public ceres::CostFunction {
  public:
   enum class Start { kInitialState, kNode };
   enum class End { kNode, kTarget };
 
+  using Clock = std::chrono::steady_clock;
   SegmentCostFunction(const ShootingProblem& problem,
                       const cr3bp::IntegratorOptions& propagation,
                       Start start,
                       End end,
-                      double fraction);
+                      double fraction,
+                      Clock::time_point deadline = Clock::time_point::max());
 
   bool Evaluate(double const* const* parameters,
                 double* residuals,
@@ -51,6 +55,7 @@ class SegmentCostFunction : public ceres::CostFunction {
   Start start_;
   End end_;
   double fraction_;
+  Clock::time_point deadline_;
 };
 
 // H(0) and |z|^2 - 1 on z alone: H(0) is linear in z with gradient [1, x'(0)] (as in
@@ -87,9 +92,12 @@ class MultipleShootingSolver {
   struct Options {
     // K: 1 is single shooting in this formulation.
     int segments = 4;
-    // The propagations, tolerances, Ceres trust region, stopping rules and the converged check,
-    // with the same meaning as in single shooting; residual_tolerance applies to the whole
-    // residual vector, defects included.
+    // The propagations, tolerances, Ceres trust region, stopping rules, the converged check and
+    // max_wall_s, with the same meaning as in single shooting; residual_tolerance applies to the
+    // whole residual vector, defects included. The wall-clock guard covers the guess and the
+    // multiple-shooting solve (status kTimedOut unless the last point converged, and then no
+    // finish); the re-integration has the same allowance again, and a finish is a single-shooting
+    // solve with its own, as SolveTighter's solves are.
     ShootingSolver::Options shooting;
     // The normal equations of the block-banded Jacobian, sparse (SuiteSparse, else Eigen's).
     // DENSE_QR is accepted for comparison (shooting/README.md measures both).
@@ -104,32 +112,9 @@ class MultipleShootingSolver {
     bool IsValid(std::string* error) const;
   };
 
-  struct Summary {
-    ShootingStatus status = ShootingStatus::kNotConverged;
-    std::string message = "Solve was not called";
-    std::string ceres_report;   // Ceres' BriefReport of the multiple-shooting solve
-    std::string linear_solver;  // as used (a sparse type falls back to DENSE_QR if unavailable)
-    int segments = 0;
-    int iterations = 0;  // Ceres iterations of the multiple-shooting solve, successful and not
-    int successful_iterations = 0;
-    // Euclidean norms of all residuals (defects included) at the guess and the final Ceres point.
-    double initial_residual_norm = 0.0;
-    double final_residual_norm = 0.0;
-    // |y_k(t_{k+1}) - Y_{k+1}| of each interior node at the final Ceres point (K - 1 entries).
-    std::vector<double> node_defects;
-    // Largest singular value of d[r, v](tf) / dz through the product of the segment STMs at the
-    // final point: how far the single re-integration's end moves per unit change of z.
-    double terminal_sensitivity = 0.0;
-    // The multiple-shooting solution's own single re-integration, before any finish.
-    double ms_pos_err = 0.0;
-    double ms_vel_err = 0.0;
-    bool finished_with_single_shooting = false;
-    ShootingSolver::Summary single;  // of the finish, when it ran
-    double solve_wall_s = 0.0;       // the multiple-shooting solve
-    double wall_s = 0.0;             // everything, re-integrations and finish included
-
-    std::string BriefReport() const;
-  };
+  // The one summary of single and multiple shooting, with its `multiple` details set; its
+  // iterations and times include the single-shooting finish.
+  using Summary = ShootingSummary;
 
   MultipleShootingSolver(const ShootingProblem& problem, const Options& options);
 

@@ -16,6 +16,32 @@ void Report(const PipelineOptions& options, const std::string& line) {
 
 }  // namespace
 
+std::string PipelineSummary::BriefReport() const {
+  return Format("%s: %s, %d iterations, %.3f s%s; %s",
+                record.method.c_str(),
+                std::string(ToString(record.status)).c_str(),
+                record.iterations,
+                record.wall_s,
+                interrupted ? ", interrupted" : "",
+                record.message.c_str());
+}
+
+std::string PipelineSummary::FullReport() const {
+  std::string out = "Shooting pipeline summary\n  result        " + BriefReport();
+  out += Format("\n  estimate      %s, tf %.9f TU",
+                std::string(indirect::ToString(guess.status)).c_str(),
+                guess.tf);
+  if (direct.status != ShootingStatus::kNotRun) out += "\n  direct        " + direct.BriefReport();
+  for (const ContinuationSummary& c : continuations) out += "\n  continuation  " + c.BriefReport();
+  if (altitude.termination != AltitudeContinuationTermination::kNotRun) {
+    out += "\n  altitude      " + altitude.BriefReport();
+  }
+  if (free_phase.status != ShootingStatus::kNotRun) {
+    out += "\n  free phase    " + free_phase.BriefReport();
+  }
+  return out;
+}
+
 PipelineOptions ShootSettings::ToPipelineOptions() const {
   PipelineOptions options;
   options.solver.max_iterations = max_iterations;
@@ -105,20 +131,9 @@ IndirectSolution ShootFromGuess(const ShootingProblem& problem,
     MultipleShootingSolver::Options multiple;
     multiple.segments = options.segments;
     multiple.shooting = options.solver;
-    MultipleShootingSolver::Summary ms;
-    solution =
-        MultipleShootingSolver(problem, multiple).Solve(guess.lambda0, guess.tf, *guide, &ms);
-    Report(options, "multiple shooting: " + ms.BriefReport());
-    ShootingSolver::Summary& direct = summary->direct;
-    direct.status = ms.status;
-    direct.message = ms.message;
-    direct.ceres_report = ms.ceres_report;
-    direct.iterations = ms.iterations + ms.single.iterations;
-    direct.successful_iterations = ms.successful_iterations + ms.single.successful_iterations;
-    direct.initial_residual_norm = ms.initial_residual_norm;
-    direct.final_residual_norm = ms.final_residual_norm;
-    direct.solve_wall_s = ms.solve_wall_s;
-    direct.wall_s = ms.wall_s;
+    solution = MultipleShootingSolver(problem, multiple)
+                   .Solve(guess.lambda0, guess.tf, *guide, &summary->direct);
+    Report(options, "multiple shooting: " + summary->direct.BriefReport());
   } else {
     solution =
         ShootingSolver(problem, options.solver).Solve(guess.lambda0, guess.tf, &summary->direct);

@@ -75,7 +75,7 @@ struct ShootSettings {
 
 struct PipelineSummary {
   indirect::CostateGuess guess;
-  ShootingSolver::Summary direct;  // the direct solve's, or the equivalent of a multiple one
+  ShootingSolver::Summary direct;  // the direct solve's, by single or multiple shooting
   std::vector<ContinuationSummary> continuations;  // those tried, in order
   // The extremal of the problem without the altitude bound, when the bound made a difference
   // (the returned solution is then the constrained one).
@@ -91,6 +91,13 @@ struct PipelineSummary {
   bool has_solution = false;
   // PipelineOptions::interrupt returned true: the stages after it did not run.
   bool interrupted = false;
+
+  // record.status is the pipeline's termination: the status of the solve that decided it.
+  bool IsSolutionUsable() const { return record.status == ShootingStatus::kConverged; }
+  // The record: method, status, iterations, time and message, one line.
+  std::string BriefReport() const;
+  // The record, then one line per stage that ran.
+  std::string FullReport() const;
 };
 
 // The extremal from guide.front() to problem.target that follows guide's thrust history; guide

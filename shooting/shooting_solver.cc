@@ -61,6 +61,8 @@ indirect::Costate ToMultiplierOne(const UnitCostate& z) { return z.tail<7>() / z
 
 std::string_view ToString(ShootingStatus status) {
   switch (status) {
+    case ShootingStatus::kNotRun:
+      return "not run";
     case ShootingStatus::kConverged:
       return "converged";
     case ShootingStatus::kNotConverged:
@@ -130,11 +132,7 @@ bool ShootingCostFunction::Evaluate(double const* const* parameters,
   const StateCostate y0 = y;
   const bool want_stm = jacobians != nullptr;
   cr3bp::IntegratorOptions options = propagator_.options();
-  if (deadline_ != Clock::time_point::max()) {
-    const double remaining_s = std::chrono::duration<double>(deadline_ - Clock::now()).count();
-    if (!(remaining_s > 0.0)) return false;
-    options.max_wall_s = std::min(options.max_wall_s, remaining_s);
-  }
+  if (!internal::WithinDeadline(deadline_, &options)) return false;
   const indirect::MinTimePropagator propagator(propagator_.system(), options, problem_.lu_km);
   const indirect::MinTimeSystem& system = propagator_.system();
   const int n_params = 7 + 2 * k_touches;
@@ -275,19 +273,121 @@ bool ShootingSolver::Options::IsValid(std::string* error) const {
   return true;
 }
 
-std::string ShootingSolver::Summary::BriefReport() const {
+std::string ShootingSummary::BriefReport() const {
+  if (!multiple) {
+    return Format(
+        "%s: %d iterations (%d successful), |residual| %.3e -> %.3e, %.3f s (solve "
+        "%.3f s, re-integration %.3f s); %s",
+        std::string(ToString(status)).c_str(),
+        iterations,
+        successful_iterations,
+        initial_residual_norm,
+        final_residual_norm,
+        wall_s,
+        solve_wall_s,
+        reintegration_wall_s,
+        message.c_str());
+  }
+  const MultipleShootingDetails& m = *multiple;
+  const double max_defect = m.node_defects.empty()
+                                ? 0.0
+                                : *std::max_element(m.node_defects.begin(), m.node_defects.end());
   return Format(
-      "%s: %d iterations (%d successful), |residual| %.3e -> %.3e, %.3f s (solve "
-      "%.3f s, re-integration %.3f s); %s",
+      "%s: K = %d, %d iterations (%d successful), |residual| %.3e -> %.3e, max node "
+      "defect %.3e, |d[r,v](tf)/dz| %.3e; its single re-integration pos_err %.3e, "
+      "vel_err %.3e; %s; %.3f s (multiple shooting %.3f s, %s); %s",
       std::string(ToString(status)).c_str(),
-      iterations,
-      successful_iterations,
+      m.segments,
+      m.iterations,
+      m.successful_iterations,
       initial_residual_norm,
       final_residual_norm,
+      max_defect,
+      m.terminal_sensitivity,
+      m.pos_err,
+      m.vel_err,
+      m.finished_with_single_shooting
+          ? Format("single-shooting finish: %d iterations", m.finish_iterations).c_str()
+          : "no single-shooting finish",
       wall_s,
       solve_wall_s,
-      reintegration_wall_s,
+      m.linear_solver.c_str(),
       message.c_str());
+}
+
+std::string ShootingSummary::FullReport() const {
+  std::string out = Format("Shooting summary (%s)\n", multiple ? "multiple" : "single");
+  out += Format("  status                %s\n", std::string(ToString(status)).c_str());
+  out += Format("  message               %s\n", message.c_str());
+  out += Format("  iterations            %d (%d successful)\n", iterations, successful_iterations);
+  out +=
+      Format("  |residual|            %.3e -> %.3e\n", initial_residual_norm, final_residual_norm);
+  out += Format("  wall time             %.3f s (solve %.3f s, re-integration %.3f s)\n",
+                wall_s,
+                solve_wall_s,
+                reintegration_wall_s);
+  if (multiple) {
+    const MultipleShootingDetails& m = *multiple;
+    out += Format("  segments              %d (%s)\n", m.segments, m.linear_solver.c_str());
+    out += Format("  multiple shooting     %d iterations (%d successful)\n",
+                  m.iterations,
+                  m.successful_iterations);
+    std::string defects;
+    for (double d : m.node_defects) defects += Format(" %.3e", d);
+    out += "  node defects         " + (defects.empty() ? std::string(" none") : defects) + "\n";
+    out += Format("  |d[r,v](tf)/dz|       %.3e\n", m.terminal_sensitivity);
+    out +=
+        Format("  its re-integration    pos_err %.3e LU, vel_err %.3e VU\n", m.pos_err, m.vel_err);
+    out += m.finished_with_single_shooting ? Format("  single-shooting finish %s, %d iterations\n",
+                                                    std::string(ToString(m.finish_status)).c_str(),
+                                                    m.finish_iterations)
+                                           : std::string("  single-shooting finish none\n");
+  }
+  out +=
+      "  Ceres                 " + (ceres_report.empty() ? std::string("not run") : ceres_report);
+  return out;
+}
+
+ConvergenceCheck CheckConvergence(const ShootingProblem& problem,
+                                  const ShootingSolver::Options& options,
+                                  const Reintegration& check,
+                                  int touches,
+                                  std::optional<double> tau) {
+  ConvergenceCheck out;
+  // The touch conditions: the altitude's distance from the bound (km) and the radial speed
+  // d.v / |d| = (dS/dt) / (2 |d|) (VU).
+  for (const Reintegration::TouchCheck& t : check.touches) {
+    out.touch_gap_km =
+        std::max(out.touch_gap_km, std::abs(t.altitude_km - problem.min_altitude_km.value()));
+    out.touch_speed =
+        std::max(out.touch_speed, std::abs(t.ds_dt) / (2.0 * problem.Bound().radius()));
+  }
+  out.converged = check.status == indirect::PropagationStatus::kReachedEnd &&
+                  check.pos_err < options.position_tolerance &&
+                  check.vel_err < options.velocity_tolerance &&
+                  out.touch_gap_km < options.touch_altitude_tolerance_km &&
+                  out.touch_speed < options.velocity_tolerance &&
+                  std::abs(check.transversality) < options.transversality_tolerance;
+  out.message =
+      Format("re-integration: %s, pos_err %.3e LU, vel_err %.3e VU (tolerances %.1e, %.1e)",
+             std::string(indirect::ToString(check.status)).c_str(),
+             check.pos_err,
+             check.vel_err,
+             options.position_tolerance,
+             options.velocity_tolerance);
+  if (touches > 0) {
+    out.message += Format(", %d touches: |altitude - bound| <= %.3e km, |radial speed| <= %.3e VU",
+                          touches,
+                          out.touch_gap_km,
+                          out.touch_speed);
+  }
+  if (problem.arrival) {
+    out.message += Format(", arrival phase %.9f TU, |lambda(tf) . dX_h/dtau| %.3e (tolerance %.1e)",
+                          tau.value_or(std::numeric_limits<double>::quiet_NaN()),
+                          std::abs(check.transversality),
+                          options.transversality_tolerance);
+  }
+  return out;
 }
 
 ShootingSolver::ShootingSolver(const ShootingProblem& problem, const Options& options)
@@ -336,18 +436,8 @@ IndirectSolution ShootingSolver::Solve(const UnitCostate& z_guess,
     touch_parameters.push_back(touch.t);
     touch_parameters.push_back(touch.nu * z[0]);
   }
-  const bool has_deadline = std::isfinite(options_.max_wall_s);
-  const auto allowance = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-      std::chrono::duration<double>(has_deadline ? options_.max_wall_s : 0.0));
-  const auto no_deadline = std::chrono::steady_clock::time_point::max();
-  const auto deadline = has_deadline ? start + allowance : no_deadline;
-  const auto timed_out = [&] { return has_deadline && Seconds(start) >= options_.max_wall_s; };
-  const auto guard_message = [&] {
-    return Format("wall-clock guard: stopped after %.1f s (max_wall_s %.1f s)",
-                  Seconds(start),
-                  options_.max_wall_s);
-  };
-  const ShootingCostFunction evaluate(problem_, options_.propagation, deadline, k_touches);
+  const internal::WallGuard guard(start, options_.max_wall_s);
+  const ShootingCostFunction evaluate(problem_, options_.propagation, guard.deadline(), k_touches);
   const int rows = evaluate.rows();
   Eigen::VectorXd r(rows);
   // The blocks in the cost function's order: z, tf, the touches if any, tau if free.
@@ -357,10 +447,11 @@ IndirectSolution ShootingSolver::Solve(const UnitCostate& z_guess,
   const std::vector<const double*> parameter_vector(blocks.begin(), blocks.end());
   const double* const* parameters = parameter_vector.data();
   if (!evaluate.Evaluate(parameters, r.data(), nullptr)) {
-    summary->status = timed_out() ? ShootingStatus::kTimedOut : ShootingStatus::kInvalidGuess;
-    summary->message = timed_out() ? guard_message() + " in the guess's first propagation"
-                                   : "the guess does not propagate to tf: tf <= 0, |lv(0)| = 0, "
-                                     "non-finite or a primary hit";
+    summary->status = guard.TimedOut() ? ShootingStatus::kTimedOut : ShootingStatus::kInvalidGuess;
+    summary->message = guard.TimedOut()
+                           ? guard.Message() + " in the guess's first propagation"
+                           : "the guess does not propagate to tf: tf <= 0, |lv(0)| = 0, "
+                             "non-finite or a primary hit";
     summary->wall_s = Seconds(start);
     return solution;
   }
@@ -369,30 +460,14 @@ IndirectSolution ShootingSolver::Solve(const UnitCostate& z_guess,
   ceres::Problem problem;
   // The problem owns the cost function.
   problem.AddResidualBlock(
-      new ShootingCostFunction(problem_, options_.propagation, deadline, k_touches),
+      new ShootingCostFunction(problem_, options_.propagation, guard.deadline(), k_touches),
       nullptr,
       blocks);
-  ceres::Solver::Options ceres_options;
-  ceres_options.trust_region_strategy_type = options_.trust_region_strategy;
-  ceres_options.linear_solver_type = ceres::DENSE_QR;
-  ceres_options.max_num_iterations = options_.max_iterations;
-  if (has_deadline) {
-    ceres_options.max_solver_time_in_seconds = std::max(0.0, options_.max_wall_s - Seconds(start));
-  }
-  ceres_options.initial_trust_region_radius = options_.initial_trust_region_radius;
-  ceres_options.function_tolerance = options_.function_tolerance;
-  ceres_options.gradient_tolerance = options_.gradient_tolerance;
-  ceres_options.parameter_tolerance = options_.parameter_tolerance;
-  ceres_options.logging_type = ceres::SILENT;
-  ceres_options.num_threads = 1;
   ResidualCallback callback(options_.residual_tolerance);
-  ceres_options.callbacks.push_back(&callback);
+  const ceres::Solver::Options ceres_options = internal::CeresOptions(options_, guard, &callback);
   ceres::Solver::Summary ceres_summary;
   ceres::Solve(ceres_options, &problem, &ceres_summary);
-  summary->solve_wall_s = Seconds(start);
-  summary->ceres_report = ceres_summary.BriefReport();
-  summary->iterations = ceres_summary.num_successful_steps + ceres_summary.num_unsuccessful_steps;
-  summary->successful_iterations = ceres_summary.num_successful_steps;
+  internal::RecordCeres(ceres_summary, start, summary);
   summary->final_residual_norm = std::sqrt(2.0 * ceres_summary.final_cost);
 
   // With the STM, as Ceres evaluated its iterates: the STM's error control changes the steps, and
@@ -402,13 +477,12 @@ IndirectSolution ShootingSolver::Solve(const UnitCostate& z_guess,
   std::vector<double*> jacobians = {unused_z.data(), unused_tf.data()};
   if (k_touches > 0) jacobians.push_back(unused_touches.data());
   if (free_phase) jacobians.push_back(unused_tau.data());
-  const bool solve_timed_out = timed_out();
+  const bool solve_timed_out = guard.TimedOut();
   // A fresh allowance: past the solve's deadline this evaluation would be refused.
-  const ShootingCostFunction final_evaluate(
-      problem_,
-      options_.propagation,
-      has_deadline ? std::chrono::steady_clock::now() + allowance : no_deadline,
-      k_touches);
+  const ShootingCostFunction final_evaluate(problem_,
+                                            options_.propagation,
+                                            guard.DeadlineFrom(std::chrono::steady_clock::now()),
+                                            k_touches);
   if (!final_evaluate.Evaluate(parameters, r.data(), jacobians.data())) {
     r.setConstant(std::numeric_limits<double>::quiet_NaN());
   }
@@ -417,13 +491,7 @@ IndirectSolution ShootingSolver::Solve(const UnitCostate& z_guess,
   solution.m_p = problem_.engine.MassFlow() * tf;
   solution.residual = r.head<kPhysicalResidualSize>();
   if (free_phase) solution.tau = tau;
-  if (!(z[0] > 0.0)) {
-    summary->status = ShootingStatus::kBadMultiplier;
-    summary->message = "Ceres ended at cost multiplier " + std::to_string(z[0]) + " (" +
-                       ceres_summary.message + ")";
-    summary->wall_s = Seconds(start);
-    return solution;
-  }
+  if (internal::EndsAtBadMultiplier(z[0], ceres_summary, start, summary)) return solution;
   solution.lambda0 = ToMultiplierOne(solution.unit);
   for (int k = 0; k < k_touches; ++k) {
     solution.touches.push_back(
@@ -434,44 +502,14 @@ IndirectSolution ShootingSolver::Solve(const UnitCostate& z_guess,
   solution.reintegration =
       Reintegrate(solution.lambda0, tf, &solution.trajectory, solution.touches, solution.tau);
   summary->reintegration_wall_s = Seconds(check_start);
-  const Reintegration& check = solution.reintegration;
-  // The touch conditions on the re-integration: the altitude's distance from the bound (km) and
-  // the radial speed d.v / |d| = (dS/dt) / (2 |d|) (VU).
-  double touch_gap = 0.0, touch_speed = 0.0;
-  for (const Reintegration::TouchCheck& t : check.touches) {
-    touch_gap = std::max(touch_gap, std::abs(t.altitude_km - problem_.min_altitude_km.value()));
-    touch_speed = std::max(touch_speed, std::abs(t.ds_dt) / (2.0 * problem_.Bound().radius()));
-  }
-  solution.converged = check.status == indirect::PropagationStatus::kReachedEnd &&
-                       check.pos_err < options_.position_tolerance &&
-                       check.vel_err < options_.velocity_tolerance &&
-                       touch_gap < options_.touch_altitude_tolerance_km &&
-                       touch_speed < options_.velocity_tolerance &&
-                       std::abs(check.transversality) < options_.transversality_tolerance;
-  std::string line =
-      Format("re-integration: %s, pos_err %.3e LU, vel_err %.3e VU (tolerances %.1e, %.1e)",
-             std::string(indirect::ToString(check.status)).c_str(),
-             check.pos_err,
-             check.vel_err,
-             options_.position_tolerance,
-             options_.velocity_tolerance);
-  if (k_touches > 0) {
-    line += Format(", %d touches: |altitude - bound| <= %.3e km, |radial speed| <= %.3e VU",
-                   k_touches,
-                   touch_gap,
-                   touch_speed);
-  }
-  if (free_phase) {
-    line += Format(", arrival phase %.9f TU, |lambda(tf) . dX_h/dtau| %.3e (tolerance %.1e)",
-                   tau,
-                   std::abs(check.transversality),
-                   options_.transversality_tolerance);
-  }
+  const ConvergenceCheck check =
+      CheckConvergence(problem_, options_, solution.reintegration, k_touches, solution.tau);
+  solution.converged = check.converged;
   summary->status = solution.converged ? ShootingStatus::kConverged
                     : solve_timed_out  ? ShootingStatus::kTimedOut
                                        : ShootingStatus::kNotConverged;
-  summary->message = line + "; " +
-                     (solve_timed_out && !solution.converged ? guard_message() + "; " : "") +
+  summary->message = check.message + "; " +
+                     (solve_timed_out && !solution.converged ? guard.Message() + "; " : "") +
                      "Ceres: " + ceres_summary.message;
   summary->wall_s = Seconds(start);
   return solution;

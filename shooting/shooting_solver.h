@@ -162,6 +162,7 @@ struct Reintegration {
 };
 
 enum class ShootingStatus {
+  kNotRun,          // Solve was not called: every Summary starts so
   kConverged,       // the re-integration meets the target within the tolerances
   kNotConverged,    // Ceres stopped, but the re-integration misses the target
   kInvalidGuess,    // the guess is not finite, has tf <= 0, |lv(0)| = 0, or fails to propagate
@@ -190,6 +191,54 @@ struct IndirectSolution {
   // ballistic flow); none for a fixed point.
   std::optional<double> tau;
   bool converged = false;
+};
+
+// What a multiple-shooting solve (shooting/multiple_shooting.h) adds to its summary.
+struct MultipleShootingDetails {
+  int segments = 0;
+  std::string linear_solver;  // as used (a sparse type falls back to DENSE_QR if unavailable)
+  // Ceres iterations of the multiple-shooting solve alone; the summary's count adds the finish's.
+  int iterations = 0;
+  int successful_iterations = 0;
+  // |y_k(t_{k+1}) - Y_{k+1}| of each interior node at the final Ceres point (K - 1 entries).
+  std::vector<double> node_defects;
+  // Largest singular value of d[r, v](tf) / dz through the product of the segment STMs at the
+  // final point: how far the single re-integration's end moves per unit change of z.
+  double terminal_sensitivity = 0.0;
+  // The multiple-shooting solution's own single re-integration, before any finish.
+  double pos_err = 0.0;
+  double vel_err = 0.0;
+  // The single-shooting finish from the multiple-shooting point, when it ran.
+  bool finished_with_single_shooting = false;
+  ShootingStatus finish_status = ShootingStatus::kNotRun;
+  int finish_iterations = 0;
+};
+
+// What a single- or multiple-shooting solve did (Ceres' Solver::Summary is the model): why it
+// stopped, the Ceres iterations, the residual norms and the timings.
+struct ShootingSummary {
+  ShootingStatus status = ShootingStatus::kNotRun;
+  std::string message = "Solve was not called";
+  std::string ceres_report;  // Ceres' BriefReport (of the multiple-shooting solve, for one)
+  // Ceres iterations, successful and not, of every solve it made (a single-shooting finish and
+  // the solves of SolveTighter included).
+  int iterations = 0;
+  int successful_iterations = 0;
+  // Euclidean norms of the residuals at the guess and at the final Ceres point (multiple
+  // shooting: of all its residuals, defects included).
+  double initial_residual_norm = 0.0;
+  double final_residual_norm = 0.0;
+  double solve_wall_s = 0.0;  // the (multiple-shooting) Ceres solve
+  double reintegration_wall_s = 0.0;
+  double wall_s = 0.0;  // everything, re-integrations and a finish included
+  // Set by multiple shooting.
+  std::optional<MultipleShootingDetails> multiple;
+
+  bool IsSolutionUsable() const { return status == ShootingStatus::kConverged; }
+  // One line.
+  std::string BriefReport() const;
+  // One line per item, Ceres' report last.
+  std::string FullReport() const;
 };
 
 class ShootingSolver {
@@ -239,21 +288,7 @@ class ShootingSolver {
     bool IsValid(std::string* error) const;
   };
 
-  struct Summary {
-    ShootingStatus status = ShootingStatus::kNotConverged;
-    std::string message = "Solve was not called";
-    std::string ceres_report;  // Ceres' BriefReport
-    int iterations = 0;        // Ceres iterations, successful and not
-    int successful_iterations = 0;
-    // Euclidean norms of the 9 residuals at the guess and at the final Ceres point.
-    double initial_residual_norm = 0.0;
-    double final_residual_norm = 0.0;
-    double solve_wall_s = 0.0;
-    double reintegration_wall_s = 0.0;
-    double wall_s = 0.0;
-
-    std::string BriefReport() const;
-  };
+  using Summary = ShootingSummary;
 
   ShootingSolver(const ShootingProblem& problem, const Options& options);
 
@@ -287,6 +322,27 @@ class ShootingSolver {
   ShootingProblem problem_;
   Options options_;
 };
+
+// The one rule that decides converged, for single and multiple shooting alike, from the
+// re-integration against the Options' tolerances: it reached tf, |r(tf) - arrival| <
+// position_tolerance and |v(tf) - arrival| < velocity_tolerance, at each touch |altitude - bound|
+// < touch_altitude_tolerance_km and |d.v| / |d| < velocity_tolerance, and for a free phase
+// |lambda(tf) . dX_h/dtau| < transversality_tolerance.
+struct ConvergenceCheck {
+  bool converged = false;
+  // Over the touches: the largest |altitude - bound| (km) and radial speed d.v / |d| (VU).
+  double touch_gap_km = 0.0;
+  double touch_speed = 0.0;
+  // The figures against the tolerances, one line ("re-integration: ...").
+  std::string message;
+};
+// touches: how many the solve had (the message counts them); tau: the free phase's, set exactly
+// when problem.arrival is.
+ConvergenceCheck CheckConvergence(const ShootingProblem& problem,
+                                  const ShootingSolver::Options& options,
+                                  const Reintegration& check,
+                                  int touches = 0,
+                                  std::optional<double> tau = std::nullopt);
 
 // A solve that ends within `below` (LU and VU, on its re-integration) of the target without
 // meeting it is solved again from its end with the solve's integration 10 times tighter and the

@@ -260,13 +260,37 @@ TEST(MultipleShootingSolverTest, RecoversASyntheticExtremal) {
   std::printf("%s\n%s\n", summary.BriefReport().c_str(), summary.ceres_report.c_str());
   ASSERT_EQ(summary.status, ShootingStatus::kConverged) << summary.message;
   EXPECT_TRUE(s.converged);
-  EXPECT_FALSE(summary.finished_with_single_shooting);
-  EXPECT_EQ(summary.node_defects.size(), static_cast<std::size_t>(kSegments - 1));
+  ASSERT_TRUE(summary.multiple.has_value());
+  EXPECT_FALSE(summary.multiple->finished_with_single_shooting);
+  // Without a finish every Ceres iteration is the multiple-shooting solve's.
+  EXPECT_EQ(summary.iterations, summary.multiple->iterations);
+  EXPECT_EQ(summary.multiple->node_defects.size(), static_cast<std::size_t>(kSegments - 1));
   EXPECT_TRUE(NearRelative(s.tf, e.tf, kRecovery));
   for (int i = 0; i < 7; ++i) {
     EXPECT_TRUE(NearRelative(s.lambda0[i], e.lambda[i], kRecovery, e.lambda.norm()))
         << "lambda" << i << ": " << s.lambda0[i] << " vs " << e.lambda[i];
   }
+}
+
+// max_wall_s guards multiple shooting as it does single shooting: from the exact extremal, which
+// converges without a guard (RecoversASyntheticExtremal converges from 1 % off), a microsecond
+// ends the solve in the guess's first propagation with the wall-clock status.
+TEST(MultipleShootingSolverTest, TheWallClockGuardIsItsOwnStatus) {
+  constexpr double kGuardS = 1e-6;
+  constexpr double kPromptS = 1.0;  // no Ceres solve, no re-integration, no finish
+  const Extremal e = DrawExtremal(kSeed, kTf, kSegments);
+  MultipleShootingSolver::Options options;
+  options.segments = kSegments;
+  options.shooting.max_wall_s = kGuardS;
+  MultipleShootingSolver::Summary summary;
+  const IndirectSolution s =
+      MultipleShootingSolver(e.problem, options).Solve(e.lambda, e.tf, e.path, &summary);
+  EXPECT_EQ(summary.status, ShootingStatus::kTimedOut) << summary.BriefReport();
+  EXPECT_FALSE(s.converged);
+  EXPECT_EQ(summary.message.rfind("wall-clock guard: stopped after ", 0), 0u) << summary.message;
+  EXPECT_LT(summary.wall_s, kPromptS);
+  ASSERT_TRUE(summary.multiple.has_value());
+  EXPECT_FALSE(summary.multiple->finished_with_single_shooting);
 }
 
 }  // namespace

@@ -202,7 +202,7 @@ TEST(RobustnessTest, ShootingFromRandomCostatesFailsWithAReasonWithinTheGuard) {
     EXPECT_FALSE(s.converged) << trial;
     EXPECT_NE(summary.status, shooting::ShootingStatus::kConverged) << trial;
     EXPECT_FALSE(summary.message.empty()) << trial;
-    EXPECT_NE(summary.message, shooting::ShootingSolver::Summary{}.message) << trial;
+    EXPECT_NE(summary.status, shooting::ShootingStatus::kNotRun) << trial;
     EXPECT_LT(wall_s, kGuardS + kGuardSlackS) << trial;
   }
 }

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <optional>
 #include <string>
 #include <vector>
@@ -47,6 +48,16 @@ TEST(ShootPipelineTest, RecoversTheExtremalFromItsThrustHistory) {
   ASSERT_EQ(lines.size(), 2u);  // the estimate and the direct solve
   EXPECT_EQ(lines[0].rfind("costate estimate:", 0), 0u) << lines[0];
   EXPECT_EQ(lines[1].rfind("direct solve: converged", 0), 0u) << lines[1];
+  EXPECT_TRUE(summary.IsSolutionUsable());
+  EXPECT_EQ(summary.BriefReport().rfind("direct: converged, ", 0), 0u) << summary.BriefReport();
+  // A title, the record, then one line per stage that ran: the estimate, the direct solve and
+  // the check of the case's altitude bound (no touch needed); no continuation line.
+  const std::string full = summary.FullReport();
+  EXPECT_EQ(std::count(full.begin(), full.end(), '\n'), 4) << full;
+  EXPECT_NE(full.find("\n  direct        converged: "), std::string::npos) << full;
+  EXPECT_NE(full.find("\n  altitude      altitude bound no touch needed: "), std::string::npos)
+      << full;
+  EXPECT_EQ(full.find("continuation  "), std::string::npos) << full;
 }
 
 TEST(ShootPipelineTest, AnUnusableThrustHistoryIsAStatus) {

@@ -1,9 +1,11 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <optional>
 #include <random>
+#include <string>
 
 #include "cr3bp/case.h"
 #include "shooting/shooting_solver.h"
@@ -60,6 +62,69 @@ TEST(ShootingSolverTest, DefaultsAreValid) {
       .Solve(Costate(Costate::Ones()), 1.0, &summary);
   EXPECT_EQ(summary.status, ShootingStatus::kInvalidOptions);
   EXPECT_EQ(summary.message, "ShootingSolver::Options::position_tolerance must be > 0");
+}
+
+// Ceres' Summary starts as "Solve was not called"; ours says so in its status too, so that no
+// caller has to recognise the default message.
+TEST(ShootingSolverTest, ASummaryStartsNotRun) {
+  const ShootingSolver::Summary summary;
+  EXPECT_EQ(summary.status, ShootingStatus::kNotRun);
+  EXPECT_FALSE(summary.IsSolutionUsable());
+  EXPECT_EQ(summary.BriefReport(),
+            "not run: 0 iterations (0 successful), |residual| 0.000e+00 -> 0.000e+00, 0.000 s "
+            "(solve 0.000 s, re-integration 0.000 s); Solve was not called");
+  const std::string full = summary.FullReport();
+  EXPECT_EQ(full.substr(0, full.find('\n', full.find('\n') + 1)),
+            "Shooting summary (single)\n  status                not run");
+  EXPECT_EQ(full.substr(full.rfind('\n') + 1), "  Ceres                 not run");
+  EXPECT_EQ(std::count(full.begin(), full.end(), '\n'), 6);
+}
+
+// The one rule, on hand-made re-integrations at and around each threshold: every condition is
+// strict (below its tolerance), and each tolerance is taken from the options given, not a default
+// (position_tolerance 2e-9, twice the default, decides the first two).
+TEST(ShootingSolverTest, ConvergenceIsDecidedByTheStatedTolerances) {
+  ShootingSolver::Options options;
+  options.position_tolerance = 2e-9;
+  const ShootingProblem problem = ShootingProblem::FromCase(cr3bp::BuiltinCase("10N"));
+  ASSERT_TRUE(problem.min_altitude_km.has_value());
+  const double bound_km = *problem.min_altitude_km;
+  const auto converged = [&](const Reintegration& r) {
+    return CheckConvergence(problem, options, r).converged;
+  };
+  Reintegration r;
+  EXPECT_TRUE(converged(r));
+  r.pos_err = 1.9e-9;  // inside 2e-9, outside the default 1e-9
+  EXPECT_TRUE(converged(r));
+  EXPECT_EQ(CheckConvergence(problem, options, r).message,
+            "re-integration: reached the final time, pos_err 1.900e-09 LU, vel_err 0.000e+00 VU "
+            "(tolerances 2.0e-09, 1.0e-09)");
+  r.pos_err = 2e-9;
+  EXPECT_FALSE(converged(r));
+  r = Reintegration{};
+  r.vel_err = 1e-9;
+  EXPECT_FALSE(converged(r));
+  r = Reintegration{};
+  r.status = PropagationStatus::kHitPrimary;
+  EXPECT_FALSE(converged(r));
+  r = Reintegration{};
+  r.transversality = -1.1e-9;
+  EXPECT_FALSE(converged(r));
+  r = Reintegration{};
+  r.touches.push_back({bound_km + 0.9e-6, 0.0, 0.0, cr3bp::Vector3::Zero()});
+  EXPECT_TRUE(converged(r));
+  r.touches.push_back({bound_km - 1.1e-6, 0.0, 0.0, cr3bp::Vector3::Zero()});
+  const ConvergenceCheck low = CheckConvergence(problem, options, r, 2);
+  EXPECT_FALSE(low.converged);
+  constexpr double kKmRounding = 1e-13;  // 200 km - 1.1e-6 km carries 200's ulp (2.8e-14)
+  EXPECT_NEAR(low.touch_gap_km, 1.1e-6, kKmRounding);
+  EXPECT_NE(low.message.find(", 2 touches: |altitude - bound| <= 1.100e-06 km"), std::string::npos)
+      << low.message;
+  // The radial speed d.v / |d| = (dS/dt) / (2 |d|), |d| the bound's radius at a touch.
+  r.touches = {{bound_km, 2.0 * problem.Bound().radius() * 1.1e-9, 0.0, cr3bp::Vector3::Zero()}};
+  EXPECT_FALSE(converged(r));
+  constexpr double kSpeedRounding = 1e-22;  // a few ulps of 1.1e-9
+  EXPECT_NEAR(CheckConvergence(problem, options, r, 1).touch_speed, 1.1e-9, kSpeedRounding);
 }
 
 TEST(ShootingSolverTest, UnitFormRoundTrips) {
