@@ -13,10 +13,17 @@
 # recomputed (0 at the optimal phase); X_h(tau) is also compared with the file's "state". Pure
 # Python, no packages.
 #
-#     scripts/check_indirect.py docs/2N/indirect.json [rtol, default 1e-12]
+# A file that records its "tolerances" (lt3b writes them since the convergence rule is stated
+# there) is judged by them: the default rtol is its check_rel (the tolerance of lt3b's own
+# re-integration), and the last line says whether the end point, each touch and the
+# transversality meet the file's thresholds here. Older files have no "tolerances": rtol 1e-12
+# and no verdict.
+#
+#     scripts/check_indirect.py docs/2N/indirect.json [rtol, default the file's check_rel or 1e-12]
 import json, math, sys
 j = json.load(open(sys.argv[1]))
-rtol = float(sys.argv[2]) if len(sys.argv) > 2 else 1e-12
+tol = j.get('tolerances')
+rtol = float(sys.argv[2]) if len(sys.argv) > 2 else (tol['check_rel'] if tol else 1e-12)
 mu = j['mu']; T = j['engine']['tmax']; c = j['engine']['c']
 x0 = j['initial']; lam = j['lambda0']; tf = j['tf']; tgt = j['target']
 def rhs(y):
@@ -52,7 +59,7 @@ B = [35/384, 0, 500/1113, 125/192, -2187/6784, 11/84, 0]
 E = [71/57600, 0, -71/16695, 71/1920, -17253/339200, 22/525, -1/40]
 y = list(x0) + [1.0] + list(lam); t = 0.0; h = 1e-4; H0 = ham(y); hmax = 0; steps = 0
 rmin = 1e9
-touches = j.get('touches', []); nxt = 0; touch_lines = []
+touches = j.get('touches', []); nxt = 0; touch_lines = []; touch_checks = []
 while t < tf:
     stop = touches[nxt]['t'] if nxt < len(touches) else tf
     h = min(h, stop - t)
@@ -74,6 +81,7 @@ while t < tf:
             alt = math.sqrt(sum(di * di for di in d)) * j['units']['lu_km'] - 6378.137
             sdot = 2 * sum(d[i] * y[3 + i] for i in range(3))
             dj = math.sqrt(sum((jump[i] - touches[nxt]['jump'][i])**2 for i in range(3)))
+            touch_checks.append((alt - (j['min_altitude_bound_km'] or 0.0), sdot / (2 * math.sqrt(sum(di * di for di in d)))))
             touch_lines.append(f"touch {nxt} at t {t:.12f}: altitude {alt:.9f} km, dS/dt {sdot:.2e}, "
                                f"H jump {ham(y) - h_before:.2e}, |jump - file's| {dj:.1e}")
             nxt += 1
@@ -112,3 +120,14 @@ if arrival['kind'] == 'halo':
     print(f"arrival on the halo at tau {arrival['tau']:.12f} TU ({360 * arrival['tau'] / arrival['halo_period']:.4f} deg of phase): "
           f"X_h(tau) from halo_initial here vs the file's state {state_gap:.2e}, end point vs X_h(tau) {pos:.2e} LU / {vel:.2e} VU, "
           f"transversality [lr, lv](tf) . f(X_h(tau)) {trans:.2e}")
+if tol:
+    # The file's rule (its description states it) on this integration's end point and touches.
+    checks = [('|r - rf|', pos, tol['pos_err_lu']), ('|v - vf|', vel, tol['vel_err_vu'])]
+    for k, (gap, speed) in enumerate(touch_checks):
+        checks += [(f'touch {k} |altitude - bound|', abs(gap), tol['touch_altitude_km']),
+                   (f'touch {k} radial speed', abs(speed), tol['touch_radial_speed_vu'])]
+    if arrival['kind'] == 'halo':
+        checks.append(('transversality', abs(trans), tol['transversality']))
+    failed = [f"{name} {value:.2e} >= {limit:g}" for name, value, limit in checks if not value < limit]
+    print(f"the file's tolerances: {'all met' if not failed else 'missed: ' + ', '.join(failed)} "
+          f"(file says converged: {str(j['converged']).lower()})")

@@ -5,11 +5,9 @@
 #include <array>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <memory>
 
 #include "cr3bp/dynamics.h"
-#include "cr3bp/format.h"
 #include "shooting/solve_support.h"
 
 namespace lt3b::shooting {
@@ -259,6 +257,7 @@ IndirectSolution MultipleShootingSolver::Solve(const UnitCostate& z_guess,
     summary->message = error;
     return solution;
   }
+  summary->tolerances = TolerancesOf(options_.shooting);
   const int k_segments = options_.segments;
   if (static_cast<int>(nodes_guess.size()) != k_segments - 1) {
     summary->status = ShootingStatus::kInvalidGuess;

@@ -153,6 +153,7 @@ IndirectSolution ShootFromGuess(const ShootingProblem& problem,
                       : "direct";
   record.status = summary->direct.status;
   record.message = summary->direct.message;
+  record.tolerances = summary->direct.tolerances;
   record.iterations = summary->direct.iterations;
   record.wall_s = summary->direct.wall_s;
 
@@ -186,6 +187,7 @@ IndirectSolution ShootFromGuess(const ShootingProblem& problem,
       record.method = "target continuation";
       record.status = c.last.status;
       record.message = c.last.message;
+      record.tolerances = c.last.tolerances;
     }
   };
   if (can_continue && options.continuation && !interrupted()) {
@@ -327,6 +329,7 @@ IndirectSolution FreeTheArrivalPhase(const ShootingProblem& problem,
   record.method += " + free arrival phase";
   record.status = s.status;
   record.message = s.message;
+  record.tolerances = s.tolerances;
   record.iterations += s.iterations;
   record.wall_s += s.wall_s;
   if (free.converged && free.tf > fixed_point.tf) {
@@ -378,6 +381,8 @@ IndirectSolution RespectAltitudeBound(const ShootingProblem& problem,
   const bool reached = a.termination == AltitudeContinuationTermination::kReachedBound;
   record->status = reached ? a.final_solve.status : ShootingStatus::kNotConverged;
   record->message = reached ? a.final_solve.message : a.message;
+  // Short of the bound, the last point is re-integrated with the caller's options.
+  record->tolerances = reached ? a.final_solve.tolerances : TolerancesOf(options.solver);
   record->iterations += a.final_solve.iterations;
   record->wall_s += a.wall_s;
   record->altitude = SolveRecord::Altitude{std::string(ToString(a.termination)),

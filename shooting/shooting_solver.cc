@@ -326,6 +326,19 @@ std::string ShootingSummary::FullReport() const {
                 wall_s,
                 solve_wall_s,
                 reintegration_wall_s);
+  const SolveTolerances& t = tolerances;
+  out += Format(
+      "  tolerances            RKF78 solve %.1e/%.1e, check %.1e/%.1e (abs/rel); pos %.1e LU, vel "
+      "%.1e VU, touch %.1e km, transversality %.1e, residual %.1e\n",
+      t.solve_abs,
+      t.solve_rel,
+      t.check_abs,
+      t.check_rel,
+      t.position,
+      t.velocity,
+      t.touch_altitude_km,
+      t.transversality,
+      t.residual);
   if (multiple) {
     const MultipleShootingDetails& m = *multiple;
     out += Format("  segments              %d (%s)\n", m.segments, m.linear_solver.c_str());
@@ -346,6 +359,20 @@ std::string ShootingSummary::FullReport() const {
   out +=
       "  Ceres                 " + (ceres_report.empty() ? std::string("not run") : ceres_report);
   return out;
+}
+
+SolveTolerances TolerancesOf(const ShootingSolver::Options& options) {
+  SolveTolerances t;
+  t.solve_abs = options.propagation.abs_tolerance;
+  t.solve_rel = options.propagation.rel_tolerance;
+  t.check_abs = options.reintegration.abs_tolerance;
+  t.check_rel = options.reintegration.rel_tolerance;
+  t.position = options.position_tolerance;
+  t.velocity = options.velocity_tolerance;
+  t.touch_altitude_km = options.touch_altitude_tolerance_km;
+  t.transversality = options.transversality_tolerance;
+  t.residual = options.residual_tolerance;
+  return t;
 }
 
 ConvergenceCheck CheckConvergence(const ShootingProblem& problem,
@@ -415,6 +442,7 @@ IndirectSolution ShootingSolver::Solve(const UnitCostate& z_guess,
     summary->message = error;
     return solution;
   }
+  summary->tolerances = TolerancesOf(options_);
   if (!touches.empty() && !problem_.min_altitude_km) {
     summary->status = ShootingStatus::kInvalidOptions;
     summary->message = "touches of the altitude bound given to a problem without one";

@@ -193,6 +193,25 @@ struct IndirectSolution {
   bool converged = false;
 };
 
+// The numbers a solve ran and was judged with (its ShootingSolver::Options'), kept in its summary
+// and written to the solution file, so that another tool can re-check with the same ones.
+struct SolveTolerances {
+  // RKF78 tolerances of the propagations inside the solve and of the re-integration that judges.
+  double solve_abs = 0.0;
+  double solve_rel = 0.0;
+  double check_abs = 0.0;
+  double check_rel = 0.0;
+  // The convergence rule's thresholds (CheckConvergence): |r(tf) - rf| (LU), |v(tf) - vf| and a
+  // touch's radial speed (VU), a touch's |altitude - bound| (km), a free phase's transversality.
+  double position = 0.0;
+  double velocity = 0.0;
+  double touch_altitude_km = 0.0;
+  double transversality = 0.0;
+  // Ceres stops at |residual| <= this: lm(tf) and H(0), which the rule does not re-check, are
+  // two of the residuals.
+  double residual = 0.0;
+};
+
 // What a multiple-shooting solve (shooting/multiple_shooting.h) adds to its summary.
 struct MultipleShootingDetails {
   int segments = 0;
@@ -231,6 +250,9 @@ struct ShootingSummary {
   double solve_wall_s = 0.0;  // the (multiple-shooting) Ceres solve
   double reintegration_wall_s = 0.0;
   double wall_s = 0.0;  // everything, re-integrations and a finish included
+  // Those of the solve that produced the result (SolveTighter's last); zero until options are
+  // found valid.
+  SolveTolerances tolerances;
   // Set by multiple shooting.
   std::optional<MultipleShootingDetails> multiple;
 
@@ -322,6 +344,8 @@ class ShootingSolver {
   ShootingProblem problem_;
   Options options_;
 };
+
+SolveTolerances TolerancesOf(const ShootingSolver::Options& options);
 
 // The one rule that decides converged, for single and multiple shooting alike, from the
 // re-integration against the Options' tolerances: it reached tf, |r(tf) - arrival| <

@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "cr3bp/format.h"
@@ -17,6 +19,40 @@ Json Array(const Vector& v) {
   return Json(std::vector<double>(v.data(), v.data() + v.size()));
 }
 
+// The description's sentence on the re-integration and the rule that decides converged, with the
+// numbers of the solve that decided it.
+std::string ConvergenceText(const std::optional<SolveTolerances>& tolerances) {
+  if (!tolerances) {
+    return "reintegration: the extremal integrated again from lambda0 over [0, tf]; no solve ran "
+           "(tolerances null), so converged is false.";
+  }
+  const SolveTolerances& t = *tolerances;
+  const auto n = [](double x) { return ShortestDecimal(x); };
+  return "reintegration: the extremal integrated again from lambda0 over [0, tf] by RKF78 at abs " +
+         n(t.check_abs) + ", rel " + n(t.check_rel) + " (the solve's own propagations: abs " +
+         n(t.solve_abs) + ", rel " + n(t.solve_rel) + "); converged means pos_err < " +
+         n(t.position) + " LU and vel_err < " + n(t.velocity) +
+         " VU there, at each touch |altitude - bound| < " + n(t.touch_altitude_km) +
+         " km and radial speed < " + n(t.velocity) + " VU, and with a free phase " +
+         "|reintegration.transversality| < " + n(t.transversality) +
+         "; lm(tf) and H(0) are residuals of the solve, which stops at |residual| <= " +
+         n(t.residual) + ". tolerances: the same numbers.";
+}
+
+Json TolerancesJson(const SolveTolerances& t) {
+  return {{"integrator", "rkf78"},
+          {"solve_abs", t.solve_abs},
+          {"solve_rel", t.solve_rel},
+          {"check_abs", t.check_abs},
+          {"check_rel", t.check_rel},
+          {"pos_err_lu", t.position},
+          {"vel_err_vu", t.velocity},
+          {"touch_altitude_km", t.touch_altitude_km},
+          {"touch_radial_speed_vu", t.velocity},
+          {"transversality", t.transversality},
+          {"residual", t.residual}};
+}
+
 }  // namespace
 
 Json ToJson(const IndirectSolution& s,
@@ -26,13 +62,13 @@ Json ToJson(const IndirectSolution& s,
             const IndirectSolution* fixed_point) {
   Json j = json_io::SolutionHeader("indirect", c);
   j["description"] =
-      "Minimum-time extremal (METHOD.md section 2) by shooting. lambda0 = [lr_x, lr_y, lr_z, "
-      "lv_x, lv_y, lv_z, lm] at t = 0 in the synodic frame with cost multiplier 1 (H = 0), "
-      "thrust always on along -lv/|lv| at tmax, m(0) = 1. residual: [r(tf) - rf (3), "
-      "v(tf) - vf (3), lm(tf), H(0)] at the solver's last point, in its unit-norm form. "
-      "reintegration: the extremal integrated again from lambda0 over [0, tf] at a tighter "
-      "tolerance; converged means pos_err < 1e-9 LU and vel_err < 1e-9 VU there. "
-      "min_altitude_km at the located periapses over each primary (negative: below the surface). "
+      std::string(
+          "Minimum-time extremal (METHOD.md section 2) by shooting. lambda0 = [lr_x, lr_y, lr_z, "
+          "lv_x, lv_y, lv_z, lm] at t = 0 in the synodic frame with cost multiplier 1 (H = 0), "
+          "thrust always on along -lv/|lv| at tmax, m(0) = 1. residual: [r(tf) - rf (3), "
+          "v(tf) - vf (3), lm(tf), H(0)] at the solver's last point, in its unit-norm form. ") +
+      ConvergenceText(record.tolerances) +
+      " min_altitude_km at the located periapses over each primary (negative: below the surface). "
       "n_rev "
       "counted as in METHOD.md section 3.3. min_altitude_bound_km: the bound h_min over the Earth "
       "(null: none). touches: the points where the extremal meets the bound (a perigee at "
@@ -45,6 +81,7 @@ Json ToJson(const IndirectSolution& s,
       "the end point is compared with state, and reintegration.transversality = [lr, lv](tf) . "
       "f(state) (f the ballistic vector field, cost multiplier 1) is 0 at the optimal phase. "
       "fixed_point: the extremal of the same family to the fixed target the phase was freed from.";
+  j["tolerances"] = record.tolerances ? TolerancesJson(*record.tolerances) : Json();
   j["min_altitude_bound_km"] = c.approx.min_altitude_km ? Json(*c.approx.min_altitude_km) : Json();
   Json touches = Json::array();
   for (std::size_t k = 0; k < s.touches.size(); ++k) {

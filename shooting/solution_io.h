@@ -24,6 +24,8 @@ struct SolveRecord {
   int iterations = 0;
   double wall_s = 0.0;
   std::string source;
+  // Those of the solve that decided status; none when no solve ran (a failed estimate).
+  std::optional<SolveTolerances> tolerances;
   // The continuation on the altitude bound that produced the solution, when one ran: its end,
   // the bounds it ran between (km), the active-set changes and the accepted points.
   struct Altitude {

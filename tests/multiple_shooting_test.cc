@@ -272,9 +272,10 @@ TEST(MultipleShootingSolverTest, RecoversASyntheticExtremal) {
   }
 }
 
-// max_wall_s guards multiple shooting as it does single shooting: from the exact extremal, which
-// converges without a guard (RecoversASyntheticExtremal converges from 1 % off), a microsecond
-// ends the solve in the guess's first propagation with the wall-clock status.
+// max_wall_s guards multiple shooting as it does single shooting: a microsecond ends the solve in
+// the guess's first propagation with the wall-clock status. Unguarded (measured with the guard
+// removed), the same call runs Ceres, the re-integration and the single-shooting finish and ends
+// kNotConverged, so kTimedOut can only come from the guard.
 TEST(MultipleShootingSolverTest, TheWallClockGuardIsItsOwnStatus) {
   constexpr double kGuardS = 1e-6;
   constexpr double kPromptS = 1.0;  // no Ceres solve, no re-integration, no finish

@@ -110,6 +110,11 @@ TEST(ShootPipelineTest, TheFiveNewtonSpiralConvergesOnceTheIntegrationIsTightene
       lines[2].rfind("solve again with the integration at 1e-14 (check at 1e-15): converged", 0),
       0u);
   EXPECT_LT(s.reintegration.pos_err, 1e-9);
+  // The file records the tolerances of the solve that converged, the tightened ones, not the
+  // options' 1e-13 and 1e-14.
+  ASSERT_TRUE(summary.record.tolerances.has_value());
+  EXPECT_EQ(summary.record.tolerances->solve_rel, 1e-14);
+  EXPECT_EQ(summary.record.tolerances->check_rel, 1e-15);
   // Issue 16: this extremal's perigees are all above the case's 200 km (its lowest, 400 km, is
   // the GTO perigee at t = 0), so no touch is active and the result is the unconstrained one.
   EXPECT_EQ(summary.altitude.termination, AltitudeContinuationTermination::kNotNeeded);
@@ -250,6 +255,52 @@ TEST(IndirectSolutionIoTest, TheFileRoundTripsAndSaysWhatItMeans) {
   EXPECT_EQ(back.tf, s.tf);
   EXPECT_EQ(back.n_rev, 3);
   EXPECT_TRUE(back.converged);
+}
+
+// The file states the rule with the numbers of the solve that decided it, and records them as
+// fields: options away from every default, so that a text written once for the defaults fails.
+TEST(IndirectSolutionIoTest, TheFileStatesAndRecordsTheTolerancesUsed) {
+  const Extremal e = MakeExtremal();
+  IndirectSolution s;
+  s.lambda0 = e.lambda;
+  s.tf = e.tf;
+  ShootingSolver::Options options;
+  options.propagation = cr3bp::IntegratorOptions::WithTolerance(1e-12);
+  options.reintegration = cr3bp::IntegratorOptions::WithTolerance(1e-15);
+  options.position_tolerance = 2e-9;
+  options.velocity_tolerance = 3e-9;
+  options.touch_altitude_tolerance_km = 4e-6;
+  options.transversality_tolerance = 5e-9;
+  options.residual_tolerance = 6e-11;
+  SolveRecord record;
+  record.tolerances = TolerancesOf(options);
+  const json_io::Json j = ToJson(s, record, e.c);
+  const json_io::Json& t = j.at("tolerances");
+  EXPECT_EQ(t.at("integrator"), "rkf78");
+  EXPECT_EQ(t.at("solve_abs"), 1e-12);
+  EXPECT_EQ(t.at("solve_rel"), 1e-12);
+  EXPECT_EQ(t.at("check_abs"), 1e-15);
+  EXPECT_EQ(t.at("check_rel"), 1e-15);
+  EXPECT_EQ(t.at("pos_err_lu"), 2e-9);
+  EXPECT_EQ(t.at("vel_err_vu"), 3e-9);
+  EXPECT_EQ(t.at("touch_altitude_km"), 4e-6);
+  EXPECT_EQ(t.at("touch_radial_speed_vu"), 3e-9);
+  EXPECT_EQ(t.at("transversality"), 5e-9);
+  EXPECT_EQ(t.at("residual"), 6e-11);
+  const std::string description = j.at("description");
+  for (const char* stated :
+       {"by RKF78 at abs 1e-15, rel 1e-15 (the solve's own propagations: abs 1e-12, rel 1e-12)",
+        "converged means pos_err < 2e-09 LU and vel_err < 3e-09 VU there",
+        "|altitude - bound| < 4e-06 km and radial speed < 3e-09 VU",
+        "|reintegration.transversality| < 5e-09",
+        "|residual| <= 6e-11"}) {
+    EXPECT_NE(description.find(stated), std::string::npos) << stated << "\n" << description;
+  }
+  EXPECT_EQ(description.find("1e-9"), std::string::npos) << description;
+  // A record of no solve (a failed estimate) has none, and says so.
+  const json_io::Json none = ToJson(s, SolveRecord{}, e.c);
+  EXPECT_TRUE(none.at("tolerances").is_null());
+  EXPECT_NE(none.at("description").get<std::string>().find("no solve ran"), std::string::npos);
 }
 
 TEST(IndirectSolutionIoTest, MalformedFilesNameTheField) {

@@ -77,7 +77,7 @@ TEST(ShootingSolverTest, ASummaryStartsNotRun) {
   EXPECT_EQ(full.substr(0, full.find('\n', full.find('\n') + 1)),
             "Shooting summary (single)\n  status                not run");
   EXPECT_EQ(full.substr(full.rfind('\n') + 1), "  Ceres                 not run");
-  EXPECT_EQ(std::count(full.begin(), full.end(), '\n'), 6);
+  EXPECT_EQ(std::count(full.begin(), full.end(), '\n'), 7);
 }
 
 // The one rule, on hand-made re-integrations at and around each threshold: every condition is

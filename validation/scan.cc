@@ -459,6 +459,7 @@ ScanResult Scan(const cr3bp::Case& judged, const ScanOptions& options) {
       shooting::SolveRecord record;
       record.method = family.route;
       record.status = family.rotation.final_solve.status;
+      record.tolerances = family.rotation.final_solve.tolerances;
       record.message = family.rotation.BriefReport();
       record.iterations = family.rotation.final_solve.iterations;
       record.wall_s = family.rotation.curve.wall_s + family.rotation.final_solve.wall_s;
