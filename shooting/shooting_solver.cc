@@ -326,19 +326,21 @@ std::string ShootingSummary::FullReport() const {
                 wall_s,
                 solve_wall_s,
                 reintegration_wall_s);
-  const SolveTolerances& t = tolerances;
-  out += Format(
-      "  tolerances            RKF78 solve %.1e/%.1e, check %.1e/%.1e (abs/rel); pos %.1e LU, vel "
-      "%.1e VU, touch %.1e km, transversality %.1e, residual %.1e\n",
-      t.solve_abs,
-      t.solve_rel,
-      t.check_abs,
-      t.check_rel,
-      t.position,
-      t.velocity,
-      t.touch_altitude_km,
-      t.transversality,
-      t.residual);
+  if (tolerances) {
+    const SolveTolerances& t = *tolerances;
+    out += Format(
+        "  tolerances            RKF78 solve %.1e/%.1e, check %.1e/%.1e (abs/rel); pos %.1e LU, "
+        "vel %.1e VU, touch %.1e km, transversality %.1e, residual %.1e\n",
+        t.solve_abs,
+        t.solve_rel,
+        t.check_abs,
+        t.check_rel,
+        t.position,
+        t.velocity,
+        t.touch_altitude_km,
+        t.transversality,
+        t.residual);
+  }
   if (multiple) {
     const MultipleShootingDetails& m = *multiple;
     out += Format("  segments              %d (%s)\n", m.segments, m.linear_solver.c_str());

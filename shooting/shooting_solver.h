@@ -250,9 +250,9 @@ struct ShootingSummary {
   double solve_wall_s = 0.0;  // the (multiple-shooting) Ceres solve
   double reintegration_wall_s = 0.0;
   double wall_s = 0.0;  // everything, re-integrations and a finish included
-  // Those of the solve that produced the result (SolveTighter's last); zero until options are
-  // found valid.
-  SolveTolerances tolerances;
+  // Those of the solve that produced the result (SolveTighter's last); none until its options
+  // are found valid.
+  std::optional<SolveTolerances> tolerances;
   // Set by multiple shooting.
   std::optional<MultipleShootingDetails> multiple;
 

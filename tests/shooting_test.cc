@@ -62,6 +62,7 @@ TEST(ShootingSolverTest, DefaultsAreValid) {
       .Solve(Costate(Costate::Ones()), 1.0, &summary);
   EXPECT_EQ(summary.status, ShootingStatus::kInvalidOptions);
   EXPECT_EQ(summary.message, "ShootingSolver::Options::position_tolerance must be > 0");
+  EXPECT_FALSE(summary.tolerances.has_value());  // options that are not valid ran nothing
 }
 
 // Ceres' Summary starts as "Solve was not called"; ours says so in its status too, so that no
@@ -77,7 +78,7 @@ TEST(ShootingSolverTest, ASummaryStartsNotRun) {
   EXPECT_EQ(full.substr(0, full.find('\n', full.find('\n') + 1)),
             "Shooting summary (single)\n  status                not run");
   EXPECT_EQ(full.substr(full.rfind('\n') + 1), "  Ceres                 not run");
-  EXPECT_EQ(std::count(full.begin(), full.end(), '\n'), 7);
+  EXPECT_EQ(std::count(full.begin(), full.end(), '\n'), 6);  // no tolerances: nothing ran
 }
 
 // The one rule, on hand-made re-integrations at and around each threshold: every condition is
@@ -214,6 +215,15 @@ TEST(ShootingSolverTest, RecoversASyntheticExtremal) {
   ASSERT_EQ(summary.status, ShootingStatus::kConverged) << summary.message;
   EXPECT_TRUE(s.converged);
   EXPECT_LE(summary.iterations, kIterationCap);
+  // The summary keeps the numbers it ran with, and its full report says them.
+  ASSERT_TRUE(summary.tolerances.has_value());
+  EXPECT_EQ(summary.tolerances->solve_rel, options.propagation.rel_tolerance);
+  EXPECT_EQ(summary.tolerances->check_rel, options.reintegration.rel_tolerance);
+  EXPECT_EQ(summary.tolerances->position, options.position_tolerance);
+  EXPECT_NE(summary.FullReport().find("\n  tolerances            RKF78 solve 1.0e-13/1.0e-13, "
+                                      "check 1.0e-14/1.0e-14 (abs/rel); pos 1.0e-09 LU"),
+            std::string::npos)
+      << summary.FullReport();
   EXPECT_TRUE(NearRelative(s.tf, e.tf, kRecovery));
   for (int i = 0; i < 7; ++i) {
     EXPECT_TRUE(NearRelative(s.lambda0[i], e.lambda[i], kRecovery, e.lambda.norm()))
