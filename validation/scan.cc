@@ -471,6 +471,7 @@ ScanResult Scan(const cr3bp::Case& judged, const ScanOptions& options) {
       shooting::SolveRecord record;
       record.method = family.route;
       record.status = family.rotation.final_solve.status;
+      record.tolerances = family.rotation.final_solve.tolerances;
       record.message = family.rotation.BriefReport();
       record.iterations = family.rotation.final_solve.iterations;
       record.wall_s = family.rotation.curve.wall_s + family.rotation.final_solve.wall_s;
@@ -552,14 +553,18 @@ nlohmann::json ToJson(const cr3bp::Case& c, const ScanResult& scan) {
   j["rows"] = json_io::Json::array();
   for (const ScanRow& row : scan.rows) {
     const shooting::IndirectSolution& s = row.solution;
+    // A row that was not shot has no extremal: its figures are null, not an empty solution's 0s.
+    const auto figure = [&](auto value) {
+      return row.shot ? json_io::Json(value) : json_io::Json();
+    };
     j["rows"].push_back({{"n_rev", row.n_rev},
-                         {"extremal_n_rev", s.reintegration.n_rev},
+                         {"extremal_n_rev", figure(s.reintegration.n_rev)},
                          {"approx_tf", row.approx_tf},
                          {"approx_feasible", row.approx_feasible},
-                         {"tf", s.tf},
-                         {"m_p", s.m_p},
-                         {"min_altitude_km", s.reintegration.min_altitude.earth_km},
-                         {"min_altitude_moon_km", s.reintegration.min_altitude.moon_km},
+                         {"tf", figure(s.tf)},
+                         {"m_p", figure(s.m_p)},
+                         {"min_altitude_km", figure(s.reintegration.min_altitude.earth_km)},
+                         {"min_altitude_moon_km", figure(s.reintegration.min_altitude.moon_km)},
                          {"converged", s.converged},
                          {"method", row.method},
                          {"file", row.file}});
