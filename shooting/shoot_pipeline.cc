@@ -218,11 +218,21 @@ constexpr int kWalkSteps = 60;
 // fixed point at tau, one step after another in the direction that shortens tf, until T changes
 // sign (the minimum is passed) or the walk ends. Returns the last converged fixed-point extremal
 // and its phase.
-std::pair<IndirectSolution, double> WalkDownhill(const ShootingProblem& problem,
-                                                 const PipelineOptions& options,
-                                                 IndirectSolution at,
-                                                 double tau,
-                                                 double transversality) {
+// Where a walk along the halo ended, and what its fixed-point solves cost (every one, failed or
+// not): the file's iterations and wall time count them.
+struct Walk {
+  IndirectSolution at;
+  double tau = 0.0;
+  int iterations = 0;
+  double wall_s = 0.0;
+};
+
+Walk WalkDownhill(const ShootingProblem& problem,
+                  const PipelineOptions& options,
+                  IndirectSolution at,
+                  double tau,
+                  double transversality) {
+  Walk walk;
   const HaloArrival& arrival = problem.arrival.value();
   ShootingProblem fixed = problem.FixedPoint();
   const double direction = transversality > 0.0 ? 1.0 : -1.0;
@@ -236,6 +246,8 @@ std::pair<IndirectSolution, double> WalkDownhill(const ShootingProblem& problem,
     IndirectSolution solved =
         ShootingSolver(fixed, options.solver).Solve(at.unit, at.tf, &s, at.touches);
     solved = SolveTighter(fixed, options.solver, options.tightening, std::move(solved), &s);
+    walk.iterations += s.iterations;
+    walk.wall_s += s.wall_s;
     if (!solved.converged) {
       step /= 2.0;
       continue;
@@ -254,7 +266,9 @@ std::pair<IndirectSolution, double> WalkDownhill(const ShootingProblem& problem,
     ++accepted;
     if (t_next * direction <= 0.0) break;
   }
-  return {std::move(at), tau};
+  walk.at = std::move(at);
+  walk.tau = tau;
+  return walk;
 }
 
 }  // namespace
@@ -302,13 +316,15 @@ IndirectSolution FreeTheArrivalPhase(const ShootingProblem& problem,
                                         "along the halo first"));
     const int first_iterations = s.iterations;
     const double first_wall_s = s.wall_s;
-    auto [walked, tau] =
+    const Walk walk =
         WalkDownhill(problem, options, fixed_point, arrival.target_tau, transversality);
-    if (tau != arrival.target_tau) {
-      free = solve_free(walked, tau);
+    if (walk.tau != arrival.target_tau) {
+      free = solve_free(walk.at, walk.tau);
       s.iterations += first_iterations;
       s.wall_s += first_wall_s;
     }
+    s.iterations += walk.iterations;
+    s.wall_s += walk.wall_s;
   }
   SolveRecord& record = summary->record;
   record.method += " + free arrival phase";
