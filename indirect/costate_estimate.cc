@@ -20,6 +20,8 @@ namespace lt3b::indirect {
 
 std::string_view ToString(EstimateStatus status) {
   switch (status) {
+    case EstimateStatus::kNotRun:
+      return "not run";
     case EstimateStatus::kSuccess:
       return "success";
     case EstimateStatus::kInvalidTrajectory:

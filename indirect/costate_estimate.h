@@ -16,6 +16,7 @@
 namespace lt3b::indirect {
 
 enum class EstimateStatus {
+  kNotRun,             // EstimateCostates was not called (a guess read from a file is kSuccess)
   kSuccess,            // lambda0 and tf are set, with H(0) = 0 and lm(tf) = 0 on their extremal
   kInvalidTrajectory,  // fewer than 3 samples, times not increasing, non-finite or u != 1
   kRankDeficient,      // the samples do not determine lv(t): the adjoint rows are singular
@@ -63,7 +64,7 @@ struct AngleFit {
 };
 
 struct CostateGuess {
-  EstimateStatus status = EstimateStatus::kInvalidTrajectory;
+  EstimateStatus status = EstimateStatus::kNotRun;
   std::string message = "EstimateCostates was not called";
   // [lr, lv, lm] at the first sample in the synodic frame, cost multiplier 1.
   Costate lambda0 = Costate::Zero();

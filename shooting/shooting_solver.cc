@@ -261,6 +261,8 @@ bool ShootingSolver::Options::IsValid(std::string* error) const {
   if (!(position_tolerance > 0.0)) return fail("position_tolerance must be > 0");
   if (!(velocity_tolerance > 0.0)) return fail("velocity_tolerance must be > 0");
   if (!(touch_altitude_tolerance_km > 0.0)) return fail("touch_altitude_tolerance_km must be > 0");
+  // A NaN or a non-positive threshold would make every free phase unconverged, or none.
+  if (!(transversality_tolerance > 0.0)) return fail("transversality_tolerance must be > 0");
   if (!(residual_tolerance > 0.0)) return fail("residual_tolerance must be > 0");
   if (!(initial_trust_region_radius > 0.0)) return fail("initial_trust_region_radius must be > 0");
   if (!(max_wall_s > 0.0)) return fail("max_wall_s must be > 0");

@@ -171,6 +171,14 @@ TEST(CostateEstimateTest, SpiralIsFitToAFewDegreesAndTheRefinementPays) {
   EXPECT_LT(guess.extremal_fit.most_deg, kRefinedMost);
 }
 
+// A guess no estimate produced says so: it must not read as a failed estimate of a bad path.
+TEST(CostateEstimateTest, AGuessStartsNotRun) {
+  const CostateGuess guess;
+  EXPECT_EQ(guess.status, EstimateStatus::kNotRun);
+  EXPECT_EQ(ToString(guess.status), "not run");
+  EXPECT_EQ(guess.message, "EstimateCostates was not called");
+}
+
 TEST(CostateEstimateTest, InvalidTrajectoriesAreStatuses) {
   const Fixture f;
   cr3bp::Trajectory two;

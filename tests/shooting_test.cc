@@ -54,6 +54,10 @@ TEST(ShootingSolverTest, DefaultsAreValid) {
   bad.max_wall_s = 0.0;
   EXPECT_FALSE(bad.IsValid(&error));
   EXPECT_EQ(error, "ShootingSolver::Options::max_wall_s must be > 0");
+  bad = ShootingSolver::Options{};
+  bad.transversality_tolerance = std::nan("");
+  EXPECT_FALSE(bad.IsValid(&error));
+  EXPECT_EQ(error, "ShootingSolver::Options::transversality_tolerance must be > 0");
   ShootingSolver::Summary summary;
   EXPECT_EQ(summary.message, "Solve was not called");
   bad = ShootingSolver::Options{};
