@@ -30,9 +30,7 @@ void DrawArrival(const std::optional<json_io::HaloArrivalRecord>& arrival,
                  const cr3bp::Case& c,
                  std::optional<validation::HaloDrawing>* halo) {
   if (!arrival || *halo) return;
-  cr3bp::HaloCorrectorOptions options;
-  options.lu_km = c.units.lu_km;
-  const cr3bp::HaloOrbit orbit(c.mu, arrival->halo_initial, arrival->halo_period, options);
+  const cr3bp::HaloOrbit orbit = arrival->Arrival(c).orbit;
   *halo = validation::DrawHalo(orbit, orbit.StateAt(arrival->tau));
 }
 

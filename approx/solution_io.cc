@@ -132,11 +132,7 @@ ApproxSolution Reintegrate(const cr3bp::Case& c, const ApproxSolutionFile& file)
   options.order_phi = file.law.phi.order();
   std::optional<double> tau;
   if (file.arrival) {
-    cr3bp::HaloCorrectorOptions halo;
-    halo.lu_km = c.units.lu_km;
-    options.arrival = cr3bp::HaloArrival{
-        cr3bp::HaloOrbit(c.mu, file.arrival->halo_initial, file.arrival->halo_period, halo),
-        file.arrival->target_tau};
+    options.arrival = file.arrival->Arrival(c);
     tau = file.arrival->tau;
   }
   return ApproxSolver(c, options).Evaluate(file.n_rev, file.tf, file.law, tau);

@@ -140,6 +140,12 @@ Json HaloArrivalJson(const cr3bp::HaloArrival& arrival, double tau, const cr3bp:
           {"target_tau", arrival.target_tau}};
 }
 
+cr3bp::HaloArrival HaloArrivalRecord::Arrival(const cr3bp::Case& c) const {
+  cr3bp::HaloCorrectorOptions options;
+  options.lu_km = c.units.lu_km;
+  return {cr3bp::HaloOrbit(c.mu, halo_initial, halo_period, options), target_tau};
+}
+
 std::optional<HaloArrivalRecord> ReadArrival(const Reader& file) {
   if (!file.Has("arrival")) return std::nullopt;
   const Reader arrival = file.Object("arrival");

@@ -64,6 +64,9 @@ struct HaloArrivalRecord {
   cr3bp::Vector6 halo_initial = cr3bp::Vector6::Zero();
   double halo_period = 0.0;
   double target_tau = 0.0;
+
+  // The halo of the record, for case c's mu and guard spheres (X_h(tau) is orbit.StateAt(tau)).
+  cr3bp::HaloArrival Arrival(const cr3bp::Case& c) const;
 };
 std::optional<HaloArrivalRecord> ReadArrival(const Reader& file);
 

@@ -178,10 +178,12 @@ ScanRow ShootGuide(const cr3bp::Case& judged,
                    std::vector<std::pair<std::string, std::string>>* files) {
   ScanRow row;
   row.n_rev = n;
-  approx::ApproxSolver::Options approx = approx::ApproxSolver::Options::FromCase(seeding);
-  approx.fixed_nrev = n;
-  approx.dpso.num_threads = options.threads;
-  approx.optimizer = options.optimizer;
+  approx::ApproxSettings settings;
+  settings.nrev = n;
+  settings.threads = options.threads;
+  settings.optimizer = options.optimizer;
+  // The guide arrives at the fixed point; the phase is freed on the extremals (scan.h).
+  approx::ApproxSolver::Options approx = settings.ToOptions(seeding);
   approx.dpso.interrupt = options.interrupt;
   approx::ApproxSolver::Summary summary;
   const approx::ApproxSolution guide =
@@ -339,18 +341,16 @@ std::string FreePhaseTable(const ScanResult& scan, double tu_s) {
                  h.converged ? "yes" : "no",
                  row.free_phase_file.c_str());
   }
-  for (const ScanFamily& row : scan.families) {
-    if (scan.fastest_free_phase_n_rev == row.family.n_rev) {
-      md += Format(
-          "\nFastest converged free-phase extremal that holds the altitude: N_rev %d, tf "
-          "%.8f TU.\n",
-          row.family.n_rev,
-          row.free_phase->tf);
-    }
-  }
-  if (!scan.fastest_free_phase_n_rev) {
-    md += "\nNo converged free-phase extremal holds the altitude.\n";
-  }
+  const auto fastest = std::find_if(scan.families.begin(), scan.families.end(), [&](const auto& f) {
+    return scan.fastest_free_phase_n_rev == f.family.n_rev;
+  });
+  md += fastest == scan.families.end()
+            ? std::string("\nNo converged free-phase extremal holds the altitude.\n")
+            : Format(
+                  "\nFastest converged free-phase extremal that holds the altitude: N_rev %d, "
+                  "tf %.8f TU.\n",
+                  fastest->family.n_rev,
+                  fastest->free_phase->tf);
   return md;
 }
 
