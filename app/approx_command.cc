@@ -32,7 +32,7 @@ Action AddApproxCommand(CLI::App& app) {
     const cr3bp::Case c = ResolveCase(flags->case_options);
     const ApproxRun run = RunApprox(c, flags->case_options.nrev, flags->approx);
     budget.Disarm();
-    if (!flags->out.empty()) WriteFileAtomically(flags->out, json_io::Dump(run.json));
+    if (!flags->out.empty()) WriteFileAtomically(flags->out, json_io::Dump(run.File(c)));
     if (!flags->csv.empty()) {
       WriteFileAtomically(flags->csv, approx::TrajectoryCsv(run.solution, c.mu));
     }

@@ -103,7 +103,7 @@ Action AddFuelCommand(CLI::App& app) {
     if (!flags->from.empty()) {
       const shooting::IndirectSolutionFile file = shooting::IndirectSolutionFromJson(
           json_io::Parse(ReadFile(flags->from), flags->from), c, flags->from);
-      if (!file.converged) {
+      if (!file.IsConverged()) {
         throw InputError(flags->from + ": converged: the minimum-time extremal did not converge");
       }
       // The fuel problem has a fixed target; a free-phase extremal ends elsewhere on the halo.

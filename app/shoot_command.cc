@@ -82,7 +82,7 @@ Action AddShootCommand(CLI::App& app) {
       throw InputError("shoot needs --guess (a costate guess file) or --from (an approx file)");
     }
     budget.Disarm();
-    if (!flags->out.empty()) WriteFileAtomically(flags->out, json_io::Dump(shot.json));
+    if (!flags->out.empty()) WriteFileAtomically(flags->out, json_io::Dump(shot.File(c)));
     if (!flags->csv.empty()) {
       WriteFileAtomically(flags->csv, shooting::TrajectoryCsv(shot.solution.trajectory));
     }

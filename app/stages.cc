@@ -9,6 +9,7 @@
 #include "cr3bp/halo.h"
 #include "cr3bp/input_error.h"
 #include "shooting/solution_io.h"
+#include "validation/compare.h"
 
 namespace lt3b::app {
 
@@ -107,9 +108,12 @@ ApproxRun RunApprox(const cr3bp::Case& c, std::optional<int> nrev, const ApproxO
         360.0 * *s.tau / period,
         *s.tau - options.arrival->target_tau);
   }
-  run.json = approx::ToJson(
-      s, c, options.polish_propagation, options.arrival ? &*options.arrival : nullptr);
   return run;
+}
+
+nlohmann::json ApproxRun::File(const cr3bp::Case& c) const {
+  return approx::ToJson(
+      solution, c, options.polish_propagation, options.arrival ? &*options.arrival : nullptr);
 }
 
 void AddShootOptions(CLI::App* cmd, ShootOptions* options) {
@@ -158,19 +162,22 @@ shooting::PipelineOptions PrintingPipelineOptions(const ShootOptions& flags) {
 
 void PrintShot(const cr3bp::Case& c, const ShotExtremal& shot);
 
-// What both routes into the pipeline end with: the source named, the result printed, the file.
+// What both routes into the pipeline end with: the source named and the result printed.
 ShotExtremal Recorded(const cr3bp::Case& c, const std::string& source, ShotExtremal shot) {
   shot.summary.record.source = source;
   PrintShot(c, shot);
-  shot.json = shooting::ToJson(shot.solution,
-                               shot.summary.record,
-                               c,
-                               shot.summary.arrival ? &*shot.summary.arrival : nullptr,
-                               shot.summary.fixed_point ? &*shot.summary.fixed_point : nullptr);
   return shot;
 }
 
 }  // namespace
+
+nlohmann::json ShotExtremal::File(const cr3bp::Case& c) const {
+  return shooting::ToJson(solution,
+                          summary.record,
+                          c,
+                          summary.arrival ? &*summary.arrival : nullptr,
+                          summary.fixed_point ? &*summary.fixed_point : nullptr);
+}
 
 ShotExtremal Shoot(const cr3bp::Case& c,
                    const approx::ApproxSolution& approx,
@@ -251,13 +258,23 @@ void PrintShot(const cr3bp::Case& c, const ShotExtremal& shot) {
           fixed->tf - s.tf,
           (fixed->tf - s.tf) * c.units.tu_s);
     }
-    if (c.approx.min_altitude_km && r.min_altitude.earth_km < *c.approx.min_altitude_km) {
-      std::printf(
-          "flag: the extremal's minimum altitude over the Earth, %.1f km, is below the "
-          "case's %.1f km%s\n",
-          r.min_altitude.earth_km,
-          *c.approx.min_altitude_km,
-          r.min_altitude.earth_km < 0.0 ? " (it passes below the surface)" : "");
+    switch (validation::CheckAltitudes(r.min_altitude, c.approx.min_altitude_km)) {
+      case validation::AltitudeStatus::kHeld:
+        break;
+      case validation::AltitudeStatus::kBelowRequired:
+        std::printf(
+            "flag: the extremal's minimum altitude over the Earth, %.1f km, is below the "
+            "case's %.1f km\n",
+            r.min_altitude.earth_km,
+            *c.approx.min_altitude_km);
+        break;
+      case validation::AltitudeStatus::kBelowSurface: {
+        const bool earth = r.min_altitude.earth_km < 0.0;
+        std::printf("flag: the extremal passes through the %s (minimum altitude %.1f km)\n",
+                    earth ? "Earth" : "Moon",
+                    earth ? r.min_altitude.earth_km : r.min_altitude.moon_km);
+        break;
+      }
     }
   }
 }

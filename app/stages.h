@@ -33,7 +33,9 @@ struct ApproxRun {
   approx::ApproxSolver::Options options;
   approx::ApproxSolver::Summary summary;
   approx::ApproxSolution solution;
-  nlohmann::json json;  // the solution file
+
+  // The solution file: the solution serialised with the tolerances and arrival it was solved with.
+  nlohmann::json File(const cr3bp::Case& c) const;
 };
 // The swarm and polish (or the polish of options.from) with N_rev fixed to nrev if set; prints
 // the summary on stdout and the progress on stderr unless quiet.
@@ -46,10 +48,14 @@ void AddShootOptions(CLI::App* cmd, ShootOptions* options);
 struct ShotExtremal {
   shooting::PipelineSummary summary;
   shooting::IndirectSolution solution;
-  nlohmann::json json;  // the solution file
+
+  // The solution file: the solution serialised with its record, and its arrival and fixed point
+  // when the phase was free.
+  nlohmann::json File(const cr3bp::Case& c) const;
 };
 // The costate estimate, the solve and the continuation from approx's thrust history; prints each
-// stage and the re-integrated result, and flags an extremal below the case's minimum altitude.
+// stage and the re-integrated result, and flags an extremal below the case's minimum altitude or
+// through a primary (validation::CheckAltitudes).
 ShotExtremal Shoot(const cr3bp::Case& c,
                    const approx::ApproxSolution& approx,
                    const ShootOptions& options,

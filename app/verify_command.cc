@@ -72,12 +72,12 @@ Action AddVerifyCommand(CLI::App& app) {
     std::printf("\n%s", validation::ToText(report).c_str());
     budget.Disarm();
 
-    WriteFileAtomically((dir / "approx.json").string(), json_io::Dump(run.json));
+    WriteFileAtomically((dir / "approx.json").string(), json_io::Dump(run.File(c)));
     WriteFileAtomically((dir / "approx.csv").string(), approx::TrajectoryCsv(run.solution, c.mu));
     // Without an extremal (the costate estimate failed) there is no indirect file: the report's
     // no_extremal says why.
     if (shot.summary.has_solution) {
-      WriteFileAtomically((dir / "indirect.json").string(), json_io::Dump(shot.json));
+      WriteFileAtomically((dir / "indirect.json").string(), json_io::Dump(shot.File(c)));
     }
     if (shot.summary.unconstrained) {
       WriteFileAtomically((dir / "indirect_unconstrained.json").string(),

@@ -79,6 +79,19 @@ std::string_view ToString(ShootingStatus status) {
   return "unknown";
 }
 
+std::optional<ShootingStatus> ShootingStatusFromString(std::string_view text) {
+  for (const ShootingStatus s : {ShootingStatus::kNotRun,
+                                 ShootingStatus::kConverged,
+                                 ShootingStatus::kNotConverged,
+                                 ShootingStatus::kInvalidGuess,
+                                 ShootingStatus::kBadMultiplier,
+                                 ShootingStatus::kInvalidOptions,
+                                 ShootingStatus::kTimedOut}) {
+    if (ToString(s) == text) return s;
+  }
+  return std::nullopt;
+}
+
 indirect::AltitudeBound ShootingProblem::Bound() const {
   return indirect::AltitudeBound(mu, (cr3bp::kEarthRadiusKm + min_altitude_km.value()) / lu_km);
 }

@@ -166,6 +166,8 @@ enum class ShootingStatus {
   kTimedOut,        // Options::max_wall_s ran out before the re-integration met the target
 };
 std::string_view ToString(ShootingStatus status);
+// The status ToString names text; none for any other text.
+std::optional<ShootingStatus> ShootingStatusFromString(std::string_view text);
 
 // What a solve produced; lambda0 with the cost multiplier 1.
 struct IndirectSolution {

@@ -109,7 +109,10 @@ Json ToJson(const IndirectSolution& s,
   }
   j["source"] = record.source;
   j["method"] = record.method;
-  j["converged"] = s.converged;
+  // One fact, written twice for readers that want a flag: the record's status is the
+  // termination of the stage that produced s, and a continuation on the bound that stopped short
+  // returns an extremal converged for a lower bound than the file's case states.
+  j["converged"] = record.status == ShootingStatus::kConverged;
   j["status"] = std::string(ToString(record.status));
   j["message"] = record.message;
   j["tf"] = s.tf;
@@ -161,7 +164,15 @@ IndirectSolutionFile IndirectSolutionFromJson(const Json& j,
   out.tf = json_io::FinalTime(file, c);
   // Any int: an unconverged extremal written by lt3b itself may wind backwards.
   out.n_rev = file.Integer("n_rev");
-  out.converged = file.Boolean("converged");
+  const std::string status = file.String("status");
+  const std::optional<ShootingStatus> read = ShootingStatusFromString(status);
+  if (!read) file.Fail("status", "is no shooting status: '" + status + "'");
+  out.status = *read;
+  if (file.Boolean("converged") != out.IsConverged()) {
+    file.Fail("converged",
+              std::string("must be ") + (out.IsConverged() ? "true" : "false") + " with status '" +
+                  status + "'");
+  }
   const std::vector<double> lambda = file.Numbers("lambda0", indirect::Costate::RowsAtCompileTime);
   out.lambda0 = Eigen::Map<const indirect::Costate>(lambda.data());
   if (out.lambda0.segment<3>(3).norm() == 0.0) {

@@ -59,11 +59,13 @@ struct IndirectSolutionFile {
   indirect::Costate lambda0 = indirect::Costate::Zero();  // cost multiplier 1
   double tf = 0.0;
   int n_rev = 0;
-  bool converged = false;
+  ShootingStatus status = ShootingStatus::kNotRun;  // "converged" must agree with it
   std::vector<Touch> touches;  // of the altitude bound, nu with the cost multiplier 1
   // A free arrival phase's "arrival" (kind "halo"), from which X_h(tau) is re-derived; none for
   // a fixed point.
   std::optional<json_io::HaloArrivalRecord> arrival;
+
+  bool IsConverged() const { return status == ShootingStatus::kConverged; }
 };
 IndirectSolutionFile IndirectSolutionFromJson(const nlohmann::json& j,
                                               const cr3bp::Case& c,

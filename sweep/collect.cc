@@ -77,16 +77,16 @@ void ReadVerify(const json_io::Json& j, const std::string& path, Row* row) {
   }
   if (report.no_extremal) {
     row->converged = false;
-    AddToReason("no extremal: " + report.no_extremal->status, row);
+    AddToReason("no extremal: " + std::string(shooting::ToString(report.no_extremal->status)), row);
   }
   if (report.unconstrained) {
     row->unconstrained_tf = report.unconstrained->tf;
     row->unconstrained_min_altitude_earth_km = report.unconstrained->min_altitude.earth_km;
   }
   if (!report.indirect) return;
-  row->converged = report.indirect->converged;
-  if (!report.indirect->converged) {
-    AddToReason("shooting: " + report.indirect->status, row);
+  row->converged = report.indirect->IsConverged();
+  if (!report.indirect->IsConverged()) {
+    AddToReason("shooting: " + std::string(shooting::ToString(report.indirect->status)), row);
     return;
   }
   row->tf = report.indirect->tf;

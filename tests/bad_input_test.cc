@@ -35,6 +35,7 @@ nlohmann::json IndirectFile(const cr3bp::Case& c) {
   j["tf"] = 1.637;
   j["n_rev"] = 5;
   j["converged"] = true;
+  j["status"] = "converged";
   j["lambda0"] = {0.03, -0.02, 0.001, 0.0008, 0.0005, -0.0001, 0.2};
   return j;
 }
@@ -76,6 +77,17 @@ TEST(BadInputTest, IndirectCostateWithNullIsRejected) {
 TEST(BadInputTest, IndirectConvergedAsStringIsRejected) {
   ExpectIndirectRejected([](auto& j) { j["converged"] = "yes"; },
                          "i.json: converged must be true or false");
+}
+
+// converged is the status said again; a file where the two disagree states two results.
+TEST(BadInputTest, IndirectConvergedAgainstItsStatusIsRejected) {
+  ExpectIndirectRejected([](auto& j) { j["status"] = "timed out"; },
+                         "i.json: converged must be false with status 'timed out'");
+}
+
+TEST(BadInputTest, IndirectUnknownStatusIsRejected) {
+  ExpectIndirectRejected([](auto& j) { j["status"] = "done"; },
+                         "i.json: status is no shooting status: 'done'");
 }
 
 // The 2 N spacecraft lasts c/tmax = 58.73 TU at full thrust; a box reaching past it is a typo.

@@ -315,6 +315,7 @@ TEST(CliTest, IndirectFileWithZeroPrimerIsBadInput) {
       ReadText(std::string(LT3B_SOURCE_DIR) + "/tests/data/10N_seed1_approx.json"));
   j["kind"] = "indirect";
   j["converged"] = false;
+  j["status"] = "not converged";
   j["lambda0"] = {1.0, 2.0, 3.0, 0.0, 0.0, 0.0, 0.5};
   const std::string path = Write("lt3b_cli_indirect.json", j.dump());
   ExpectBadInput("plot --case 10N " + path,

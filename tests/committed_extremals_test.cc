@@ -39,7 +39,7 @@ TEST_P(CommittedExtremalTest, ReachesTheTargetUnderAnotherStepper) {
   const std::string path = std::string(LT3B_SOURCE_DIR) + "/" + GetParam().file;
   const shooting::IndirectSolutionFile file =
       shooting::IndirectSolutionFromJson(json_io::Parse(ReadFile(path), path), c, path);
-  ASSERT_TRUE(file.converged) << path;
+  ASSERT_TRUE(file.IsConverged()) << path;
   cr3bp::IntegratorOptions o = cr3bp::IntegratorOptions::WithTolerance(kDopriTolerance);
   o.stepper = cr3bp::StepperKind::kDopri5;
   const indirect::MinTimeSystem system(c.engine(), c.mu, 1.0);

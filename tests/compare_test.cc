@@ -30,8 +30,7 @@ IndirectFigures PublishedLikeIndirect() {
   f.tf = 1.8065;
   f.m_p = 0.1538;
   f.n_rev = 5;
-  f.converged = true;
-  f.status = "converged";
+  f.status = shooting::ShootingStatus::kConverged;
   f.message = "the re-integration meets the target";
   f.min_altitude = {400.0, 50000.0};
   return f;
@@ -235,8 +234,7 @@ TEST(CompareTest, IndirectOfEqualNrevButOtherTfIsADifferentFamily) {
 
 TEST(CompareTest, UnconvergedIndirectClaimsNoError) {
   IndirectFigures i = PublishedLikeIndirect();
-  i.converged = false;
-  i.status = "not converged";
+  i.status = shooting::ShootingStatus::kNotConverged;
   i.message = "Ceres stopped after 50 iterations";
   const Report r = Compare(cr3bp::BuiltinCase("10N"), PublishedLikeApprox(), i);
   EXPECT_FALSE(r.errors.approx_vs_indirect.has_value());
@@ -266,7 +264,7 @@ TEST(CompareTest, ARunWithoutAnExtremalHasNoIndirectColumnButItsReason) {
       VerifyReport(cr3bp::BuiltinCase("10N"), approx, shooting::IndirectSolution{}, summary);
   EXPECT_FALSE(r.indirect.has_value());
   ASSERT_TRUE(r.no_extremal.has_value());
-  EXPECT_EQ(r.no_extremal->status, shooting::ToString(shooting::ShootingStatus::kInvalidGuess));
+  EXPECT_EQ(r.no_extremal->status, shooting::ShootingStatus::kInvalidGuess);
   EXPECT_EQ(r.no_extremal->message, summary.record.message);
   EXPECT_EQ(r.no_extremal->wall_s, 0.25);
   EXPECT_FALSE(r.errors.approx_vs_indirect.has_value());
@@ -323,8 +321,10 @@ TEST(CompareTest, AltitudesBelowTheLimitOrTheSurfaceAreNoted) {
 }
 
 // The figures computed rather than copied: the approximate solution's largest terminal error by
-// magnitude, and each touch's altitude from the re-integration's check of it (NaN where the check
-// is missing). The rest are field copies; VerifyTest reads tf back from a real report.json.
+// magnitude, each touch's altitude from the re-integration's check of it (NaN where the check is
+// missing), and converged from the record's status alone, whatever the solution's own flag says
+// (a continuation on the bound that stopped short returns a converged extremal of a lower bound).
+// The rest are field copies; VerifyTest reads tf back from a real report.json.
 TEST(CompareTest, DerivedFiguresComeFromTheirSources) {
   approx::ApproxSolution s;
   s.terminal_error = {1e-12, -3e-11, 2e-12, 0.0, 1e-13, -1e-12};
@@ -334,7 +334,11 @@ TEST(CompareTest, DerivedFiguresComeFromTheirSources) {
   x.touches = {{0.5, 1e-3}, {1.25, 2e-3}};
   x.reintegration.touches.resize(1);
   x.reintegration.touches[0].altitude_km = 199.9999999;
-  const IndirectFigures i = IndirectFiguresOf(x);
+  x.converged = true;
+  shooting::SolveRecord record;
+  record.status = shooting::ShootingStatus::kNotConverged;
+  const IndirectFigures i = IndirectFiguresOf(x, record);
+  EXPECT_FALSE(i.IsConverged());
   ASSERT_EQ(i.touches.size(), 2u);
   EXPECT_EQ(i.touches[0].t, 0.5);
   EXPECT_EQ(i.touches[0].nu, 1e-3);

@@ -34,8 +34,7 @@ Report FullReport() {
   i.tf = 1.72469222;
   i.m_p = 0.146823;
   i.n_rev = 6;
-  i.converged = true;
-  i.status = "converged";
+  i.status = shooting::ShootingStatus::kConverged;
   i.message = "the re-integration meets the target";
   i.pos_err = 1.7e-11;
   i.vel_err = 4.0e-11;
@@ -98,7 +97,6 @@ void ExpectSameReport(const Report& a, const Report& b) {
     EXPECT_EQ(a.indirect->tf, b.indirect->tf);
     EXPECT_EQ(a.indirect->m_p, b.indirect->m_p);
     EXPECT_EQ(a.indirect->n_rev, b.indirect->n_rev);
-    EXPECT_EQ(a.indirect->converged, b.indirect->converged);
     EXPECT_EQ(a.indirect->status, b.indirect->status);
     EXPECT_EQ(a.indirect->message, b.indirect->message);
     EXPECT_EQ(a.indirect->pos_err, b.indirect->pos_err);
@@ -168,7 +166,7 @@ TEST(ReportIoTest, EmptyReportSurvivesARoundTrip) {
 // approximate column and no extremal, with the reason.
 Report FailedEstimateReport() {
   Report r = Compare(cr3bp::BuiltinCase("10N"), FullReport().approx, std::nullopt);
-  r.no_extremal = NoExtremal{"invalid guess",
+  r.no_extremal = NoExtremal{shooting::ShootingStatus::kInvalidGuess,
                              "costate estimate failed (extremal propagation failed): the extremal "
                              "from the path fit does not reach tf: hit a primary",
                              0.125};
@@ -245,6 +243,39 @@ TEST(ReportIoTest, WrongTypeIsRejectedByName) {
   Json j = ToJson(FullReport());
   j["indirect"]["converged"] = "yes";
   ExpectRejected(j, "report.json: indirect.converged must be true or false");
+}
+
+TEST(ReportIoTest, ConvergedAgainstItsStatusIsRejected) {
+  Json j = ToJson(FullReport());
+  j["indirect"]["converged"] = false;
+  ExpectRejected(j, "report.json: indirect.converged must be true with status 'converged'");
+  j = ToJson(FullReport());
+  j["indirect"]["status"] = "timed out";
+  ExpectRejected(j, "report.json: indirect.converged must be false with status 'timed out'");
+}
+
+// Every status is written as its name and read back as itself, converged only for kConverged.
+TEST(ReportIoTest, EveryStatusReadsBack) {
+  using shooting::ShootingStatus;
+  for (const ShootingStatus s : {ShootingStatus::kNotRun,
+                                 ShootingStatus::kConverged,
+                                 ShootingStatus::kNotConverged,
+                                 ShootingStatus::kInvalidGuess,
+                                 ShootingStatus::kBadMultiplier,
+                                 ShootingStatus::kInvalidOptions,
+                                 ShootingStatus::kTimedOut}) {
+    Report r = FullReport();
+    r.indirect->status = s;
+    const Json j = ToJson(r);
+    EXPECT_EQ(j.at("indirect").at("converged"), s == ShootingStatus::kConverged);
+    EXPECT_EQ(ReportFromJson(j, "report.json").indirect->status, s) << shooting::ToString(s);
+  }
+}
+
+TEST(ReportIoTest, UnknownStatusIsRejected) {
+  Json j = ToJson(FullReport());
+  j["indirect"]["status"] = "almost";
+  ExpectRejected(j, "report.json: indirect.status is no shooting status: 'almost'");
 }
 
 TEST(ReportIoTest, NegativeSeedIsRejected) {

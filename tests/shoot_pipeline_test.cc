@@ -241,6 +241,7 @@ TEST(IndirectSolutionIoTest, TheFileRoundTripsAndSaysWhatItMeans) {
   s.reintegration.n_rev = 3;
   SolveRecord record;
   record.source = "approx.json";
+  record.status = ShootingStatus::kConverged;
   const json_io::Json j = ToJson(s, record, e.c);
   EXPECT_EQ(j.at("kind"), "indirect");
   EXPECT_EQ(j.at("lambda0").size(), 7u);
@@ -254,7 +255,7 @@ TEST(IndirectSolutionIoTest, TheFileRoundTripsAndSaysWhatItMeans) {
   EXPECT_EQ(back.lambda0, s.lambda0);
   EXPECT_EQ(back.tf, s.tf);
   EXPECT_EQ(back.n_rev, 3);
-  EXPECT_TRUE(back.converged);
+  EXPECT_TRUE(back.IsConverged());
 }
 
 // The file states the rule with the numbers of the solve that decided it, and records them as

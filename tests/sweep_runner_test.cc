@@ -263,7 +263,8 @@ TEST_F(SweepRunnerTest, CollectListsATaskWithoutAnExtremalWithItsReason) {
       validation::Compare(cr3bp::BuiltinCase("10N"), validation::ApproxFigures{}, std::nullopt);
   report.approx->tf = 2.222003;
   report.approx->n_rev = 6;
-  report.no_extremal = validation::NoExtremal{"invalid guess", "costate estimate failed", 0.1};
+  report.no_extremal = validation::NoExtremal{
+      shooting::ShootingStatus::kInvalidGuess, "costate estimate failed", 0.1};
   WriteFileAtomically((root_ / "no_extremal.json").string(),
                       json_io::Dump(validation::ToJson(report)));
   Run(MakePlan("seed = [6]\n"));

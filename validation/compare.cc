@@ -99,13 +99,17 @@ ApproxFigures ApproxFiguresOf(const approx::ApproxSolution& solution) {
                        solution.wall_s};
 }
 
-IndirectFigures IndirectFiguresOf(const shooting::IndirectSolution& solution) {
+IndirectFigures IndirectFiguresOf(const shooting::IndirectSolution& solution,
+                                  const shooting::SolveRecord& record) {
   const shooting::Reintegration& r = solution.reintegration;
   IndirectFigures f;
   f.tf = solution.tf;
   f.m_p = solution.m_p;
   f.n_rev = r.n_rev;
-  f.converged = solution.converged;
+  f.status = record.status;
+  f.message = record.message;
+  f.iterations = record.iterations;
+  f.wall_s = record.wall_s;
   f.pos_err = r.pos_err;
   f.vel_err = r.vel_err;
   f.lm_tf = r.lm_tf;
@@ -186,10 +190,10 @@ Report Compare(const cr3bp::Case& c,
   Errors& errors = report.errors;
   std::vector<std::string>& notes = report.notes;
 
-  const bool indirect_usable = indirect && indirect->converged;
-  if (indirect && !indirect->converged) {
-    notes.push_back("our indirect solve did not converge (" + indirect->status + ": " +
-                    indirect->message +
+  const bool indirect_usable = indirect && indirect->IsConverged();
+  if (indirect && !indirect->IsConverged()) {
+    notes.push_back("our indirect solve did not converge (" +
+                    std::string(shooting::ToString(indirect->status)) + ": " + indirect->message +
                     "): no approximate-vs-indirect error is claimed, and it is not compared with "
                     "the published indirect solution");
   }
@@ -288,35 +292,24 @@ Report Compare(const cr3bp::Case& c,
   return report;
 }
 
-IndirectFigures IndirectFiguresOf(const shooting::IndirectSolution& solution,
-                                  const shooting::PipelineSummary& summary) {
-  IndirectFigures figures = IndirectFiguresOf(solution);
-  const shooting::SolveRecord& record = summary.record;
-  figures.converged = solution.converged;
-  figures.status = std::string(shooting::ToString(record.status));
-  figures.message = record.message;
-  figures.iterations = record.iterations;
-  figures.wall_s = record.wall_s;
-  return figures;
-}
-
 Report VerifyReport(const cr3bp::Case& c,
                     const approx::ApproxSolution& approx,
                     const shooting::IndirectSolution& solution,
                     const shooting::PipelineSummary& summary) {
   if (!summary.has_solution) {
     Report report = Compare(c, ApproxFiguresOf(approx), std::nullopt);
-    report.no_extremal = NoExtremal{std::string(shooting::ToString(summary.record.status)),
-                                    summary.record.message,
-                                    summary.record.wall_s};
+    report.no_extremal =
+        NoExtremal{summary.record.status, summary.record.message, summary.record.wall_s};
     return report;
   }
-  Report report = Compare(c, ApproxFiguresOf(approx), IndirectFiguresOf(solution, summary));
+  Report report = Compare(c, ApproxFiguresOf(approx), IndirectFiguresOf(solution, summary.record));
   if (summary.unconstrained) {
-    report.unconstrained = IndirectFiguresOf(*summary.unconstrained);
-    report.unconstrained->status =
-        std::string(shooting::ToString(shooting::ShootingStatus::kConverged));
-    report.unconstrained->message = "the extremal before the continuation on the bound";
+    // The start of the continuation on the bound, solved inside it: no solve of its own counted.
+    shooting::SolveRecord start;
+    start.status = summary.unconstrained->converged ? shooting::ShootingStatus::kConverged
+                                                    : shooting::ShootingStatus::kNotConverged;
+    start.message = "the extremal before the continuation on the bound";
+    report.unconstrained = IndirectFiguresOf(*summary.unconstrained, start);
   }
   if (solution.converged) {
     report.thrust_angle = CompareThrust(approx.trajectory, solution.trajectory);

@@ -31,14 +31,13 @@ struct ApproxFigures {
 };
 ApproxFigures ApproxFiguresOf(const approx::ApproxSolution& solution);
 
-// What the report says of our indirect solution. status is shooting::ToString of the solve's
-// ShootingStatus; message says why it stopped.
+// What the report says of our indirect solution: status is the termination of the solve that
+// produced it (its record's), and converged means that status; message says why it stopped.
 struct IndirectFigures {
   double tf = 0.0;  // TU
   double m_p = 0.0;
   int n_rev = 0;
-  bool converged = false;
-  std::string status;
+  shooting::ShootingStatus status = shooting::ShootingStatus::kNotRun;
   std::string message;
   // The re-integration residuals (shooting::Reintegration), cost multiplier 1.
   double pos_err = 0.0;  // LU
@@ -57,16 +56,15 @@ struct IndirectFigures {
     double altitude_km = 0.0;
   };
   std::vector<Touch> touches;
-};
-// Everything the solution holds. status, message, iterations and wall_s belong to the solve that
-// produced it (a direct solve or a continuation), so the caller sets them from its record.
-IndirectFigures IndirectFiguresOf(const shooting::IndirectSolution& solution);
 
-// The same for the solution of a pipeline run (shooting::ShootFromThrustHistory or
-// ShootFromGuess), with status, message, iterations and wall_s from its record. Only for a run
-// with summary.has_solution: without one there are no figures (VerifyReport's NoExtremal).
+  bool IsConverged() const { return status == shooting::ShootingStatus::kConverged; }
+};
+// The figures of a solution and of the record of the solve that produced it (a direct solve or a
+// continuation: shooting::PipelineSummary::record), which gives status, message, iterations and
+// wall_s. Only for a run that produced a solution: without one there are no figures
+// (VerifyReport's NoExtremal).
 IndirectFigures IndirectFiguresOf(const shooting::IndirectSolution& solution,
-                                  const shooting::PipelineSummary& summary);
+                                  const shooting::SolveRecord& record);
 
 // 100 (a - b) / b: the signed relative error of a against the reference b, in percent.
 double PercentError(double a, double b);
@@ -83,7 +81,7 @@ bool SameExtremal(double tf_a, double tf_b);
 // failed, or no solve got as far as a trajectory): there are then no indirect figures to give,
 // and zeros in their place would read as an extremal of tf 0.
 struct NoExtremal {
-  std::string status;   // shooting::ToString of the pipeline's ShootingStatus
+  shooting::ShootingStatus status = shooting::ShootingStatus::kNotRun;  // the pipeline's
   std::string message;  // why: the estimate's or the solve's own words
   double wall_s = 0.0;
 };

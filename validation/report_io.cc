@@ -55,8 +55,8 @@ Json IndirectJson(const IndirectFigures& f, const Report& r) {
           {"tf_days", r.Days(f.tf)},
           {"m_p", f.m_p},
           {"n_rev", f.n_rev},
-          {"converged", f.converged},
-          {"status", f.status},
+          {"converged", f.IsConverged()},
+          {"status", shooting::ToString(f.status)},
           {"message", f.message},
           {"pos_err", f.pos_err},
           {"vel_err", f.vel_err},
@@ -70,7 +70,7 @@ Json IndirectJson(const IndirectFigures& f, const Report& r) {
 }
 
 Json NoExtremalJson(const NoExtremal& n) {
-  return {{"status", n.status}, {"message", n.message}, {"wall_s", n.wall_s}};
+  return {{"status", shooting::ToString(n.status)}, {"message", n.message}, {"wall_s", n.wall_s}};
 }
 
 Json PublishedJson(const cr3bp::PublishedResult& p, const Report& r) {
@@ -136,6 +136,14 @@ cr3bp::Altitudes ReadAltitudes(const Reader& parent) {
   return {r.Number("earth"), r.Number("moon")};
 }
 
+// "status": the text of a shooting::ShootingStatus.
+shooting::ShootingStatus ReadStatus(const Reader& r) {
+  const std::string text = r.String("status");
+  const std::optional<shooting::ShootingStatus> status = shooting::ShootingStatusFromString(text);
+  if (!status) r.Fail("status", "is no shooting status: '" + text + "'");
+  return *status;
+}
+
 ApproxFigures ReadApprox(const Reader& r, const Report& report) {
   ApproxFigures f;
   f.tf = Tf(r, report);
@@ -155,8 +163,12 @@ IndirectFigures ReadIndirect(const Reader& r, const Report& report) {
   f.tf = Tf(r, report);
   f.m_p = r.Number("m_p");
   f.n_rev = NonNegativeInteger(r, "n_rev");
-  f.converged = r.Boolean("converged");
-  f.status = r.String("status");
+  f.status = ReadStatus(r);
+  if (r.Boolean("converged") != f.IsConverged()) {
+    r.Fail("converged",
+           "must be " + std::string(f.IsConverged() ? "true" : "false") + " with status '" +
+               r.String("status") + "'");
+  }
   f.message = r.String("message");
   f.pos_err = r.Number("pos_err");
   f.vel_err = r.Number("vel_err");
@@ -324,7 +336,9 @@ std::vector<std::string> Details(const Report& r) {
                a->wall_s));
   }
   if (const auto& i = r.indirect) {
-    const std::string outcome = i->converged ? "converged" : "NOT converged, " + i->status;
+    const std::string outcome =
+        i->IsConverged() ? "converged"
+                         : "NOT converged, " + std::string(shooting::ToString(i->status));
     lines.push_back(Format("indirect (ours): %s (%s), %d iterations, wall %.2f s",
                            outcome.c_str(),
                            i->message.c_str(),
@@ -351,7 +365,7 @@ std::vector<std::string> Details(const Report& r) {
   if (const auto& n = r.no_extremal) {
     // "NOT converged" is the verdict the sweep runner takes a failed task's reason from.
     lines.push_back(Format("indirect (ours): NOT converged, no extremal: %s (%s), wall %.2f s",
-                           n->status.c_str(),
+                           std::string(shooting::ToString(n->status)).c_str(),
                            n->message.c_str(),
                            n->wall_s));
   }
@@ -466,7 +480,7 @@ Report ReportFromJson(const Json& j, const std::string& source) {
   // had an indirect column.
   if (file.Has("no_extremal")) {
     r.no_extremal = Optional<NoExtremal>(file, "no_extremal", [](const Reader& o) {
-      return NoExtremal{o.String("status"), o.String("message"), o.Number("wall_s")};
+      return NoExtremal{ReadStatus(o), o.String("message"), o.Number("wall_s")};
     });
     if (r.no_extremal && r.indirect) {
       file.Fail("no_extremal",

@@ -167,7 +167,7 @@ IndirectResult IndirectFromJson(const cr3bp::Case& c,
                                         shooting::ShootingSolver::Options{});
   r.solution.lambda0 = file.lambda0;
   r.solution.tf = file.tf;
-  r.solution.converged = file.converged;
+  r.solution.converged = file.IsConverged();
   r.solution.touches = file.touches;
   r.solution.reintegration =
       solver.Reintegrate(file.lambda0, file.tf, &r.solution.trajectory, file.touches);
