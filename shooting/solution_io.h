@@ -39,6 +39,17 @@ struct SolveRecord {
   std::optional<Altitude> altitude;
 };
 
+// A solution with the record of how it was reached: the two halves of an indirect file (ToJson)
+// and the report's indirect column (validation::Report).
+struct RecordedExtremal {
+  IndirectSolution solution;
+  SolveRecord record;
+
+  // The record's status decides: a continuation on the bound that stopped short returns a
+  // solution converged for a lower bound than the case's.
+  bool IsConverged() const { return record.status == ShootingStatus::kConverged; }
+};
+
 // arrival: the halo of a free-phase solve (none: the fixed point), and fixed_point the extremal
 // of the same family to the fixed target that the phase was freed from, written beside it.
 nlohmann::json ToJson(const IndirectSolution& solution,

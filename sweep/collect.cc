@@ -13,7 +13,6 @@
 #include "cr3bp/input_error.h"
 #include "cr3bp/json_io.h"
 #include "validation/compare.h"
-#include "validation/report_io.h"
 
 namespace lt3b::sweep {
 namespace {
@@ -68,35 +67,56 @@ void AddToReason(const std::string& what, Row* row) {
   if (row->status == TaskStatus::kFailed) row->reason += " (" + what + ")";
 }
 
+// report.json (validation/README.md): its approx, indirect, no_extremal and
+// indirect_unconstrained columns, each null when absent.
 void ReadVerify(const json_io::Json& j, const std::string& path, Row* row) {
-  const validation::Report report = validation::ReportFromJson(j, path);
-  if (report.approx) {
-    row->approx_tf = report.approx->tf;
-    row->approx_n_rev = report.approx->n_rev;
-    row->approx_m_p = report.approx->m_p;
+  const json_io::Reader file(j, path);
+  const std::string kind = file.String("kind");
+  if (kind != "report") file.Fail("kind", "must be \"report\", got \"" + kind + "\"");
+  // Reports written before a run without an extremal, or the altitude bound, existed have no
+  // no_extremal or indirect_unconstrained key at all.
+  auto column = [&file](const std::string& key,
+                        bool always_written) -> std::optional<json_io::Reader> {
+    if (!always_written && !file.Has(key)) return std::nullopt;
+    if (file.Field(key).is_null()) return std::nullopt;
+    return file.Object(key);
+  };
+  auto altitudes = [](const json_io::Reader& r) {
+    const json_io::Reader a = r.Object("min_altitude_km");
+    return cr3bp::Altitudes{a.Number("earth"), a.Number("moon")};
+  };
+  if (const auto approx = column("approx", true)) {
+    row->approx_tf = approx->Number("tf");
+    row->approx_n_rev = approx->Integer("n_rev");
+    row->approx_m_p = approx->Number("m_p");
   }
-  if (report.no_extremal) {
+  if (const auto none = column("no_extremal", false)) {
     row->converged = false;
-    AddToReason("no extremal: " + std::string(shooting::ToString(report.no_extremal->status)), row);
+    AddToReason("no extremal: " + none->String("status"), row);
   }
-  if (report.unconstrained) {
-    row->unconstrained_tf = report.unconstrained->tf;
-    row->unconstrained_min_altitude_earth_km = report.unconstrained->min_altitude.earth_km;
+  if (const auto unconstrained = column("indirect_unconstrained", false)) {
+    row->unconstrained_tf = unconstrained->Number("tf");
+    row->unconstrained_min_altitude_earth_km = altitudes(*unconstrained).earth_km;
   }
-  if (!report.indirect) return;
-  row->converged = report.indirect->IsConverged();
-  if (!report.indirect->IsConverged()) {
-    AddToReason("shooting: " + std::string(shooting::ToString(report.indirect->status)), row);
+  const auto indirect = column("indirect", true);
+  if (!indirect) return;
+  row->converged = indirect->Boolean("converged");
+  if (!*row->converged) {
+    AddToReason("shooting: " + indirect->String("status"), row);
     return;
   }
-  row->tf = report.indirect->tf;
-  row->n_rev = report.indirect->n_rev;
-  row->m_p = report.indirect->m_p;
-  row->min_altitude_earth_km = report.indirect->min_altitude.earth_km;
-  row->touches = static_cast<int>(report.indirect->touches.size());
+  row->tf = indirect->Number("tf");
+  row->n_rev = indirect->Integer("n_rev");
+  row->m_p = indirect->Number("m_p");
+  const cr3bp::Altitudes reached = altitudes(*indirect);
+  row->min_altitude_earth_km = reached.earth_km;
+  row->touches = static_cast<int>(indirect->Objects("touches").size());
+  const std::optional<double> required =
+      file.Field("required_min_altitude_km").is_null()
+          ? std::nullopt
+          : std::optional<double>(file.Number("required_min_altitude_km"));
   row->feasible =
-      validation::CheckAltitudes(report.indirect->min_altitude, report.required_min_altitude_km) ==
-      validation::AltitudeStatus::kHeld;
+      validation::CheckAltitudes(reached, required) == validation::AltitudeStatus::kHeld;
 }
 
 // scan.json: its "rows" (one per count asked, the guide and what was shot from it) and its

@@ -25,20 +25,21 @@ constexpr double kThreeDecimals = 5e-4;
 constexpr double kRoundoff = 1e-12;
 
 // Table 5's indirect figures (METHOD.md §4), converged, with clean residuals.
-IndirectFigures PublishedLikeIndirect() {
-  IndirectFigures f;
-  f.tf = 1.8065;
-  f.m_p = 0.1538;
-  f.n_rev = 5;
-  f.status = shooting::ShootingStatus::kConverged;
-  f.message = "the re-integration meets the target";
-  f.min_altitude = {400.0, 50000.0};
+shooting::RecordedExtremal PublishedLikeIndirect() {
+  shooting::RecordedExtremal f;
+  f.solution.tf = 1.8065;
+  f.solution.m_p = 0.1538;
+  f.solution.reintegration.n_rev = 5;
+  f.solution.reintegration.min_altitude = {400.0, 50000.0};
+  f.solution.converged = true;
+  f.record.status = shooting::ShootingStatus::kConverged;
+  f.record.message = "the re-integration meets the target";
   return f;
 }
 
 // Table 5's approximate figures.
-ApproxFigures PublishedLikeApprox() {
-  ApproxFigures f;
+approx::ApproxSolution PublishedLikeApprox() {
+  approx::ApproxSolution f;
   f.tf = 1.8265;
   f.m_p = 0.1554;
   f.n_rev = 5;
@@ -84,7 +85,7 @@ TEST(CompareTest, DaysFollowTheCasesTimeUnit) {
 }
 
 TEST(CompareTest, ApproxAgainstIndirectOfOneFamily) {
-  ApproxFigures a = PublishedLikeApprox();
+  approx::ApproxSolution a = PublishedLikeApprox();
   const Report r = Compare(cr3bp::BuiltinCase("10N"), a, PublishedLikeIndirect());
   ASSERT_TRUE(r.errors.approx_vs_indirect.has_value());
   const Difference& d = *r.errors.approx_vs_indirect;
@@ -106,7 +107,7 @@ TEST(CompareTest, ApproxAgainstIndirectOfOneFamily) {
 }
 
 TEST(CompareTest, NrevDifferenceIsApproxMinusIndirectAndNoted) {
-  ApproxFigures a = PublishedLikeApprox();
+  approx::ApproxSolution a = PublishedLikeApprox();
   a.n_rev = 6;
   const Report r = Compare(cr3bp::BuiltinCase("10N"), a, PublishedLikeIndirect());
   ASSERT_TRUE(r.errors.approx_vs_indirect.has_value());
@@ -182,10 +183,10 @@ TEST(CompareTest, SameExtremalIsTfWithinTolerance) {
 // the published one, which the paper counts as N_rev 5; the paper's approximate N_rev 5 then
 // reads as 7 in our counting, the family of an N_rev 7 approximate solution.
 TEST(CompareTest, AReproducedExtremalMapsThePublishedNrevIntoOurCounting) {
-  IndirectFigures i = PublishedLikeIndirect();
-  i.tf = 1.80651346;
-  i.n_rev = 7;
-  ApproxFigures a = PublishedLikeApprox();
+  shooting::RecordedExtremal i = PublishedLikeIndirect();
+  i.solution.tf = 1.80651346;
+  i.solution.reintegration.n_rev = 7;
+  approx::ApproxSolution a = PublishedLikeApprox();
   a.n_rev = 7;
   const Report r = Compare(cr3bp::BuiltinCase("10N"), a, i);
   ASSERT_TRUE(r.errors.indirect_vs_published_indirect.has_value());
@@ -202,9 +203,9 @@ TEST(CompareTest, AReproducedExtremalMapsThePublishedNrevIntoOurCounting) {
 
 // shooting/README.md: from seed 1 the shooting finds the N_rev 6 extremal at 1.72469222 TU.
 TEST(CompareTest, IndirectOfAnotherNrevIsADifferentFamily) {
-  IndirectFigures i = PublishedLikeIndirect();
-  i.tf = 1.72469222;
-  i.n_rev = 6;
+  shooting::RecordedExtremal i = PublishedLikeIndirect();
+  i.solution.tf = 1.72469222;
+  i.solution.reintegration.n_rev = 6;
   const Report r = Compare(cr3bp::BuiltinCase("10N"), std::nullopt, i);
   ASSERT_TRUE(r.errors.indirect_vs_published_indirect.has_value());
   const Difference& d = *r.errors.indirect_vs_published_indirect;
@@ -221,8 +222,8 @@ TEST(CompareTest, IndirectOfAnotherNrevIsADifferentFamily) {
 // The same count of revolutions but 9 % faster (shooting/README.md, seed 3): the paper may count
 // revolutions differently, so equal N_rev alone does not make one family.
 TEST(CompareTest, IndirectOfEqualNrevButOtherTfIsADifferentFamily) {
-  IndirectFigures i = PublishedLikeIndirect();
-  i.tf = 1.63737321;
+  shooting::RecordedExtremal i = PublishedLikeIndirect();
+  i.solution.tf = 1.63737321;
   const Report r = Compare(cr3bp::BuiltinCase("10N"), std::nullopt, i);
   ASSERT_TRUE(r.errors.indirect_vs_published_indirect.has_value());
   EXPECT_FALSE(r.errors.indirect_vs_published_indirect->same_family);
@@ -233,9 +234,9 @@ TEST(CompareTest, IndirectOfEqualNrevButOtherTfIsADifferentFamily) {
 }
 
 TEST(CompareTest, UnconvergedIndirectClaimsNoError) {
-  IndirectFigures i = PublishedLikeIndirect();
-  i.status = shooting::ShootingStatus::kNotConverged;
-  i.message = "Ceres stopped after 50 iterations";
+  shooting::RecordedExtremal i = PublishedLikeIndirect();
+  i.record.status = shooting::ShootingStatus::kNotConverged;
+  i.record.message = "Ceres stopped after 50 iterations";
   const Report r = Compare(cr3bp::BuiltinCase("10N"), PublishedLikeApprox(), i);
   EXPECT_FALSE(r.errors.approx_vs_indirect.has_value());
   EXPECT_FALSE(r.errors.indirect_vs_published_indirect.has_value());
@@ -275,7 +276,7 @@ TEST(CompareTest, ARunWithoutAnExtremalHasNoIndirectColumnButItsReason) {
 
 // 5N has a published approximate solution without m_p and no indirect one (METHOD.md §4).
 TEST(CompareTest, MissingPublishedFiguresLeaveTheirBlocksOut) {
-  ApproxFigures a;
+  approx::ApproxSolution a;
   a.tf = 3.0;
   a.m_p = 0.25;
   a.n_rev = 10;
@@ -306,10 +307,10 @@ TEST(CompareTest, AltitudesAreCheckedAgainstTheLimitAndTheSurfaces) {
 }
 
 TEST(CompareTest, AltitudesBelowTheLimitOrTheSurfaceAreNoted) {
-  ApproxFigures a = PublishedLikeApprox();
+  approx::ApproxSolution a = PublishedLikeApprox();
   a.min_altitude.earth_km = 150.0;
-  IndirectFigures i = PublishedLikeIndirect();
-  i.min_altitude.earth_km = -721.6;
+  shooting::RecordedExtremal i = PublishedLikeIndirect();
+  i.solution.reintegration.min_altitude.earth_km = -721.6;
   const Report r = Compare(cr3bp::BuiltinCase("10N"), a, i);
   EXPECT_EQ(r.required_min_altitude_km, 200.0);
   EXPECT_THAT(r.notes,
@@ -318,34 +319,6 @@ TEST(CompareTest, AltitudesBelowTheLimitOrTheSurfaceAreNoted) {
   EXPECT_THAT(r.notes,
               Contains("indirect (ours): minimum altitude -721.6 km over the Earth: the path "
                        "passes through the Earth"));
-}
-
-// The figures computed rather than copied: the approximate solution's largest terminal error by
-// magnitude, each touch's altitude from the re-integration's check of it (NaN where the check is
-// missing), and converged from the record's status alone, whatever the solution's own flag says
-// (a continuation on the bound that stopped short returns a converged extremal of a lower bound).
-// The rest are field copies; VerifyTest reads tf back from a real report.json.
-TEST(CompareTest, DerivedFiguresComeFromTheirSources) {
-  approx::ApproxSolution s;
-  s.terminal_error = {1e-12, -3e-11, 2e-12, 0.0, 1e-13, -1e-12};
-  EXPECT_EQ(ApproxFiguresOf(s).max_terminal_error, 3e-11);  // of theta
-
-  shooting::IndirectSolution x;
-  x.touches = {{0.5, 1e-3}, {1.25, 2e-3}};
-  x.reintegration.touches.resize(1);
-  x.reintegration.touches[0].altitude_km = 199.9999999;
-  x.converged = true;
-  shooting::SolveRecord record;
-  record.status = shooting::ShootingStatus::kNotConverged;
-  const IndirectFigures i = IndirectFiguresOf(x, record);
-  EXPECT_FALSE(i.IsConverged());
-  ASSERT_EQ(i.touches.size(), 2u);
-  EXPECT_EQ(i.touches[0].t, 0.5);
-  EXPECT_EQ(i.touches[0].nu, 1e-3);
-  EXPECT_EQ(i.touches[0].altitude_km, 199.9999999);
-  EXPECT_EQ(i.touches[1].t, 1.25);
-  EXPECT_EQ(i.touches[1].nu, 2e-3);
-  EXPECT_TRUE(std::isnan(i.touches[1].altitude_km));
 }
 
 }  // namespace

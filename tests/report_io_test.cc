@@ -3,13 +3,10 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <optional>
 #include <sstream>
 #include <string>
-#include <string_view>
 
 #include "cr3bp/case.h"
-#include "cr3bp/input_error.h"
 #include "cr3bp/json_io.h"
 
 namespace lt3b::validation {
@@ -21,145 +18,32 @@ using Json = nlohmann::json;
 // A report with every column and error block present and every field a distinct value: seed 1's
 // N_rev 6 extremal against Table 5, so that the families differ and notes are written.
 Report FullReport() {
-  ApproxFigures a;
+  approx::ApproxSolution a;
   a.tf = 1.784138123456789;
   a.m_p = 0.15188;
   a.n_rev = 6;
-  a.max_terminal_error = 3.25e-11;
+  a.terminal_error = {1e-12, -3.25e-11, 2e-12, 0.0, 1e-13, -1e-12};
   a.min_altitude = {212.5, 61234.5};
   a.polished = true;
   a.seed = 18446744073709551615u;  // the largest seed, beyond int64
   a.wall_s = 41.75;
-  IndirectFigures i;
-  i.tf = 1.72469222;
-  i.m_p = 0.146823;
-  i.n_rev = 6;
-  i.status = shooting::ShootingStatus::kConverged;
-  i.message = "the re-integration meets the target";
-  i.pos_err = 1.7e-11;
-  i.vel_err = 4.0e-11;
-  i.lm_tf = -1.5e-13;
-  i.h0 = 2.5e-13;
-  i.h_drift = 4.0e-12;
-  i.min_altitude = {-721.6, 52000.25};
-  i.iterations = 10;
-  i.wall_s = 1.4;
+  shooting::RecordedExtremal i;
+  i.solution.tf = 1.72469222;
+  i.solution.m_p = 0.146823;
+  i.solution.converged = true;
+  shooting::Reintegration& x = i.solution.reintegration;
+  x.n_rev = 6;
+  x.pos_err = 1.7e-11;
+  x.vel_err = 4.0e-11;
+  x.lm_tf = -1.5e-13;
+  x.h0 = 2.5e-13;
+  x.h_drift = 4.0e-12;
+  x.min_altitude = {-721.6, 52000.25};
+  i.record.status = shooting::ShootingStatus::kConverged;
+  i.record.message = "the re-integration meets the target";
+  i.record.iterations = 10;
+  i.record.wall_s = 1.4;
   return Compare(cr3bp::BuiltinCase("10N"), a, i);
-}
-
-void ExpectSameAltitudes(const cr3bp::Altitudes& a, const cr3bp::Altitudes& b) {
-  EXPECT_EQ(a.earth_km, b.earth_km);
-  EXPECT_EQ(a.moon_km, b.moon_km);
-}
-
-void ExpectSameDifference(const std::optional<Difference>& a,
-                          const std::optional<Difference>& b,
-                          std::string_view what) {
-  SCOPED_TRACE(what);
-  ASSERT_EQ(a.has_value(), b.has_value());
-  if (!a) return;
-  EXPECT_EQ(a->m_p_pct, b->m_p_pct);
-  EXPECT_EQ(a->tf_pct, b->tf_pct);
-  EXPECT_EQ(a->n_rev, b->n_rev);
-  EXPECT_EQ(a->same_family, b->same_family);
-}
-
-void ExpectSamePublished(const std::optional<cr3bp::PublishedResult>& a,
-                         const std::optional<cr3bp::PublishedResult>& b,
-                         std::string_view what) {
-  SCOPED_TRACE(what);
-  ASSERT_EQ(a.has_value(), b.has_value());
-  if (!a) return;
-  EXPECT_EQ(a->tf, b->tf);
-  EXPECT_EQ(a->m_p, b->m_p);
-  EXPECT_EQ(a->n_rev, b->n_rev);
-  EXPECT_EQ(a->source, b->source);
-}
-
-// Exact: the JSON holds 17 significant digits, which give back every double.
-void ExpectSameReport(const Report& a, const Report& b) {
-  EXPECT_EQ(a.case_name, b.case_name);
-  EXPECT_EQ(a.tu_s, b.tu_s);
-  EXPECT_EQ(a.required_min_altitude_km, b.required_min_altitude_km);
-  ASSERT_EQ(a.approx.has_value(), b.approx.has_value());
-  if (a.approx) {
-    EXPECT_EQ(a.approx->tf, b.approx->tf);
-    EXPECT_EQ(a.approx->m_p, b.approx->m_p);
-    EXPECT_EQ(a.approx->n_rev, b.approx->n_rev);
-    EXPECT_EQ(a.approx->max_terminal_error, b.approx->max_terminal_error);
-    ExpectSameAltitudes(a.approx->min_altitude, b.approx->min_altitude);
-    EXPECT_EQ(a.approx->polished, b.approx->polished);
-    EXPECT_EQ(a.approx->seed, b.approx->seed);
-    EXPECT_EQ(a.approx->wall_s, b.approx->wall_s);
-  }
-  ASSERT_EQ(a.indirect.has_value(), b.indirect.has_value());
-  if (a.indirect) {
-    EXPECT_EQ(a.indirect->tf, b.indirect->tf);
-    EXPECT_EQ(a.indirect->m_p, b.indirect->m_p);
-    EXPECT_EQ(a.indirect->n_rev, b.indirect->n_rev);
-    EXPECT_EQ(a.indirect->status, b.indirect->status);
-    EXPECT_EQ(a.indirect->message, b.indirect->message);
-    EXPECT_EQ(a.indirect->pos_err, b.indirect->pos_err);
-    EXPECT_EQ(a.indirect->vel_err, b.indirect->vel_err);
-    EXPECT_EQ(a.indirect->lm_tf, b.indirect->lm_tf);
-    EXPECT_EQ(a.indirect->h0, b.indirect->h0);
-    EXPECT_EQ(a.indirect->h_drift, b.indirect->h_drift);
-    ExpectSameAltitudes(a.indirect->min_altitude, b.indirect->min_altitude);
-    EXPECT_EQ(a.indirect->iterations, b.indirect->iterations);
-    EXPECT_EQ(a.indirect->wall_s, b.indirect->wall_s);
-  }
-  ExpectSamePublished(a.published_approx, b.published_approx, "published_approx");
-  ExpectSamePublished(a.published_indirect, b.published_indirect, "published_indirect");
-  ExpectSameDifference(a.errors.approx_vs_indirect, b.errors.approx_vs_indirect, "a vs i");
-  ExpectSameDifference(
-      a.errors.approx_vs_published_approx, b.errors.approx_vs_published_approx, "a vs pa");
-  ExpectSameDifference(
-      a.errors.indirect_vs_published_indirect, b.errors.indirect_vs_published_indirect, "i vs pi");
-  ExpectSameDifference(a.errors.published_approx_vs_published_indirect,
-                       b.errors.published_approx_vs_published_indirect,
-                       "pa vs pi");
-  ASSERT_EQ(a.errors.printed.has_value(), b.errors.printed.has_value());
-  if (a.errors.printed) {
-    EXPECT_EQ(a.errors.printed->m_p_pct, b.errors.printed->m_p_pct);
-    EXPECT_EQ(a.errors.printed->tf_pct, b.errors.printed->tf_pct);
-    EXPECT_EQ(a.errors.printed->n_rev, b.errors.printed->n_rev);
-  }
-  ASSERT_EQ(a.thrust_angle.has_value(), b.thrust_angle.has_value());
-  if (a.thrust_angle) {
-    EXPECT_EQ(a.thrust_angle->rms_deg, b.thrust_angle->rms_deg);
-    EXPECT_EQ(a.thrust_angle->max_deg, b.thrust_angle->max_deg);
-    EXPECT_EQ(a.thrust_angle->most_deg, b.thrust_angle->most_deg);
-  }
-  ASSERT_EQ(a.no_extremal.has_value(), b.no_extremal.has_value());
-  if (a.no_extremal) {
-    EXPECT_EQ(a.no_extremal->status, b.no_extremal->status);
-    EXPECT_EQ(a.no_extremal->message, b.no_extremal->message);
-    EXPECT_EQ(a.no_extremal->wall_s, b.no_extremal->wall_s);
-  }
-  EXPECT_EQ(a.notes, b.notes);
-}
-
-// Through text, as report.json is written and read.
-Report RoundTrip(const Report& r) {
-  return ReportFromJson(json_io::Parse(json_io::Dump(ToJson(r)), "report.json"), "report.json");
-}
-
-TEST(ReportIoTest, FullReportSurvivesARoundTrip) {
-  Report r = FullReport();
-  r.thrust_angle = ThrustAngle{33.5, 149.4, 40.3};
-  // Every block present, so that the round trip covers every field.
-  ASSERT_TRUE(r.errors.approx_vs_indirect && r.errors.approx_vs_published_approx &&
-              r.errors.indirect_vs_published_indirect &&
-              r.errors.published_approx_vs_published_indirect && r.errors.printed);
-  ASSERT_FALSE(r.notes.empty());
-  ExpectSameReport(RoundTrip(r), r);
-}
-
-TEST(ReportIoTest, EmptyReportSurvivesARoundTrip) {
-  cr3bp::Case c = cr3bp::BuiltinCase("5N");
-  c.approx.min_altitude_km = std::nullopt;
-  const Report r = Compare(c, std::nullopt, std::nullopt);
-  ExpectSameReport(RoundTrip(r), r);
 }
 
 // What verify writes when the costate estimate fails (the 7 N tasks of docs/sweep): the
@@ -173,25 +57,32 @@ Report FailedEstimateReport() {
   return r;
 }
 
-TEST(ReportIoTest, AReportWithoutAnExtremalSurvivesARoundTrip) {
+TEST(ReportIoTest, AReportWithoutAnExtremalSaysWhy) {
   const Report r = FailedEstimateReport();
   const Json j = ToJson(r);
   EXPECT_TRUE(j.at("indirect").is_null());
+  EXPECT_TRUE(j.at("indirect_unconstrained").is_null());
   EXPECT_EQ(j.at("no_extremal").at("status"), "invalid guess");
-  const Report back = RoundTrip(r);
-  ExpectSameReport(back, r);
-  EXPECT_FALSE(back.indirect.has_value());
-  EXPECT_THAT(ToText(back),
+  EXPECT_EQ(j.at("no_extremal").at("wall_s"), 0.125);
+  EXPECT_THAT(ToText(r),
               HasSubstr("indirect (ours): NOT converged, no extremal: invalid guess (costate "
                         "estimate failed"));
 }
 
 TEST(ReportIoTest, AReportWithAnExtremalHasANullNoExtremal) {
   EXPECT_TRUE(ToJson(FullReport()).at("no_extremal").is_null());
-  // Reports written before the key existed always had an extremal column, and still read.
-  Json j = ToJson(FullReport());
-  j.erase("no_extremal");
-  EXPECT_FALSE(ReportFromJson(j, "report.json").no_extremal.has_value());
+}
+
+TEST(ReportIoTest, AnEmptyReportHasEveryKeyNull) {
+  cr3bp::Case c = cr3bp::BuiltinCase("5N");
+  c.approx.min_altitude_km = std::nullopt;
+  const Json j = ToJson(Compare(c, std::nullopt, std::nullopt));
+  for (const char* key :
+       {"approx", "indirect", "no_extremal", "indirect_unconstrained", "thrust_angle_deg"}) {
+    EXPECT_TRUE(j.at(key).is_null()) << key;
+  }
+  EXPECT_TRUE(j.at("required_min_altitude_km").is_null());
+  EXPECT_TRUE(j.at("errors").at("approx_vs_indirect").is_null());
 }
 
 TEST(ReportIoTest, JsonHasTheDocumentedKeys) {
@@ -218,110 +109,56 @@ TEST(ReportIoTest, JsonHasTheDocumentedKeys) {
   EXPECT_NEAR(j.at("published").at("indirect").at("tf_days").get<double>(), 7.854866, 1e-6);
 }
 
-void ExpectRejected(const Json& j, std::string_view message) {
-  try {
-    ReportFromJson(j, "report.json");
-    ADD_FAILURE() << "accepted:\n" << j.dump(2);
-  } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()), message);
-  }
-}
+// The figures the report computes from the records rather than copies: the approximate
+// solution's largest terminal error by magnitude (of theta here), each touch's altitude from the
+// re-integration's check of it (null where the check is missing), and converged from the record's
+// status alone, whatever the solution's own flag says (a continuation on the bound that stopped
+// short returns a converged extremal of a lower bound).
+TEST(ReportIoTest, DerivedFiguresComeFromTheirRecords) {
+  Report r = FullReport();
+  r.indirect->solution.touches = {{0.5, 1e-3}, {1.25, 2e-3}};
+  r.indirect->solution.reintegration.touches.resize(1);
+  r.indirect->solution.reintegration.touches[0].altitude_km = 199.9999999;
+  // Through text, as report.json is written: a NaN is written as null.
+  const Json j = json_io::Parse(json_io::Dump(ToJson(r)), "report.json");
+  EXPECT_EQ(j.at("approx").at("max_terminal_error"), 3.25e-11);
+  const Json& touches = j.at("indirect").at("touches");
+  ASSERT_EQ(touches.size(), 2u);
+  EXPECT_EQ(touches[0].at("t"), 0.5);
+  EXPECT_EQ(touches[0].at("nu"), 1e-3);
+  EXPECT_EQ(touches[0].at("altitude_km"), 199.9999999);
+  EXPECT_EQ(touches[1].at("t"), 1.25);
+  EXPECT_TRUE(touches[1].at("altitude_km").is_null());
+  EXPECT_EQ(j.at("indirect").at("iterations"), 10);
+  EXPECT_EQ(j.at("indirect").at("wall_s"), 1.4);
 
-TEST(ReportIoTest, MissingFieldIsRejectedByName) {
-  Json j = ToJson(FullReport());
-  j["errors"]["approx_vs_indirect"].erase("tf_pct");
-  ExpectRejected(j, "report.json: errors.approx_vs_indirect.tf_pct is missing");
-}
-
-TEST(ReportIoTest, MissingColumnIsNotAnAbsentOne) {
-  Json j = ToJson(FullReport());
-  j["published"].erase("indirect");
-  ExpectRejected(j, "report.json: published.indirect is missing");
-}
-
-TEST(ReportIoTest, WrongTypeIsRejectedByName) {
-  Json j = ToJson(FullReport());
-  j["indirect"]["converged"] = "yes";
-  ExpectRejected(j, "report.json: indirect.converged must be true or false");
-}
-
-TEST(ReportIoTest, ConvergedAgainstItsStatusIsRejected) {
-  Json j = ToJson(FullReport());
-  j["indirect"]["converged"] = false;
-  ExpectRejected(j, "report.json: indirect.converged must be true with status 'converged'");
-  j = ToJson(FullReport());
-  j["indirect"]["status"] = "timed out";
-  ExpectRejected(j, "report.json: indirect.converged must be false with status 'timed out'");
-}
-
-// Every status is written as its name and read back as itself, converged only for kConverged.
-TEST(ReportIoTest, EveryStatusReadsBack) {
   using shooting::ShootingStatus;
   for (const ShootingStatus s : {ShootingStatus::kNotRun,
-                                 ShootingStatus::kConverged,
                                  ShootingStatus::kNotConverged,
                                  ShootingStatus::kInvalidGuess,
                                  ShootingStatus::kBadMultiplier,
                                  ShootingStatus::kInvalidOptions,
                                  ShootingStatus::kTimedOut}) {
-    Report r = FullReport();
-    r.indirect->status = s;
-    const Json j = ToJson(r);
-    EXPECT_EQ(j.at("indirect").at("converged"), s == ShootingStatus::kConverged);
-    EXPECT_EQ(ReportFromJson(j, "report.json").indirect->status, s) << shooting::ToString(s);
+    r.indirect->record.status = s;
+    const Json k = ToJson(r);
+    EXPECT_EQ(k.at("indirect").at("converged"), false) << shooting::ToString(s);
+    EXPECT_EQ(k.at("indirect").at("status"), shooting::ToString(s));
   }
 }
 
-TEST(ReportIoTest, UnknownStatusIsRejected) {
-  Json j = ToJson(FullReport());
-  j["indirect"]["status"] = "almost";
-  ExpectRejected(j, "report.json: indirect.status is no shooting status: 'almost'");
-}
-
-TEST(ReportIoTest, NegativeSeedIsRejected) {
-  Json j = ToJson(FullReport());
-  j["approx"]["seed"] = -1;
-  ExpectRejected(j, "report.json: approx.seed must be an integer >= 0");
-}
-
-TEST(ReportIoTest, DaysInconsistentWithTfAreRejected) {
-  Json j = ToJson(FullReport());
-  j["published"]["approx"]["tf_days"] = 7.9;
-  ExpectRejected(j,
-                 "report.json: published.approx.tf_days must be tf tu_s / 86400 = "
-                 "7.941828474832176, got 7.9");
-}
-
-TEST(ReportIoTest, NonPositiveTfIsRejected) {
-  Json j = ToJson(FullReport());
-  j["indirect"]["tf"] = 0.0;
-  ExpectRejected(j, "report.json: indirect.tf must be > 0, got 0");
-}
-
-TEST(ReportIoTest, AnExtremalAndNoExtremalTogetherAreRejected) {
-  Json j = ToJson(FullReport());
-  j["no_extremal"] = ToJson(FailedEstimateReport()).at("no_extremal");
-  ExpectRejected(j,
-                 "report.json: no_extremal must be null when indirect is given (a run has an "
-                 "extremal or not)");
-}
-
-TEST(ReportIoTest, NoExtremalWithoutItsReasonIsRejected) {
-  Json j = ToJson(FailedEstimateReport());
-  j["no_extremal"].erase("message");
-  ExpectRejected(j, "report.json: no_extremal.message is missing");
-}
-
-TEST(ReportIoTest, OtherKindOfFileIsRejected) {
-  Json j = ToJson(FullReport());
-  j["kind"] = "approx";
-  ExpectRejected(j, "report.json: kind must be \"report\", got \"approx\"");
-}
-
-TEST(ReportIoTest, NotesMustBeStrings) {
-  Json j = ToJson(FullReport());
-  j["notes"] = {"fine", 3};
-  ExpectRejected(j, "report.json: notes must be an array of strings");
+// The constrained extremal and the same family without the bound, each from its own record.
+TEST(ReportIoTest, TheUnconstrainedColumnIsItsOwnExtremal) {
+  Report r = FullReport();
+  shooting::RecordedExtremal u = *r.indirect;
+  u.solution.tf = 1.7;
+  u.solution.reintegration.min_altitude = {-1500.0, 52000.0};
+  u.record.message = "the extremal before the continuation on the bound";
+  r.unconstrained = u;
+  const Json j = ToJson(r);
+  EXPECT_EQ(j.at("indirect_unconstrained").at("tf"), 1.7);
+  EXPECT_EQ(j.at("indirect_unconstrained").at("min_altitude_km").at("earth"), -1500.0);
+  EXPECT_EQ(j.at("indirect").at("tf"), 1.72469222);
+  EXPECT_THAT(ToText(r), HasSubstr("the bound costs +2.469222e-02 TU"));
 }
 
 TEST(ReportIoTest, MarkdownHoldsTheTablesAndNotes) {

@@ -260,7 +260,7 @@ TEST_F(SweepRunnerTest, CollectTabulatesTheReportsAndTheFailures) {
 // with the report's reason (it used to refuse the report, whose indirect.tf was 0).
 TEST_F(SweepRunnerTest, CollectListsATaskWithoutAnExtremalWithItsReason) {
   validation::Report report =
-      validation::Compare(cr3bp::BuiltinCase("10N"), validation::ApproxFigures{}, std::nullopt);
+      validation::Compare(cr3bp::BuiltinCase("10N"), approx::ApproxSolution{}, std::nullopt);
   report.approx->tf = 2.222003;
   report.approx->n_rev = 6;
   report.no_extremal = validation::NoExtremal{

@@ -12,7 +12,6 @@
 #include "shooting/solution_io.h"
 #include "tests/run_lt3b.h"
 #include "tests/test_util.h"
-#include "validation/report_io.h"
 
 namespace lt3b {
 namespace {
@@ -43,14 +42,13 @@ TEST(VerifyTest, FromAStoredApproxSolutionItConvergesAndReportsIt) {
               testing::kSiRounding);
 
   const std::string report_path = (dir / "report.json").string();
-  const validation::Report report =
-      validation::ReportFromJson(json_io::Parse(ReadFile(report_path), report_path), report_path);
-  ASSERT_TRUE(report.approx.has_value());
-  ASSERT_TRUE(report.indirect.has_value());
-  EXPECT_EQ(report.indirect->tf, file.tf);
-  ASSERT_TRUE(report.errors.approx_vs_indirect.has_value());
-  EXPECT_NEAR(report.errors.approx_vs_indirect->tf_pct,
-              100.0 * (report.approx->tf - file.tf) / file.tf,
+  const json_io::Json report = json_io::Parse(ReadFile(report_path), report_path);
+  // The report's column says what the indirect file says, and its error is their arithmetic.
+  EXPECT_EQ(report.at("indirect").at("tf").get<double>(), file.tf);
+  EXPECT_EQ(report.at("indirect").at("converged"), true);
+  const double approx_tf = report.at("approx").at("tf").get<double>();
+  EXPECT_NEAR(report.at("errors").at("approx_vs_indirect").at("tf_pct").get<double>(),
+              100.0 * (approx_tf - file.tf) / file.tf,
               1e-12);
 }
 

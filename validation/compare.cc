@@ -18,8 +18,10 @@ struct Row {
   int n_rev = 0;
 };
 
-Row RowOf(const ApproxFigures& f) { return {f.tf, f.m_p, f.n_rev}; }
-Row RowOf(const IndirectFigures& f) { return {f.tf, f.m_p, f.n_rev}; }
+Row RowOf(const approx::ApproxSolution& s) { return {s.tf, s.m_p, s.n_rev}; }
+Row RowOf(const shooting::RecordedExtremal& e) {
+  return {e.solution.tf, e.solution.m_p, e.solution.reintegration.n_rev};
+}
 Row RowOf(const cr3bp::PublishedResult& p) { return {p.tf, p.m_p, p.n_rev}; }
 
 Difference Differ(const Row& a, const Row& b, bool same_family) {
@@ -88,42 +90,6 @@ void NoteAltitudes(const std::string& name,
 
 }  // namespace
 
-ApproxFigures ApproxFiguresOf(const approx::ApproxSolution& solution) {
-  return ApproxFigures{solution.tf,
-                       solution.m_p,
-                       solution.n_rev,
-                       solution.MaxTerminalError(),
-                       solution.min_altitude,
-                       solution.polished,
-                       solution.seed,
-                       solution.wall_s};
-}
-
-IndirectFigures IndirectFiguresOf(const shooting::IndirectSolution& solution,
-                                  const shooting::SolveRecord& record) {
-  const shooting::Reintegration& r = solution.reintegration;
-  IndirectFigures f;
-  f.tf = solution.tf;
-  f.m_p = solution.m_p;
-  f.n_rev = r.n_rev;
-  f.status = record.status;
-  f.message = record.message;
-  f.iterations = record.iterations;
-  f.wall_s = record.wall_s;
-  f.pos_err = r.pos_err;
-  f.vel_err = r.vel_err;
-  f.lm_tf = r.lm_tf;
-  f.h0 = r.h0;
-  f.h_drift = r.h_drift;
-  f.min_altitude = r.min_altitude;
-  for (std::size_t k = 0; k < solution.touches.size(); ++k) {
-    f.touches.push_back({solution.touches[k].t,
-                         solution.touches[k].nu,
-                         k < r.touches.size() ? r.touches[k].altitude_km : std::nan("")});
-  }
-  return f;
-}
-
 std::optional<ThrustAngle> CompareThrust(const cr3bp::Trajectory& a, const cr3bp::Trajectory& b) {
   if (a.size() < 2 || b.size() < 2) return std::nullopt;
   const double ta = a.back().t - a.front().t;
@@ -177,8 +143,8 @@ AltitudeStatus CheckAltitudes(const cr3bp::Altitudes& altitudes,
 }
 
 Report Compare(const cr3bp::Case& c,
-               const std::optional<ApproxFigures>& approx,
-               const std::optional<IndirectFigures>& indirect) {
+               const std::optional<approx::ApproxSolution>& approx,
+               const std::optional<shooting::RecordedExtremal>& indirect) {
   Report report;
   report.case_name = c.name;
   report.tu_s = c.units.tu_s;
@@ -193,7 +159,8 @@ Report Compare(const cr3bp::Case& c,
   const bool indirect_usable = indirect && indirect->IsConverged();
   if (indirect && !indirect->IsConverged()) {
     notes.push_back("our indirect solve did not converge (" +
-                    std::string(shooting::ToString(indirect->status)) + ": " + indirect->message +
+                    std::string(shooting::ToString(indirect->record.status)) + ": " +
+                    indirect->record.message +
                     "): no approximate-vs-indirect error is claimed, and it is not compared with "
                     "the published indirect solution");
   }
@@ -287,7 +254,10 @@ Report Compare(const cr3bp::Case& c,
     NoteAltitudes("approximate (ours)", approx->min_altitude, c.approx.min_altitude_km, &notes);
   }
   if (indirect) {
-    NoteAltitudes("indirect (ours)", indirect->min_altitude, c.approx.min_altitude_km, &notes);
+    NoteAltitudes("indirect (ours)",
+                  indirect->solution.reintegration.min_altitude,
+                  c.approx.min_altitude_km,
+                  &notes);
   }
   return report;
 }
@@ -297,19 +267,19 @@ Report VerifyReport(const cr3bp::Case& c,
                     const shooting::IndirectSolution& solution,
                     const shooting::PipelineSummary& summary) {
   if (!summary.has_solution) {
-    Report report = Compare(c, ApproxFiguresOf(approx), std::nullopt);
+    Report report = Compare(c, approx, std::nullopt);
     report.no_extremal =
         NoExtremal{summary.record.status, summary.record.message, summary.record.wall_s};
     return report;
   }
-  Report report = Compare(c, ApproxFiguresOf(approx), IndirectFiguresOf(solution, summary.record));
+  Report report = Compare(c, approx, shooting::RecordedExtremal{solution, summary.record});
   if (summary.unconstrained) {
     // The start of the continuation on the bound, solved inside it: no solve of its own counted.
     shooting::SolveRecord start;
     start.status = summary.unconstrained->converged ? shooting::ShootingStatus::kConverged
                                                     : shooting::ShootingStatus::kNotConverged;
     start.message = "the extremal before the continuation on the bound";
-    report.unconstrained = IndirectFiguresOf(*summary.unconstrained, start);
+    report.unconstrained = shooting::RecordedExtremal{*summary.unconstrained, start};
   }
   if (solution.converged) {
     report.thrust_angle = CompareThrust(approx.trajectory, solution.trajectory);

@@ -4,7 +4,6 @@
 // The paper's Table 5, recomputed: our approximate and indirect solutions beside the published
 // ones, with the errors between them (validation/README.md defines every figure).
 
-#include <cstdint>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -17,54 +16,6 @@
 #include "shooting/shooting_solver.h"
 
 namespace lt3b::validation {
-
-// What the report says of our approximate solution.
-struct ApproxFigures {
-  double tf = 0.0;  // TU
-  double m_p = 0.0;
-  int n_rev = 0;
-  double max_terminal_error = 0.0;  // largest |final - target| of the six ECRF quantities
-  cr3bp::Altitudes min_altitude;
-  bool polished = false;
-  std::uint64_t seed = 0;
-  double wall_s = 0.0;
-};
-ApproxFigures ApproxFiguresOf(const approx::ApproxSolution& solution);
-
-// What the report says of our indirect solution: status is the termination of the solve that
-// produced it (its record's), and converged means that status; message says why it stopped.
-struct IndirectFigures {
-  double tf = 0.0;  // TU
-  double m_p = 0.0;
-  int n_rev = 0;
-  shooting::ShootingStatus status = shooting::ShootingStatus::kNotRun;
-  std::string message;
-  // The re-integration residuals (shooting::Reintegration), cost multiplier 1.
-  double pos_err = 0.0;  // LU
-  double vel_err = 0.0;  // VU
-  double lm_tf = 0.0;
-  double h0 = 0.0;
-  double h_drift = 0.0;
-  cr3bp::Altitudes min_altitude;
-  int iterations = 0;
-  double wall_s = 0.0;
-  // The active touches of the altitude bound: time (TU), multiplier (cost multiplier 1, d tf /
-  // d(R^2)) and the altitude reached there (km).
-  struct Touch {
-    double t = 0.0;
-    double nu = 0.0;
-    double altitude_km = 0.0;
-  };
-  std::vector<Touch> touches;
-
-  bool IsConverged() const { return status == shooting::ShootingStatus::kConverged; }
-};
-// The figures of a solution and of the record of the solve that produced it (a direct solve or a
-// continuation: shooting::PipelineSummary::record), which gives status, message, iterations and
-// wall_s. Only for a run that produced a solution: without one there are no figures
-// (VerifyReport's NoExtremal).
-IndirectFigures IndirectFiguresOf(const shooting::IndirectSolution& solution,
-                                  const shooting::SolveRecord& record);
 
 // 100 (a - b) / b: the signed relative error of a against the reference b, in percent.
 double PercentError(double a, double b);
@@ -133,14 +84,15 @@ struct Report {
   std::string case_name;
   double tu_s = 0.0;  // the case's time unit, s: tf in days is tf tu_s / 86400
   std::optional<double> required_min_altitude_km;  // over the Earth; nullopt when off
-  // The four columns of the table. Published m_p is absent where the paper printed none.
-  std::optional<ApproxFigures> approx;
-  std::optional<IndirectFigures> indirect;
+  // The four columns of the table, each the record of its stage, not a copy of its figures.
+  // Published m_p is absent where the paper printed none.
+  std::optional<approx::ApproxSolution> approx;
+  std::optional<shooting::RecordedExtremal> indirect;
   // Set, with indirect absent, when our indirect stage was run and produced no extremal.
   std::optional<NoExtremal> no_extremal;
   // The extremal of the same family without the altitude bound, when the bound changed it (the
   // indirect column is then the constrained one).
-  std::optional<IndirectFigures> unconstrained;
+  std::optional<shooting::RecordedExtremal> unconstrained;
   std::optional<cr3bp::PublishedResult> published_approx;
   std::optional<cr3bp::PublishedResult> published_indirect;
   Errors errors;
@@ -159,8 +111,8 @@ struct Report {
 // when their N_rev agree (the swarm's tf is not an extremal's), the published one's N_rev read in
 // our counting when our extremal reproduces the published one; indirect ones by SameExtremal.
 Report Compare(const cr3bp::Case& c,
-               const std::optional<ApproxFigures>& approx,
-               const std::optional<IndirectFigures>& indirect);
+               const std::optional<approx::ApproxSolution>& approx,
+               const std::optional<shooting::RecordedExtremal>& indirect);
 
 // `lt3b verify`'s report: the approximate solution, the extremal a pipeline run shot from it
 // (or, when the run produced none, no_extremal with its reason), and, when that converged, the

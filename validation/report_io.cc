@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <array>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <functional>
@@ -17,7 +16,6 @@ namespace lt3b::validation {
 namespace {
 
 using Json = nlohmann::json;
-using json_io::Reader;
 
 template <typename T, typename Write>
 Json OrNull(const std::optional<T>& value, Write write) {
@@ -30,43 +28,51 @@ Json AltitudesJson(const cr3bp::Altitudes& a) {
   return {{"earth", a.earth_km}, {"moon", a.moon_km}};
 }
 
-Json ApproxJson(const ApproxFigures& f, const Report& r) {
-  return {{"tf", f.tf},
-          {"tf_days", r.Days(f.tf)},
-          {"m_p", f.m_p},
-          {"n_rev", f.n_rev},
-          {"max_terminal_error", f.max_terminal_error},
-          {"min_altitude_km", AltitudesJson(f.min_altitude)},
-          {"polished", f.polished},
-          {"seed", f.seed},
-          {"wall_s", f.wall_s}};
+Json ApproxJson(const approx::ApproxSolution& s, const Report& r) {
+  return {{"tf", s.tf},
+          {"tf_days", r.Days(s.tf)},
+          {"m_p", s.m_p},
+          {"n_rev", s.n_rev},
+          {"max_terminal_error", s.MaxTerminalError()},
+          {"min_altitude_km", AltitudesJson(s.min_altitude)},
+          {"polished", s.polished},
+          {"seed", s.seed},
+          {"wall_s", s.wall_s}};
 }
 
-Json TouchesJson(const std::vector<IndirectFigures::Touch>& touches) {
+// A touch's altitude is the re-integration's check of it; NaN (null) where the check is missing.
+double TouchAltitudeKm(const shooting::IndirectSolution& s, std::size_t k) {
+  return k < s.reintegration.touches.size() ? s.reintegration.touches[k].altitude_km : std::nan("");
+}
+
+Json TouchesJson(const shooting::IndirectSolution& s) {
   Json out = Json::array();
-  for (const IndirectFigures::Touch& t : touches) {
-    out.push_back({{"t", t.t}, {"nu", t.nu}, {"altitude_km", t.altitude_km}});
+  for (std::size_t k = 0; k < s.touches.size(); ++k) {
+    out.push_back(
+        {{"t", s.touches[k].t}, {"nu", s.touches[k].nu}, {"altitude_km", TouchAltitudeKm(s, k)}});
   }
   return out;
 }
 
-Json IndirectJson(const IndirectFigures& f, const Report& r) {
-  return {{"tf", f.tf},
-          {"tf_days", r.Days(f.tf)},
-          {"m_p", f.m_p},
-          {"n_rev", f.n_rev},
-          {"converged", f.IsConverged()},
-          {"status", shooting::ToString(f.status)},
-          {"message", f.message},
-          {"pos_err", f.pos_err},
-          {"vel_err", f.vel_err},
-          {"lm_tf", f.lm_tf},
-          {"h0", f.h0},
-          {"h_drift", f.h_drift},
-          {"min_altitude_km", AltitudesJson(f.min_altitude)},
-          {"touches", TouchesJson(f.touches)},
-          {"iterations", f.iterations},
-          {"wall_s", f.wall_s}};
+Json IndirectJson(const shooting::RecordedExtremal& e, const Report& r) {
+  const shooting::IndirectSolution& s = e.solution;
+  const shooting::Reintegration& x = s.reintegration;
+  return {{"tf", s.tf},
+          {"tf_days", r.Days(s.tf)},
+          {"m_p", s.m_p},
+          {"n_rev", x.n_rev},
+          {"converged", e.IsConverged()},
+          {"status", shooting::ToString(e.record.status)},
+          {"message", e.record.message},
+          {"pos_err", x.pos_err},
+          {"vel_err", x.vel_err},
+          {"lm_tf", x.lm_tf},
+          {"h0", x.h0},
+          {"h_drift", x.h_drift},
+          {"min_altitude_km", AltitudesJson(x.min_altitude)},
+          {"touches", TouchesJson(s)},
+          {"iterations", e.record.iterations},
+          {"wall_s", e.record.wall_s}};
 }
 
 Json NoExtremalJson(const NoExtremal& n) {
@@ -90,123 +96,6 @@ Json DifferenceJson(const Difference& d) {
 
 Json PrintedJson(const cr3bp::PublishedErrors& e) {
   return {{"m_p_pct", e.m_p_pct}, {"tf_pct", e.tf_pct}, {"n_rev", e.n_rev}};
-}
-
-// The key must be there; null is absent, anything else is read by read.
-template <typename T>
-std::optional<T> Optional(const Reader& parent,
-                          const std::string& key,
-                          const std::function<T(const Reader&)>& read) {
-  if (parent.Field(key).is_null()) return std::nullopt;
-  return read(parent.Object(key));
-}
-
-std::optional<double> OptionalNumber(const Reader& parent, const std::string& key) {
-  if (parent.Field(key).is_null()) return std::nullopt;
-  return parent.Number(key);
-}
-
-double PositiveNumber(const Reader& r, const std::string& key) {
-  const double x = r.Number(key);
-  if (!(x > 0.0)) r.Fail(key, "must be > 0, got " + ShortestDecimal(x));
-  return x;
-}
-
-int NonNegativeInteger(const Reader& r, const std::string& key) {
-  const int i = r.Integer(key);
-  if (i < 0) r.Fail(key, "must be >= 0, got " + std::to_string(i));
-  return i;
-}
-
-// tf > 0 and the tf_days written beside it.
-double Tf(const Reader& r, const Report& report) {
-  const double tf = PositiveNumber(r, "tf");
-  const double days = r.Number("tf_days");
-  // Relative 1e-12: both were written with 17 digits from the same tf and tu_s.
-  if (std::abs(days - report.Days(tf)) > 1e-12 * report.Days(tf)) {
-    r.Fail("tf_days",
-           "must be tf tu_s / 86400 = " + ShortestDecimal(report.Days(tf)) + ", got " +
-               ShortestDecimal(days));
-  }
-  return tf;
-}
-
-cr3bp::Altitudes ReadAltitudes(const Reader& parent) {
-  const Reader r = parent.Object("min_altitude_km");
-  return {r.Number("earth"), r.Number("moon")};
-}
-
-// "status": the text of a shooting::ShootingStatus.
-shooting::ShootingStatus ReadStatus(const Reader& r) {
-  const std::string text = r.String("status");
-  const std::optional<shooting::ShootingStatus> status = shooting::ShootingStatusFromString(text);
-  if (!status) r.Fail("status", "is no shooting status: '" + text + "'");
-  return *status;
-}
-
-ApproxFigures ReadApprox(const Reader& r, const Report& report) {
-  ApproxFigures f;
-  f.tf = Tf(r, report);
-  f.m_p = r.Number("m_p");
-  f.n_rev = NonNegativeInteger(r, "n_rev");
-  f.max_terminal_error = r.Number("max_terminal_error");
-  f.min_altitude = ReadAltitudes(r);
-  f.polished = r.Boolean("polished");
-  if (!r.Field("seed").is_number_unsigned()) r.Fail("seed", "must be an integer >= 0");
-  f.seed = r.Field("seed").get<std::uint64_t>();
-  f.wall_s = r.Number("wall_s");
-  return f;
-}
-
-IndirectFigures ReadIndirect(const Reader& r, const Report& report) {
-  IndirectFigures f;
-  f.tf = Tf(r, report);
-  f.m_p = r.Number("m_p");
-  f.n_rev = NonNegativeInteger(r, "n_rev");
-  f.status = ReadStatus(r);
-  if (r.Boolean("converged") != f.IsConverged()) {
-    r.Fail("converged",
-           "must be " + std::string(f.IsConverged() ? "true" : "false") + " with status '" +
-               r.String("status") + "'");
-  }
-  f.message = r.String("message");
-  f.pos_err = r.Number("pos_err");
-  f.vel_err = r.Number("vel_err");
-  f.lm_tf = r.Number("lm_tf");
-  f.h0 = r.Number("h0");
-  f.h_drift = r.Number("h_drift");
-  f.min_altitude = ReadAltitudes(r);
-  // Reports of the unconstrained problem written before the bound existed have no touches.
-  if (r.Has("touches")) {
-    for (const Reader& t : r.Objects("touches")) {
-      f.touches.push_back({t.Number("t"), t.Number("nu"), t.Number("altitude_km")});
-    }
-  }
-  f.iterations = NonNegativeInteger(r, "iterations");
-  f.wall_s = r.Number("wall_s");
-  return f;
-}
-
-cr3bp::PublishedResult ReadPublished(const Reader& r, const Report& report) {
-  cr3bp::PublishedResult p;
-  p.tf = Tf(r, report);
-  p.m_p = OptionalNumber(r, "m_p");
-  p.n_rev = NonNegativeInteger(r, "n_rev");
-  p.source = r.String("source");
-  return p;
-}
-
-Difference ReadDifference(const Reader& r) {
-  Difference d;
-  d.m_p_pct = OptionalNumber(r, "m_p_pct");
-  d.tf_pct = r.Number("tf_pct");
-  d.n_rev = r.Integer("n_rev");
-  d.same_family = r.Boolean("same_family");
-  return d;
-}
-
-cr3bp::PublishedErrors ReadPrinted(const Reader& r) {
-  return {r.Number("m_p_pct"), r.Number("tf_pct"), r.Integer("n_rev")};
 }
 
 // ---- The tables, built once and drawn as Markdown or as fixed-width text.
@@ -244,29 +133,32 @@ Table FiguresTable(const Report& r) {
   auto published_n_rev = [](const cr3bp::PublishedResult& p) { return std::to_string(p.n_rev); };
   t.rows.push_back({"m_p",
                     a ? Ours(a->m_p) : "-",
-                    i ? Ours(i->m_p) : "-",
+                    i ? Ours(i->solution.m_p) : "-",
                     published(pa, published_m_p),
                     published(pi, published_m_p)});
   t.rows.push_back({"tf (TU)",
                     a ? Ours(a->tf) : "-",
-                    i ? Ours(i->tf) : "-",
+                    i ? Ours(i->solution.tf) : "-",
                     published(pa, published_tf),
                     published(pi, published_tf)});
   t.rows.push_back({"tf (days)",
                     a ? Format("%.3f", r.Days(a->tf)) : "-",
-                    i ? Format("%.3f", r.Days(i->tf)) : "-",
+                    i ? Format("%.3f", r.Days(i->solution.tf)) : "-",
                     published(pa, published_days),
                     published(pi, published_days)});
   t.rows.push_back({"N_rev",
                     a ? std::to_string(a->n_rev) : "-",
-                    i ? std::to_string(i->n_rev) : "-",
+                    i ? std::to_string(i->solution.reintegration.n_rev) : "-",
                     published(pa, published_n_rev),
                     published(pi, published_n_rev)});
   // The same family without the bound, beside the constrained extremal.
-  if (const auto& u = r.unconstrained) {
+  if (r.unconstrained) {
+    const shooting::IndirectSolution& u = r.unconstrained->solution;
     t.header.insert(t.header.begin() + 3, "indirect, no altitude bound (ours)");
-    const std::string cells[] = {
-        Ours(u->m_p), Ours(u->tf), Format("%.3f", r.Days(u->tf)), std::to_string(u->n_rev)};
+    const std::string cells[] = {Ours(u.m_p),
+                                 Ours(u.tf),
+                                 Format("%.3f", r.Days(u.tf)),
+                                 std::to_string(u.reintegration.n_rev)};
     for (std::size_t row = 0; row < t.rows.size(); ++row) {
       t.rows[row].insert(t.rows[row].begin() + 3, cells[row]);
     }
@@ -329,37 +221,40 @@ std::vector<std::string> Details(const Report& r) {
     lines.push_back(
         Format("approximate (ours): max terminal error %.3g (normalised), %s, %s, "
                "seed %llu, wall %.2f s",
-               a->max_terminal_error,
+               a->MaxTerminalError(),
                AltitudeText(a->min_altitude, r.required_min_altitude_km).c_str(),
                a->polished ? "polished" : "not polished",
                static_cast<unsigned long long>(a->seed),
                a->wall_s));
   }
   if (const auto& i = r.indirect) {
+    const shooting::SolveRecord& record = i->record;
+    const shooting::Reintegration& x = i->solution.reintegration;
     const std::string outcome =
         i->IsConverged() ? "converged"
-                         : "NOT converged, " + std::string(shooting::ToString(i->status));
+                         : "NOT converged, " + std::string(shooting::ToString(record.status));
     lines.push_back(Format("indirect (ours): %s (%s), %d iterations, wall %.2f s",
                            outcome.c_str(),
-                           i->message.c_str(),
-                           i->iterations,
-                           i->wall_s));
+                           record.message.c_str(),
+                           record.iterations,
+                           record.wall_s));
     lines.push_back(
         Format("indirect (ours) re-integrated: |r - rf| %.2e LU, |v - vf| %.2e VU, "
                "lm(tf) %.2e, H(0) %.2e, H drift %.2e, %s",
-               i->pos_err,
-               i->vel_err,
-               i->lm_tf,
-               i->h0,
-               i->h_drift,
-               AltitudeText(i->min_altitude, r.required_min_altitude_km).c_str()));
-    for (const IndirectFigures::Touch& t : i->touches) {
+               x.pos_err,
+               x.vel_err,
+               x.lm_tf,
+               x.h0,
+               x.h_drift,
+               AltitudeText(x.min_altitude, r.required_min_altitude_km).c_str()));
+    const std::vector<shooting::Touch>& touches = i->solution.touches;
+    for (std::size_t k = 0; k < touches.size(); ++k) {
       lines.push_back(
           Format("indirect (ours) touches the altitude bound at t = %.9f TU, altitude "
                  "%.9f km, nu = %.6e (d tf / d(R^2), LU^-2 TU)",
-                 t.t,
-                 t.altitude_km,
-                 t.nu));
+                 touches[k].t,
+                 TouchAltitudeKm(i->solution, k),
+                 touches[k].nu));
     }
   }
   if (const auto& n = r.no_extremal) {
@@ -369,18 +264,19 @@ std::vector<std::string> Details(const Report& r) {
                            n->message.c_str(),
                            n->wall_s));
   }
-  if (const auto& u = r.unconstrained) {
+  if (r.unconstrained) {
+    const shooting::IndirectSolution& u = r.unconstrained->solution;
     std::string cost;
     if (r.indirect) {
-      const double dt = r.indirect->tf - u->tf;
+      const double dt = r.indirect->solution.tf - u.tf;
       cost = Format("; the bound costs %+.6e TU (%+.1f s)", dt, dt * r.tu_s);
     }
     lines.push_back(
         Format("indirect without the altitude bound (the extremal the continuation on "
                "the bound started from): tf %.9f TU, N_rev %d, %s%s",
-               u->tf,
-               u->n_rev,
-               AltitudeText(u->min_altitude, r.required_min_altitude_km).c_str(),
+               u.tf,
+               u.reintegration.n_rev,
+               AltitudeText(u.reintegration.min_altitude, r.required_min_altitude_km).c_str(),
                cost.c_str()));
   }
   if (const auto& a = r.thrust_angle) {
@@ -441,11 +337,12 @@ Json ToJson(const Report& r) {
   j["case"] = r.case_name;
   j["tu_s"] = r.tu_s;
   j["required_min_altitude_km"] = OrNull(r.required_min_altitude_km, Number);
-  j["approx"] = OrNull(r.approx, [&r](const ApproxFigures& f) { return ApproxJson(f, r); });
-  j["indirect"] = OrNull(r.indirect, [&r](const IndirectFigures& f) { return IndirectJson(f, r); });
+  j["approx"] =
+      OrNull(r.approx, [&r](const approx::ApproxSolution& s) { return ApproxJson(s, r); });
+  auto indirect = [&r](const shooting::RecordedExtremal& e) { return IndirectJson(e, r); };
+  j["indirect"] = OrNull(r.indirect, indirect);
   j["no_extremal"] = OrNull(r.no_extremal, NoExtremalJson);
-  j["indirect_unconstrained"] =
-      OrNull(r.unconstrained, [&r](const IndirectFigures& f) { return IndirectJson(f, r); });
+  j["indirect_unconstrained"] = OrNull(r.unconstrained, indirect);
   auto published = [&r](const cr3bp::PublishedResult& p) { return PublishedJson(p, r); };
   j["published"] = {{"approx", OrNull(r.published_approx, published)},
                     {"indirect", OrNull(r.published_indirect, published)}};
@@ -462,60 +359,6 @@ Json ToJson(const Report& r) {
   });
   j["notes"] = r.notes;
   return j;
-}
-
-Report ReportFromJson(const Json& j, const std::string& source) {
-  const Reader file(j, source);
-  const std::string kind = file.String("kind");
-  if (kind != "report") file.Fail("kind", "must be \"report\", got \"" + kind + "\"");
-  Report r;
-  r.case_name = file.String("case");
-  r.tu_s = PositiveNumber(file, "tu_s");
-  r.required_min_altitude_km = OptionalNumber(file, "required_min_altitude_km");
-  r.approx =
-      Optional<ApproxFigures>(file, "approx", [&r](const Reader& o) { return ReadApprox(o, r); });
-  r.indirect = Optional<IndirectFigures>(
-      file, "indirect", [&r](const Reader& o) { return ReadIndirect(o, r); });
-  // Reports written before a run without an extremal said so have no such key: they always
-  // had an indirect column.
-  if (file.Has("no_extremal")) {
-    r.no_extremal = Optional<NoExtremal>(file, "no_extremal", [](const Reader& o) {
-      return NoExtremal{ReadStatus(o), o.String("message"), o.Number("wall_s")};
-    });
-    if (r.no_extremal && r.indirect) {
-      file.Fail("no_extremal",
-                "must be null when indirect is given (a run has an extremal or not)");
-    }
-  }
-  if (file.Has("indirect_unconstrained")) {
-    r.unconstrained = Optional<IndirectFigures>(
-        file, "indirect_unconstrained", [&r](const Reader& o) { return ReadIndirect(o, r); });
-  }
-  const Reader published = file.Object("published");
-  const std::function<cr3bp::PublishedResult(const Reader&)> read_published =
-      [&r](const Reader& o) { return ReadPublished(o, r); };
-  r.published_approx = Optional(published, "approx", read_published);
-  r.published_indirect = Optional(published, "indirect", read_published);
-  const Reader errors = file.Object("errors");
-  Errors& e = r.errors;
-  const std::function<Difference(const Reader&)> read_difference = ReadDifference;
-  e.approx_vs_indirect = Optional(errors, "approx_vs_indirect", read_difference);
-  e.approx_vs_published_approx = Optional(errors, "approx_vs_published_approx", read_difference);
-  e.indirect_vs_published_indirect =
-      Optional(errors, "indirect_vs_published_indirect", read_difference);
-  e.published_approx_vs_published_indirect =
-      Optional(errors, "published_approx_vs_published_indirect", read_difference);
-  e.printed = Optional<cr3bp::PublishedErrors>(errors, "printed", ReadPrinted);
-  r.thrust_angle = Optional<ThrustAngle>(file, "thrust_angle_deg", [](const Reader& o) {
-    return ThrustAngle{o.Number("rms"), o.Number("max"), o.Number("most")};
-  });
-  const Json& notes = file.Field("notes");
-  if (!notes.is_array()) file.Fail("notes", "must be an array of strings");
-  for (const Json& note : notes) {
-    if (!note.is_string()) file.Fail("notes", "must be an array of strings");
-    r.notes.push_back(note.get<std::string>());
-  }
-  return r;
 }
 
 // "Table 5" for 10 N, "Table 6" for 5 N and 2 N: the table the published columns come from.

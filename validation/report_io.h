@@ -15,10 +15,6 @@ namespace lt3b::validation {
 // there and a reader can tell "absent" from "misspelt".
 nlohmann::json ToJson(const Report& report);
 
-// Reads what ToJson wrote, strictly: an InputError names the source and the dotted field of
-// anything missing, mistyped or inconsistent (tf_days must be tf tu_s / 86400).
-Report ReportFromJson(const nlohmann::json& j, const std::string& source);
-
 // The paper's Table 5 as a Markdown table, the error table beside the printed column, the
 // residuals, altitudes and wall times, and the notes.
 std::string ToMarkdown(const Report& report);
