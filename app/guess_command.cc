@@ -29,8 +29,7 @@ Action AddGuessCommand(CLI::App& app) {
 
   return [flags]() {
     const cr3bp::Case c = ResolveCase(flags->case_options);
-    const approx::ApproxSolutionFile file = ReadApproxSolution(flags->from, c);
-    const approx::ApproxSolution solution = approx::Reintegrate(c, file);
+    const approx::ApproxSolution solution = ReadApproxSolution(flags->from, c);
 
     indirect::EstimateOptions estimate_options;
     estimate_options.refine = !flags->no_refine;
@@ -45,7 +44,7 @@ Action AddGuessCommand(CLI::App& app) {
     std::printf("case %s from %s: N_rev %d, tf %.6f TU, %zu samples\n",
                 c.name.c_str(),
                 flags->from.c_str(),
-                file.n_rev,
+                solution.n_rev,
                 guess.tf,
                 solution.trajectory.size());
     const double most_pct = 100 * indirect::kMostOfArc;
@@ -78,7 +77,7 @@ Action AddGuessCommand(CLI::App& app) {
     if (!flags->out.empty()) {
       WriteFileAtomically(flags->out,
                           json_io::Dump(indirect::GuessToJson(
-                              guess, c, file.n_rev, flags->from, estimate_options)));
+                              guess, c, solution.n_rev, flags->from, estimate_options)));
     }
     return 0;
   };

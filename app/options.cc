@@ -69,7 +69,7 @@ cr3bp::Case ResolveCase(const CaseOptions& options) {
   return c;
 }
 
-approx::ApproxSolutionFile ReadApproxSolution(const std::string& path, const cr3bp::Case& c) {
+approx::ApproxSolution ReadApproxSolution(const std::string& path, const cr3bp::Case& c) {
   return approx::ApproxSolutionFromJson(json_io::Parse(ReadFile(path), path), c, path);
 }
 

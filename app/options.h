@@ -38,8 +38,9 @@ void AddCaseOptions(CLI::App* cmd, CaseOptions* options, bool with_nrev = true);
 // The case with the command line's overrides applied.
 cr3bp::Case ResolveCase(const CaseOptions& options);
 
-// An approx solution file written for case c; InputError names the file and the field.
-approx::ApproxSolutionFile ReadApproxSolution(const std::string& path, const cr3bp::Case& c);
+// An approx solution file written for case c, re-integrated (approx::ApproxSolutionFromJson);
+// InputError names the file and the field.
+approx::ApproxSolution ReadApproxSolution(const std::string& path, const cr3bp::Case& c);
 
 }  // namespace lt3b::app
 

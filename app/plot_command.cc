@@ -73,12 +73,13 @@ cr3bp::Case FileCase(const json_io::Json& document, const std::string& path) {
 
 // An approx file (lt3b approx --out) re-integrated from its law, at its arrival phase.
 validation::PlotSeries ApproxSeries(const std::string& path,
+                                    const json_io::Json& document,
                                     const cr3bp::Case& c,
                                     std::optional<validation::HaloDrawing>* halo) {
-  const approx::ApproxSolutionFile file = ReadApproxSolution(path, c);
-  DrawArrival(file.arrival, c, halo);
+  approx::ApproxSolution solution = approx::ApproxSolutionFromJson(document, c, path);
+  DrawArrival(json_io::ReadArrival(json_io::Reader(document, path)), c, halo);
   return {
-      Describe(path, "approx", file.tf, file.n_rev), approx::Reintegrate(c, file).trajectory, {}};
+      Describe(path, "approx", solution.tf, solution.n_rev), std::move(solution.trajectory), {}};
 }
 
 }  // namespace
@@ -115,7 +116,7 @@ Action AddPlotCommand(CLI::App& app) {
       const json_io::Reader file(documents[i], path);
       const std::string kind = file.String("kind");
       if (kind == "approx") {
-        series.push_back(ApproxSeries(path, c, &halo));
+        series.push_back(ApproxSeries(path, documents[i], c, &halo));
       } else if (kind == "indirect") {
         series.push_back(IndirectSeries(path, documents[i], c, &halo));
       } else {

@@ -69,14 +69,13 @@ Action AddShootCommand(CLI::App& app) {
                   file.tf);
       shot = ShootFromGuess(c, file, flags->shoot, flags->guess);
     } else if (!flags->from.empty()) {
-      const approx::ApproxSolutionFile file =
+      const approx::ApproxSolution solution =
           approx::ApproxSolutionFromJson(ReadFor(flags->from, "--from"), c, flags->from);
-      const approx::ApproxSolution solution = approx::Reintegrate(c, file);
       std::printf("case %s from %s: N_rev %d, tf %.6f TU\n",
                   c.name.c_str(),
                   flags->from.c_str(),
-                  file.n_rev,
-                  file.tf);
+                  solution.n_rev,
+                  solution.tf);
       shot = Shoot(c, solution, flags->shoot, flags->from);
     } else {
       throw InputError("shoot needs --guess (a costate guess file) or --from (an approx file)");

@@ -66,14 +66,13 @@ Json ToJson(const ApproxSolution& s,
   return j;
 }
 
-ApproxSolutionFile ApproxSolutionFromJson(const Json& j,
-                                          const cr3bp::Case& c,
-                                          const std::string& source) {
+ApproxSolution ApproxSolutionFromJson(const Json& j,
+                                      const cr3bp::Case& c,
+                                      const std::string& source) {
   const json_io::Reader file(j, source);
   json_io::CheckSolutionHeader(file, "approx", c);
-  ApproxSolutionFile out;
-  out.tf = json_io::FinalTime(file, c);
-  out.n_rev = file.Integer("n_rev", 0, json_io::kMaxNrev);
+  const double tf = json_io::FinalTime(file, c);
+  const int n_rev = file.Integer("n_rev", 0, json_io::kMaxNrev);
   const json_io::Reader fourier = file.Object("fourier");
   const std::vector<double> a = fourier.Numbers("a");
   const std::vector<double> c_terms = fourier.Numbers("c");
@@ -83,13 +82,21 @@ ApproxSolutionFile ApproxSolutionFromJson(const Json& j,
   if (c_terms.empty() || c_terms.size() > kMaxTerms) fourier.Fail("c", terms);
   const std::vector<double> b = fourier.Numbers("b", a.size() - 1);
   const std::vector<double> d = fourier.Numbers("d", c_terms.size() - 1);
-  out.law = FourierLaw(static_cast<int>(b.size()), static_cast<int>(d.size()));
-  out.law.delta.cos_terms = a;
-  out.law.delta.sin_terms = b;
-  out.law.phi.cos_terms = c_terms;
-  out.law.phi.sin_terms = d;
-  out.arrival = json_io::ReadArrival(file);
-  return out;
+  FourierLaw law(static_cast<int>(b.size()), static_cast<int>(d.size()));
+  law.delta.cos_terms = a;
+  law.delta.sin_terms = b;
+  law.phi.cos_terms = c_terms;
+  law.phi.sin_terms = d;
+
+  ApproxSolver::Options options = ApproxSolver::Options::FromCase(c);
+  options.order_delta = law.delta.order();
+  options.order_phi = law.phi.order();
+  std::optional<double> tau;
+  if (const std::optional<json_io::HaloArrivalRecord> arrival = json_io::ReadArrival(file)) {
+    options.arrival = arrival->Arrival(c);
+    tau = arrival->tau;
+  }
+  return ApproxSolver(c, options).Evaluate(n_rev, tf, law, tau);
 }
 
 std::string TrajectoryCsv(const ApproxSolution& s, double mu) {
@@ -126,20 +133,8 @@ std::string TrajectoryCsv(const ApproxSolution& s, double mu) {
   return out;
 }
 
-ApproxSolution Reintegrate(const cr3bp::Case& c, const ApproxSolutionFile& file) {
-  ApproxSolver::Options options = ApproxSolver::Options::FromCase(c);
-  options.order_delta = file.law.delta.order();
-  options.order_phi = file.law.phi.order();
-  std::optional<double> tau;
-  if (file.arrival) {
-    options.arrival = file.arrival->Arrival(c);
-    tau = file.arrival->tau;
-  }
-  return ApproxSolver(c, options).Evaluate(file.n_rev, file.tf, file.law, tau);
-}
-
 ApproxSolution PolishFile(const cr3bp::Case& c,
-                          const ApproxSolutionFile& file,
+                          const ApproxSolution& file,
                           const std::string& source,
                           const ApproxSolver::Options& options,
                           ApproxSolver::Summary* summary,
@@ -154,8 +149,7 @@ ApproxSolution PolishFile(const cr3bp::Case& c,
                      ", but --nrev asks for " + std::to_string(*options.fixed_nrev));
   }
   const ApproxSolver solver(c, options);
-  const std::optional<double> tau =
-      file.arrival && options.arrival ? std::optional<double>(file.arrival->tau) : std::nullopt;
+  const std::optional<double> tau = options.arrival ? file.tau : std::nullopt;
   if (options.polish) return solver.Polish(file.n_rev, file.tf, file.law, tau, summary, progress);
   *summary = ApproxSolver::Summary{};
   ApproxSolution solution = solver.Evaluate(file.n_rev, file.tf, file.law, tau);

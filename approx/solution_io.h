@@ -18,29 +18,21 @@ nlohmann::json ToJson(const ApproxSolution& solution,
                       const cr3bp::IntegratorOptions& integration,
                       const cr3bp::HaloArrival* arrival = nullptr);
 
-// The law and its timing read back from a solution file written for case c; InputError names the
-// file and the field of anything missing, malformed or belonging to another case.
-struct ApproxSolutionFile {
-  int n_rev = 0;
-  double tf = 0.0;
-  FourierLaw law{0, 0};
-  std::optional<json_io::HaloArrivalRecord> arrival;  // a free phase's; none for the fixed target
-};
-ApproxSolutionFile ApproxSolutionFromJson(const nlohmann::json& j,
-                                          const cr3bp::Case& c,
-                                          const std::string& source);
+// The solution a file written for case c states, re-derived from its numbers: its law, N_rev and
+// tf (and tau, on the halo of its arrival) re-integrated at the approx solver's polish tolerance
+// with the file's Fourier orders, so that every figure and the dense trajectory the costate
+// estimate and plots take are recomputed, not trusted. InputError names the file and the field of
+// anything missing, malformed or belonging to another case.
+ApproxSolution ApproxSolutionFromJson(const nlohmann::json& j,
+                                      const cr3bp::Case& c,
+                                      const std::string& source);
 
-// The file's law re-integrated at the approx solver's polish tolerance for case c (its orders
-// taken from the file, and its arrival), with its dense trajectory: what the costate estimate and
-// plots take.
-ApproxSolution Reintegrate(const cr3bp::Case& c, const ApproxSolutionFile& file);
-
-// The file's law polished again under options (Options::polish off: re-integrated as it is), N_rev
-// kept; a free-phase file goes on from its phase when options.arrival is set. InputError names the
-// file (source) when its Fourier orders differ from options' or its n_rev from
-// options.fixed_nrev.
+// A solution read from its file (file) polished again under options (Options::polish off:
+// re-integrated as it is), N_rev kept; a free-phase one goes on from its phase when
+// options.arrival is set. InputError names the file (source) when its Fourier orders differ from
+// options' or its n_rev from options.fixed_nrev.
 ApproxSolution PolishFile(const cr3bp::Case& c,
-                          const ApproxSolutionFile& file,
+                          const ApproxSolution& file,
                           const std::string& source,
                           const ApproxSolver::Options& options,
                           ApproxSolver::Summary* summary,

@@ -37,12 +37,7 @@ const Setup& Load(const std::string& case_name) {
   s.c = cr3bp::BuiltinCase(case_name);
   const std::string path =
       std::string(LT3B_SOURCE_DIR) + "/tests/data/" + case_name + "_seed1_approx.json";
-  const approx::ApproxSolutionFile file =
-      approx::ApproxSolutionFromJson(json_io::Parse(ReadFile(path), path), s.c, path);
-  approx::ApproxSolver::Options options = approx::ApproxSolver::Options::FromCase(s.c);
-  options.order_delta = file.law.delta.order();
-  options.order_phi = file.law.phi.order();
-  s.approx = approx::ApproxSolver(s.c, options).Evaluate(file.n_rev, file.tf, file.law);
+  s.approx = approx::ApproxSolutionFromJson(json_io::Parse(ReadFile(path), path), s.c, path);
   return loaded.emplace(case_name, std::move(s)).first->second;
 }
 

@@ -96,9 +96,9 @@ TEST(ApproxFreePhaseTest, TargetAngleStaysOnOneBranchAroundTheOrbit) {
 TEST(ApproxFreePhaseTest, PolishWithTheFreePhaseEndsOnTheHaloAtTau) {
   FreePhaseCase fc;
   const std::string path = std::string(LT3B_SOURCE_DIR) + "/docs/10N/approx.json";
-  const ApproxSolutionFile file =
+  const ApproxSolution file =
       ApproxSolutionFromJson(json_io::Parse(ReadFile(path), path), fc.c, path);
-  ASSERT_FALSE(file.arrival);
+  ASSERT_FALSE(file.tau);
   fc.options.order_delta = file.law.delta.order();
   fc.options.order_phi = file.law.phi.order();
   fc.options.polisher.max_descent_steps = 4;

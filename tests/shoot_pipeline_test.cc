@@ -78,12 +78,7 @@ TEST(ShootPipelineTest, AnUnusableThrustHistoryIsAStatus) {
 // tf 3.081823), re-integrated: the guide the shooting starts from.
 approx::ApproxSolution FiveNewtonGuide(const cr3bp::Case& c) {
   const std::string path = std::string(LT3B_SOURCE_DIR) + "/tests/data/5N_seed1_approx.json";
-  const approx::ApproxSolutionFile file =
-      approx::ApproxSolutionFromJson(json_io::Parse(ReadFile(path), path), c, path);
-  approx::ApproxSolver::Options approx_options = approx::ApproxSolver::Options::FromCase(c);
-  approx_options.order_delta = file.law.delta.order();
-  approx_options.order_phi = file.law.phi.order();
-  return approx::ApproxSolver(c, approx_options).Evaluate(file.n_rev, file.tf, file.law);
+  return approx::ApproxSolutionFromJson(json_io::Parse(ReadFile(path), path), c, path);
 }
 
 // 5 N from a stored approximate solution (tests/data, `lt3b approx --case 5N --seed 1`): about 8
@@ -185,8 +180,8 @@ struct TenNewtonRun {
 TenNewtonRun ShootTenNewton(std::optional<int> yes_at_ask) {
   const cr3bp::Case c = cr3bp::BuiltinCase("10N");
   const std::string path = std::string(LT3B_SOURCE_DIR) + "/tests/data/10N_seed1_approx.json";
-  const approx::ApproxSolution guide = approx::Reintegrate(
-      c, approx::ApproxSolutionFromJson(json_io::Parse(ReadFile(path), path), c, path));
+  const approx::ApproxSolution guide =
+      approx::ApproxSolutionFromJson(json_io::Parse(ReadFile(path), path), c, path);
   TenNewtonRun run;
   PipelineOptions options;
   if (yes_at_ask) options.interrupt = [&run, yes_at_ask] { return ++run.asks == *yes_at_ask; };

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "cr3bp/case.h"
+#include "cr3bp/file_io.h"
 #include "cr3bp/input_error.h"
 #include "cr3bp/json_io.h"
 
@@ -29,11 +30,36 @@ TEST(SolutionIoTest, RoundTripsTheLawExactly) {
   const cr3bp::Case c = cr3bp::BuiltinCase("10N");
   const ApproxSolution s = Sample(c);
   const std::string text = json_io::Dump(ToJson(s, c, PolarIntegratorOptions(1e-13)));
-  const ApproxSolutionFile back =
-      ApproxSolutionFromJson(json_io::Parse(text, "s.json"), c, "s.json");
+  const ApproxSolution back = ApproxSolutionFromJson(json_io::Parse(text, "s.json"), c, "s.json");
   EXPECT_EQ(back.n_rev, s.n_rev);
   EXPECT_EQ(back.tf, s.tf);
   EXPECT_EQ(back.law.Coefficients(), s.law.Coefficients());
+}
+
+// Reading a file re-derives its figures from its law: a committed solution read back has the
+// terminal errors and altitudes it was written with (the same re-integration), and a file whose
+// figures were edited still reads as its law gives, not as it says.
+TEST(SolutionIoTest, ReadingReintegratesTheLawAndTrustsNoFigure) {
+  const cr3bp::Case c = cr3bp::BuiltinCase("10N");
+  const std::string path = std::string(LT3B_SOURCE_DIR) + "/docs/10N/approx.json";
+  nlohmann::json j = json_io::Parse(ReadFile(path), path);
+  const ApproxSolution back = ApproxSolutionFromJson(j, c, path);
+  for (int i = 0; i < 6; ++i) {
+    const std::string name(cr3bp::kTerminalNames[i]);
+    EXPECT_NEAR(back.terminal_error[i], j.at("terminal_error").at(name).get<double>(), 1e-13)
+        << name;
+  }
+  EXPECT_NEAR(back.min_altitude.earth_km, j.at("min_altitude_km").at("earth").get<double>(), 1e-6);
+  EXPECT_GT(back.trajectory.size(), 100u);
+  EXPECT_EQ(back.trajectory.back().t, back.tf);
+
+  j["terminal_error"]["r"] = 0.5;
+  j["min_altitude_km"]["earth"] = -1000.0;
+  j["m_p"] = 0.9;
+  const ApproxSolution edited = ApproxSolutionFromJson(j, c, path);
+  EXPECT_EQ(edited.terminal_error, back.terminal_error);
+  EXPECT_EQ(edited.min_altitude.earth_km, back.min_altitude.earth_km);
+  EXPECT_EQ(edited.m_p, back.m_p);
 }
 
 TEST(SolutionIoTest, WritesTheDocumentedFields) {

@@ -128,14 +128,13 @@ ApproxResult ApproxFromJson(const cr3bp::Case& c,
                             const std::string& source) {
   ApproxResult r;
   r.document = Parse(text, source);
-  const approx::ApproxSolutionFile file = approx::ApproxSolutionFromJson(r.document, c, source);
   r.source = source;
   {
     py::gil_scoped_release release;
-    r.solution = approx::Reintegrate(c, file);
+    r.solution = approx::ApproxSolutionFromJson(r.document, c, source);
     approx::ApproxSolver::Options options = approx::ApproxSolver::Options::FromCase(c);
-    options.order_delta = file.law.delta.order();
-    options.order_phi = file.law.phi.order();
+    options.order_delta = r.solution.law.delta.order();
+    options.order_phi = r.solution.law.phi.order();
     r.feasible = approx::ApproxSolver(c, options).IsFeasible(r.solution);
   }
   r.message = r.feasible ? "feasible" : "infeasible";
