@@ -101,32 +101,33 @@ Action AddFuelCommand(CLI::App& app) {
     int family_n_rev = 0;
     std::string source;
     if (!flags->from.empty()) {
-      const shooting::IndirectSolutionFile file = shooting::IndirectSolutionFromJson(
+      const shooting::RecordedExtremal file = shooting::IndirectSolutionFromJson(
           json_io::Parse(ReadFile(flags->from), flags->from), c, flags->from);
       if (!file.IsConverged()) {
         throw InputError(flags->from + ": converged: the minimum-time extremal did not converge");
       }
+      const shooting::IndirectSolution& extremal = file.solution;
       // The fuel problem has a fixed target; a free-phase extremal ends elsewhere on the halo.
-      if (file.arrival) {
+      if (extremal.tau) {
         throw InputError(flags->from +
                          ": arrival: a free-phase extremal (kind halo); lt3b fuel needs the "
                          "fixed-point one (its fixed_point, or a file of --arrival point)");
       }
-      if (!file.touches.empty()) {
+      if (!extremal.touches.empty()) {
         throw InputError(flags->from +
                          ": touches: the minimum-time extremal touches the altitude "
                          "bound, and the fuel problem has no bound; give the family's "
                          "unconstrained extremal (verify's indirect_unconstrained.json or scan's "
                          "scan_nN_indirect_unconstrained.json)");
       }
-      lambda = file.lambda0;
-      tf_min = file.tf;
-      family_n_rev = file.n_rev;
+      lambda = extremal.lambda0;
+      tf_min = extremal.tf;
+      family_n_rev = extremal.reintegration.n_rev;
       source = flags->from;
       std::printf("case %s from %s: N_rev %d, tf_min %.8f TU\n",
                   c.name.c_str(),
                   flags->from.c_str(),
-                  file.n_rev,
+                  family_n_rev,
                   tf_min);
     } else {
       std::printf("== minimum-time extremal (approx, then shoot) ==\n");

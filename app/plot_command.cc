@@ -39,24 +39,20 @@ validation::PlotSeries IndirectSeries(const std::string& path,
                                       const json_io::Json& document,
                                       const cr3bp::Case& c,
                                       std::optional<validation::HaloDrawing>* halo) {
-  const shooting::IndirectSolutionFile file = shooting::IndirectSolutionFromJson(document, c, path);
-  DrawArrival(file.arrival, c, halo);
-  const double tf = file.tf;
-  const shooting::ShootingSolver solver(shooting::ShootingProblem::FromCase(c),
-                                        shooting::ShootingSolver::Options{});
-  validation::PlotSeries series;
-  const shooting::Reintegration r =
-      solver.Reintegrate(file.lambda0, tf, &series.trajectory, file.touches);
-  if (r.status != cr3bp::PropagationStatus::kReachedEnd) {
+  shooting::IndirectSolution s = shooting::IndirectSolutionFromJson(document, c, path).solution;
+  DrawArrival(json_io::ReadArrival(json_io::Reader(document, path)), c, halo);
+  if (s.reintegration.status != cr3bp::PropagationStatus::kReachedEnd) {
     std::printf(
         "warning: %s: the re-integration stopped before tf (%s); plotting what it reached\n",
         path.c_str(),
-        std::string(cr3bp::ToString(r.status)).c_str());
+        std::string(cr3bp::ToString(s.reintegration.status)).c_str());
   }
-  series.label = Describe(path, "indirect", tf, r.n_rev);
   std::vector<double> touch_times;
-  for (const shooting::Touch& t : file.touches) touch_times.push_back(t.t);
-  series.touches = validation::SamplesAt(series.trajectory, touch_times);
+  for (const shooting::Touch& t : s.touches) touch_times.push_back(t.t);
+  validation::PlotSeries series;
+  series.label = Describe(path, "indirect", s.tf, s.reintegration.n_rev);
+  series.touches = validation::SamplesAt(s.trajectory, touch_times);
+  series.trajectory = std::move(s.trajectory);
   return series;
 }
 

@@ -31,10 +31,9 @@ const Setup& Load() {
     Setup s;
     s.problem = ShootingProblem::FromCase(s.c);
     const std::string mt = std::string(LT3B_SOURCE_DIR) + "/docs/10N/indirect_unconstrained.json";
-    const IndirectSolutionFile f =
-        IndirectSolutionFromJson(json_io::Parse(ReadFile(mt), mt), s.c, mt);
-    s.min_time = f.lambda0;
-    s.tf_min = f.tf;
+    const RecordedExtremal f = IndirectSolutionFromJson(json_io::Parse(ReadFile(mt), mt), s.c, mt);
+    s.min_time = f.solution.lambda0;
+    s.tf_min = f.solution.tf;
     const std::string fu = std::string(LT3B_SOURCE_DIR) + "/docs/10N/fuel/fuel.json";
     const json_io::Json j = json_io::Parse(ReadFile(fu), fu);
     for (int i = 0; i < 7; ++i) s.fuel[i] = j.at("lambda0").at(i).get<double>();

@@ -107,10 +107,10 @@ struct Extremal {
 
   Extremal() {
     const std::string path = std::string(LT3B_SOURCE_DIR) + "/docs/10N/indirect_unconstrained.json";
-    const shooting::IndirectSolutionFile file =
+    const shooting::RecordedExtremal file =
         shooting::IndirectSolutionFromJson(json_io::Parse(ReadFile(path), path), c, path);
-    y0 << c.initial, 1.0, file.lambda0;
-    tf = file.tf;
+    y0 << c.initial, 1.0, file.solution.lambda0;
+    tf = file.solution.tf;
   }
 };
 

@@ -155,27 +155,28 @@ Json UnconstrainedToJson(const IndirectSolution& unconstrained, SolveRecord reco
   return ToJson(unconstrained, record, c);
 }
 
-IndirectSolutionFile IndirectSolutionFromJson(const Json& j,
-                                              const cr3bp::Case& c,
-                                              const std::string& source) {
+RecordedExtremal IndirectSolutionFromJson(const Json& j,
+                                          const cr3bp::Case& c,
+                                          const std::string& source) {
   const json_io::Reader file(j, source);
   json_io::CheckSolutionHeader(file, "indirect", c);
-  IndirectSolutionFile out;
-  out.tf = json_io::FinalTime(file, c);
+  RecordedExtremal out;
+  IndirectSolution& s = out.solution;
+  s.tf = json_io::FinalTime(file, c);
   // Any int: an unconverged extremal written by lt3b itself may wind backwards.
-  out.n_rev = file.Integer("n_rev");
+  const int n_rev = file.Integer("n_rev");
   const std::string status = file.String("status");
   const std::optional<ShootingStatus> read = ShootingStatusFromString(status);
   if (!read) file.Fail("status", "is no shooting status: '" + status + "'");
-  out.status = *read;
+  out.record.status = *read;
   if (file.Boolean("converged") != out.IsConverged()) {
     file.Fail("converged",
               std::string("must be ") + (out.IsConverged() ? "true" : "false") + " with status '" +
                   status + "'");
   }
   const std::vector<double> lambda = file.Numbers("lambda0", indirect::Costate::RowsAtCompileTime);
-  out.lambda0 = Eigen::Map<const indirect::Costate>(lambda.data());
-  if (out.lambda0.segment<3>(3).norm() == 0.0) {
+  s.lambda0 = Eigen::Map<const indirect::Costate>(lambda.data());
+  if (s.lambda0.segment<3>(3).norm() == 0.0) {
     file.Fail("lambda0", "lv = lambda0[3:6] must not be zero: it sets the thrust direction");
   }
   // Files of the unconstrained problem written before the bound existed have no touches.
@@ -183,14 +184,58 @@ IndirectSolutionFile IndirectSolutionFromJson(const Json& j,
     double previous = 0.0;
     for (const json_io::Reader& touch : file.Objects("touches")) {
       const Touch t{touch.Number("t"), touch.Number("nu")};
-      if (!(t.t > previous && t.t < out.tf)) touch.Fail("t", "must increase within (0, tf)");
+      if (!(t.t > previous && t.t < s.tf)) touch.Fail("t", "must increase within (0, tf)");
       if (touch.String("body") != "earth") touch.Fail("body", "must be \"earth\"");
       previous = t.t;
-      out.touches.push_back(t);
+      s.touches.push_back(t);
     }
   }
+  // Files written before the tolerances were recorded were judged by the defaults.
+  if (file.Has("tolerances") && !file.Field("tolerances").is_null()) {
+    const json_io::Reader t = file.Object("tolerances");
+    out.record.tolerances = SolveTolerances{t.Number("solve_abs"),
+                                            t.Number("solve_rel"),
+                                            t.Number("check_abs"),
+                                            t.Number("check_rel"),
+                                            t.Number("pos_err_lu"),
+                                            t.Number("vel_err_vu"),
+                                            t.Number("touch_altitude_km"),
+                                            t.Number("transversality"),
+                                            t.Number("residual")};
+  }
+  ShootingSolver::Options options;
+  if (const std::optional<SolveTolerances>& t = out.record.tolerances) {
+    options.propagation.abs_tolerance = t->solve_abs;
+    options.propagation.rel_tolerance = t->solve_rel;
+    options.reintegration.abs_tolerance = t->check_abs;
+    options.reintegration.rel_tolerance = t->check_rel;
+    options.position_tolerance = t->position;
+    options.velocity_tolerance = t->velocity;
+    options.touch_altitude_tolerance_km = t->touch_altitude_km;
+    options.transversality_tolerance = t->transversality;
+    options.residual_tolerance = t->residual;
+  }
   // Files written before the free phase existed have no arrival: a fixed point.
-  out.arrival = json_io::ReadArrival(file);
+  ShootingProblem problem = ShootingProblem::FromCase(c);
+  if (const std::optional<json_io::HaloArrivalRecord> arrival = json_io::ReadArrival(file)) {
+    problem.arrival = arrival->Arrival(c);
+    s.tau = arrival->tau;
+  }
+  std::string error;
+  if (!options.IsValid(&error)) file.Fail("tolerances", error);
+
+  s.unit = ToUnitForm(s.lambda0);
+  s.m_p = c.engine().MassFlow() * s.tf;
+  s.reintegration = ShootingSolver(problem, options)
+                        .Reintegrate(s.lambda0, s.tf, &s.trajectory, s.touches, s.tau);
+  s.converged =
+      CheckConvergence(problem, options, s.reintegration, static_cast<int>(s.touches.size()), s.tau)
+          .converged;
+  if (s.reintegration.n_rev != n_rev) {
+    file.Fail("n_rev",
+              "must be the re-integration's count, " + std::to_string(s.reintegration.n_rev) +
+                  ", got " + std::to_string(n_rev));
+  }
   return out;
 }
 

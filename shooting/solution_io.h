@@ -64,23 +64,16 @@ nlohmann::json UnconstrainedToJson(const IndirectSolution& unconstrained,
                                    SolveRecord record,
                                    cr3bp::Case c);
 
-// What an indirect file says, read back strictly; InputError names the file and the field of
-// anything missing, malformed or belonging to another case.
-struct IndirectSolutionFile {
-  indirect::Costate lambda0 = indirect::Costate::Zero();  // cost multiplier 1
-  double tf = 0.0;
-  int n_rev = 0;
-  ShootingStatus status = ShootingStatus::kNotRun;  // "converged" must agree with it
-  std::vector<Touch> touches;  // of the altitude bound, nu with the cost multiplier 1
-  // A free arrival phase's "arrival" (kind "halo"), from which X_h(tau) is re-derived; none for
-  // a fixed point.
-  std::optional<json_io::HaloArrivalRecord> arrival;
-
-  bool IsConverged() const { return status == ShootingStatus::kConverged; }
-};
-IndirectSolutionFile IndirectSolutionFromJson(const nlohmann::json& j,
-                                              const cr3bp::Case& c,
-                                              const std::string& source);
+// The extremal a file written for case c states, re-derived from its numbers: lambda0, tf, the
+// touches' times and multipliers and a free phase's tau (on the halo of its arrival) re-integrated
+// and judged by CheckConvergence with the file's tolerances (the defaults for a file that records
+// none), so that the residuals, altitudes, jumps and trajectory are recomputed, not trusted. The
+// record holds the file's status (how the solve that wrote it ended; "converged" must agree) and
+// tolerances. InputError names the file and the field of anything missing, malformed, belonging to
+// another case, or an n_rev the re-integration does not count.
+RecordedExtremal IndirectSolutionFromJson(const nlohmann::json& j,
+                                          const cr3bp::Case& c,
+                                          const std::string& source);
 
 // t, synodic state, m and the unit thrust vector (synodic), one row per sample.
 std::string TrajectoryCsv(const cr3bp::Trajectory& trajectory);

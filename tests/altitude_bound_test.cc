@@ -40,12 +40,12 @@ using shooting::Touch;
 cr3bp::Case Case10N() { return cr3bp::BuiltinCase("10N"); }
 
 // A committed indirect file, by its path in the repository.
-shooting::IndirectSolutionFile ReadCommitted(const cr3bp::Case& c, const std::string& file) {
+shooting::RecordedExtremal ReadCommitted(const cr3bp::Case& c, const std::string& file) {
   const std::string path = std::string(LT3B_SOURCE_DIR) + "/" + file;
   return shooting::IndirectSolutionFromJson(json_io::Parse(ReadFile(path), path), c, path);
 }
 
-shooting::IndirectSolutionFile Committed10N(const cr3bp::Case& c) {
+shooting::RecordedExtremal Committed10N(const cr3bp::Case& c) {
   return ReadCommitted(c, "docs/10N/indirect_unconstrained.json");
 }
 
@@ -62,17 +62,17 @@ struct Constructed {
 Constructed Construct(double relative_jump) {
   Constructed out;
   out.c = Case10N();
-  const shooting::IndirectSolutionFile file = Committed10N(out.c);
+  const shooting::RecordedExtremal file = Committed10N(out.c);
   const indirect::MinTimeSystem system(out.c.engine(), out.c.mu, 1.0);
   const indirect::MinTimePropagator propagator(
       system, cr3bp::IntegratorOptions::WithTolerance(1e-14), out.c.units.lu_km);
   StateCostate y0;
-  y0 << out.c.initial, 1.0, file.lambda0;
+  y0 << out.c.initial, 1.0, file.solution.lambda0;
   const std::vector<cr3bp::Event> events = {
       cr3bp::ApsisEvent(cr3bp::Primary::kEarth, cr3bp::Apsis::kPeriapsis, out.c.mu)};
   cr3bp::Watch<indirect::StateCostateArray> watch;
   watch.events = events;
-  const auto run = propagator.Run(y0, 0.0, file.tf, watch);
+  const auto run = propagator.Run(y0, 0.0, file.solution.tf, watch);
   EXPECT_FALSE(run.events.empty());
   const auto lowest = std::min_element(run.events.begin(), run.events.end(), [&](auto& a, auto& b) {
     return cr3bp::EarthDistance({a.y[0], a.y[1], a.y[2]}, out.c.mu) <
@@ -91,8 +91,8 @@ Constructed Construct(double relative_jump) {
   const double r_p = cr3bp::EarthDistance(y_p.head<3>(), out.c.mu);
   const indirect::AltitudeBound bound(out.c.mu, r_p);
   double nu = relative_jump * y_p.segment<3>(kLr).norm() / (2.0 * r_p);
-  StateCostate yf = propagator.Propagate(bound.Apply(y_p, nu), t_p, file.tf).final_state;
-  indirect::Costate lambda = file.lambda0;
+  StateCostate yf = propagator.Propagate(bound.Apply(y_p, nu), t_p, file.solution.tf).final_state;
+  indirect::Costate lambda = file.solution.lambda0;
   lambda[6] -= yf[kLm];
   StateCostate y_shifted;
   y_shifted << out.c.initial, 1.0, lambda;
@@ -103,12 +103,12 @@ Constructed Construct(double relative_jump) {
   // The end point of the scaled extremal (the same path): the target.
   y0.tail<7>() = lambda;
   const StateCostate y_minus = propagator.Propagate(y0, 0.0, t_p).final_state;
-  yf = propagator.Propagate(bound.Apply(y_minus, nu), t_p, file.tf).final_state;
+  yf = propagator.Propagate(bound.Apply(y_minus, nu), t_p, file.solution.tf).final_state;
   out.c.target = yf.head<6>();
   out.c.approx.min_altitude_km = r_p * out.c.units.lu_km - cr3bp::kEarthRadiusKm;
   out.problem = shooting::ShootingProblem::FromCase(out.c);
   out.lambda = lambda;
-  out.tf = file.tf;
+  out.tf = file.solution.tf;
   out.touch = {t_p, nu};
   std::printf("constructed: touch at t = %.9f TU, altitude %.6f km, nu = %.6e, lm(tf) %.1e\n",
               t_p,
@@ -302,12 +302,13 @@ TEST(AltitudeBoundTest, MultiplierIsTheSensitivityOfTfToTheBound) {
 // unconstrained one's (a binding constraint costs time).
 TEST(AltitudeContinuationTest, RaisesThe10NExtremalToTheBound) {
   const cr3bp::Case c = Case10N();
-  const shooting::IndirectSolutionFile file = Committed10N(c);
+  const shooting::RecordedExtremal file = Committed10N(c);
   const shooting::ShootingProblem problem = shooting::ShootingProblem::FromCase(c);
   const shooting::ShootingSolver::Options options;
   shooting::ShootingSolver::Summary free_summary;
   const shooting::IndirectSolution free =
-      shooting::ShootingSolver(problem, options).Solve(file.lambda0, file.tf, &free_summary);
+      shooting::ShootingSolver(problem, options)
+          .Solve(file.solution.lambda0, file.solution.tf, &free_summary);
   ASSERT_TRUE(free.converged) << free_summary.BriefReport();
   ASSERT_LT(free.reintegration.min_altitude.earth_km, 0.0);
   shooting::AltitudeContinuationSummary summary;
@@ -337,12 +338,13 @@ TEST(AltitudeContinuationTest, RaisesThe10NExtremalToTheBound) {
 // second perigee meets the bound, and says so: not converged, the last bound below 200 km.
 TEST(AltitudeContinuationTest, AddsATouchOnTheWayAndStallsWithoutTheChange) {
   const cr3bp::Case c = Case10N();
-  const shooting::IndirectSolutionFile file = ReadCommitted(c, "docs/10N-nrev7/indirect.json");
+  const shooting::RecordedExtremal file = ReadCommitted(c, "docs/10N-nrev7/indirect.json");
   const shooting::ShootingProblem problem = shooting::ShootingProblem::FromCase(c);
   const shooting::ShootingSolver::Options options;
   shooting::ShootingSolver::Summary free_summary;
   const shooting::IndirectSolution free =
-      shooting::ShootingSolver(problem, options).Solve(file.lambda0, file.tf, &free_summary);
+      shooting::ShootingSolver(problem, options)
+          .Solve(file.solution.lambda0, file.solution.tf, &free_summary);
   ASSERT_TRUE(free.converged) << free_summary.BriefReport();
 
   shooting::AltitudeContinuationSummary summary;

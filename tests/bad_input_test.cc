@@ -29,14 +29,15 @@ void ExpectInputError(Call call, const std::string& message) {
   }
 }
 
-// A minimal 10 N indirect file, as shooting::ToJson writes its header.
+// A minimal 10 N indirect file: the header as shooting::ToJson writes it and the keys the reader
+// needs, from the committed unconstrained 10 N extremal.
 nlohmann::json IndirectFile(const cr3bp::Case& c) {
+  const std::string path = std::string(LT3B_SOURCE_DIR) + "/docs/10N/indirect_unconstrained.json";
+  const nlohmann::json committed = json_io::Parse(ReadFile(path), path);
   nlohmann::json j = json_io::SolutionHeader("indirect", c);
-  j["tf"] = 1.637;
-  j["n_rev"] = 5;
-  j["converged"] = true;
-  j["status"] = "converged";
-  j["lambda0"] = {0.03, -0.02, 0.001, 0.0008, 0.0005, -0.0001, 0.2};
+  for (const char* key : {"tf", "n_rev", "converged", "status", "lambda0"}) {
+    j[key] = committed.at(key);
+  }
   return j;
 }
 
@@ -50,10 +51,11 @@ void ExpectIndirectRejected(const std::function<void(nlohmann::json&)>& edit,
 
 TEST(BadInputTest, IndirectFileAsWrittenIsAccepted) {
   const cr3bp::Case c = cr3bp::BuiltinCase("10N");
-  const shooting::IndirectSolutionFile file =
+  const shooting::RecordedExtremal file =
       shooting::IndirectSolutionFromJson(IndirectFile(c), c, "i.json");
-  EXPECT_EQ(file.tf, 1.637);
-  EXPECT_EQ(file.n_rev, 5);
+  EXPECT_NEAR(file.solution.tf, 1.637, 5e-4);
+  EXPECT_EQ(file.solution.reintegration.n_rev, 5);
+  EXPECT_TRUE(file.solution.converged);
 }
 
 TEST(BadInputTest, IndirectTimeBeyondThePropellantIsRejected) {

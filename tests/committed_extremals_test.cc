@@ -37,7 +37,7 @@ class CommittedExtremalTest : public ::testing::TestWithParam<Committed> {};
 TEST_P(CommittedExtremalTest, ReachesTheTargetUnderAnotherStepper) {
   const cr3bp::Case c = cr3bp::BuiltinCase(GetParam().case_name);
   const std::string path = std::string(LT3B_SOURCE_DIR) + "/" + GetParam().file;
-  const shooting::IndirectSolutionFile file =
+  const shooting::RecordedExtremal file =
       shooting::IndirectSolutionFromJson(json_io::Parse(ReadFile(path), path), c, path);
   ASSERT_TRUE(file.IsConverged()) << path;
   cr3bp::IntegratorOptions o = cr3bp::IntegratorOptions::WithTolerance(kDopriTolerance);
@@ -45,25 +45,26 @@ TEST_P(CommittedExtremalTest, ReachesTheTargetUnderAnotherStepper) {
   const indirect::MinTimeSystem system(c.engine(), c.mu, 1.0);
   const indirect::MinTimePropagator propagator(system, o, c.units.lu_km);
   indirect::StateCostate y;
-  y << c.initial, 1.0, file.lambda0;
+  y << c.initial, 1.0, file.solution.lambda0;
   // The touches of the altitude bound: lr jumps by 2 nu (r - r_E) at each, from the file's nu
   // and the state reached (shooting/README.md, "The altitude bound").
   std::int64_t steps = 0;
   double t = 0.0;
-  for (std::size_t k = 0; k <= file.touches.size(); ++k) {
-    const double t_end = k < file.touches.size() ? file.touches[k].t : file.tf;
+  for (std::size_t k = 0; k <= file.solution.touches.size(); ++k) {
+    const double t_end =
+        k < file.solution.touches.size() ? file.solution.touches[k].t : file.solution.tf;
     const indirect::Propagation run = propagator.Propagate(y, t, t_end);
     ASSERT_EQ(run.status, cr3bp::PropagationStatus::kReachedEnd) << ToString(run.status);
     steps += run.steps;
     y = run.final_state;
     t = t_end;
-    if (k == file.touches.size()) break;
+    if (k == file.solution.touches.size()) break;
     const cr3bp::Vector3 d(y[0] + c.mu, y[1], y[2]);
     // The touch is a perigee at the bound: altitude to 1e-6 km, dS/dt = 2 d.v to 1e-9.
     EXPECT_NEAR(d.norm() * c.units.lu_km - cr3bp::kEarthRadiusKm, *c.approx.min_altitude_km, 1e-6);
     EXPECT_LT(std::abs(2.0 * d.dot(y.segment<3>(3))), 1e-9);
-    EXPECT_GT(file.touches[k].nu, 0.0);
-    y.segment<3>(indirect::kLr) += 2.0 * file.touches[k].nu * d;
+    EXPECT_GT(file.solution.touches[k].nu, 0.0);
+    y.segment<3>(indirect::kLr) += 2.0 * file.solution.touches[k].nu * d;
   }
   const double pos_err = (y.head<3>() - c.target.head<3>()).norm();
   const double vel_err = (y.segment<3>(3) - c.target.tail<3>()).norm();
@@ -71,13 +72,13 @@ TEST_P(CommittedExtremalTest, ReachesTheTargetUnderAnotherStepper) {
               GetParam().file,
               kDopriTolerance,
               static_cast<long long>(steps),
-              file.touches.size(),
+              file.solution.touches.size(),
               pos_err,
               vel_err);
   EXPECT_LT(pos_err, kConverged);
   EXPECT_LT(vel_err, kConverged);
   // m' is constant: only the round-off of the steps' sums accumulates (1e-16 a step).
-  EXPECT_NEAR(y[6], 1.0 - c.engine().MassFlow() * file.tf, 1e-16 * steps);
+  EXPECT_NEAR(y[6], 1.0 - c.engine().MassFlow() * file.solution.tf, 1e-16 * steps);
 }
 
 INSTANTIATE_TEST_SUITE_P(Docs,

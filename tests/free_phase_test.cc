@@ -128,9 +128,9 @@ TEST(FreePhaseTest, MultiArcJacobianMatchesCentralDifferences) {
   constexpr double kAgreement = 1e-5;  // relative to the largest entry of each row
   const cr3bp::Case c = cr3bp::BuiltinCase("10N");
   const std::string path = std::string(LT3B_SOURCE_DIR) + "/docs/10N/indirect.json";
-  const IndirectSolutionFile file =
+  const RecordedExtremal file =
       IndirectSolutionFromJson(json_io::Parse(ReadFile(path), path), c, path);
-  ASSERT_EQ(file.touches.size(), 1u);
+  ASSERT_EQ(file.solution.touches.size(), 1u);
   ShootingProblem problem = ShootingProblem::FromCase(c);
   problem.arrival = TenNewtonHalo();
   const ShootingCostFunction cost(problem,
@@ -139,10 +139,10 @@ TEST(FreePhaseTest, MultiArcJacobianMatchesCentralDifferences) {
                                   1);
   constexpr int kRows = kResidualSize + 2 + 1;
   ASSERT_EQ(cost.rows(), kRows);
-  const UnitCostate z = ToUnitForm(file.lambda0);
-  const double tf = file.tf;
+  const UnitCostate z = ToUnitForm(file.solution.lambda0);
+  const double tf = file.solution.tf;
   // nu in z's scale, as the solver hands it to the cost function.
-  const double touch[2] = {file.touches[0].t, file.touches[0].nu * z[0]};
+  const double touch[2] = {file.solution.touches[0].t, file.solution.touches[0].nu * z[0]};
   const double tau = 0.3;
 
   const auto residual_at = [&](const UnitCostate& zz, double t, const double* k, double phase) {
@@ -206,18 +206,18 @@ TEST(FreePhaseTest, SolvesFromTheFixedPointOntoTheHalo) {
   constexpr double kTransversality = 1e-9;
   const cr3bp::Case c = cr3bp::BuiltinCase("10N");
   const std::string path = std::string(LT3B_SOURCE_DIR) + "/docs/10N/scan_n3_indirect.json";
-  const IndirectSolutionFile file =
+  const RecordedExtremal file =
       IndirectSolutionFromJson(json_io::Parse(ReadFile(path), path), c, path);
-  ASSERT_TRUE(file.touches.empty());
+  ASSERT_TRUE(file.solution.touches.empty());
   ShootingProblem problem = ShootingProblem::FromCase(c);
   problem.arrival = TenNewtonHalo();
   const ShootingSolver solver(problem, ShootingSolver::Options{});
   ShootingSolver::Summary summary;
-  const IndirectSolution s = solver.Solve(file.lambda0, file.tf, &summary);
+  const IndirectSolution s = solver.Solve(file.solution.lambda0, file.solution.tf, &summary);
   std::printf("%s\n", summary.BriefReport().c_str());
   ASSERT_TRUE(s.converged) << summary.message;
   ASSERT_TRUE(s.tau.has_value());
-  EXPECT_LE(s.tf, file.tf);
+  EXPECT_LE(s.tf, file.solution.tf);
   EXPECT_LT(std::abs(s.reintegration.transversality), kTransversality);
 
   cr3bp::IntegratorOptions o = cr3bp::IntegratorOptions::WithTolerance(1e-14);
@@ -232,7 +232,7 @@ TEST(FreePhaseTest, SolvesFromTheFixedPointOntoTheHalo) {
   std::printf("tau %.9f TU, tf %.9f (fixed point %.9f); |r - r_h| %.2e, |v - v_h| %.2e\n",
               *s.tau,
               s.tf,
-              file.tf,
+              file.solution.tf,
               (end.head<3>() - x_h.head<3>()).norm(),
               (end.tail<3>() - x_h.tail<3>()).norm());
   EXPECT_LT((end.head<3>() - x_h.head<3>()).norm(), kOnTheHalo);
@@ -251,7 +251,7 @@ TEST(FreePhaseTest, TransversalityIsMinusTheSlopeOfTfAlongTheHalo) {
   constexpr double kAway = 0.03;  // TU of tau on either side of the free phase's optimum
   const cr3bp::Case c = cr3bp::BuiltinCase("10N");
   const std::string path = std::string(LT3B_SOURCE_DIR) + "/docs/10N/scan_n3_indirect.json";
-  const IndirectSolutionFile file =
+  const RecordedExtremal file =
       IndirectSolutionFromJson(json_io::Parse(ReadFile(path), path), c, path);
   const HaloArrival halo = TenNewtonHalo();
   ShootingProblem fixed = ShootingProblem::FromCase(c);
@@ -265,7 +265,7 @@ TEST(FreePhaseTest, TransversalityIsMinusTheSlopeOfTfAlongTheHalo) {
     EXPECT_TRUE(s.converged) << "tau " << tau << ": " << summary.message;
     return s;
   };
-  const IndirectSolution at_zero = tf_to(0.0, file.lambda0, file.tf);
+  const IndirectSolution at_zero = tf_to(0.0, file.solution.lambda0, file.solution.tf);
   ShootingProblem free = fixed;
   free.arrival = halo;
   const double transversality = ShootingSolver(free, ShootingSolver::Options{})

@@ -30,10 +30,10 @@ Extremal TenNRev5() {
   Extremal e{cr3bp::BuiltinCase("10N"), {}, indirect::Costate::Zero(), 0.0};
   e.problem = ShootingProblem::FromCase(e.c);
   const std::string path = std::string(LT3B_SOURCE_DIR) + "/docs/10N/indirect_unconstrained.json";
-  const IndirectSolutionFile f =
+  const RecordedExtremal f =
       IndirectSolutionFromJson(json_io::Parse(ReadFile(path), path), e.c, path);
-  e.lambda = f.lambda0;
-  e.tf = f.tf;
+  e.lambda = f.solution.lambda0;
+  e.tf = f.solution.tf;
   return e;
 }
 

@@ -261,17 +261,17 @@ TEST(FuelSystemTest, HamiltonianIsConstantAlongASmoothExtremal) {
 TEST(FuelSystemTest, AtTheMinimumTimeTheFuelExtremalIsTheMinimumTimeOne) {
   const cr3bp::Case c = TenN();
   const std::string path = std::string(LT3B_SOURCE_DIR) + "/docs/10N/indirect_unconstrained.json";
-  const shooting::IndirectSolutionFile file =
+  const shooting::RecordedExtremal file =
       shooting::IndirectSolutionFromJson(json_io::Parse(ReadFile(path), path), c, path);
   const cr3bp::IntegratorOptions o = cr3bp::IntegratorOptions::WithTolerance(1e-13);
   StateCostate y0;
-  y0 << c.initial, 1.0, file.lambda0;
+  y0 << c.initial, 1.0, file.solution.lambda0;
   // q = c |lv| / m + lm along the min-time extremal, on its accepted steps.
   const MinTimeSystem min_time(c.engine(), c.mu, 1.0);
   const MinTimePropagator mt(min_time, o, c.units.lu_km);
   double q_min = std::numeric_limits<double>::infinity();
   const Propagation mt_run =
-      mt.Propagate(y0, 0.0, file.tf, nullptr, std::span<const double>(), StopVisitor());
+      mt.Propagate(y0, 0.0, file.solution.tf, nullptr, std::span<const double>(), StopVisitor());
   ASSERT_EQ(mt_run.status, PropagationStatus::kReachedEnd);
   {
     const FuelSystem probe(c.engine(), c.mu, 1.0);
@@ -281,7 +281,7 @@ TEST(FuelSystemTest, AtTheMinimumTimeTheFuelExtremalIsTheMinimumTimeOne) {
     StateCostate big = y0;
     big.tail<7>() *= 1e6;
     const FuelPropagator p(probe, o, c.units.lu_km);
-    const FuelPropagation run = p.Propagate(big, 0.0, file.tf, false, &samples);
+    const FuelPropagation run = p.Propagate(big, 0.0, file.solution.tf, false, &samples);
     ASSERT_TRUE(run.ok());
     for (const FuelSample& s : samples) {
       q_min = std::min(q_min, c.engine().c * s.y.segment<3>(kLv).norm() / s.y[6] + s.y[kLm]);
@@ -296,7 +296,7 @@ TEST(FuelSystemTest, AtTheMinimumTimeTheFuelExtremalIsTheMinimumTimeOne) {
   for (double eps : {1.0, 0.0}) {
     const FuelPropagator p(FuelSystem(c.engine(), c.mu, eps), o, c.units.lu_km);
     std::vector<FuelSample> samples;
-    const FuelPropagation run = p.Propagate(yk, 0.0, file.tf, false, &samples);
+    const FuelPropagation run = p.Propagate(yk, 0.0, file.solution.tf, false, &samples);
     ASSERT_TRUE(run.ok()) << run.detail;
     EXPECT_TRUE(run.switches.empty());
     double u_min = 1.0;

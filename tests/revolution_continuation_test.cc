@@ -35,16 +35,17 @@ TEST(RevolutionContinuationTest, AWholeTurnReturnsTheTarget) {
 TEST(RevolutionContinuationTest, FillsBothNeighboursOfTheTenNewtonExtremal) {
   const cr3bp::Case c = cr3bp::BuiltinCase("10N");
   const std::string path = std::string(LT3B_SOURCE_DIR) + "/docs/10N/indirect_unconstrained.json";
-  const IndirectSolutionFile file =
+  const RecordedExtremal file =
       IndirectSolutionFromJson(json_io::Parse(ReadFile(path), path), c, path);
-  ASSERT_EQ(file.n_rev, 5);
+  ASSERT_EQ(file.solution.reintegration.n_rev, 5);
   const ShootingProblem problem = ShootingProblem::FromCase(c);
   const ShootingSolver::Options options;
   Family guide;
   guide.n_rev = 5;
   guide.route = "guide";
   ShootingSolver::Summary summary;
-  guide.solution = ShootingSolver(problem, options).Solve(file.lambda0, file.tf, &summary);
+  guide.solution =
+      ShootingSolver(problem, options).Solve(file.solution.lambda0, file.solution.tf, &summary);
   ASSERT_TRUE(guide.solution.converged) << summary.BriefReport();
   const RotationFill fill =
       FillByRotation(problem,
@@ -60,7 +61,7 @@ TEST(RevolutionContinuationTest, FillsBothNeighboursOfTheTenNewtonExtremal) {
   const double expected_tf[3] = {1.54475301, 1.63737321, 1.72469222};
   for (int k = 0; k < 3; ++k) {
     const Family& f = families[k];
-    EXPECT_EQ(f.n_rev, 4 + k);
+    EXPECT_EQ(f.solution.reintegration.n_rev, 4 + k);
     EXPECT_TRUE(f.solution.converged);
     EXPECT_EQ(f.solution.reintegration.n_rev, 4 + k);
     // Converged extremals (re-integrated to 1e-9) of one family: tf to the scan's 8 decimals.
@@ -83,9 +84,9 @@ TEST(RevolutionContinuationTest, FillsBothNeighboursOfTheTenNewtonExtremal) {
   // that the other route (the N_rev 6 guide, direct, then the bound) committed in
   // docs/10N/bound_n6_indirect.json, one touch and the same tf to 1e-8.
   const std::string bound_path = std::string(LT3B_SOURCE_DIR) + "/docs/10N/bound_n6_indirect.json";
-  const IndirectSolutionFile bound_file =
+  const RecordedExtremal bound_file =
       IndirectSolutionFromJson(json_io::Parse(ReadFile(bound_path), bound_path), c, bound_path);
-  ASSERT_EQ(bound_file.touches.size(), 1u);
+  ASSERT_EQ(bound_file.solution.touches.size(), 1u);
   const PipelineOptions pipeline;
   for (const int k : {0, 2}) {
     std::optional<IndirectSolution> unconstrained;
@@ -102,8 +103,8 @@ TEST(RevolutionContinuationTest, FillsBothNeighboursOfTheTenNewtonExtremal) {
     ASSERT_TRUE(bounded.converged) << altitude.BriefReport();
     ASSERT_TRUE(unconstrained.has_value());
     EXPECT_EQ(bounded.touches.size(), 1u);
-    EXPECT_NEAR(bounded.tf, bound_file.tf, kSameFamilyTf);
-    EXPECT_NEAR(bounded.touches[0].t, bound_file.touches[0].t, 1e-6);
+    EXPECT_NEAR(bounded.tf, bound_file.solution.tf, kSameFamilyTf);
+    EXPECT_NEAR(bounded.touches[0].t, bound_file.solution.touches[0].t, 1e-6);
     EXPECT_GE(bounded.reintegration.min_altitude.earth_km, 200.0 - 1e-6);
   }
 }

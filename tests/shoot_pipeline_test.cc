@@ -233,7 +233,8 @@ TEST(IndirectSolutionIoTest, TheFileRoundTripsAndSaysWhatItMeans) {
   s.tf = e.tf;
   s.m_p = e.problem.engine.MassFlow() * e.tf;
   s.converged = true;
-  s.reintegration.n_rev = 3;
+  s.reintegration = ShootingSolver(e.problem, ShootingSolver::Options{})
+                        .Reintegrate(e.lambda, e.tf, /*samples=*/nullptr);
   SolveRecord record;
   record.source = "approx.json";
   record.status = ShootingStatus::kConverged;
@@ -245,12 +246,22 @@ TEST(IndirectSolutionIoTest, TheFileRoundTripsAndSaysWhatItMeans) {
     EXPECT_TRUE(j.at("reintegration").contains(key)) << key;
   }
   // Through text, as a file is read: every double survives the 17-digit dump.
-  const IndirectSolutionFile back =
+  const RecordedExtremal back =
       IndirectSolutionFromJson(json_io::Parse(json_io::Dump(j), "f.json"), e.c, "f.json");
-  EXPECT_EQ(back.lambda0, s.lambda0);
-  EXPECT_EQ(back.tf, s.tf);
-  EXPECT_EQ(back.n_rev, 3);
+  EXPECT_EQ(back.solution.lambda0, s.lambda0);
+  EXPECT_EQ(back.solution.tf, s.tf);
+  EXPECT_EQ(back.solution.reintegration.n_rev, s.reintegration.n_rev);
   EXPECT_TRUE(back.IsConverged());
+  // Re-integrated on reading: the drawn extremal ends on its case's target by construction, so
+  // the re-derived residuals are round-off and the rule judges it converged afresh.
+  EXPECT_TRUE(back.solution.converged);
+  EXPECT_LT(back.solution.reintegration.pos_err, 1e-10);
+  EXPECT_LT(back.solution.reintegration.vel_err, 1e-10);
+  EXPECT_EQ(back.solution.trajectory.back().t, s.tf);
+  // A count the re-integration does not make is refused.
+  json_io::Json wrong = j;
+  wrong["n_rev"] = s.reintegration.n_rev + 1;
+  EXPECT_THROW(IndirectSolutionFromJson(wrong, e.c, "f.json"), InputError);
 }
 
 // The file states the rule with the numbers of the solve that decided it, and records them as
@@ -304,6 +315,8 @@ TEST(IndirectSolutionIoTest, MalformedFilesNameTheField) {
   IndirectSolution s;
   s.lambda0 = e.lambda;
   s.tf = e.tf;
+  s.reintegration = ShootingSolver(e.problem, ShootingSolver::Options{})
+                        .Reintegrate(e.lambda, e.tf, /*samples=*/nullptr);
   const json_io::Json good = ToJson(s, SolveRecord{}, e.c);
   const auto message = [&](const json_io::Json& j) {
     try {

@@ -30,7 +30,7 @@ TEST(VerifyTest, FromAStoredApproxSolutionItConvergesAndReportsIt) {
   const cr3bp::Case c = cr3bp::BuiltinCase("10N");
   const std::string indirect_path = (dir / "indirect.json").string();
   const json_io::Json indirect = json_io::Parse(ReadFile(indirect_path), indirect_path);
-  const shooting::IndirectSolutionFile file =
+  const shooting::RecordedExtremal file =
       shooting::IndirectSolutionFromJson(indirect, c, indirect_path);
   EXPECT_TRUE(file.IsConverged());
   // Converged means the re-integration meets the target to 1e-9 (issue 4), as the file says.
@@ -38,17 +38,17 @@ TEST(VerifyTest, FromAStoredApproxSolutionItConvergesAndReportsIt) {
   EXPECT_LT(indirect.at("reintegration").at("vel_err").get<double>(), 1e-9);
   // Always-on thrust: the propellant of tf from the spacecraft in SI.
   EXPECT_NEAR(indirect.at("m_p").get<double>(),
-              testing::PropellantFromSi(c.spacecraft, c.units, file.tf),
+              testing::PropellantFromSi(c.spacecraft, c.units, file.solution.tf),
               testing::kSiRounding);
 
   const std::string report_path = (dir / "report.json").string();
   const json_io::Json report = json_io::Parse(ReadFile(report_path), report_path);
   // The report's column says what the indirect file says, and its error is their arithmetic.
-  EXPECT_EQ(report.at("indirect").at("tf").get<double>(), file.tf);
+  EXPECT_EQ(report.at("indirect").at("tf").get<double>(), file.solution.tf);
   EXPECT_EQ(report.at("indirect").at("converged"), true);
   const double approx_tf = report.at("approx").at("tf").get<double>();
   EXPECT_NEAR(report.at("errors").at("approx_vs_indirect").at("tf_pct").get<double>(),
-              100.0 * (approx_tf - file.tf) / file.tf,
+              100.0 * (approx_tf - file.solution.tf) / file.solution.tf,
               1e-12);
 }
 

@@ -158,18 +158,9 @@ IndirectResult IndirectFromJson(const cr3bp::Case& c,
                                 const std::string& source) {
   IndirectResult r;
   r.document = Parse(text, source);
-  const shooting::IndirectSolutionFile file =
-      shooting::IndirectSolutionFromJson(r.document, c, source);
   r.source = source;
   py::gil_scoped_release release;
-  const shooting::ShootingSolver solver(shooting::ShootingProblem::FromCase(c),
-                                        shooting::ShootingSolver::Options{});
-  r.solution.lambda0 = file.lambda0;
-  r.solution.tf = file.tf;
-  r.solution.converged = file.IsConverged();
-  r.solution.touches = file.touches;
-  r.solution.reintegration =
-      solver.Reintegrate(file.lambda0, file.tf, &r.solution.trajectory, file.touches);
+  r.solution = shooting::IndirectSolutionFromJson(r.document, c, source).solution;
   return r;
 }
 
