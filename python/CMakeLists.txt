@@ -43,7 +43,20 @@ if(LT3B_BUILD_TESTS)
   add_test(NAME python_tests
            COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
                    --basetemp=${CMAKE_CURRENT_BINARY_DIR}/pytest_tmp ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+  set(python_environment
+      "PYTHONPATH=${LT3B_PYTHON_DIR};LT3B_SOURCE_DIR=${PROJECT_SOURCE_DIR};LT3B_EXE=$<TARGET_FILE:lt3b>")
+  if(LT3B_SANITIZE)
+    # The interpreter is not instrumented: the sanitizers' runtimes must be loaded before the
+    # module, and the leak check is off because CPython keeps its own allocations at exit (the
+    # C++ tests check our code for leaks).
+    foreach(runtime libasan.so libubsan.so)
+      execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=${runtime}
+                      OUTPUT_VARIABLE path OUTPUT_STRIP_TRAILING_WHITESPACE)
+      list(APPEND preload ${path})
+    endforeach()
+    list(JOIN preload ":" preload)
+    list(APPEND python_environment "LD_PRELOAD=${preload}" "ASAN_OPTIONS=detect_leaks=0")
+  endif()
   set_tests_properties(python_tests PROPERTIES
-    ENVIRONMENT "PYTHONPATH=${LT3B_PYTHON_DIR};LT3B_SOURCE_DIR=${PROJECT_SOURCE_DIR};LT3B_EXE=$<TARGET_FILE:lt3b>"
-    LABELS slow TIMEOUT ${slow_timeout})
+    ENVIRONMENT "${python_environment}" LABELS slow TIMEOUT ${slow_timeout})
 endif()
