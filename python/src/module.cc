@@ -519,28 +519,8 @@ arrays. Bad input raises lt3b.InputError (a ValueError) with the command line's 
 message; numerical failure is a status on the result, never an exception.
 )doc";
 
-}  // namespace
-}  // namespace lt3b::python
-
-PYBIND11_MODULE(_lt3b, m) {
-  using namespace lt3b;
-  using namespace lt3b::python;
-  m.doc() = kModuleDoc;
-  // Eigen arguments' defaults are numpy arrays made here: without numpy the import would end in
-  // pybind11's bare "initialization failed".
-  try {
-    py::module_::import("numpy");
-  } catch (py::error_already_set& e) {
-    throw py::import_error("lt3b needs numpy, which " +
-                           py::module_::import("sys").attr("executable").cast<std::string>() +
-                           " cannot import (" + e.what() +
-                           "); Debian's python3-numpy is for /usr/bin/python3");
-  }
-
-  py::register_exception<InputError>(m, "InputError", PyExc_ValueError).attr("__doc__") =
-      "Bad input (a case, a file, an argument): the message names the source, the field and what "
-      "is allowed, as the command line's one-line error does.";
-
+// The case and what it is made of.
+void BindCase(py::module_& m) {
   py::class_<cr3bp::Units>(m, "Units", "Normalised CR3BP units: the LU and TU in SI.")
       .def_readonly("lu_km", &cr3bp::Units::lu_km, "length unit, km")
       .def_readonly("tu_s", &cr3bp::Units::tu_s, "time unit, s")
@@ -602,7 +582,10 @@ PYBIND11_MODULE(_lt3b, m) {
                              })
       .def("to_toml", &cr3bp::CaseToToml, "The case as a TOML case file.")
       .def("__repr__", [](const cr3bp::Case& c) { return "<lt3b.Case " + c.name + ">"; });
+}
 
+// The results of the stages, each with its file's document and its trajectory.
+void BindResults(py::module_& m) {
   py::class_<Trajectory>(m,
                          "Trajectory",
                          "Time samples of a path (normalised units): t (N,), state (N, 6) synodic, "
@@ -818,7 +801,10 @@ PYBIND11_MODULE(_lt3b, m) {
           },
           "every row's and family's file, name -> text, as `lt3b scan --out scan.json` writes "
           "them beside scan.json");
+}
 
+// The stages: scan, verify, approx, guess and shoot, as their subcommands run them.
+void BindStages(py::module_& m) {
   m.def(
       "scan",
       [](const cr3bp::Case& given_case,
@@ -1024,7 +1010,10 @@ PYBIND11_MODULE(_lt3b, m) {
       "overrides the case's, as --min-altitude-km does; arrival='halo' frees the extremal's "
       "insertion phase, as --arrival halo does. Ctrl-C stops it at the next swarm "
       "iteration or continuation step and raises KeyboardInterrupt.");
+}
 
+// The integration core: the dynamics and the propagation with event location.
+void BindCore(py::module_& m) {
   py::class_<Cr3bpSystem>(m,
                           "Cr3bpSystem",
                           "The CR3BP with thrust (eq. 8): y = [x, y, z, vx, vy, vz, m], thrust "
@@ -1139,4 +1128,32 @@ PYBIND11_MODULE(_lt3b, m) {
         py::arg("stepper") = "rkf78",
         "Propagate the CR3BP state and mass from y0 at t0 to t1 under a fixed thrust direction "
         "alpha and throttle u (0: ballistic).");
+}
+
+}  // namespace
+}  // namespace lt3b::python
+
+PYBIND11_MODULE(_lt3b, m) {
+  using namespace lt3b;
+  using namespace lt3b::python;
+  m.doc() = kModuleDoc;
+  // Eigen arguments' defaults are numpy arrays made here: without numpy the import would end in
+  // pybind11's bare "initialization failed".
+  try {
+    py::module_::import("numpy");
+  } catch (py::error_already_set& e) {
+    throw py::import_error("lt3b needs numpy, which " +
+                           py::module_::import("sys").attr("executable").cast<std::string>() +
+                           " cannot import (" + e.what() +
+                           "); Debian's python3-numpy is for /usr/bin/python3");
+  }
+
+  py::register_exception<InputError>(m, "InputError", PyExc_ValueError).attr("__doc__") =
+      "Bad input (a case, a file, an argument): the message names the source, the field and what "
+      "is allowed, as the command line's one-line error does.";
+
+  BindCase(m);
+  BindResults(m);
+  BindStages(m);
+  BindCore(m);
 }
