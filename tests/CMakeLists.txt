@@ -64,6 +64,28 @@ add_test(NAME consumer_test
                  ${consumer_args})
 set_tests_properties(consumer_test PROPERTIES LABELS slow TIMEOUT ${slow_timeout})
 
+# scripts/sanitize --quick, the sanitizers' CI leg: executables that between them reach every
+# stage library, each file reader and, through cli_test, every subcommand of lt3b. One target, so
+# that make builds them side by side (the targets of one `cmake --build --target` run in turn).
+add_custom_target(sanitize_quick)
+add_dependencies(sanitize_quick
+                 lt3b
+                 shoot_pipeline_test
+                 approx_solver_test
+                 polish_test
+                 approx_free_phase_test
+                 free_phase_test
+                 fuel_shooting_test
+                 halo_test
+                 integrator_test
+                 solution_io_test
+                 bad_input_test
+                 report_io_test
+                 compare_test
+                 scan_test
+                 sweep_plan_test
+                 cli_test)
+
 # Every tracked .h and .cc as clang-format writes it (scripts/check_format; scripts/format fixes).
 add_test(NAME format_check COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_format)
 set_tests_properties(format_check PROPERTIES LABELS fast TIMEOUT ${fast_timeout})
