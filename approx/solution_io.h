@@ -2,12 +2,10 @@
 #define LT3B_APPROX_SOLUTION_IO_H_
 
 #include <nlohmann/json.hpp>
-#include <optional>
 #include <string>
 
 #include "approx/approx_solver.h"
 #include "cr3bp/case.h"
-#include "cr3bp/json_io.h"
 
 namespace lt3b::approx {
 

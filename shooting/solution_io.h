@@ -9,7 +9,6 @@
 #include <vector>
 
 #include "cr3bp/case.h"
-#include "cr3bp/json_io.h"
 #include "cr3bp/trajectory.h"
 #include "shooting/altitude_continuation.h"
 #include "shooting/shooting_solver.h"

@@ -84,8 +84,8 @@ struct Report {
   std::string case_name;
   double tu_s = 0.0;  // the case's time unit, s: tf in days is tf tu_s / 86400
   std::optional<double> required_min_altitude_km;  // over the Earth; nullopt when off
-  // The four columns of the table, each the record of its stage, not a copy of its figures.
-  // Published m_p is absent where the paper printed none.
+  // The four columns of the table: ours are the records of their stages, not copies of their
+  // figures; published m_p is absent where the paper printed none.
   std::optional<approx::ApproxSolution> approx;
   std::optional<shooting::RecordedExtremal> indirect;
   // Set, with indirect absent, when our indirect stage was run and produced no extremal.
