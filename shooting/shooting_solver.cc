@@ -392,6 +392,19 @@ SolveTolerances TolerancesOf(const ShootingSolver::Options& options) {
   return t;
 }
 
+ShootingSolver::Options WithTolerances(ShootingSolver::Options options, const SolveTolerances& t) {
+  options.propagation.abs_tolerance = t.solve_abs;
+  options.propagation.rel_tolerance = t.solve_rel;
+  options.reintegration.abs_tolerance = t.check_abs;
+  options.reintegration.rel_tolerance = t.check_rel;
+  options.position_tolerance = t.position;
+  options.velocity_tolerance = t.velocity;
+  options.touch_altitude_tolerance_km = t.touch_altitude_km;
+  options.transversality_tolerance = t.transversality;
+  options.residual_tolerance = t.residual;
+  return options;
+}
+
 ConvergenceCheck CheckConvergence(const ShootingProblem& problem,
                                   const ShootingSolver::Options& options,
                                   const Reintegration& check,

@@ -343,6 +343,8 @@ class ShootingSolver {
 };
 
 SolveTolerances TolerancesOf(const ShootingSolver::Options& options);
+// The inverse: options with the numbers of t (a file's recorded tolerances) in place of theirs.
+ShootingSolver::Options WithTolerances(ShootingSolver::Options options, const SolveTolerances& t);
 
 // The one rule that decides converged, for single and multiple shooting alike, from the
 // re-integration against the Options' tolerances: it reached tf, |r(tf) - arrival| <

@@ -203,18 +203,9 @@ RecordedExtremal IndirectSolutionFromJson(const Json& j,
                                             t.Number("transversality"),
                                             t.Number("residual")};
   }
-  ShootingSolver::Options options;
-  if (const std::optional<SolveTolerances>& t = out.record.tolerances) {
-    options.propagation.abs_tolerance = t->solve_abs;
-    options.propagation.rel_tolerance = t->solve_rel;
-    options.reintegration.abs_tolerance = t->check_abs;
-    options.reintegration.rel_tolerance = t->check_rel;
-    options.position_tolerance = t->position;
-    options.velocity_tolerance = t->velocity;
-    options.touch_altitude_tolerance_km = t->touch_altitude_km;
-    options.transversality_tolerance = t->transversality;
-    options.residual_tolerance = t->residual;
-  }
+  const ShootingSolver::Options options = out.record.tolerances
+                                              ? WithTolerances({}, *out.record.tolerances)
+                                              : ShootingSolver::Options{};
   // Files written before the free phase existed have no arrival: a fixed point.
   ShootingProblem problem = ShootingProblem::FromCase(c);
   if (const std::optional<json_io::HaloArrivalRecord> arrival = json_io::ReadArrival(file)) {

@@ -264,6 +264,22 @@ TEST(IndirectSolutionIoTest, TheFileRoundTripsAndSaysWhatItMeans) {
   EXPECT_THROW(IndirectSolutionFromJson(wrong, e.c, "f.json"), InputError);
 }
 
+// WithTolerances undoes TolerancesOf: every recorded number goes back to its field, away from the
+// defaults (the reader judges a file with what it gives).
+TEST(IndirectSolutionIoTest, RecordedTolerancesGoBackIntoTheirOptions) {
+  const SolveTolerances t{1e-11, 2e-12, 3e-14, 4e-15, 5e-9, 6e-9, 7e-6, 8e-9, 9e-11};
+  const SolveTolerances back = TolerancesOf(WithTolerances(ShootingSolver::Options{}, t));
+  EXPECT_EQ(back.solve_abs, t.solve_abs);
+  EXPECT_EQ(back.solve_rel, t.solve_rel);
+  EXPECT_EQ(back.check_abs, t.check_abs);
+  EXPECT_EQ(back.check_rel, t.check_rel);
+  EXPECT_EQ(back.position, t.position);
+  EXPECT_EQ(back.velocity, t.velocity);
+  EXPECT_EQ(back.touch_altitude_km, t.touch_altitude_km);
+  EXPECT_EQ(back.transversality, t.transversality);
+  EXPECT_EQ(back.residual, t.residual);
+}
+
 // The file states the rule with the numbers of the solve that decided it, and records them as
 // fields: options away from every default, so that a text written once for the defaults fails.
 TEST(IndirectSolutionIoTest, TheFileStatesAndRecordsTheTolerancesUsed) {
