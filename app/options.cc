@@ -46,6 +46,9 @@ void AddCaseOptions(CLI::App* cmd, CaseOptions* options, bool with_nrev) {
   cmd->add_option("--seed", options->seed, "swarm seed (default: the case's)")->check(seed);
   if (with_nrev) cmd->add_option("--nrev", options->nrev, "fix the number of revolutions");
   cmd->add_option("--order", options->order, "Fourier orders ND,NP (default: the case's)");
+  cmd->add_option("--order-cap",
+                  options->order_cap,
+                  "order elevation's cap ND,NP, or 'off' (default: the case's)");
   cmd->add_option("--min-altitude-km",
                   options->min_altitude,
                   "minimum altitude over the Earth in km, or 'off'");
@@ -58,7 +61,10 @@ cr3bp::Case ResolveCase(const CaseOptions& options) {
   cr3bp::Case c = cr3bp::LoadCase(options.case_name);
   if (options.thrust_n) c = cr3bp::CaseAtThrust(c, *options.thrust_n, "--thrust-n");
   if (options.seed) c.approx.seed = *options.seed;
+  // A cap given with the orders is checked against them, not the case's cap against them.
+  if (!options.order_cap.empty()) c.approx.order_cap.reset();
   if (!options.order.empty()) cr3bp::SetFourierOrders(c, options.order, "--order");
+  if (!options.order_cap.empty()) cr3bp::SetOrderCap(c, options.order_cap, "--order-cap");
   if (!options.min_altitude.empty()) {
     cr3bp::SetMinAltitude(c, options.min_altitude, "--min-altitude-km");
   }

@@ -24,6 +24,7 @@ struct CaseOptions {
   std::optional<std::uint64_t> seed;
   std::optional<int> nrev;
   std::string order;               // "" = the case's; else cr3bp::SetFourierOrders' text
+  std::string order_cap;           // "" = the case's; else cr3bp::SetOrderCap's text
   std::string min_altitude;        // "" = the case's; else cr3bp::SetMinAltitude's text
   std::optional<double> thrust_n;  // cr3bp::CaseAtThrust; nullopt = the case's level as it is
 };
@@ -33,7 +34,7 @@ CLI::Option* AddCaseOption(CLI::App* cmd,
                            std::string* case_name,
                            const std::string& default_help = "");
 // For the subcommands that run the approximate solver: --case (required), --seed, --nrev (unless
-// with_nrev is false: scan takes a range), --order, --min-altitude-km, --thrust-n.
+// with_nrev is false: scan takes a range), --order, --order-cap, --min-altitude-km, --thrust-n.
 void AddCaseOptions(CLI::App* cmd, CaseOptions* options, bool with_nrev = true);
 // The case with the command line's overrides applied.
 cr3bp::Case ResolveCase(const CaseOptions& options);

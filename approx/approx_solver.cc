@@ -37,6 +37,8 @@ ApproxSolver::Options ApproxSolver::Options::FromCase(const cr3bp::Case& c) {
   Options o;
   o.order_delta = c.approx.order_delta;
   o.order_phi = c.approx.order_phi;
+  o.order_cap = c.approx.order_cap;
+  o.elevation_min_gain = c.approx.elevation_min_gain;
   o.dpso.swarm_size = c.approx.swarm_size;
   o.dpso.max_iterations = c.approx.iterations;
   o.dpso.seed = c.approx.seed;
@@ -75,6 +77,22 @@ bool ApproxSolver::Options::IsValid(std::string* error) const {
   if (order_phi < 0 || order_phi > kMaxOrder) {
     return fail(Format("order_phi must be in [0, %d], got %d", kMaxOrder, order_phi));
   }
+  if (order_cap) {
+    const std::array<int, 2>& cap = *order_cap;
+    if (cap[0] < order_delta || cap[1] < order_phi || cap[0] > kMaxOrder || cap[1] > kMaxOrder) {
+      return fail(
+          Format("order_cap must be at least (order_delta, order_phi) = (%d, %d) and at "
+                 "most %d in each entry, got (%d, %d)",
+                 order_delta,
+                 order_phi,
+                 kMaxOrder,
+                 cap[0],
+                 cap[1]));
+    }
+  }
+  if (!(elevation_min_gain >= 0.0 && elevation_min_gain < 1.0)) {
+    return fail("elevation_min_gain must be in [0, 1)");
+  }
   if (fixed_nrev && *fixed_nrev < 0) {
     return fail("fixed_nrev must be >= 0, got " + std::to_string(*fixed_nrev));
   }
@@ -94,11 +112,28 @@ bool ApproxSolver::Options::IsValid(std::string* error) const {
   }
   if (!(failure_penalty > 0.0)) return fail("failure_penalty must be > 0");
   if (!polisher.IsValid(error)) return false;
+  if (!elevation_polisher.IsValid(error)) return false;
   if (screening_steps < 0) return fail("screening_steps must be >= 0");
   if (!(feasibility_tolerance >= polisher.newton_tolerance)) {
     return fail("feasibility_tolerance must be >= polisher.newton_tolerance");
   }
   return true;
+}
+
+Polisher::Options ElevationPolisherOptions() {
+  Polisher::Options o;
+  o.quasi_newton = true;
+  o.hessian_refresh = 20;
+  o.stall_tolerance = 5e-4;
+  return o;
+}
+
+std::array<int, 2> RaisedOrders(int order_delta, int order_phi, const std::array<int, 2>& cap) {
+  const auto raise = [](int order, int limit) {
+    const int raised = std::max(order + 1, static_cast<int>(std::ceil(kElevationFactor * order)));
+    return std::min(std::max(order, limit), raised);
+  };
+  return {raise(order_delta, cap[0]), raise(order_phi, cap[1])};
 }
 
 std::string_view ToString(ApproxSolver::Termination termination) {
@@ -147,17 +182,21 @@ std::string ApproxSolver::Summary::FullReport() const {
     report +=
         Format("\n  screening: N_rev %d, swarm J %.4f, tf %.6f", s.n_rev, s.swarm_value, s.tf);
   }
-  if (polish.stop != Polisher::Stop::kNotRun) {
+  for (const Level& level : levels) {
     report += Format(
-        "\n  polish: %d Newton iterations, %d descent steps, %d linearisations, "
-        "projected gradient %.2e, %.1f s (%s)",
-        polish.newton_iterations,
-        polish.descent_steps,
-        polish.linearizations,
-        polish.projected_gradient,
-        polish_wall_s,
-        std::string(ToString(polish.stop)).c_str());
+        "\n  polish at orders (%d, %d): tf %.6f, %d Newton iterations, %d descent steps, %d "
+        "linearisations, projected gradient %.2e, %.1f s (%s)",
+        level.order_delta,
+        level.order_phi,
+        level.tf,
+        level.report.newton_iterations,
+        level.report.descent_steps,
+        level.report.linearizations,
+        level.report.projected_gradient,
+        level.wall_s,
+        std::string(ToString(level.report.stop)).c_str());
   }
+  if (levels.size() > 1) report += Format("\n  polish in all: %.1f s", polish_wall_s);
   return report;
 }
 
@@ -337,23 +376,25 @@ bool ApproxSolver::IsFeasible(const ApproxSolution& s) const {
           s.min_altitude.earth_km >= *case_.approx.min_altitude_km - altitude_slack_km);
 }
 
-ApproxSolution ApproxSolver::Polish(int n_rev,
-                                    double tf,
-                                    FourierLaw law,
-                                    std::optional<double> tau,
-                                    Summary* summary,
-                                    const Progress& progress) const {
-  const auto polish_start = std::chrono::steady_clock::now();
+ApproxSolution ApproxSolver::PolishLevel(int n_rev,
+                                         double tf,
+                                         const FourierLaw& law,
+                                         std::optional<double> tau,
+                                         Level* level,
+                                         const Progress& progress) const {
+  const auto start = std::chrono::steady_clock::now();
   std::optional<double> required_distance;
   if (case_.approx.min_altitude_km) {
     required_distance = (cr3bp::kEarthRadiusKm + *case_.approx.min_altitude_km) / case_.units.lu_km;
   }
+  const bool raised =
+      law.delta.order() > options_.order_delta || law.phi.order() > options_.order_phi;
   const Polisher polisher(
       &polish_propagator_,
       &sensitivity_propagator_,
       initial_,
-      options_.order_delta,
-      options_.order_phi,
+      law.delta.order(),
+      law.phi.order(),
       [this, n_rev](
           const PolarState& final_state, const double* parameters, Eigen::MatrixXd* jacobian) {
         const std::optional<double> phase =
@@ -361,30 +402,90 @@ ApproxSolution ApproxSolver::Polish(int n_rev,
         return TerminalError(final_state, n_rev, phase, jacobian);
       },
       required_distance,
-      options_.polisher);
-  const std::optional<double> phase = PhaseOrTarget(tau);
-  Eigen::VectorXd p(1 + law.size() + (phase ? 1 : 0));
+      raised ? options_.elevation_polisher : options_.polisher);
+  Eigen::VectorXd p(1 + law.size() + (tau ? 1 : 0));
   p[0] = tf;
   const std::vector<double> coefficients = law.Coefficients();
   std::copy(coefficients.begin(), coefficients.end(), p.data() + 1);
-  if (phase) p[p.size() - 1] = *phase;
+  if (tau) p[p.size() - 1] = *tau;
   const auto phase_of = [&](const Eigen::VectorXd& q) {
-    return phase ? std::optional<double>(q[q.size() - 1]) : std::nullopt;
+    return tau ? std::optional<double>(q[q.size() - 1]) : std::nullopt;
   };
-  Polisher::Report report;
+  level->order_delta = law.delta.order();
+  level->order_phi = law.phi.order();
   ApproxSolution solution;
-  if (polisher.Restore(&p, &report, progress)) {
-    polisher.MinimizeTime(&p, &report, progress);
+  if (polisher.Restore(&p, &level->report, progress)) {
+    polisher.MinimizeTime(&p, &level->report, progress);
     solution = Evaluate(n_rev, p[0], polisher.LawOf(p), phase_of(p));
     solution.polished = IsFeasible(solution);
   } else {
-    report.stop = Polisher::Stop::kRestoreFailed;
-    solution = Evaluate(n_rev, tf, law, phase);
+    level->report.stop = Polisher::Stop::kRestoreFailed;
+    solution = Evaluate(n_rev, tf, law, tau);
   }
-  summary->polish = report;
+  level->tf = solution.polished ? solution.tf : std::numeric_limits<double>::infinity();
+  level->wall_s = Seconds(start);
+  return solution;
+}
+
+ApproxSolution ApproxSolver::Polish(int n_rev,
+                                    double tf,
+                                    FourierLaw law,
+                                    std::optional<double> tau,
+                                    Summary* summary,
+                                    const Progress& progress) const {
+  const auto polish_start = std::chrono::steady_clock::now();
+  summary->levels.clear();
+  Level level;
+  ApproxSolution solution = PolishLevel(n_rev, tf, law, PhaseOrTarget(tau), &level, progress);
+  summary->levels.push_back(level);
+  // Each raise starts from the best feasible law so far, padded: the same trajectory, so its
+  // restoration is free, and the new harmonics give the descent room. While no level is feasible
+  // each raise restores the input anew with more terms to do it with.
+  FourierLaw start = std::move(law);
+  while (options_.order_cap) {
+    const FourierLaw& from = solution.polished ? solution.law : start;
+    const int nd = from.delta.order();
+    const int np = from.phi.order();
+    const std::array<int, 2> raised = RaisedOrders(nd, np, *options_.order_cap);
+    if (raised[0] == nd && raised[1] == np) break;
+    if (progress) {
+      progress(Format("polish: orders (%d, %d) -> (%d, %d) %s",
+                      nd,
+                      np,
+                      raised[0],
+                      raised[1],
+                      solution.polished ? Format("from tf %.6f", solution.tf).c_str()
+                                        : "to restore feasibility"));
+    }
+    Level up;
+    ApproxSolution next = PolishLevel(n_rev,
+                                      solution.polished ? solution.tf : tf,
+                                      from.Raised(raised[0], raised[1]),
+                                      solution.tau,
+                                      &up,
+                                      progress);
+    summary->levels.push_back(up);
+    if (!solution.polished) {
+      start = start.Raised(raised[0], raised[1]);
+      solution = std::move(next);
+      continue;
+    }
+    if (!next.polished || !(next.tf < solution.tf)) break;
+    const double gain = (solution.tf - next.tf) / solution.tf;
+    solution = std::move(next);
+    if (gain < options_.elevation_min_gain) break;
+  }
+  // The report of the level that gave the solution: the last feasible one.
+  summary->polish = summary->levels.front().report;
+  for (const Level& l : summary->levels) {
+    if (l.order_delta == solution.law.delta.order() && l.order_phi == solution.law.phi.order()) {
+      summary->polish = l.report;
+    }
+  }
   summary->polish_wall_s = Seconds(polish_start);
   summary->termination = IsFeasible(solution) ? Termination::kFeasible : Termination::kInfeasible;
-  solution.evaluations = report.linearizations;
+  solution.evaluations = 0;
+  for (const Level& l : summary->levels) solution.evaluations += l.report.linearizations;
   solution.wall_s = summary->polish_wall_s;
   return solution;
 }
@@ -444,7 +545,12 @@ ApproxSolution ApproxSolver::Solve(Summary* summary, const Progress& progress) c
   std::int64_t screening_evaluations = 0;
   if (polish && options_.screening_steps > 0) {
     if (best_of.size() > 1) {
+      // The families are compared at the case's orders, by the quasi-Newton polish: measured on
+      // 10 N seed 1, the same ranking as with exact Hessians in 0.47-0.55x the screening's time
+      // (two runs).
       ApproxSolver::Options screening = options_;
+      screening.order_cap.reset();
+      screening.polisher = options_.elevation_polisher;
       screening.polisher.max_descent_steps = options_.screening_steps;
       const ApproxSolver screener(case_, screening);
       // The families are independent and each one's restoration is serial Newton steps, so they

@@ -47,11 +47,20 @@ struct ApproxSolution {
   double MaxTerminalError() const;
 };
 
+// Polisher::Options for the raised orders of the order elevation (ApproxSolver::Options).
+Polisher::Options ElevationPolisherOptions();
+
 class ApproxSolver {
  public:
   struct Options {
     int order_delta = 5;  // Nd of eq. 24
     int order_phi = 8;    // Np of eq. 24
+    // Order elevation (approx/README.md, "Order elevation"): after the polish at the orders above
+    // the law is padded with zero harmonics (the same trajectory) and polished again at orders
+    // raised by kElevationFactor, up to this cap, while each raise lowers tf by more than
+    // elevation_min_gain relative; none polishes at the orders alone.
+    std::optional<std::array<int, 2>> order_cap;
+    double elevation_min_gain = 1e-3;
     // Fixes N_rev instead of leaving it to the swarm.
     std::optional<int> fixed_nrev;
     // Set: the insertion phase free on this halo (--arrival halo). The phase tau is the decision
@@ -59,9 +68,11 @@ class ApproxSolver {
     // phase), the target is X_h(tau), and N_rev counts turns to its polar angle taken on the
     // branch nearest the fixed target's (approx/README.md, "The free insertion phase").
     std::optional<cr3bp::HaloArrival> arrival;
-    // Swarm evaluations stall at ~1e-2 of terminal error, so a looser integration costs nothing in
-    // the answer; the polish integrates at polish_propagation.
-    cr3bp::IntegratorOptions swarm_propagation = PolarIntegratorOptions(1e-9);
+    // The swarm only ranks particles, and its evaluations stall at ~1e-2 of terminal error: at
+    // 1e-7 a penalty is within 4e-5 of the polish tolerance's at 10 N and 7e-3 at 1 N, and costs
+    // 0.66x the evaluation at 1e-9 (bench/approx_profile_bench.cc, bench/README.md); the polish
+    // integrates at polish_propagation.
+    cr3bp::IntegratorOptions swarm_propagation = PolarIntegratorOptions(1e-7);
     // The polish judges terminal errors, and the solution file reports them, at this tolerance.
     cr3bp::IntegratorOptions polish_propagation = PolarIntegratorOptions(1e-13);
     // Jacobians (Newton, SQP) from the variational equations at this tolerance, and the grid the
@@ -82,6 +93,11 @@ class ApproxSolver {
     double failure_penalty = 1e3;
     bool polish = true;
     Polisher::Options polisher;
+    // The polish of raised orders. An exact Hessian costs one linearisation per unknown, so it
+    // is refreshed every 20 steps and updated by quasi-Newton in between; and since the next
+    // raise gains more than a level's slow tail, a level stops when tf falls by less than 5e-4
+    // TU over 20 steps (approx/README.md, "Order elevation", has the measurements).
+    Polisher::Options elevation_polisher = ElevationPolisherOptions();
     // The swarm's penalty is dominated by terminal violations, so its choice among revolution
     // counts is close to chance (approx/README.md). The best point it evaluated for each N_rev
     // is polished for this many steps and the N_rev with the lowest feasible tf goes on to the
@@ -105,6 +121,15 @@ class ApproxSolver {
     kInterrupted,  // the swarm was interrupted: its best point so far, not polished
   };
 
+  // One polish at one pair of orders: the case's, then each raise of the elevation.
+  struct Level {
+    int order_delta = 0;
+    int order_phi = 0;
+    double tf = 0.0;  // infinity where the level could not be made feasible
+    Polisher::Report report;
+    double wall_s = 0.0;
+  };
+
   // What happened, stage by stage.
   struct Summary {
     Termination termination = Termination::kNotRun;
@@ -122,6 +147,9 @@ class ApproxSolver {
       double tf = 0.0;
     };
     std::vector<Screened> screening;
+    // The polish's levels in the order run, the case's orders first; the last one that met the
+    // constraints gives the solution.
+    std::vector<Level> levels;
     double polish_wall_s = 0.0;
 
     bool IsSolutionUsable() const { return termination == Termination::kFeasible; }
@@ -142,8 +170,8 @@ class ApproxSolver {
 
   // Keeps n_rev; restores feasibility at fixed tf, then minimises tf under the terminal equalities
   // and the perigee altitudes (approx::Polisher), tau free too with Options::arrival (nullopt:
-  // from the fixed target's phase). Returns the input re-integrated when feasibility cannot be
-  // restored.
+  // from the fixed target's phase), at the law's own orders and then, with Options::order_cap,
+  // at raised ones. Returns the input re-integrated when feasibility cannot be restored.
   ApproxSolution Polish(int n_rev,
                         double tf,
                         FourierLaw law,
@@ -185,6 +213,14 @@ class ApproxSolver {
     bool finished = false;
   };
   Penalty PenaltyOf(const std::vector<double>& decision) const;
+  // One level of Polish: restore and minimise at the law's orders. Feasible on return or the
+  // input re-integrated; report and wall time into level.
+  ApproxSolution PolishLevel(int n_rev,
+                             double tf,
+                             const FourierLaw& law,
+                             std::optional<double> tau,
+                             Level* level,
+                             const Progress& progress) const;
   FourierLaw LawOf(const double* coefficients) const;
   // The decision's arrival phase: its last entry with Options::arrival, else none.
   std::optional<double> TauOf(const std::vector<double>& decision) const;
@@ -216,6 +252,14 @@ struct ApproxSettings {
   // RunFailure when the case's target corrects onto no halo.
   ApproxSolver::Options ToOptions(const cr3bp::Case& c) const;
 };
+
+// Each elevation multiplies the orders by this, rounding up (at least one more term), within the
+// cap. Measured on 10 N N_rev 5 up to (30, 45): factor 1.5 took 11.1 s, 2 took 9.2 s and one jump
+// 7.2 s to the same tf within 5e-4 TU; 2 keeps a raise that no longer pays from being run
+// (approx/README.md, "Order elevation").
+inline constexpr double kElevationFactor = 2.0;
+// The orders after (order_delta, order_phi) under cap; equal to them when the cap is reached.
+std::array<int, 2> RaisedOrders(int order_delta, int order_phi, const std::array<int, 2>& cap);
 
 // "feasible: terminal state met, altitude held", ...: the first line of the reports.
 std::string_view ToString(ApproxSolver::Termination termination);

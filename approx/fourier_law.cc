@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace lt3b::approx {
 namespace {
@@ -82,6 +83,18 @@ void FourierLaw::SetCoefficients(const double* coefficients) {
     std::copy_n(coefficients, series->sin_terms.size(), series->sin_terms.begin());
     coefficients += series->sin_terms.size();
   }
+}
+
+FourierLaw FourierLaw::Raised(int order_delta, int order_phi) const {
+  if (order_delta < delta.order() || order_phi < phi.order()) {
+    throw std::invalid_argument("FourierLaw::Raised: orders may only grow");
+  }
+  FourierLaw raised(order_delta, order_phi);
+  std::copy(delta.cos_terms.begin(), delta.cos_terms.end(), raised.delta.cos_terms.begin());
+  std::copy(delta.sin_terms.begin(), delta.sin_terms.end(), raised.delta.sin_terms.begin());
+  std::copy(phi.cos_terms.begin(), phi.cos_terms.end(), raised.phi.cos_terms.begin());
+  std::copy(phi.sin_terms.begin(), phi.sin_terms.end(), raised.phi.sin_terms.begin());
+  return raised;
 }
 
 }  // namespace lt3b::approx

@@ -40,6 +40,10 @@ struct FourierLaw {
                 double* basis_phi = nullptr) const;
   std::vector<double> Coefficients() const;
   void SetCoefficients(const double* coefficients);
+
+  // The same law at orders at least its own, the new harmonics zero: the same angles at every
+  // phase, so the same trajectory, with room for the polish to use the new terms.
+  FourierLaw Raised(int order_delta, int order_phi) const;
 };
 
 }  // namespace lt3b::approx

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 
 #include "cr3bp/format.h"
 
@@ -33,6 +34,18 @@ std::string_view ToString(Polisher::Stop stop) {
       return "propagation failed at a feasible point";
   }
   return "unknown";
+}
+
+void DampedBfgsUpdate(const Eigen::VectorXd& s, const Eigen::VectorXd& y, Eigen::MatrixXd* w) {
+  const Eigen::VectorXd ws = *w * s;
+  const double sws = s.dot(ws);
+  const double sy = s.dot(y);
+  // W not positive along s (an exact Hessian of an indefinite Lagrangian): left to the trust
+  // region, as the exact Hessian is.
+  if (!(sws > 0.0)) return;
+  const double theta = sy >= 0.2 * sws ? 1.0 : 0.8 * sws / (sws - sy);
+  const Eigen::VectorXd r = theta * y + (1.0 - theta) * ws;
+  *w += r * r.transpose() / s.dot(r) - ws * ws.transpose() / sws;
 }
 
 bool Polisher::Options::IsValid(std::string* error) const {
@@ -150,24 +163,33 @@ bool Polisher::Correct(Eigen::VectorXd* p,
                        int max_iterations,
                        bool move_tf,
                        const std::vector<int>& pinned,
-                       Report* report) const {
+                       Report* report,
+                       Eigen::MatrixXd* chord) const {
   Residual current = Evaluate(*p, goal);
   if (!current.ok) return false;
   // Backtracking down to 1/65536 of the Newton step: a perigee row nearly dependent on the
   // terminal rows gives long steps whose quadratic terms dominate until the step is small.
   constexpr int kMaxHalvings = 16;
+  // A chord iteration must at least halve the merit, or the fresh Jacobians take over.
+  constexpr double kChordContraction = 0.5;
+  bool use_chord = chord != nullptr && chord->rows() == current.values.size();
   for (int it = 0; it < max_iterations; ++it) {
     if (current.merit < tolerance) return true;
     ++report->newton_iterations;
     Eigen::MatrixXd jacobian;
-    Eigen::VectorXd values;
-    std::vector<int> perigee_rows;
-    if (!Linearize(*p, &jacobian, &values, &perigee_rows, report)) return false;
-    // The two propagations must see the same perigees for their rows to pair up.
-    if (values.size() != current.values.size()) return false;
+    if (use_chord) {
+      jacobian = *chord;
+    } else {
+      Eigen::VectorXd values;
+      std::vector<int> perigee_rows;
+      if (!Linearize(*p, &jacobian, &values, &perigee_rows, report)) return false;
+      // The two propagations must see the same perigees for their rows to pair up.
+      if (values.size() != current.values.size()) return false;
+      if (chord != nullptr) *chord = jacobian;
+    }
     // Targets come from the evaluation propagator's values (the variational run's own differ by
     // its looser tolerance and would stall the iteration at that level).
-    values = current.values;
+    const Eigen::VectorXd& values = current.values;
     // Terminal rows go to the goal; a perigee below the minimum goes up to it, one
     // just above it is held where it is, and a pinned one goes exactly to it. With move_tf the
     // correction is the minimum-norm one over [tf, coefficients] (Miele's restoration phase),
@@ -188,6 +210,19 @@ bool Polisher::Correct(Eigen::VectorXd* p,
     // Minimum-norm step: the constraints are fewer than the unknowns, and the least change of the
     // law keeps it near the trajectory it starts from.
     const Eigen::VectorXd step = a.completeOrthogonalDecomposition().solve(target);
+    if (use_chord) {
+      Eigen::VectorXd trial = *p;
+      trial.tail(step.size()) += step;
+      Residual r = Evaluate(trial, goal);
+      if (r.ok && r.values.size() == current.values.size() &&
+          r.merit < kChordContraction * current.merit) {
+        *p = std::move(trial);
+        current = std::move(r);
+      } else {
+        use_chord = false;
+      }
+      continue;
+    }
     bool accepted = false;
     double scale = 1.0;
     for (int h = 0; h < kMaxHalvings && !accepted; ++h, scale *= 0.5) {
@@ -231,6 +266,8 @@ bool Polisher::RestoreOnce(Eigen::VectorXd* p,
   double lambda = 0.0;
   double step = 1.0;
   Eigen::VectorXd x = *p;
+  // The last Jacobian of the path serves the next goal's first iterations.
+  Eigen::MatrixXd chord;
   while (lambda < 1.0) {
     const double next = std::min(1.0, lambda + step);
     const bool last = next == 1.0;
@@ -243,7 +280,8 @@ bool Polisher::RestoreOnce(Eigen::VectorXd* p,
                 last ? options_.newton_max_iterations : kIterationsPerStep,
                 move_tf,
                 /*pinned=*/{},
-                report)) {
+                report,
+                &chord)) {
       x = std::move(trial);
       lambda = next;
       step *= 2.0;
@@ -369,6 +407,14 @@ void Polisher::MinimizeTime(Eigen::VectorXd* p, Report* report, const Progress& 
   std::vector<int> pinned;  // perigee rows held at the minimum: the working set
   Eigen::MatrixXd w;
   int steps_since_hessian = 0;
+  // The linearisation the last step was taken from, for the quasi-Newton update.
+  struct Previous {
+    Eigen::VectorXd p;
+    Eigen::MatrixXd jacobian;
+    std::vector<int> rows;
+    Eigen::VectorXd multipliers;
+  };
+  std::optional<Previous> previous;
   std::vector<double> accepted_tf = {(*p)[0]};
   for (int step = 0; step < options_.max_descent_steps; ++step) {
     Eigen::MatrixXd jacobian;
@@ -398,7 +444,17 @@ void Polisher::MinimizeTime(Eigen::VectorXd* p, Report* report, const Progress& 
     if (w.size() == 0 || steps_since_hessian >= options_.hessian_refresh) {
       w = LagrangianHessian(*p, grid, jacobian, rows, multipliers, report);
       steps_since_hessian = 0;
+    } else if (options_.quasi_newton && previous && previous->p != *p &&
+               previous->jacobian.rows() == jacobian.rows()) {
+      // The same constraints (the last step's working set) and multipliers at both ends.
+      const Eigen::VectorXd s_step = *p - previous->p;
+      const Eigen::VectorXd y =
+          -(Select(jacobian, previous->rows) - Select(previous->jacobian, previous->rows))
+               .transpose() *
+          previous->multipliers;
+      DampedBfgsUpdate(s_step, y, &w);
     }
+    if (options_.quasi_newton) previous = Previous{*p, jacobian, rows, multipliers};
     TrustRegionStep trs = ReducedStep(Select(jacobian, rows), gradient, w, radius);
     while (true) {
       int most_negative = -1;
@@ -442,13 +498,17 @@ void Polisher::MinimizeTime(Eigen::VectorXd* p, Report* report, const Progress& 
     if (blocking >= 0) trial_pinned.push_back(blocking);
     const double predicted = -(gradient.dot(d) + 0.5 * d.dot(w * d));
     Eigen::VectorXd trial = *p + d;
+    // The step is short (the trust region), so the step's own Jacobian serves the restoration
+    // while it converges.
+    Eigen::MatrixXd chord = jacobian;
     const bool restored = Correct(&trial,
                                   kZeroGoal,
                                   options_.newton_tolerance,
                                   options_.newton_max_iterations,
                                   /*move_tf=*/true,
                                   trial_pinned,
-                                  report);
+                                  report,
+                                  &chord);
     const double actual = (*p)[0] - trial[0];
     const double ratio = predicted > 0.0 ? actual / predicted : -1.0;
     if (restored && actual > 0.0 && ratio > 0.1) {
@@ -456,7 +516,7 @@ void Polisher::MinimizeTime(Eigen::VectorXd* p, Report* report, const Progress& 
       pinned = std::move(trial_pinned);
       ++report->descent_steps;
       ++steps_since_hessian;
-      if (ratio < 0.25) steps_since_hessian = options_.hessian_refresh;
+      if (ratio < 0.25 && !options_.quasi_newton) steps_since_hessian = options_.hessian_refresh;
       accepted_tf.push_back((*p)[0]);
       const std::size_t k = accepted_tf.size();
       if (k > static_cast<std::size_t>(options_.stall_steps) &&

@@ -49,6 +49,12 @@ class Polisher {
     // Measured on 10 N: every step gets 3x further per second than every 5th, whose stale
     // curvature keeps the trust region small.
     int hessian_refresh = 1;
+    // Between exact Hessians, a damped BFGS update (Powell's) of the Lagrangian's Hessian from
+    // each accepted step and the change of the constraints' gradients along it, which the next
+    // linearisation gives for free; a poor prediction then shrinks the radius without a refresh.
+    // An exact Hessian costs one linearisation per unknown, so with many Fourier terms (order
+    // elevation) it is the polish's whole cost (approx/README.md, "Order elevation").
+    bool quasi_newton = false;
     // Stop when tf has fallen by less than stall_tolerance (TU) over the last stall_steps
     // accepted steps. Measured on 10 N (seed 1, N_rev 5): after the first 25 steps, 373 more
     // gained 2.7e-4 TU, 0.016 %.
@@ -116,13 +122,18 @@ class Polisher {
                    Report* report,
                    const Progress& progress) const;
   Residual Evaluate(const Eigen::VectorXd& p, const TerminalVector& goal) const;
+  // Newton on the residuals from p. With chord holding a Jacobian near p (every row of
+  // Linearize) the iterations reuse it while each one at least halves the merit (a chord method:
+  // one plain propagation an iteration instead of one with sensitivities), then go on with fresh
+  // ones, each of which is left in chord for the next call.
   bool Correct(Eigen::VectorXd* p,
                const TerminalVector& goal,
                double tolerance,
                int max_iterations,
                bool move_tf,
                const std::vector<int>& pinned,
-               Report* report) const;
+               Report* report,
+               Eigen::MatrixXd* chord = nullptr) const;
   // grid and jacobian: the linearisation at p.
   Eigen::MatrixXd LagrangianHessian(const Eigen::VectorXd& p,
                                     const std::vector<double>& grid,
@@ -165,6 +176,12 @@ class Polisher {
   std::optional<double> required_distance_;
   Options options_;
 };
+
+// Powell's damped BFGS update of the symmetric w from a step s and the change y of the
+// Lagrangian's gradient along it (Nocedal and Wright, Procedure 18.2): y is blended with w s until
+// s.r >= 0.2 s.w.s, so that w stays positive definite whatever the curvature along s; a w not
+// positive along s is left as it is. Polisher's quasi-Newton update, exposed for its tests.
+void DampedBfgsUpdate(const Eigen::VectorXd& s, const Eigen::VectorXd& y, Eigen::MatrixXd* w);
 
 // "KKT point: reduced gradient below tolerance", "stalled: ...", ...: the line the reports print.
 std::string_view ToString(Polisher::Stop stop);

@@ -1,5 +1,7 @@
 #include "approx/solution_io.h"
 
+#include <algorithm>
+#include <array>
 #include <cstdio>
 #include <numbers>
 
@@ -139,20 +141,27 @@ ApproxSolution PolishFile(const cr3bp::Case& c,
                           const ApproxSolver::Options& options,
                           ApproxSolver::Summary* summary,
                           const ApproxSolver::Progress& progress) {
-  if (file.law.delta.order() != options.order_delta || file.law.phi.order() != options.order_phi) {
+  // The file's law is padded up to the orders asked for (the same trajectory), so that a file
+  // polished at low orders can go on at higher ones; above the orders (and the cap) it cannot.
+  const std::array<int, 2> most =
+      options.order_cap ? *options.order_cap : std::array{options.order_delta, options.order_phi};
+  if (file.law.delta.order() > most[0] || file.law.phi.order() > most[1]) {
     throw InputError(source + ": fourier orders (" + std::to_string(file.law.delta.order()) + ", " +
-                     std::to_string(file.law.phi.order()) +
-                     ") differ from the case's or --order's");
+                     std::to_string(file.law.phi.order()) + ") exceed the orders (" +
+                     std::to_string(most[0]) + ", " + std::to_string(most[1]) +
+                     ") of the case, --order or --order-cap");
   }
+  const FourierLaw law = file.law.Raised(std::max(file.law.delta.order(), options.order_delta),
+                                         std::max(file.law.phi.order(), options.order_phi));
   if (options.fixed_nrev && *options.fixed_nrev != file.n_rev) {
     throw InputError(source + ": n_rev is " + std::to_string(file.n_rev) +
                      ", but --nrev asks for " + std::to_string(*options.fixed_nrev));
   }
   const ApproxSolver solver(c, options);
   const std::optional<double> tau = options.arrival ? file.tau : std::nullopt;
-  if (options.polish) return solver.Polish(file.n_rev, file.tf, file.law, tau, summary, progress);
+  if (options.polish) return solver.Polish(file.n_rev, file.tf, law, tau, summary, progress);
   *summary = ApproxSolver::Summary{};
-  ApproxSolution solution = solver.Evaluate(file.n_rev, file.tf, file.law, tau);
+  ApproxSolution solution = solver.Evaluate(file.n_rev, file.tf, law, tau);
   summary->termination = solver.IsFeasible(solution) ? ApproxSolver::Termination::kFeasible
                                                      : ApproxSolver::Termination::kInfeasible;
   return solution;

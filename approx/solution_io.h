@@ -27,8 +27,9 @@ ApproxSolution ApproxSolutionFromJson(const nlohmann::json& j,
 
 // A solution read from its file (file) polished again under options (Options::polish off:
 // re-integrated as it is), N_rev kept; a free-phase one goes on from its phase when
-// options.arrival is set. InputError names the file (source) when its Fourier orders differ from
-// options' or its n_rev from options.fixed_nrev.
+// options.arrival is set. The file's law is padded with zero harmonics up to options' orders and
+// then elevated as options say; InputError names the file (source) when its Fourier orders exceed
+// options' orders and cap, or its n_rev differs from options.fixed_nrev.
 ApproxSolution PolishFile(const cr3bp::Case& c,
                           const ApproxSolution& file,
                           const std::string& source,

@@ -56,7 +56,13 @@ Case BuiltinCase(std::string_view name) {
                    "; or give the path of a .toml case file)");
 }
 
-void SetFourierOrders(Case& c, const FourierOrders& orders, const std::string& field) {
+namespace {
+
+std::string OrdersText(int nd, int np) {
+  return "(" + std::to_string(nd) + ", " + std::to_string(np) + ")";
+}
+
+std::array<int, 2> ParseOrders(const FourierOrders& orders, const std::string& field) {
   const auto checked = [&field](std::optional<long long> order, const std::string& shown) {
     if (!order || *order < 0 || *order > kMaxFourierOrder) {
       throw InputError(field + ": each order must be an integer in [0, " +
@@ -82,8 +88,36 @@ void SetFourierOrders(Case& c, const FourierOrders& orders, const std::string& f
       values[k] = checked(integer ? std::optional(value) : std::nullopt, parts[k]);
     }
   }
+  return values;
+}
+
+}  // namespace
+
+void SetFourierOrders(Case& c, const FourierOrders& orders, const std::string& field) {
+  const std::array<int, 2> values = ParseOrders(orders, field);
+  if (const std::optional<std::array<int, 2>>& cap = c.approx.order_cap;
+      cap && (values[0] > (*cap)[0] || values[1] > (*cap)[1])) {
+    throw InputError(field + ": orders " + OrdersText(values[0], values[1]) +
+                     " exceed the case's order cap " + OrdersText((*cap)[0], (*cap)[1]) +
+                     "; raise the cap with them");
+  }
   c.approx.order_delta = values[0];
   c.approx.order_phi = values[1];
+}
+
+void SetOrderCap(Case& c, const FourierOrders& cap, const std::string& field) {
+  if (const auto* text = std::get_if<std::string>(&cap); text != nullptr && *text == "off") {
+    c.approx.order_cap.reset();
+    return;
+  }
+  const std::array<int, 2> values = ParseOrders(cap, field);
+  if (values[0] < c.approx.order_delta || values[1] < c.approx.order_phi) {
+    throw InputError(field + ": the cap " + OrdersText(values[0], values[1]) +
+                     " is below the orders " +
+                     OrdersText(c.approx.order_delta, c.approx.order_phi) +
+                     " (each must be at least its order)");
+  }
+  c.approx.order_cap = values;
 }
 
 void SetMinAltitude(Case& c, const MinAltitude& km, const std::string& field) {

@@ -25,6 +25,11 @@ inline constexpr std::array<std::string_view, 6> kTerminalNames = {
 struct ApproxSettings {
   int order_delta = 5;  // Nd of eq. 24
   int order_phi = 8;    // Np of eq. 24
+  // Order elevation (approx/README.md, "Order elevation"): after the polish at the orders above,
+  // the polish raises them toward this cap, each at least as large as its order, while tf falls
+  // by more than elevation_min_gain (relative) per raise; nullopt polishes at the orders alone.
+  std::optional<std::array<int, 2>> order_cap;
+  double elevation_min_gain = 1e-3;
   // The swarm's box in tf (TU) and N_rev; nullopt derives it from the thrust level
   // (approx::ResolveSearchBounds).
   std::optional<std::array<double, 2>> tf_bounds = std::array{1.2, 2.4};
@@ -105,15 +110,20 @@ std::string ThrustCaseName(double thrust_n);
 Case CaseAtThrust(const Case& c, double thrust_n, const std::string& field);
 
 // The overrides of a case's approximate-solver settings that the front ends offer: the command
-// line's --order and --min-altitude-km, the Python module's order= and min_altitude_km=. One
-// check for both, so that both print one message; field names the input in the InputError
-// ("--order", "order").
+// line's --order, --order-cap and --min-altitude-km, the Python module's order=, order_cap= and
+// min_altitude_km=. One check for both, so that both print one message; field names the input in
+// the InputError ("--order", "order").
 //
 // The Fourier orders (Nd, Np of eq. 24), each an integer in [0, kMaxFourierOrder], as the pair or
-// as the command line's text "ND,NP".
-inline constexpr int kMaxFourierOrder = 30;
+// as the command line's text "ND,NP". The bound keeps the polish's sensitivity state (7 x (3 + 2 Nd
+// + 2 Np) components) within what a 2-core machine propagates in seconds.
+inline constexpr int kMaxFourierOrder = 60;
 using FourierOrders = std::variant<std::array<long long, 2>, std::string>;
+// The orders must not exceed the case's order cap, if it has one.
 void SetFourierOrders(Case& c, const FourierOrders& orders, const std::string& field);
+// The order cap: orders as for SetFourierOrders, each at least the case's order, or "off" (the
+// text, or the string alternative) for no elevation.
+void SetOrderCap(Case& c, const FourierOrders& cap, const std::string& field);
 // The minimum altitude over the Earth, km: a finite number >= 0 below the initial state's altitude
 // (the transfer starts at a perigee, which no thrust law can raise), or "off" for the paper's
 // unconstrained problem; as the number or as text ("200", "off").

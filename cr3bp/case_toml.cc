@@ -380,6 +380,23 @@ ApproxSettings ReadApprox(const TableReader& approx, const Engine& engine) {
   const std::array<int, 2> order = approx.Integers<int, 2>("order", 0, kMaxFourierOrder);
   s.order_delta = order[0];
   s.order_phi = order[1];
+  // Absent or "off": no elevation, as in files written before it existed.
+  if (approx.Has("order_cap") && !approx.IsWord("order_cap", "off", "[Nd, Np] integers")) {
+    const std::array<int, 2> cap = approx.Integers<int, 2>("order_cap", 0, kMaxFourierOrder);
+    if (cap[0] < order[0] || cap[1] < order[1]) {
+      approx.Fail("order_cap",
+                  Format("must be at least order [%d, %d] in each entry, got [%d, %d]",
+                         order[0],
+                         order[1],
+                         cap[0],
+                         cap[1]));
+    }
+    s.order_cap = cap;
+  }
+  if (const std::optional<double> gain =
+          approx.OptionalNumber("elevation_min_gain", {.lo = 0.0, .hi = 1.0, .hi_open = true})) {
+    s.elevation_min_gain = *gain;
+  }
   // "spiral": derived from the thrust level (approx::ResolveSearchBounds).
   constexpr std::string_view kDerived = "spiral";
   if (approx.IsWord("tf_bounds", kDerived, "[lo, hi] TU")) {
@@ -521,6 +538,8 @@ Case ParseCaseToml(std::string_view text, const std::string& source) {
 
   c.approx = ReadApprox(root.Table("approx",
                                    {"order",
+                                    "order_cap",
+                                    "elevation_min_gain",
                                     "tf_bounds",
                                     "nrev_bounds",
                                     "a0_bounds",
@@ -575,6 +594,9 @@ std::string CaseToToml(const Case& c) {
 
   out << "\n[approx]\n";
   out << "order = " << TomlArray(std::array{a.order_delta, a.order_phi}, IntegerText) << "\n";
+  out << "order_cap = " << (a.order_cap ? TomlArray(*a.order_cap, IntegerText) : TomlString("off"))
+      << "\n";
+  out << "elevation_min_gain = " << TomlFloat(a.elevation_min_gain) << "\n";
   out << "tf_bounds = " << (a.tf_bounds ? TomlArray(*a.tf_bounds, TomlFloat) : TomlString("spiral"))
       << "\n";
   out << "nrev_bounds = "

@@ -5,10 +5,19 @@
 #include <cmath>
 #include <numbers>
 
+#include "approx/solution_io.h"
 #include "cr3bp/case.h"
+#include "cr3bp/file_io.h"
+#include "cr3bp/json_io.h"
 
 namespace lt3b::approx {
 namespace {
+
+// tests/data/10N_seed1_approx.json: a polished 10 N law at the case's orders, N_rev 5.
+ApproxSolution ReadCommittedSeed1(const cr3bp::Case& c) {
+  const std::string path = std::string(LT3B_SOURCE_DIR) + "/tests/data/10N_seed1_approx.json";
+  return ApproxSolutionFromJson(json_io::Parse(ReadFile(path), path), c, path);
+}
 
 // A case whose target is where a known law ends, so that terminal errors are known exactly.
 struct ReachableCase {
@@ -19,6 +28,7 @@ struct ReachableCase {
   ReachableCase() {
     c.approx.order_delta = 1;
     c.approx.order_phi = 1;
+    c.approx.order_cap.reset();
     c.approx.min_altitude_km = std::nullopt;
     options = ApproxSolver::Options::FromCase(c);
     decision = {0, 0.4, 0.2, 0.05, -0.03, std::numbers::pi, 0.02, 0.01};
@@ -45,10 +55,10 @@ TEST(ApproxSolverTest, DefaultsAreValid) {
     EXPECT_TRUE(ApproxSolver::Options::FromCase(cr3bp::BuiltinCase(name)).IsValid(&error)) << error;
   }
   ApproxSolver::Options bad = ApproxSolver::Options::FromCase(cr3bp::BuiltinCase("10N"));
-  bad.order_phi = 31;
+  bad.order_phi = 61;
   std::string error;
   EXPECT_FALSE(bad.IsValid(&error));
-  EXPECT_EQ(error, "ApproxSolver::Options::order_phi must be in [0, 30], got 31");
+  EXPECT_EQ(error, "ApproxSolver::Options::order_phi must be in [0, 60], got 61");
 }
 
 TEST(ApproxSolverTest, OptimizerNeedsItsPopulationAndItsBuild) {
@@ -215,6 +225,53 @@ TEST(ApproxSolverTest, PolishMakesTheTerminalStateExact) {
     EXPECT_NEAR(check.terminal_error[i], s.terminal_error[i], kReintegration) << i;
     EXPECT_LT(std::abs(check.terminal_error[i]), kReintegration) << i;
   }
+}
+
+TEST(ApproxSolverTest, RaisedOrdersDoubleWithinTheCap) {
+  EXPECT_EQ(RaisedOrders(5, 8, {20, 30}), (std::array{10, 16}));
+  EXPECT_EQ(RaisedOrders(10, 16, {20, 30}), (std::array{20, 30}));
+  EXPECT_EQ(RaisedOrders(20, 30, {20, 30}), (std::array{20, 30}));  // the cap: no raise
+  EXPECT_EQ(RaisedOrders(0, 1, {3, 1}), (std::array{1, 1}));        // at least one more term
+  EXPECT_EQ(RaisedOrders(7, 8, {7, 40}), (std::array{7, 16}));
+}
+
+TEST(ApproxSolverTest, OrderCapBelowTheOrdersIsInvalid) {
+  ApproxSolver::Options options;
+  options.order_cap = std::array{options.order_delta, options.order_phi - 1};
+  std::string error;
+  EXPECT_FALSE(options.IsValid(&error));
+  EXPECT_NE(error.find("order_cap must be at least"), std::string::npos) << error;
+  options.order_cap = std::array{cr3bp::kMaxFourierOrder + 1, options.order_phi};
+  EXPECT_FALSE(options.IsValid(&error));
+  options.order_cap = std::array{options.order_delta, options.order_phi};
+  EXPECT_TRUE(options.IsValid(&error)) << error;
+}
+
+// Elevation from a polished 10 N law (the committed seed-1 solution, orders (5, 8)): each raise
+// starts from the same trajectory, so tf can only fall, every level's solution meets the
+// constraints, and the solution carries the orders of the level that gave it.
+TEST(ApproxSolverTest, OrderElevationLowersTfAndEndsAtRaisedOrders) {
+  cr3bp::Case c = cr3bp::BuiltinCase("10N");
+  c.approx.order_cap = std::array{10, 16};
+  ApproxSolver::Options options = ApproxSolver::Options::FromCase(c);
+  options.polisher.max_descent_steps = 2;
+  options.elevation_polisher.max_descent_steps = 12;
+  options.elevation_min_gain = 0.0;
+  const ApproxSolver solver(c, options);
+  const ApproxSolution start = ReadCommittedSeed1(c);
+  ApproxSolver::Summary summary;
+  const ApproxSolution s = solver.Polish(start.n_rev, start.tf, start.law, std::nullopt, &summary);
+  ASSERT_EQ(summary.levels.size(), 2u) << summary.FullReport();
+  EXPECT_EQ(summary.levels[0].order_delta, 5);
+  EXPECT_EQ(summary.levels[1].order_delta, 10);
+  EXPECT_EQ(summary.levels[1].order_phi, 16);
+  EXPECT_LE(summary.levels[0].tf, start.tf);
+  EXPECT_LT(summary.levels[1].tf, summary.levels[0].tf);
+  EXPECT_TRUE(summary.IsSolutionUsable()) << summary.FullReport();
+  EXPECT_EQ(s.law.delta.order(), 10);
+  EXPECT_EQ(s.law.phi.order(), 16);
+  EXPECT_EQ(s.tf, summary.levels[1].tf);
+  EXPECT_LT(s.MaxTerminalError(), options.feasibility_tolerance);
 }
 
 }  // namespace

@@ -53,6 +53,8 @@ void ExpectSameCase(const Case& a, const Case& b) {
   }
   EXPECT_EQ(a.approx.order_delta, b.approx.order_delta);
   EXPECT_EQ(a.approx.order_phi, b.approx.order_phi);
+  EXPECT_EQ(a.approx.order_cap, b.approx.order_cap);
+  EXPECT_EQ(a.approx.elevation_min_gain, b.approx.elevation_min_gain);
   EXPECT_EQ(a.approx.tf_bounds, b.approx.tf_bounds);
   EXPECT_EQ(a.approx.nrev_bounds, b.approx.nrev_bounds);
   EXPECT_EQ(a.approx.a0_bounds, b.approx.a0_bounds);
@@ -281,8 +283,9 @@ TEST(CaseTomlTest, UnknownTopLevelKeyIsRejected) {
 // The misspelt key is reported, not the required key it hides.
 TEST(CaseTomlTest, UnknownKeyInTableIsRejected) {
   ExpectRejected(Edited("tolerance =", "tolerence ="),
-                 "bad.toml: unknown key 'approx.tolerence' (known keys: order, tf_bounds, "
-                 "nrev_bounds, a0_bounds, c0_bounds, harmonic_bound, tolerance, min_altitude_km, "
+                 "bad.toml: unknown key 'approx.tolerence' (known keys: order, order_cap, "
+                 "elevation_min_gain, tf_bounds, nrev_bounds, a0_bounds, c0_bounds, "
+                 "harmonic_bound, tolerance, min_altitude_km, "
                  "swarm_size, iterations, seed)");
 }
 
@@ -398,18 +401,36 @@ TEST(CaseTomlTest, NonPositiveTfBoundIsRejected) {
 }
 
 TEST(CaseTomlTest, OrderAboveLimitIsRejected) {
-  ExpectRejected(Edited("order = [5, 8]", "order = [5, 31]"),
-                 "bad.toml: approx.order[1] must be an integer in [0, 30], got 31");
+  ExpectRejected(Edited("order = [5, 8]", "order = [5, 61]"),
+                 "bad.toml: approx.order[1] must be an integer in [0, 60], got 61");
 }
 
 TEST(CaseTomlTest, FloatOrderIsRejected) {
   ExpectRejected(Edited("order = [5, 8]", "order = [5.0, 8]"),
-                 "bad.toml: approx.order[0] must be an integer in [0, 30], got 5.0");
+                 "bad.toml: approx.order[0] must be an integer in [0, 60], got 5.0");
 }
 
 TEST(CaseTomlTest, OrderNotAnArrayIsRejected) {
   ExpectRejected(Edited("order = [5, 8]", "order = 5"),
-                 "bad.toml: approx.order must be an array of 2 integers in [0, 30], got 5");
+                 "bad.toml: approx.order must be an array of 2 integers in [0, 60], got 5");
+}
+
+TEST(CaseTomlTest, OrderCapBelowTheOrdersIsRejected) {
+  ExpectRejected(Edited("order = [5, 8]", "order = [5, 8]\norder_cap = [20, 7]"),
+                 "bad.toml: approx.order_cap must be at least order [5, 8] in each entry, got "
+                 "[20, 7]");
+}
+
+TEST(CaseTomlTest, OrderCapThatIsNotIntegersIsRejected) {
+  ExpectRejected(Edited("order = [5, 8]", "order = [5, 8]\norder_cap = [20, 30.5]"),
+                 "bad.toml: approx.order_cap[1] must be an integer in [0, 60], got 30.5");
+  ExpectRejected(Edited("order = [5, 8]", "order = [5, 8]\norder_cap = \"none\""),
+                 "bad.toml: approx.order_cap must be [Nd, Np] integers or \"off\", got \"none\"");
+}
+
+TEST(CaseTomlTest, ElevationGainOutsideItsRangeIsRejected) {
+  ExpectRejected(Edited("order = [5, 8]", "order = [5, 8]\nelevation_min_gain = 1"),
+                 "bad.toml: approx.elevation_min_gain must be a finite number in [0, 1), got 1");
 }
 
 TEST(CaseTomlTest, NegativeToleranceIsRejected) {

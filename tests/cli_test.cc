@@ -64,11 +64,11 @@ TEST(CliTest, UnknownArrivalIsBadInput) {
 
 TEST(CliTest, MalformedOrderIsBadInput) {
   ExpectBadInput("approx --case 10N --order 5",
-                 "--order must be ND,NP (two integers in [0, 30]), got '5'");
-  ExpectBadInput("approx --case 10N --order 5,31",
-                 "--order: each order must be an integer in [0, 30], got '31'");
+                 "--order must be ND,NP (two integers in [0, 60]), got '5'");
+  ExpectBadInput("approx --case 10N --order 5,61",
+                 "--order: each order must be an integer in [0, 60], got '61'");
   ExpectBadInput("approx --case 10N --order 5,8,1",
-                 "--order: each order must be an integer in [0, 30], got '8,1'");
+                 "--order: each order must be an integer in [0, 60], got '8,1'");
 }
 
 TEST(CliTest, NegativeMinimumAltitudeIsBadInput) {
@@ -295,7 +295,7 @@ TEST(CliTest, SolutionNrevBeyondAnIntIsBadInput) {
 TEST(CliTest, SolutionWithoutFourierTermsIsBadInput) {
   const std::string path = EditedApprox(
       "lt3b_cli_fourier.json", [](auto& j) { j["fourier"]["a"] = nlohmann::json::array(); });
-  ExpectBadInput("guess --case 10N --from " + path, path + ": fourier.a must hold 1 to 31 numbers");
+  ExpectBadInput("guess --case 10N --from " + path, path + ": fourier.a must hold 1 to 61 numbers");
 }
 
 TEST(CliTest, SolutionWithWrongVectorLengthIsBadInput) {
@@ -304,10 +304,33 @@ TEST(CliTest, SolutionWithWrongVectorLengthIsBadInput) {
   ExpectBadInput("shoot --case 10N --from " + path, path + ": initial must hold 6 numbers, got 5");
 }
 
-TEST(CliTest, SolutionWithOtherOrdersThanTheCaseIsBadInput) {
+TEST(CliTest, SolutionWithHigherOrdersThanTheRunIsBadInput) {
   const std::string path = std::string(LT3B_SOURCE_DIR) + "/tests/data/10N_seed1_approx.json";
-  ExpectBadInput("approx --case 10N --order 4,8 --from " + path,
-                 path + ": fourier orders (5, 8) differ from the case's or --order's");
+  ExpectBadInput("approx --case 10N --order-cap off --order 4,8 --from " + path,
+                 path +
+                     ": fourier orders (5, 8) exceed the orders (4, 8) of the case, --order or "
+                     "--order-cap");
+}
+
+TEST(CliTest, OrderCapBelowTheOrdersIsBadInput) {
+  ExpectBadInput("approx --case 10N --order 6,9 --order-cap 6,8",
+                 "--order-cap: the cap (6, 8) is below the orders (6, 9) (each must be at least "
+                 "its order)");
+}
+
+TEST(CliTest, OrderCapThatIsNotAPairOfIntegersIsBadInput) {
+  ExpectBadInput("approx --case 10N --order-cap 20,x",
+                 "--order-cap: each order must be an integer in [0, 60], got 'x'");
+  ExpectBadInput("approx --case 10N --order-cap 61,61",
+                 "--order-cap: each order must be an integer in [0, 60], got '61'");
+  ExpectBadInput("approx --case 10N --order-cap 20",
+                 "--order-cap must be ND,NP (two integers in [0, 60]), got '20'");
+}
+
+TEST(CliTest, OrdersAboveTheCaseCapAreBadInput) {
+  ExpectBadInput("approx --case 10N --order 40,40",
+                 "--order: orders (40, 40) exceed the case's order cap (30, 45); raise the cap "
+                 "with them");
 }
 
 TEST(CliTest, IndirectFileWithZeroPrimerIsBadInput) {

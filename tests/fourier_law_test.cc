@@ -86,5 +86,22 @@ TEST(FourierLawTest, CoefficientsRoundTripInFileOrder) {
   EXPECT_EQ(law.Coefficients(), c);
 }
 
+// Zero harmonics add exact zeros to the sums: the raised law is the same function, bit for bit,
+// which is what lets the order elevation start a level from the last one's trajectory.
+TEST(FourierLawTest, RaisedLawHasTheSameAnglesBitForBit) {
+  const FourierLaw law = RandomLaw(5, 8, 7);
+  const FourierLaw raised = law.Raised(10, 16);
+  EXPECT_EQ(raised.delta.order(), 10);
+  EXPECT_EQ(raised.phi.order(), 16);
+  for (double phase = 0.0; phase <= std::numbers::pi; phase += 0.05) {
+    double d0, p0, d1, p1;
+    law.Evaluate(phase, &d0, &p0);
+    raised.Evaluate(phase, &d1, &p1);
+    EXPECT_EQ(d0, d1) << phase;
+    EXPECT_EQ(p0, p1) << phase;
+  }
+  EXPECT_THROW(law.Raised(4, 8), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace lt3b::approx

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
 #include <cmath>
 
 #include "cr3bp/case.h"
@@ -144,6 +145,32 @@ TEST(PolisherTest, PerigeeConstraintIsHeldDuringTheDescent) {
   // Held to the Newton tolerance (1e-11 LU) plus the re-integration's own difference.
   constexpr double kAltitudeHeld = 1e-9;
   EXPECT_GT(after, required - kAltitudeHeld);
+}
+
+// The BFGS update meets the secant condition W+ s = y when the curvature s.y is large enough,
+// keeps W symmetric positive definite, and with negative curvature (a plain update would lose
+// definiteness) meets the damped one, W+ s = r with s.r = 0.2 s.W.s.
+TEST(PolisherTest, DampedBfgsUpdateMeetsItsSecantConditionAndStaysPositive) {
+  Eigen::MatrixXd w(3, 3);
+  w << 4, 1, 0, 1, 3, 0.5, 0, 0.5, 2;
+  const Eigen::VectorXd s = Eigen::Vector3d(0.3, -0.2, 0.5);
+  const Eigen::VectorXd y = Eigen::Vector3d(1.0, 0.1, 0.9);  // s.y = 0.73 > 0.2 s.W.s
+  Eigen::MatrixXd updated = w;
+  DampedBfgsUpdate(s, y, &updated);
+  EXPECT_LT((updated * s - y).norm(), 1e-14);
+  EXPECT_LT((updated - updated.transpose()).norm(), 1e-14);
+  EXPECT_GT(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(updated).eigenvalues().minCoeff(), 0.0);
+
+  const Eigen::VectorXd negative = -y;  // s.y < 0: damped
+  Eigen::MatrixXd damped = w;
+  DampedBfgsUpdate(s, negative, &damped);
+  const double sws = s.dot(w * s);
+  EXPECT_NEAR(s.dot(damped * s), 0.2 * sws, 1e-13);
+  EXPECT_GT(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(damped).eigenvalues().minCoeff(), 0.0);
+
+  Eigen::MatrixXd indefinite = -w;  // not positive along s: left alone
+  DampedBfgsUpdate(s, y, &indefinite);
+  EXPECT_EQ(indefinite, -w);
 }
 
 }  // namespace

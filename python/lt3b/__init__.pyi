@@ -241,6 +241,7 @@ def approx(
     seed: Optional[int] = None,
     nrev: Optional[int] = None,
     order: Optional[tuple[int, int]] = None,
+    order_cap: Optional[Union[tuple[int, int], str]] = None,
     min_altitude_km: Optional[MinAltitude] = None,
     polish: bool = True,
     threads: int = 0,

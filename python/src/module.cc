@@ -193,8 +193,12 @@ class Interruption {
 // The case with the keyword arguments' overrides, checked as the command line's flags are.
 cr3bp::Case Overridden(cr3bp::Case c,
                        const std::optional<std::array<long long, 2>>& order,
-                       const std::optional<cr3bp::MinAltitude>& min_altitude_km) {
+                       const std::optional<cr3bp::MinAltitude>& min_altitude_km,
+                       const std::optional<cr3bp::FourierOrders>& order_cap = std::nullopt) {
+  // A cap given with the orders is checked against them, as on the command line.
+  if (order_cap) c.approx.order_cap.reset();
   if (order) cr3bp::SetFourierOrders(c, *order, "order");
+  if (order_cap) cr3bp::SetOrderCap(c, *order_cap, "order_cap");
   if (min_altitude_km) cr3bp::SetMinAltitude(c, *min_altitude_km, "min_altitude_km");
   return c;
 }
@@ -872,6 +876,7 @@ void BindStages(py::module_& m) {
          std::optional<std::uint64_t> seed,
          std::optional<int> nrev,
          const std::optional<std::array<long long, 2>>& order,
+         const std::optional<cr3bp::FourierOrders>& order_cap,
          const std::optional<cr3bp::MinAltitude>& min_altitude_km,
          bool polish,
          int threads,
@@ -882,22 +887,25 @@ void BindStages(py::module_& m) {
         settings.polish = polish;
         settings.threads = threads;
         settings.arrival = CheckedArrival(arrival);
-        return RunApprox(Overridden(c, order, min_altitude_km), seed, settings, progress);
+        return RunApprox(
+            Overridden(c, order, min_altitude_km, order_cap), seed, settings, progress);
       },
       py::arg("case"),
       py::kw_only(),
       py::arg("seed") = py::none(),
       py::arg("nrev") = py::none(),
       py::arg("order") = py::none(),
+      py::arg("order_cap") = py::none(),
       py::arg("min_altitude_km") = py::none(),
       py::arg("polish") = true,
       py::arg("threads") = 0,
       py::arg("arrival") = "point",
       py::arg("progress") = py::none(),
       "The approximate solution by the swarm (and the polish unless polish=False): "
-      "`lt3b approx`. seed, nrev, order (ND, NP) and min_altitude_km (km, or 'off' for the "
-      "unconstrained problem) override the case's, as --seed, --nrev, --order and "
-      "--min-altitude-km do; None keeps the case's. arrival='halo' frees the insertion phase on "
+      "`lt3b approx`. seed, nrev, order (ND, NP), order_cap ((ND, NP) or 'off': the order "
+      "elevation's cap) and min_altitude_km (km, or 'off' for the unconstrained problem) "
+      "override the case's, as --seed, --nrev, --order, --order-cap and --min-altitude-km do; "
+      "None keeps the case's. arrival='halo' frees the insertion phase on "
       "the target's halo (--arrival halo); the result's arrival says where it arrives. "
       "progress(line) receives the solver's "
       "progress lines. The GIL is released while it runs; Ctrl-C stops the swarm at its next "

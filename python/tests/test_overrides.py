@@ -73,7 +73,10 @@ def test_approx_overrides_are_the_command_lines(tmp_path, small_case_path, pytho
 # (keyword, Python value, flag, command-line text): each gives the flag's message, the keyword
 # named instead of the flag.
 BAD_OVERRIDES = [
-    ("order", (5, 31), "--order", "5,31"),
+    ("order", (5, 61), "--order", "5,61"),
+    ("order_cap", (5, 7), "--order-cap", "5,7"),
+    ("order_cap", (20, 61), "--order-cap", "20,61"),
+    ("order_cap", "none", "--order-cap", "none"),
     ("order", (-1, 8), "--order", "-1,8"),
     ("min_altitude_km", -5.0, "--min-altitude-km", "-5"),
     ("min_altitude_km", float("inf"), "--min-altitude-km", "inf"),
