@@ -428,6 +428,24 @@ TEST(CaseTomlTest, OrderCapThatIsNotIntegersIsRejected) {
                  "bad.toml: approx.order_cap must be [Nd, Np] integers or \"off\", got \"none\"");
 }
 
+// --order and order= may not pass the case's cap; a cap set with them is checked against them.
+TEST(CaseTomlTest, OrdersAboveTheCaseCapAreRejected) {
+  cr3bp::Case c = cr3bp::BuiltinCase("10N");
+  cr3bp::SetOrderCap(c, std::string("30,45"), "--order-cap");
+  EXPECT_EQ(c.approx.order_cap, (std::array{30, 45}));
+  try {
+    cr3bp::SetFourierOrders(c, std::string("40,40"), "--order");
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(
+        e.what(),
+        "--order: orders (40, 40) exceed the case's order cap (30, 45); raise the cap with "
+        "them");
+  }
+  cr3bp::SetOrderCap(c, std::string("off"), "--order-cap");
+  EXPECT_FALSE(c.approx.order_cap);
+}
+
 TEST(CaseTomlTest, ElevationGainOutsideItsRangeIsRejected) {
   ExpectRejected(Edited("order = [5, 8]", "order = [5, 8]\nelevation_min_gain = 1"),
                  "bad.toml: approx.elevation_min_gain must be a finite number in [0, 1), got 1");

@@ -327,12 +327,6 @@ TEST(CliTest, OrderCapThatIsNotAPairOfIntegersIsBadInput) {
                  "--order-cap must be ND,NP (two integers in [0, 60]), got '20'");
 }
 
-TEST(CliTest, OrdersAboveTheCaseCapAreBadInput) {
-  ExpectBadInput("approx --case 10N --order 40,40",
-                 "--order: orders (40, 40) exceed the case's order cap (30, 45); raise the cap "
-                 "with them");
-}
-
 TEST(CliTest, IndirectFileWithZeroPrimerIsBadInput) {
   nlohmann::json j = nlohmann::json::parse(
       ReadText(std::string(LT3B_SOURCE_DIR) + "/tests/data/10N_seed1_approx.json"));
