@@ -98,7 +98,9 @@ set_tests_properties(readme_quotes_test PROPERTIES LABELS fast TIMEOUT ${fast_ti
 
 # The committed approximate solutions, fixed point and free phase, re-integrated by scipy's DOP853
 # from their numbers alone (scripts/check_approx.py): their end points where their files say.
-foreach(file 10N/approx.json 10N/halo-arrival/approx/approx.json)
+foreach(file 10N/approx.json 10N/halo-arrival/approx/approx.json
+             10N/order-elevation/approx_o10_16.json 10N/order-elevation/approx_o20_32.json
+             10N/order-elevation/approx_o30_45.json)
   string(MAKE_C_IDENTIFIER ${file} id)
   add_test(NAME check_approx_${id}
            COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check_approx.py
