@@ -545,12 +545,11 @@ ApproxSolution ApproxSolver::Solve(Summary* summary, const Progress& progress) c
   std::int64_t screening_evaluations = 0;
   if (polish && options_.screening_steps > 0) {
     if (best_of.size() > 1) {
-      // The families are compared at the case's orders, by the quasi-Newton polish: measured on
-      // 10 N seed 1, the same ranking as with exact Hessians in 0.47-0.55x the screening's time
-      // (two runs).
+      // The families are compared at the case's orders, with the exact Hessians of the final
+      // polish: the quasi-Newton polish (0.5x the screening's time at 10 N) ranked 5 N seed 1's
+      // families otherwise and went on with N_rev 10 at tf 3.149064, where these give N_rev 9.
       ApproxSolver::Options screening = options_;
       screening.order_cap.reset();
-      screening.polisher = options_.elevation_polisher;
       screening.polisher.max_descent_steps = options_.screening_steps;
       const ApproxSolver screener(case_, screening);
       // The families are independent and each one's restoration is serial Newton steps, so they
