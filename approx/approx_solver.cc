@@ -438,6 +438,8 @@ ApproxSolution ApproxSolver::Polish(int n_rev,
   Level level;
   ApproxSolution solution = PolishLevel(n_rev, tf, law, PhaseOrTarget(tau), &level, progress);
   summary->levels.push_back(level);
+  // The report of the level that gave the solution.
+  summary->polish = level.report;
   // Each raise starts from the best feasible law so far, padded: the same trajectory, so its
   // restoration is free, and the new harmonics give the descent room. While no level is feasible
   // each raise restores the input anew with more terms to do it with.
@@ -457,30 +459,18 @@ ApproxSolution ApproxSolver::Polish(int n_rev,
                       solution.polished ? Format("from tf %.6f", solution.tf).c_str()
                                         : "to restore feasibility"));
     }
+    FourierLaw raised_law = from.Raised(raised[0], raised[1]);
     Level up;
-    ApproxSolution next = PolishLevel(n_rev,
-                                      solution.polished ? solution.tf : tf,
-                                      from.Raised(raised[0], raised[1]),
-                                      solution.tau,
-                                      &up,
-                                      progress);
+    ApproxSolution next = PolishLevel(
+        n_rev, solution.polished ? solution.tf : tf, raised_law, solution.tau, &up, progress);
     summary->levels.push_back(up);
-    if (!solution.polished) {
-      start = start.Raised(raised[0], raised[1]);
-      solution = std::move(next);
-      continue;
-    }
-    if (!next.polished || !(next.tf < solution.tf)) break;
-    const double gain = (solution.tf - next.tf) / solution.tf;
+    const bool none_feasible_yet = !solution.polished;
+    if (none_feasible_yet) start = std::move(raised_law);
+    if (!none_feasible_yet && (!next.polished || !(next.tf < solution.tf))) break;
+    const double gain = none_feasible_yet ? 1.0 : (solution.tf - next.tf) / solution.tf;
     solution = std::move(next);
+    summary->polish = up.report;
     if (gain < options_.elevation_min_gain) break;
-  }
-  // The report of the level that gave the solution: the last feasible one.
-  summary->polish = summary->levels.front().report;
-  for (const Level& l : summary->levels) {
-    if (l.order_delta == solution.law.delta.order() && l.order_phi == solution.law.phi.order()) {
-      summary->polish = l.report;
-    }
   }
   summary->polish_wall_s = Seconds(polish_start);
   summary->termination = IsFeasible(solution) ? Termination::kFeasible : Termination::kInfeasible;

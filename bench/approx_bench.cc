@@ -1,5 +1,6 @@
-// Cost of the approximate solver's inner loops: one swarm objective evaluation (10 N and 2 N) and
-// one propagation with sensitivities (the polish's unit of work), on the 10 N case.
+// Cost of the polish's unit of work on the 10 N case: one propagation, plain or with
+// sensitivities, at the tolerances the stage uses. A swarm evaluation at every thrust level is
+// approx_profile_bench's BM_SwarmEvaluation.
 
 #include <benchmark/benchmark.h>
 
@@ -26,32 +27,6 @@ std::vector<double> TangentialDecision(const cr3bp::Case& c, double n_rev, doubl
 
 // The 10 N law over the published transfer time, for BM_Propagation.
 std::vector<double> Decision() { return TangentialDecision(cr3bp::BuiltinCase("10N"), 5, 1.8); }
-
-// Arg: 0 for 10 N (orders 5/8, tf 1.8, ~5 revolutions), 1 for 2 N (orders 5/9, tf 6.9, ~25
-// revolutions), both at the swarm's tolerance. s_per_attempted_step is the evaluation's CPU time
-// over its attempted steps (accepted + rejected, 13 right-hand sides each); the counts come from
-// one propagation with the objective's own propagator settings.
-void BM_SwarmObjective(benchmark::State& state) {
-  const bool two_newton = state.range(0) != 0;
-  const cr3bp::Case c = cr3bp::BuiltinCase(two_newton ? "2N" : "10N");
-  const ApproxSolver::Options options = ApproxSolver::Options::FromCase(c);
-  const ApproxSolver solver(c, options);
-  const std::vector<double> decision =
-      two_newton ? TangentialDecision(c, 25, 6.9) : TangentialDecision(c, 5, 1.8);
-  FourierLaw law(options.order_delta, options.order_phi);
-  law.SetCoefficients(decision.data() + 2);
-  const PolarPropagation p =
-      PolarPropagator(c.engine(), c.mu, c.units.lu_km, options.swarm_propagation)
-          .Propagate(law, decision[1], solver.initial_polar(), false);
-  state.SetLabel(c.name + ", " + std::string(ToString(p.status)));
-  for (auto _ : state) benchmark::DoNotOptimize(solver.Objective(decision));
-  const double attempted = static_cast<double>(p.steps + p.rejected_steps);
-  state.counters["steps"] = static_cast<double>(p.steps);
-  state.counters["rejected"] = static_cast<double>(p.rejected_steps);
-  state.counters["s_per_attempted_step"] = benchmark::Counter(
-      attempted * state.iterations(), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
-}
-BENCHMARK(BM_SwarmObjective)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 void BM_Propagation(benchmark::State& state) {
   const cr3bp::Case c = cr3bp::BuiltinCase("10N");
