@@ -75,6 +75,9 @@ enum class Frame {
   kNone,        // no position in the vector (an adjoint alone): no guard spheres
   kSynodic,     // y[0..2] = synodic x, y, z (METHOD.md §1)
   kEarthPolar,  // y[0..2] = rE, thE, z, Earth-centred cylindrical (eq. 27)
+  // y[0..2] = Earth-centred Cartesian position (the ephemeris model's inertial frame): only the
+  // Earth's guard sphere, as the Moon's place depends on an epoch the core does not know
+  kEarthCentred,
 };
 
 // What the core knows of the model, beyond the right-hand side.
@@ -583,6 +586,9 @@ PropagationResult<Y> Run(const System& sys,
       // Earth-centred: the Moon sits at (1, 0, 0).
       re2 = y[0] * y[0] + y[2] * y[2];
       rm2 = re2 - 2.0 * y[0] * std::cos(y[1]) + 1.0;
+    } else if (model.frame == Frame::kEarthCentred) {
+      re2 = y[0] * y[0] + y[1] * y[1] + y[2] * y[2];
+      rm2 = std::numeric_limits<double>::infinity();
     } else {
       return "";
     }

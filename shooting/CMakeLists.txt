@@ -1,6 +1,7 @@
 lt3b_add_stage(shooting
   altitude_continuation.cc
   arclength.cc
+  ephemeris_shooting.cc
   fuel_shooting.cc
   multiple_shooting.cc
   revolution_continuation.cc
@@ -15,4 +16,4 @@ lt3b_add_stage(shooting
 )
 # The cost functions in the headers derive from Ceres' (shooting_solver.h, multiple_shooting.h).
 target_link_libraries(lt3b_shooting
-  PUBLIC lt3b_indirect Ceres::ceres)
+  PUBLIC lt3b_indirect lt3b_ephemeris Ceres::ceres)
