@@ -1,6 +1,7 @@
 add_executable(lt3b
   main.cc
   approx_command.cc
+  ephemeris_command.cc
   export_command.cc
   guess_command.cc
   follow_command.cc

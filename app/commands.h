@@ -28,6 +28,7 @@ Action AddFuelCommand(CLI::App& app);
 Action AddSweepCommand(CLI::App& app);
 Action AddFollowCommand(CLI::App& app);
 Action AddExportCommand(CLI::App& app);
+Action AddEphemerisCommand(CLI::App& app);
 Action AddLadderCommand(CLI::App& app);
 
 }  // namespace lt3b::app

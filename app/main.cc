@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
   add(lt3b::app::AddSweepCommand(app));
   add(lt3b::app::AddFollowCommand(app));
   add(lt3b::app::AddExportCommand(app));
+  add(lt3b::app::AddEphemerisCommand(app));
   add(lt3b::app::AddLadderCommand(app));
   try {
     app.parse(argc, argv);

@@ -445,9 +445,11 @@ TEST(OemExportCliTest, BadInputExitsTwoAndWritesNothing) {
                  "more than 1000000",
                  out);
   const std::string fuel = std::string(LT3B_SOURCE_DIR) + "/docs/10N/fuel/fuel.json";
-  ExpectBadInput("export --from " + fuel + " --format oem --epoch 2027-01-15T00:00:00",
-                 fuel + ": kind must be \"approx\" or \"indirect\" to be exported, got \"fuel\"",
-                 out);
+  ExpectBadInput(
+      "export --from " + fuel + " --format oem --epoch 2027-01-15T00:00:00",
+      fuel +
+          ": kind must be \"approx\", \"indirect\" or \"ephemeris\" to be exported, got \"fuel\"",
+      out);
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 lt3b_add_stage(validation
   compare.cc
+  ephemeris_transfer.cc
   families.cc
   fuel_report.cc
   ladder.cc

@@ -7,6 +7,7 @@
 #include "cr3bp/format.h"
 #include "cr3bp/input_error.h"
 #include "shooting/solution_io.h"
+#include "validation/ephemeris_transfer.h"
 
 namespace lt3b::validation {
 namespace {
@@ -64,27 +65,50 @@ std::string Number(double x) { return Format("  % .15e", x); }
 
 std::string DataEpoch(const ephemeris::Epoch& epoch) { return ephemeris::FormatEpoch(epoch, 6); }
 
-std::string OemText(const cr3bp::Trajectory& samples,
+// One data line and its COMMENT row: the state in km and km/s, EME2000.
+struct OemRow {
+  ephemeris::Epoch at;
+  cr3bp::Vector6 state = cr3bp::Vector6::Zero();
+  double mass_kg = 0.0;
+  double thrust_n = 0.0;
+  cr3bp::Vector3 direction = cr3bp::Vector3::Zero();  // unit, or zero when coasting
+};
+
+// The rows of synodic samples mapped at epoch by options' scale.
+std::vector<OemRow> MappedRows(const cr3bp::Trajectory& samples,
+                               const cr3bp::Case& c,
+                               const ephemeris::Epoch& epoch,
+                               const OemOptions& options) {
+  const ephemeris::SynodicMap map(epoch, c.mu, c.units, options.scale);
+  std::vector<OemRow> rows;
+  for (const cr3bp::TrajectorySample& s : samples.samples) {
+    const ephemeris::Epoch at = map.InstantAt(s.t);
+    const double throttle = s.thrust.norm();
+    rows.push_back({at,
+                    map.ToInertial(s.state, s.t),
+                    s.mass * c.spacecraft.mass_kg,
+                    throttle * c.spacecraft.thrust_n,
+                    throttle > 0.0 ? cr3bp::Vector3(ephemeris::EarthMoonFrameAt(at).axes *
+                                                    (s.thrust / throttle))
+                                   : cr3bp::Vector3::Zero()});
+  }
+  return rows;
+}
+
+// how: the header's COMMENT lines after the first, each ending in a newline.
+std::string OemText(const std::vector<OemRow>& rows,
                     const cr3bp::Case& c,
-                    const ephemeris::Epoch& epoch,
                     const OemOptions& options,
                     const std::string& source,
-                    const std::string& kind) {
-  const ephemeris::SynodicMap map(epoch, c.mu, c.units, options.scale);
-  const char* scale = options.scale == ephemeris::LengthScale::kFixed
-                          ? "fixed length unit (the case's lu_km)"
-                          : "pulsating length unit (the Earth-Moon distance)";
+                    const std::string& kind,
+                    const std::string& how) {
   std::string text = "CCSDS_OEM_VERS = 2.0\n";
-  text += "COMMENT lt3b export of " + source + " (" + kind + ", case " + c.name + "): the " +
-          "synodic CR3BP transfer re-integrated from the file's numbers, sampled every " +
-          ShortestDecimal(options.step_s) + " s and at its end\n";
-  text += std::string("COMMENT mapped through the instantaneous Earth-Moon frame of eraMoon98 ") +
-          "with the " + scale + " (ephemeris/README.md); not propagated in an ephemeris model\n";
+  text += "COMMENT lt3b export of " + source + " (" + kind + ", case " + c.name + "): " + how;
   text += "CREATION_DATE = " + options.creation_date + "\n";
   text += "ORIGINATOR = lt3b\n\n";
 
-  const std::string start = DataEpoch(map.InstantAt(samples.front().t));
-  const std::string stop = DataEpoch(map.InstantAt(samples.back().t));
+  const std::string start = DataEpoch(rows.front().at);
+  const std::string stop = DataEpoch(rows.back().at);
   text += "META_START\n";
   text +=
       "COMMENT REF_FRAME EME2000: the axes of GCRS (eraMoon98's), which EME2000 matches to "
@@ -104,27 +128,86 @@ std::string OemText(const cr3bp::Trajectory& samples,
       "COMMENT mass and thrust at each data line's epoch: epoch, mass (kg), thrust (N), unit "
       "thrust direction in EME2000 (x y z)\n";
   std::string data;
-  for (const cr3bp::TrajectorySample& s : samples.samples) {
-    const ephemeris::Epoch at = map.InstantAt(s.t);
-    const std::string when = DataEpoch(at);
-    const cr3bp::Vector6 inertial = map.ToInertial(s.state, s.t);
-    const double throttle = s.thrust.norm();
-    const cr3bp::Vector3 direction =
-        throttle > 0.0
-            ? cr3bp::Vector3(ephemeris::EarthMoonFrameAt(at).axes * (s.thrust / throttle))
-            : cr3bp::Vector3::Zero();
+  for (const OemRow& row : rows) {
+    const std::string when = DataEpoch(row.at);
     text += Format("COMMENT %s %.6f %.6f % .9f % .9f % .9f\n",
                    when.c_str(),
-                   s.mass * c.spacecraft.mass_kg,
-                   throttle * c.spacecraft.thrust_n,
-                   direction[0],
-                   direction[1],
-                   direction[2]);
+                   row.mass_kg,
+                   row.thrust_n,
+                   row.direction[0],
+                   row.direction[1],
+                   row.direction[2]);
     data += when;
-    for (int i = 0; i < 6; ++i) data += Number(inertial[i]);
+    for (int i = 0; i < 6; ++i) data += Number(row.state[i]);
     data += "\n";
   }
   return text + data;
+}
+
+// The sample times of an export over [0, tf]: every step, and the end (a time within a millionth
+// of a step of it is the end, as SampleEvery has it).
+std::vector<double> SampleTimes(double tf, double step) {
+  std::vector<double> times;
+  for (long i = 0;; ++i) {
+    const double t = static_cast<double>(i) * step;
+    if (t >= tf - 1e-6 * step) break;
+    times.push_back(t);
+  }
+  times.push_back(tf);
+  return times;
+}
+
+// An ephemeris file's transfer, integrated in its model and stopped exactly at each sample time:
+// its states are inertial already.
+OemExport ExportEphemerisFile(const json_io::Json& document,
+                              const std::string& source,
+                              const cr3bp::Case& c,
+                              const ephemeris::Epoch& epoch,
+                              const OemOptions& options) {
+  const json_io::Reader file(document, source);
+  OemExport out;
+  out.kind = "ephemeris";
+  out.tf = json_io::FinalTime(file, c);
+  const ephemeris::Epoch file_epoch =
+      ephemeris::ParseEpoch(file.String("epoch"), source + ": epoch");
+  if (std::abs(file_epoch.SecondsSince(epoch)) > 1e-3) {
+    throw InputError(options.epoch_field + ": an ephemeris file departs at its own epoch, " +
+                     file.String("epoch") + ", not at " + DataEpoch(epoch));
+  }
+  if (const std::string error = OemStepError(options.step_s, out.tf * c.units.tu_s);
+      !error.empty()) {
+    throw InputError(options.step_field + ": " + error);
+  }
+  const std::vector<double> times = SampleTimes(out.tf, options.step_s / c.units.tu_s);
+  const EphemerisFile read = ReadEphemerisFile(document, source, c, times);
+  if (read.status != cr3bp::PropagationStatus::kReachedEnd ||
+      read.trajectory.size() != times.size()) {
+    throw RunFailure(source + ": the re-integration stopped before tf (" +
+                     std::string(cr3bp::ToString(read.status)) + "): nothing exported");
+  }
+  std::vector<OemRow> rows;
+  const double vu_kms = c.units.lu_km / c.units.tu_s;
+  for (const cr3bp::TrajectorySample& s : read.trajectory.samples) {
+    cr3bp::Vector6 km;
+    km << s.state.head<3>() * c.units.lu_km, s.state.tail<3>() * vu_kms;
+    rows.push_back({epoch.Plus(s.t * c.units.tu_s),
+                    km,
+                    s.mass * c.spacecraft.mass_kg,
+                    c.spacecraft.thrust_n,
+                    s.thrust});
+  }
+  out.text = OemText(rows,
+                     c,
+                     options,
+                     source,
+                     out.kind,
+                     "the transfer re-converged in the Earth-Moon-Sun ephemeris model, "
+                     "integrated there again from the file's numbers and stopped every " +
+                         ShortestDecimal(options.step_s) + " s and at its end\n");
+  out.data_lines = static_cast<int>(rows.size());
+  out.start_time = DataEpoch(rows.front().at);
+  out.stop_time = DataEpoch(rows.back().at);
+  return out;
 }
 
 }  // namespace
@@ -175,6 +258,8 @@ OemExport ExportOem(const json_io::Json& document,
     approx::ApproxSolution s = approx::ApproxSolutionFromJson(document, c, source);
     out.tf = s.tf;
     steps = std::move(s.trajectory);
+  } else if (out.kind == "ephemeris") {
+    return ExportEphemerisFile(document, source, c, epoch, options);
   } else if (out.kind == "indirect") {
     shooting::IndirectSolution s = shooting::IndirectSolutionFromJson(document, c, source).solution;
     // A re-integration that stops short (at a primary, out of steps) is a part of the transfer,
@@ -188,7 +273,8 @@ OemExport ExportOem(const json_io::Json& document,
     steps = std::move(s.trajectory);
   } else {
     file.Fail("kind",
-              "must be \"approx\" or \"indirect\" to be exported, got \"" + out.kind + "\"");
+              "must be \"approx\", \"indirect\" or \"ephemeris\" to be exported, got \"" +
+                  out.kind + "\"");
   }
   const double duration_s = out.tf * c.units.tu_s;
   if (const std::string error = OemStepError(options.step_s, duration_s); !error.empty()) {
@@ -198,7 +284,19 @@ OemExport ExportOem(const json_io::Json& document,
   ephemeris::CheckInRange(
       stop, options.epoch_field, "the transfer's end, " + DataEpoch(stop) + " TDB,");
   const cr3bp::Trajectory samples = SampleEvery(steps, c, options.step_s / c.units.tu_s);
-  out.text = OemText(samples, c, epoch, options, source, out.kind);
+  const char* scale = options.scale == ephemeris::LengthScale::kFixed
+                          ? "fixed length unit (the case's lu_km)"
+                          : "pulsating length unit (the Earth-Moon distance)";
+  out.text = OemText(
+      MappedRows(samples, c, epoch, options),
+      c,
+      options,
+      source,
+      out.kind,
+      "the synodic CR3BP transfer re-integrated from the file's numbers, sampled every " +
+          ShortestDecimal(options.step_s) + " s and at its end\n" +
+          "COMMENT mapped through the instantaneous Earth-Moon frame of eraMoon98 with the " +
+          scale + " (ephemeris/README.md); not propagated in an ephemeris model\n");
   out.data_lines = static_cast<int>(samples.size());
   out.start_time = DataEpoch(epoch.Plus(samples.front().t * c.units.tu_s));
   out.stop_time = DataEpoch(stop);

@@ -61,11 +61,14 @@ struct OemExport {
 };
 
 // The OEM of the solution file document (source names it in messages) written for case c, its
-// transfer starting at epoch. Only kinds "approx" and "indirect" are exported, each re-integrated
-// by its reader (approx::ApproxSolutionFromJson, shooting::IndirectSolutionFromJson). InputError
-// names the field: "kind" for another kind, the step (OemStepError), the epoch for a transfer that
-// ends outside the ephemeris's validity, and whatever the reader refuses; RunFailure for an
-// indirect file whose re-integration does not reach its tf.
+// transfer starting at epoch. Kinds "approx" and "indirect" are re-integrated by their readers
+// (approx::ApproxSolutionFromJson, shooting::IndirectSolutionFromJson) and mapped by the
+// options' scale; kind "ephemeris" (validation/ephemeris_transfer.h) is integrated in its own
+// model from its own epoch, which epoch must equal, and stopped exactly at each sample: its
+// states are inertial already. InputError names the field: "kind" for another kind, the step
+// (OemStepError), the epoch for a transfer that ends outside the ephemeris's validity or an
+// ephemeris file's other epoch, and whatever the reader refuses; RunFailure for a file whose
+// re-integration does not reach its tf.
 OemExport ExportOem(const json_io::Json& document,
                     const std::string& source,
                     const cr3bp::Case& c,

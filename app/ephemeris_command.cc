@@ -1,0 +1,61 @@
+// lt3b ephemeris: a CR3BP extremal taken to the Earth-Moon-Sun model at an epoch, open loop and
+// re-converged (validation/ephemeris_transfer.h).
+
+#include <cstdio>
+#include <filesystem>
+
+#include "app/commands.h"
+#include "app/options.h"
+#include "cr3bp/case_toml.h"
+#include "cr3bp/file_io.h"
+#include "cr3bp/input_error.h"
+#include "cr3bp/json_io.h"
+#include "ephemeris/epoch.h"
+#include "validation/ephemeris_transfer.h"
+
+namespace lt3b::app {
+
+Action AddEphemerisCommand(CLI::App& app) {
+  struct Flags {
+    std::string from, epoch, out, case_name;
+  };
+  auto flags = std::make_shared<Flags>();
+  CLI::App* cmd = app.add_subcommand(
+      "ephemeris",
+      "a CR3BP minimum-time extremal in the Earth-Moon-Sun ephemeris model at an epoch: its "
+      "open-loop miss, then re-converged by continuation from the CR3BP");
+  cmd->add_option("--from", flags->from, "indirect solution file without touches (JSON)")
+      ->required();
+  cmd->add_option("--epoch", flags->epoch, "departure epoch, TDB, e.g. 2027-01-15T00:00:00")
+      ->required();
+  cmd->add_option("--out", flags->out, "output directory: ephemeris.json, ephemeris.md, plots")
+      ->required();
+  AddCaseOption(cmd, &flags->case_name, "default: the file's \"case\"");
+
+  return [flags]() {
+    const ephemeris::Epoch epoch = ephemeris::ParseEpoch(flags->epoch, "--epoch");
+    const json_io::Json document = json_io::Parse(ReadFile(flags->from), flags->from);
+    const cr3bp::Case c = flags->case_name.empty() ? FileCase(document, flags->from)
+                                                   : cr3bp::LoadCase(flags->case_name);
+    validation::EphemerisTransferOptions options;
+    options.epoch_field = "--epoch";
+    const validation::EphemerisTransfer transfer =
+        validation::RunEphemerisTransfer(document, flags->from, c, epoch, options);
+    const std::filesystem::path dir(flags->out);
+    std::error_code error;
+    std::filesystem::create_directories(dir, error);
+    if (error) throw InputError("--out: cannot create " + dir.string() + ": " + error.message());
+    const std::string report = validation::EphemerisTransferReport(transfer, c);
+    WriteFileAtomically((dir / "ephemeris.json").string(),
+                        json_io::Dump(validation::EphemerisTransferToJson(transfer, c, options)));
+    WriteFileAtomically((dir / "ephemeris.md").string(), report);
+    const validation::PlotResult plots =
+        validation::PlotEphemerisTransfer(transfer, c, dir.string());
+    std::printf("%s\n", report.c_str());
+    if (!plots.message.empty()) std::printf("%s\n", plots.message.c_str());
+    std::printf("wrote ephemeris.json, ephemeris.md and the plots in %s\n", dir.string().c_str());
+    return transfer.continuation.IsSolutionUsable() ? 0 : 1;
+  };
+}
+
+}  // namespace lt3b::app
