@@ -23,8 +23,8 @@ BodyTable::BodyTable(const Epoch& epoch,
   first_tu_ = -margin * step_tu_;
   const Epoch first = epoch.Plus(first_tu_ * units.tu_s);
   const Epoch last = epoch.Plus((first_tu_ + (nodes - 1) * step_tu_) * units.tu_s);
-  CheckInRange(first, field, "the ephemeris table's start, " + FormatEpoch(first, 3));
-  CheckInRange(last, field, "the ephemeris table's end, " + FormatEpoch(last, 3));
+  CheckInRange(first, field, "the ephemeris table's start, " + FormatEpoch(first, 3) + " TDB,");
+  CheckInRange(last, field, "the ephemeris table's end, " + FormatEpoch(last, 3) + " TDB,");
   moon_.reserve(nodes);
   sun_.reserve(nodes);
   for (int k = 0; k < nodes; ++k) {
