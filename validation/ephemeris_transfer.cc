@@ -25,15 +25,6 @@ Json Array(const Eigen::VectorXd& v) {
   return a;
 }
 
-// The problem of a case at an epoch with the table over [0, tf + margin].
-shooting::EphemerisProblem ProblemFor(const cr3bp::Case& c,
-                                      const ephemeris::Epoch& epoch,
-                                      double tf,
-                                      double margin,
-                                      const std::string& field) {
-  return shooting::EphemerisProblem::FromCase(c, epoch, tf + margin, field);
-}
-
 // The lowest altitude over the Earth at the accepted steps of an inertial trajectory, km: an
 // upper bound on the perigees' (no event locates them), to say whether the extremal dips below
 // the surface, as the unconstrained CR3BP ones of 10 N do.
@@ -83,8 +74,8 @@ EphemerisTransfer RunEphemerisTransfer(const json_io::Json& document,
   out.cr3bp_n_rev = s.reintegration.n_rev;
   out.cr3bp_trajectory = s.trajectory;
   out.cr3bp_min_altitude_km = s.reintegration.min_altitude.earth_km;
-  const shooting::EphemerisProblem problem =
-      ProblemFor(c, epoch, s.tf, options.table_margin_tu, options.epoch_field);
+  const shooting::EphemerisProblem problem = shooting::EphemerisProblem::FromCase(
+      c, epoch, s.tf + options.table_margin_tu, options.epoch_field);
 
   // Open loop: the image's costates from the fixed map's departure, in the full model.
   const shooting::UnitCostate z = shooting::MappedUnitCostate(problem, s.lambda0);
@@ -110,8 +101,8 @@ json_io::Json EphemerisTransferToJson(const EphemerisTransfer& transfer,
                                       const cr3bp::Case& c,
                                       const EphemerisTransferOptions& options) {
   const shooting::EphemerisSolution& s = transfer.continuation.solution;
-  const shooting::EphemerisProblem problem =
-      ProblemFor(c, transfer.epoch, s.tf, options.table_margin_tu, options.epoch_field);
+  const shooting::EphemerisProblem problem = shooting::EphemerisProblem::FromCase(
+      c, transfer.epoch, s.tf + options.table_margin_tu, options.epoch_field);
   const shooting::BoundaryPoint departure = problem.Departure(s.eps);
   const shooting::BoundaryPoint arrival = problem.Target(s.tf, s.eps);
   Json j = json_io::SolutionHeader("ephemeris", c);
