@@ -38,7 +38,7 @@ Action AddApproxCommand(CLI::App& app) {
     }
     // A polish that did not reach feasibility is a numerical failure; swarm-only runs make no
     // claim of exactness.
-    return (run.options.polish && !run.summary.IsSolutionUsable()) ? 1 : 0;
+    return (run.options.polish && !run.summary.IsSolutionUsable()) ? kExitRunFailed : 0;
   };
 }
 

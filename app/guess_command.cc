@@ -39,7 +39,7 @@ Action AddGuessCommand(CLI::App& app) {
       std::printf("costate estimate failed (%s): %s\n",
                   std::string(indirect::ToString(guess.status)).c_str(),
                   guess.message.c_str());
-      return 1;
+      return kExitRunFailed;
     }
     std::printf("case %s from %s: N_rev %d, tf %.6f TU, %zu samples\n",
                 c.name.c_str(),

@@ -120,7 +120,7 @@ Action AddPlotCommand(CLI::App& app) {
       const std::string extension = std::filesystem::path(file).extension().string();
       return extension == ".png" || extension == ".svg";
     });
-    return images ? 0 : 1;
+    return images ? 0 : kExitRunFailed;
   };
 }
 

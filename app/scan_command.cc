@@ -100,7 +100,7 @@ Action AddScanCommand(CLI::App& app) {
       WriteFileAtomically(stem.string() + ".md", validation::ToMarkdown(judged, scan));
       WriteFileAtomically(flags->out, json_io::Dump(validation::ToJson(judged, scan)));
     }
-    return scan.fastest_feasible_n_rev ? 0 : 1;
+    return scan.fastest_feasible_n_rev ? 0 : kExitRunFailed;
   };
 }
 

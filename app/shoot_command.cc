@@ -89,7 +89,7 @@ Action AddShootCommand(CLI::App& app) {
     if (!flags->csv.empty()) {
       WriteFileAtomically(flags->csv, shooting::TrajectoryCsv(shot.solution.trajectory));
     }
-    return shot.Succeeded() ? 0 : 1;
+    return shot.Succeeded() ? 0 : kExitRunFailed;
   };
 }
 

@@ -124,7 +124,7 @@ Action AddVerifyCommand(CLI::App& app) {
         approx_s,
         shoot_s,
         seconds_since(start));
-    return shot.Succeeded() ? 0 : 1;
+    return shot.Succeeded() ? 0 : kExitRunFailed;
   };
 }
 
