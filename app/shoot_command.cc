@@ -18,7 +18,7 @@ namespace lt3b::app {
 namespace {
 
 // The file given to flag, parsed; a file that the other flag takes is refused with a line that
-// names that flag, because `--guess approx.json` was this command's interface until issue 20.
+// names that flag: `--guess approx.json` is the mistake this catches.
 json_io::Json ReadFor(const std::string& path, const std::string& flag) {
   json_io::Json j = json_io::Parse(ReadFile(path), path);
   const std::string kind = indirect::FileKind(j);

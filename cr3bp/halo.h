@@ -1,7 +1,7 @@
 #ifndef LT3B_CR3BP_HALO_H_
 #define LT3B_CR3BP_HALO_H_
 
-// Periodic halo orbits of the ballistic CR3BP about L1 and L2 (issue 19): Richardson's third-order
+// Periodic halo orbits of the ballistic CR3BP about L1 and L2: Richardson's third-order
 // first guess, the differential correction of a symmetric halo (two perpendicular y = 0
 // crossings half a period apart), and the orbit as a state-at-phase function X_h(tau).
 //
@@ -222,7 +222,7 @@ struct CaseHalo {
 };
 CaseHalo CorrectCaseTarget(const Case& c, HaloCorrectorOptions options, double mu);
 
-// The halo a problem arrives on with the insertion phase free (--arrival halo, issue 19), and the
+// The halo a problem arrives on with the insertion phase free (--arrival halo), and the
 // phase of its fixed target on it, where a free-phase solve starts.
 struct HaloArrival {
   HaloOrbit orbit;

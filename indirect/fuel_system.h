@@ -1,7 +1,7 @@
 #ifndef LT3B_INDIRECT_FUEL_SYSTEM_H_
 #define LT3B_INDIRECT_FUEL_SYSTEM_H_
 
-// The minimum-fuel Pontryagin system (issue 18): fixed tf, free final mass, throttle u in [0, 1],
+// The minimum-fuel Pontryagin system: fixed tf, free final mass, throttle u in [0, 1],
 // cost J = (tmax/c) lambda0 ∫ u dt, smoothed by Bertrand-Épenoy's quadratic family
 //
 //   J_eps = (tmax/c) lambda0 ∫ (u - eps u (1 - u)) dt,        eps in [0, 1].

@@ -4,8 +4,7 @@
 // The variational equations Phi' = A Phi of the minimum-time system, written on the block
 // structure of A = d(dy/dt)/dy instead of as MinTimeSystem::Jacobian (14 Ceres Jets through
 // Derivative) times a dense 14x14 Phi: most of A is zero, identity or the constant Coriolis
-// matrix, so only four 3x3 blocks need products (issue 14 item 5, "the STM at a third of its
-// cost").
+// matrix, so only four 3x3 blocks need products.
 //
 // With y = [r, v, m, lr, lv, lm], alpha = -lv/|lv|, a = tmax/m, G = dg/dr (symmetric,
 // EffectiveGravityGradient) and W = dh/dv = [[0, 2, 0], [-2, 0, 0], [0, 0, 0]] (Coriolis; the

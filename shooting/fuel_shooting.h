@@ -2,8 +2,7 @@
 #define LT3B_SHOOTING_FUEL_SHOOTING_H_
 
 // Shooting of the minimum-fuel problem (indirect/fuel_system.h) at a fixed tf, and the homotopy
-// from a minimum-time extremal to the bang-bang solution (issue 18; shooting/README.md, "Minimum
-// fuel").
+// from a minimum-time extremal to the bang-bang solution (shooting/README.md, "Minimum fuel").
 //
 // Unknowns: lambda(0) = [lr, lv, lm] (7), cost multiplier 1, the layout of the min-time files.
 // Residuals (7): r(tf) - rf, v(tf) - vf, lm(tf) (free final mass; tf fixed: no H condition).

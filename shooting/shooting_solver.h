@@ -287,7 +287,7 @@ class ShootingSolver {
     // not share the solve's integration error.
     cr3bp::IntegratorOptions reintegration = cr3bp::IntegratorOptions::WithTolerance(1e-14);
     // Converged: |r(tf) - rf| < position_tolerance (LU) and |v(tf) - vf| < velocity_tolerance
-    // (VU) on the re-integration (issue 4).
+    // (VU) on the re-integration.
     double position_tolerance = 1e-9;
     double velocity_tolerance = 1e-9;
     // ... and, at each touch of the altitude bound, |altitude - bound| < this (km; 1e-6 km is

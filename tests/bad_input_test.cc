@@ -1,4 +1,4 @@
-// Bad input below the command line (issue 8): the readers of files and JSON fields that every
+// Bad input below the command line: the readers of files and JSON fields that every
 // subcommand shares. The command-line classes, with their exit code, are in cli_test.cc.
 
 #include <gtest/gtest.h>

@@ -1,5 +1,5 @@
 // The lt3b executable's handling of bad input: one line on stderr naming the file, the field and
-// what is allowed, exit code 2, and no output file written (issue 8). Each test is one class of
+// what is allowed, exit code 2, and no output file written. Each test is one class of
 // bad input, from the command line, a case file or a solution file.
 
 #include <gtest/gtest.h>

@@ -89,8 +89,8 @@ TEST(CostateEstimateTest, TimeWeightsAndAngleStatistics) {
       std::sqrt((0.25 * 1 + 0.75 * 4 + 0.75 * 9 + 0.3125 * 16 + 0.0625 * 2500) / 2.125));
 }
 
-// Issue 3's recovery test: only the sampled state and thrust direction of a 1 TU extremal go in,
-// and lambda(0) comes back to the issue's 1e-6 of |lambda|, with or without the extremal
+// The recovery test: only the sampled state and thrust direction of a 1 TU extremal go in, and
+// lambda(0) comes back to 1e-6 of |lambda|, with or without the extremal
 // refinement. The path stages alone are limited to ~5e-9 by the quintic Hermite path (6e-11 of
 // the Earth distance, growing to 3e-8 in lv over the arc) seen through the weakest costate
 // direction, which the thrust history pins ~3e4 times less than the strongest; the refinement

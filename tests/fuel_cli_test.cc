@@ -1,4 +1,4 @@
-// lt3b fuel's bad input (issue 18): one line on stderr naming the field, exit 2, nothing written.
+// lt3b fuel's bad input: one line on stderr naming the field, exit 2, nothing written.
 
 #include <gtest/gtest.h>
 

@@ -236,7 +236,7 @@ TEST(MultipleShootingSolverTest, InitialNodesFollowTheGuide) {
   }
 }
 
-// Issue 4: from a guess kPerturbation off (relative, every costate and tf) and the extremal's path
+// From a guess kPerturbation off (relative, every costate and tf) and the extremal's path
 // as the guide, multiple shooting alone (no single-shooting finish) recovers lambda(0) and tf,
 // and its single re-integration says converged.
 TEST(MultipleShootingSolverTest, RecoversASyntheticExtremal) {

@@ -1,4 +1,4 @@
-// Numerical failure as a status, never a crash or a hang (issue 8): the approximate solver among
+// Numerical failure as a status, never a crash or a hang: the approximate solver among
 // trajectories that end in a primary or turn non-finite, shooting from random costates under its
 // wall-clock guard, the propagation's own guard, and `lt3b verify` from a nonsense law.
 

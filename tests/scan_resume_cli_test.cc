@@ -1,4 +1,4 @@
-// lt3b scan writes each row as it ends and a rerun reads the rows back (issue 30): the same
+// lt3b scan writes each row as it ends and a rerun reads the rows back: the same
 // scan.json without running them again, and rows of other settings refused.
 
 #include <gtest/gtest.h>

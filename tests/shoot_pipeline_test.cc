@@ -110,7 +110,7 @@ TEST(ShootPipelineTest, TheFiveNewtonSpiralConvergesOnceTheIntegrationIsTightene
   ASSERT_TRUE(summary.record.tolerances.has_value());
   EXPECT_EQ(summary.record.tolerances->solve_rel, 1e-14);
   EXPECT_EQ(summary.record.tolerances->check_rel, 1e-15);
-  // Issue 16: this extremal's perigees are all above the case's 200 km (its lowest, 400 km, is
+  // This extremal's perigees are all above the case's 200 km (its lowest, 400 km, is
   // the GTO perigee at t = 0), so no touch is active and the result is the unconstrained one.
   EXPECT_EQ(summary.altitude.termination, AltitudeContinuationTermination::kNotNeeded);
   EXPECT_FALSE(summary.unconstrained.has_value());

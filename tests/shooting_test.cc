@@ -195,7 +195,7 @@ TEST(ShootingSolverTest, JacobianMatchesCentralDifferences) {
   }
 }
 
-// Issue 4: from a guess 1e-3 off (relative, every component and tf) the solver recovers the
+// From a guess 1e-3 off (relative, every component and tf) the solver recovers the
 // extremal's lambda(0) and tf, and its own re-integration says converged.
 TEST(ShootingSolverTest, RecoversASyntheticExtremal) {
   // The solve stops at |residual| <= 1e-10 and the Jacobian's smallest singular value here is

@@ -1,4 +1,4 @@
-// `lt3b sweep` end to end with the real executable: the bad inputs of issue 21 (one line, exit
+// `lt3b sweep` end to end with the real executable: its bad inputs (one line, exit
 // 2, nothing written), a local run of real verify tasks with --jobs 2, its rerun (nothing runs
 // again) and `sweep collect`; a scan plan and a fuel plan of seconds, collected.
 

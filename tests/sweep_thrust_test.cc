@@ -1,4 +1,4 @@
-// Thrust as a case parameter (issue 21, item 1): cr3bp::CaseAtThrust and lt3b's --thrust-n.
+// Thrust as a case parameter: cr3bp::CaseAtThrust and lt3b's --thrust-n.
 
 #include <gtest/gtest.h>
 

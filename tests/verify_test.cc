@@ -33,7 +33,7 @@ TEST(VerifyTest, FromAStoredApproxSolutionItConvergesAndReportsIt) {
   const shooting::RecordedExtremal file =
       shooting::IndirectSolutionFromJson(indirect, c, indirect_path);
   EXPECT_TRUE(file.IsConverged());
-  // Converged means the re-integration meets the target to 1e-9 (issue 4), as the file says.
+  // Converged means the re-integration meets the target to 1e-9, as the file says.
   EXPECT_LT(indirect.at("reintegration").at("pos_err").get<double>(), 1e-9);
   EXPECT_LT(indirect.at("reintegration").at("vel_err").get<double>(), 1e-9);
   // Always-on thrust: the propellant of tf from the spacecraft in SI.

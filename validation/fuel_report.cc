@@ -50,7 +50,7 @@ Json FuelToJson(const shooting::FuelSolution& s,
   const cr3bp::IntegratorOptions reintegration = shooting::FuelOptions{}.reintegration;
   Json j = json_io::SolutionHeader("fuel", c);
   j["description"] =
-      "Minimum-fuel extremal at fixed tf (issue 18; shooting/README.md, Minimum fuel). lambda0 = "
+      "Minimum-fuel extremal at fixed tf (shooting/README.md, Minimum fuel). lambda0 = "
       "[lr_x, lr_y, lr_z, lv_x, lv_y, lv_z, lm] at t = 0, synodic, cost multiplier 1, m(0) = 1. "
       "Switching function S = 1 - c |lv| / m - lm; throttle u = 1 where S < 0, u = 0 where S > 0 "
       "(eps = 0), u = clamp((eps - S) / (2 eps), 0, 1) for eps > 0; thrust direction -lv/|lv|; "

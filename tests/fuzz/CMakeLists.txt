@@ -1,4 +1,4 @@
-# libFuzzer targets for the parsers of lt3b's input files (issue 8); only with -DLT3B_FUZZ=ON and
+# libFuzzer targets for the parsers of lt3b's input files; only with -DLT3B_FUZZ=ON and
 # clang++. Each links only the stage that holds its parser. Run one as
 #   <name>_fuzz -max_total_time=600 tests/fuzz/corpus/<name>/
 function(lt3b_add_fuzzer name library)
