@@ -1,5 +1,5 @@
 // lt3b fuel: the minimum-fuel transfer at a fixed tf by homotopy from a minimum-time extremal
-// (issue 18; shooting/README.md, "Minimum fuel").
+// (shooting/README.md, "Minimum fuel").
 
 #include <algorithm>
 #include <chrono>
@@ -19,6 +19,7 @@
 #include "shooting/fuel_shooting.h"
 #include "shooting/solution_io.h"
 #include "validation/fuel_report.h"
+#include "validation/ladder.h"
 
 namespace lt3b::app {
 namespace {
@@ -49,18 +50,12 @@ struct FuelStart {
 // without the bound, read back (and re-integrated) from its file.
 std::vector<FuelStart> LadderStarts(const std::string& dir, const cr3bp::Case& c) {
   const std::string path = (std::filesystem::path(dir) / "ladder.json").string();
-  const json_io::Json j = json_io::Parse(ReadFile(path), path);
-  const json_io::Reader file(j, path);
-  if (file.String("kind") != "ladder") {
-    file.Fail("kind", "must be \"ladder\", got \"" + file.String("kind") + "\"");
-  }
   std::vector<FuelStart> starts;
-  for (const json_io::Reader& row : file.Objects("rows")) {
-    const double thrust = row.Number("thrust_n");
-    if (std::abs(thrust - c.spacecraft.thrust_n) > 1e-9 * thrust || !row.Boolean("converged")) {
+  for (const validation::LadderRow& row : validation::ReadLadderFile(path).rows) {
+    if (std::abs(row.thrust_n - c.spacecraft.thrust_n) > 1e-9 * row.thrust_n || !row.converged) {
       continue;
     }
-    const std::string name = row.String("unconstrained_file");
+    const std::string& name = row.unconstrained_file;
     if (name.empty()) continue;
     const std::string family = (std::filesystem::path(dir) / name).string();
     const shooting::RecordedExtremal e =

@@ -26,6 +26,17 @@ std::string_view ToString(RevolutionContinuationTermination termination) {
   return "unknown";
 }
 
+SolveRecord RotationRecord(const RevolutionContinuationSummary& summary) {
+  SolveRecord record;
+  record.method = Format("rotation from N_rev %d", summary.from_n_rev);
+  record.status = summary.final_solve.status;
+  record.message = summary.final_solve.message;
+  record.tolerances = summary.final_solve.tolerances;
+  record.iterations = summary.final_solve.iterations;
+  record.wall_s = summary.curve.wall_s + summary.final_solve.wall_s;
+  return record;
+}
+
 std::string RevolutionContinuationSummary::FullReport() const {
   return Format(
       "Revolution continuation summary\n"

@@ -19,6 +19,7 @@
 
 #include "shooting/arclength.h"
 #include "shooting/shooting_solver.h"
+#include "shooting/solution_io.h"
 
 namespace lt3b::shooting {
 
@@ -50,6 +51,11 @@ struct RevolutionContinuationSummary {
   std::string BriefReport() const;
   std::string FullReport() const;
 };
+
+// The record of one rotation for the extremal's file: method "rotation from N_rev K", the
+// status, message and tolerances of the final solve at the real target, its iterations, and the
+// wall time of the curve and that solve. The source is the caller's to name.
+SolveRecord RotationRecord(const RevolutionContinuationSummary& summary);
 
 // The target rotated by angle phi about the Earth (see above).
 cr3bp::Vector6 RotatedAboutEarth(const cr3bp::Vector6& target, double mu, double phi);

@@ -91,8 +91,9 @@ IndirectSolution RotateToFamily(const ShootingProblem& problem,
         problem, options.solver, rotation, solution.lambda0, solution.tf, from, direction, &s);
     Report(options,
            Format("rotation from N_rev %d to %d: ", from, from + direction) + s.BriefReport());
-    record.iterations += s.final_solve.iterations;
-    record.wall_s += s.curve.wall_s + s.final_solve.wall_s;
+    const SolveRecord step = RotationRecord(s);
+    record.iterations += step.iterations;
+    record.wall_s += step.wall_s;
     if (!s.IsSolutionUsable() || !rotated.converged ||
         rotated.reintegration.n_rev != from + direction) {
       summary->family_missed = Format(
@@ -107,9 +108,9 @@ IndirectSolution RotateToFamily(const ShootingProblem& problem,
       return solution;
     }
     solution = std::move(rotated);
-    record.status = s.final_solve.status;
-    record.message = s.final_solve.message;
-    record.tolerances = s.final_solve.tolerances;
+    record.status = step.status;
+    record.message = step.message;
+    record.tolerances = step.tolerances;
   }
   record.method += Format(" + rotation from N_rev %d to %d", landed, family);
   return solution;

@@ -232,13 +232,7 @@ struct Walk {
                                                                        &summary);
     Say(o, "    " + summary.BriefReport());
     if (!rotated.converged) return std::nullopt;
-    shooting::SolveRecord record;
-    record.method = Format("rotation from N_rev %d", from.n_rev);
-    record.status = summary.final_solve.status;
-    record.message = summary.final_solve.message;
-    record.tolerances = summary.final_solve.tolerances;
-    record.iterations = summary.final_solve.iterations;
-    record.wall_s = summary.curve.wall_s + summary.final_solve.wall_s;
+    shooting::SolveRecord record = shooting::RotationRecord(summary);
     std::optional<IndirectSolution> unconstrained;
     shooting::AltitudeContinuationSummary altitude;
     const IndirectSolution bounded = shooting::RespectAltitudeBound(
@@ -367,12 +361,6 @@ struct Walk {
   }
 };
 
-std::optional<std::array<int, 2>> ScanCounts(const json_io::Reader& file) {
-  if (file.Field("scan_n_rev").is_null()) return std::nullopt;
-  const std::vector<double> n = file.Numbers("scan_n_rev", 2);
-  return std::array<int, 2>{static_cast<int>(n[0]), static_cast<int>(n[1])};
-}
-
 // The levels an earlier run with the same settings wrote to o.dir/ladder.json, their rows
 // without the extremals (Walk::ReadBack reads those from the files when a level is needed);
 // none without the file. A file of other settings is an InputError: a rerun resumes, it does
@@ -383,39 +371,26 @@ std::map<double, LadderLevel, std::greater<>> Resumed(const cr3bp::Case& c,
   std::map<double, LadderLevel, std::greater<>> done;
   const std::string path = (std::filesystem::path(o.dir) / "ladder.json").string();
   if (!std::filesystem::exists(path)) return done;
-  const json_io::Json j = json_io::Parse(ReadFile(path), path);
-  const json_io::Reader file(j, path);
-  json_io::CheckSolutionHeader(file, "ladder", c);
-  const std::vector<double> range = file.Numbers("range_n", 2);
-  const bool same = file.String("case") == c.name && range[0] == o.first_thrust_n &&
-                    range[1] == o.last_thrust_n && file.Integer("points") == o.points &&
-                    file.Integer("families") == o.families &&
-                    file.String("tracked_source") == o.tracked_source &&
-                    ScanCounts(file) == o.scan_n_rev;
+  LadderFile file = ReadLadderFile(path, &c);
+  const bool same = file.case_name == c.name && file.range_n[0] == o.first_thrust_n &&
+                    file.range_n[1] == o.last_thrust_n && file.points == o.points &&
+                    file.families == o.families && file.tracked_source == o.tracked_source &&
+                    file.scan_n_rev == o.scan_n_rev;
   if (!same) {
     throw InputError("--out: " + path +
                      " is a ladder of other settings (case, --thrust-n, --points, --families or "
                      "--from); rerun with those, or give another --out");
   }
-  for (const json_io::Reader& r : file.Objects("rows")) {
-    LadderRow row;
-    row.thrust_n = r.Number("thrust_n");
+  for (std::size_t k = 0; k < file.rows.size(); ++k) {
+    LadderRow& row = file.rows[k];
     if (!(row.thrust_n <= levels.front() && row.thrust_n >= levels.back())) {
-      r.Fail("thrust_n", Format("%.17g N is outside the range of these settings", row.thrust_n));
+      throw InputError(
+          Format("%s: rows[%zu].thrust_n %.17g N is outside the range of these "
+                 "settings",
+                 path.c_str(),
+                 k,
+                 row.thrust_n));
     }
-    row.n_rev = r.Integer("n_rev", 0, json_io::kMaxNrev);
-    row.converged = r.Boolean("converged");
-    if (row.converged) {
-      row.tf = r.Number("tf");
-      row.unconstrained_tf = r.Number("unconstrained_tf");
-      row.m_p = r.Number("m_p");
-      row.min_altitude_km = r.Number("min_altitude_km");
-    }
-    row.touches = r.Integer("touches");
-    row.tracked = r.Boolean("tracked");
-    row.route = r.String("route");
-    row.file = r.String("file");
-    row.unconstrained_file = r.String("unconstrained_file");
     LadderLevel& level = done[row.thrust_n];
     level.thrust_n = row.thrust_n;
     level.rows.push_back(std::move(row));
@@ -439,6 +414,45 @@ const std::vector<PublishedLadderLevel>& ZhengTopputoFuelLadder() {
                                                           {1, 84.3688},
                                                           {0.6, 140.2678}};
   return table;
+}
+
+LadderFile ReadLadderFile(const std::string& path, const cr3bp::Case* start) {
+  const json_io::Json j = json_io::Parse(ReadFile(path), path);
+  const json_io::Reader file(j, path);
+  if (start != nullptr) {
+    json_io::CheckSolutionHeader(file, "ladder", *start);
+  } else if (file.String("kind") != "ladder") {
+    file.Fail("kind", "must be \"ladder\", got \"" + file.String("kind") + "\"");
+  }
+  LadderFile ladder;
+  ladder.case_name = file.String("case");
+  const std::vector<double> range = file.Numbers("range_n", 2);
+  ladder.range_n = {range[0], range[1]};
+  ladder.points = file.Integer("points");
+  ladder.families = file.Integer("families");
+  ladder.tracked_source = file.String("tracked_source");
+  if (!file.Field("scan_n_rev").is_null()) {
+    const std::vector<double> n = file.Numbers("scan_n_rev", 2);
+    ladder.scan_n_rev = std::array<int, 2>{static_cast<int>(n[0]), static_cast<int>(n[1])};
+  }
+  for (const json_io::Reader& r : file.Objects("rows")) {
+    LadderRow& row = ladder.rows.emplace_back();
+    row.thrust_n = r.Number("thrust_n");
+    row.n_rev = r.Integer("n_rev", 0, json_io::kMaxNrev);
+    row.converged = r.Boolean("converged");
+    if (row.converged) {
+      row.tf = r.Number("tf");
+      row.unconstrained_tf = r.Number("unconstrained_tf");
+      row.m_p = r.Number("m_p");
+      row.min_altitude_km = r.Number("min_altitude_km");
+    }
+    row.touches = r.Integer("touches");
+    row.tracked = r.Boolean("tracked");
+    row.route = r.String("route");
+    row.file = r.String("file");
+    row.unconstrained_file = r.String("unconstrained_file");
+  }
+  return ladder;
 }
 
 void LadderOptions::Validate() const {

@@ -97,6 +97,23 @@ struct LadderResult {
   PlotResult plots;  // PlotLadder's, once the walk has ended
 };
 
+// ladder.json as RunLadder writes it (ToJson): the settings a rerun must repeat to resume, and
+// the rows without their extremals (each row's files hold those).
+struct LadderFile {
+  std::string case_name;
+  std::array<double, 2> range_n{};  // the range as given (N), either order
+  int points = 0;
+  int families = 0;
+  std::string tracked_source;
+  std::optional<std::array<int, 2>> scan_n_rev;
+  std::vector<LadderRow> rows;  // in the file's order
+};
+
+// Reads path (a ladder.json). With start, the case the ladder started from, the file's header
+// must belong to it; without, only its kind is checked (the case of another level differs from
+// the start's in thrust). InputError names the file and the field.
+LadderFile ReadLadderFile(const std::string& path, const cr3bp::Case* start = nullptr);
+
 // The levels of the range: log-spaced, the case's own and the published ladder's inside it,
 // merged where within 0.1 % of each other; descending.
 std::vector<double> LadderLevels(const LadderOptions& options, double case_thrust_n);

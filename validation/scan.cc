@@ -584,13 +584,7 @@ ScanResult Scan(const cr3bp::Case& judged, const ScanOptions& options) {
     } else {
       // The rotation follows the family without the bound; the bound is then the pipeline's
       // last stage, as for a guide.
-      shooting::SolveRecord record;
-      record.method = family.route;
-      record.status = family.rotation.final_solve.status;
-      record.tolerances = family.rotation.final_solve.tolerances;
-      record.message = family.rotation.BriefReport();
-      record.iterations = family.rotation.final_solve.iterations;
-      record.wall_s = family.rotation.curve.wall_s + family.rotation.final_solve.wall_s;
+      shooting::SolveRecord record = shooting::RotationRecord(family.rotation);
       record.source = "rotation";
       const shooting::SolveRecord unbounded_record = record;
       std::optional<shooting::IndirectSolution> unconstrained;
