@@ -2,13 +2,13 @@
 // and its continuation on the bound (shooting/altitude_continuation.h).
 //
 // A constructed problem whose touch solution is known: the committed 10 N extremal
-// (docs/10N/indirect_unconstrained.json) is propagated to its lowest perigee t_p, at radius r_p;
-// there its lr jumps by 2 nu d (nu chosen, d = r - r_E), and the propagation goes on to tf. lm(0)
-// is then shifted so that lm(tf) = 0 (lm enters no other equation, so the path does not move) and
-// the whole costate, nu with it, scaled so that H(0) = 0 with the cost multiplier 1 (the path does
-// not move either). With the bound's radius R = r_p and the end point as the target, (lambda(0),
-// tf, t_p, nu) meets every condition exactly: a perigee (dS/dt = 0) at R before the jump, the jump
-// along dS/dr, lm(tf) = 0, H(0) = 0 and H continuous across t_p (dS/dt = 0 there).
+// (tests/data/10N_verify_indirect_unconstrained.json) is propagated to its lowest perigee t_p, at
+// radius r_p; there its lr jumps by 2 nu d (nu chosen, d = r - r_E), and the propagation goes on to
+// tf. lm(0) is then shifted so that lm(tf) = 0 (lm enters no other equation, so the path does not
+// move) and the whole costate, nu with it, scaled so that H(0) = 0 with the cost multiplier 1 (the
+// path does not move either). With the bound's radius R = r_p and the end point as the target,
+// (lambda(0), tf, t_p, nu) meets every condition exactly: a perigee (dS/dt = 0) at R before the
+// jump, the jump along dS/dr, lm(tf) = 0, H(0) = 0 and H continuous across t_p (dS/dt = 0 there).
 
 #include "indirect/altitude_bound.h"
 
@@ -46,7 +46,7 @@ shooting::RecordedExtremal ReadCommitted(const cr3bp::Case& c, const std::string
 }
 
 shooting::RecordedExtremal Committed10N(const cr3bp::Case& c) {
-  return ReadCommitted(c, "docs/10N/indirect_unconstrained.json");
+  return ReadCommitted(c, "tests/data/10N_verify_indirect_unconstrained.json");
 }
 
 struct Constructed {
@@ -331,14 +331,14 @@ TEST(AltitudeContinuationTest, RaisesThe10NExtremalToTheBound) {
   EXPECT_LT(s.reintegration.h_drift, 1e-10);
 }
 
-// The N_rev 7 family (the published extremal's, docs/10N-nrev7/indirect.json, unconstrained):
+// The N_rev 7 family (the published extremal's, tests/data/10N_nrev7_indirect.json, unconstrained):
 // its lowest perigee (t = 0.18, 781 km below the surface) touches first, and on the way up the
 // first perigee (t = 0.09) falls below the bound and is added as a second touch (shooting/
 // README.md's table). With no active-set change allowed the same continuation stalls where the
 // second perigee meets the bound, and says so: not converged, the last bound below 200 km.
 TEST(AltitudeContinuationTest, AddsATouchOnTheWayAndStallsWithoutTheChange) {
   const cr3bp::Case c = Case10N();
-  const shooting::RecordedExtremal file = ReadCommitted(c, "docs/10N-nrev7/indirect.json");
+  const shooting::RecordedExtremal file = ReadCommitted(c, "tests/data/10N_nrev7_indirect.json");
   const shooting::ShootingProblem problem = shooting::ShootingProblem::FromCase(c);
   const shooting::ShootingSolver::Options options;
   shooting::ShootingSolver::Summary free_summary;

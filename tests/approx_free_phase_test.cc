@@ -88,14 +88,14 @@ TEST(ApproxFreePhaseTest, TargetAngleStaysOnOneBranchAroundTheOrbit) {
   EXPECT_GT(widest, 1e-2);  // the angle does move along the orbit: the test sees the branch
 }
 
-// From the committed 10 N fixed-point solution (docs/10N/approx.json, N_rev 5), a few steps of
-// the polish with tau free: tf can only fall (the fixed point is a feasible start), tau leaves the
-// fixed target's phase, and the end point is on the halo at tau by an independent check, the law
-// re-integrated at 1e-14 against X_h(tau) propagated by the core's DOPRI5 from the halo's
+// From the committed 10 N fixed-point solution (tests/data/10N_verify_approx.json, N_rev 5), a few
+// steps of the polish with tau free: tf can only fall (the fixed point is a feasible start), tau
+// leaves the fixed target's phase, and the end point is on the halo at tau by an independent check,
+// the law re-integrated at 1e-14 against X_h(tau) propagated by the core's DOPRI5 from the halo's
 // initial state.
 TEST(ApproxFreePhaseTest, PolishWithTheFreePhaseEndsOnTheHaloAtTau) {
   FreePhaseCase fc;
-  const std::string path = std::string(LT3B_SOURCE_DIR) + "/docs/10N/approx.json";
+  const std::string path = std::string(LT3B_SOURCE_DIR) + "/tests/data/10N_verify_approx.json";
   const ApproxSolution file =
       ApproxSolutionFromJson(json_io::Parse(ReadFile(path), path), fc.c, path);
   ASSERT_FALSE(file.tau);

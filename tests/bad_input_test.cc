@@ -32,7 +32,8 @@ void ExpectInputError(Call call, const std::string& message) {
 // A minimal 10 N indirect file: the header as shooting::ToJson writes it and the keys the reader
 // needs, from the committed unconstrained 10 N extremal.
 nlohmann::json IndirectFile(const cr3bp::Case& c) {
-  const std::string path = std::string(LT3B_SOURCE_DIR) + "/docs/10N/indirect_unconstrained.json";
+  const std::string path =
+      std::string(LT3B_SOURCE_DIR) + "/tests/data/10N_verify_indirect_unconstrained.json";
   const nlohmann::json committed = json_io::Parse(ReadFile(path), path);
   nlohmann::json j = json_io::SolutionHeader("indirect", c);
   for (const char* key : {"tf", "n_rev", "converged", "status", "lambda0"}) {

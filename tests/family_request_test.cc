@@ -15,7 +15,7 @@ namespace lt3b::testing {
 namespace {
 
 const std::string kExtremal =
-    std::string(LT3B_SOURCE_DIR) + "/docs/10N/indirect_unconstrained.json";
+    std::string(LT3B_SOURCE_DIR) + "/tests/data/10N_verify_indirect_unconstrained.json";
 
 // The guess is the converged 10 N N_rev 5 extremal itself and the target continuation is off, so
 // the direct solve lands on N_rev 5 and only the rotation can reach 6. Its extremal must be the

@@ -18,7 +18,7 @@
 namespace lt3b::testing {
 namespace {
 
-const std::string kSource = std::string(LT3B_SOURCE_DIR) + "/docs/10N/";
+const std::string kSource = std::string(LT3B_SOURCE_DIR) + "/tests/data/10N_verify_";
 
 // The file it writes is a converged extremal at the new thrust by lt3b's own reader (which
 // re-integrates it), of the same count; its tf is the start's plus the integral of dtf/dT over

@@ -119,15 +119,16 @@ TEST(FreePhaseTest, JacobianMatchesCentralDifferences) {
 
 // With a touch of the altitude bound (the multi-arc problem): the transversality row in every
 // column (the touch's t and nu included) and tau's column in every row, at the committed 10 N
-// N_rev 5 extremal under 200 km (docs/10N/indirect.json, one touch) with tau at 0.3 TU, near its
-// free-phase optimum. Steps as tests/altitude_bound_test.cc takes them on its multi-arc Jacobian
-// (1e-6 of each block's size: five revolutions after the touch amplify second-order terms).
+// N_rev 5 extremal under 200 km (tests/data/10N_verify_indirect.json, one touch) with tau at 0.3
+// TU, near its free-phase optimum. Steps as tests/altitude_bound_test.cc takes them on its
+// multi-arc Jacobian (1e-6 of each block's size: five revolutions after the touch amplify
+// second-order terms).
 TEST(FreePhaseTest, MultiArcJacobianMatchesCentralDifferences) {
   constexpr double kRelativeStep = 1e-6;
   constexpr double kTauStep = 1e-6;
   constexpr double kAgreement = 1e-5;  // relative to the largest entry of each row
   const cr3bp::Case c = cr3bp::BuiltinCase("10N");
-  const std::string path = std::string(LT3B_SOURCE_DIR) + "/docs/10N/indirect.json";
+  const std::string path = std::string(LT3B_SOURCE_DIR) + "/tests/data/10N_verify_indirect.json";
   const RecordedExtremal file =
       IndirectSolutionFromJson(json_io::Parse(ReadFile(path), path), c, path);
   ASSERT_EQ(file.solution.touches.size(), 1u);
@@ -194,7 +195,7 @@ TEST(FreePhaseTest, MultiArcJacobianMatchesCentralDifferences) {
   }
 }
 
-// From the committed 10 N N_rev 4 fixed-point extremal (docs/10N/scan_n3_indirect.json, which
+// From the committed 10 N N_rev 4 fixed-point extremal (tests/data/10N_scan_n3_indirect.json, which
 // stays above 400 km: no touch), the free-phase solve converges; its end point is on the halo at
 // its tau by an independent propagation of the halo's initial state (the core's DOPRI5, which
 // shares no stages with the RKF78 of HaloOrbit::StateAt), the transversality holds on the
@@ -205,7 +206,7 @@ TEST(FreePhaseTest, SolvesFromTheFixedPointOntoTheHalo) {
   constexpr double kOnTheHalo = 1e-9;
   constexpr double kTransversality = 1e-9;
   const cr3bp::Case c = cr3bp::BuiltinCase("10N");
-  const std::string path = std::string(LT3B_SOURCE_DIR) + "/docs/10N/scan_n3_indirect.json";
+  const std::string path = std::string(LT3B_SOURCE_DIR) + "/tests/data/10N_scan_n3_indirect.json";
   const RecordedExtremal file =
       IndirectSolutionFromJson(json_io::Parse(ReadFile(path), path), c, path);
   ASSERT_TRUE(file.solution.touches.empty());
@@ -250,7 +251,7 @@ TEST(FreePhaseTest, TransversalityIsMinusTheSlopeOfTfAlongTheHalo) {
   constexpr double kSlopeAgreement = 1e-4;
   constexpr double kAway = 0.03;  // TU of tau on either side of the free phase's optimum
   const cr3bp::Case c = cr3bp::BuiltinCase("10N");
-  const std::string path = std::string(LT3B_SOURCE_DIR) + "/docs/10N/scan_n3_indirect.json";
+  const std::string path = std::string(LT3B_SOURCE_DIR) + "/tests/data/10N_scan_n3_indirect.json";
   const RecordedExtremal file =
       IndirectSolutionFromJson(json_io::Parse(ReadFile(path), path), c, path);
   const HaloArrival halo = TenNewtonHalo();

@@ -9,7 +9,8 @@
 
 namespace {
 
-const std::string kFrom = std::string(LT3B_SOURCE_DIR) + "/docs/10N/indirect_unconstrained.json";
+const std::string kFrom =
+    std::string(LT3B_SOURCE_DIR) + "/tests/data/10N_verify_indirect_unconstrained.json";
 
 void ExpectBadInput(const std::string& arguments, const std::string& message) {
   const std::string out = testing::TempDir() + "lt3b_fuel_cli_out_" +
@@ -30,13 +31,14 @@ TEST(FuelCliTest, NonFiniteTfRatioIsBadInput) {
 }
 
 TEST(FuelCliTest, AFileOfAnotherCaseIsBadInput) {
-  const std::string other = std::string(LT3B_SOURCE_DIR) + "/docs/5N/indirect.json";
+  const std::string other = std::string(LT3B_SOURCE_DIR) + "/tests/data/5N_verify_indirect.json";
   ExpectBadInput("--from " + other + " --tf-ratio 1.1", other + ": engine does not match case 10N");
 }
 
 // The fuel problem has no altitude bound: an extremal with touches is not its start.
 TEST(FuelCliTest, AnExtremalWithTouchesOfTheBoundIsBadInput) {
-  const std::string constrained = std::string(LT3B_SOURCE_DIR) + "/docs/10N/indirect.json";
+  const std::string constrained =
+      std::string(LT3B_SOURCE_DIR) + "/tests/data/10N_verify_indirect.json";
   ExpectBadInput("--from " + constrained + " --tf-ratio 1.1",
                  constrained +
                      ": touches: the minimum-time extremal touches the altitude bound, and the "

@@ -29,7 +29,8 @@ struct Extremal {
 Extremal TenNRev5() {
   Extremal e{cr3bp::BuiltinCase("10N"), {}, indirect::Costate::Zero(), 0.0};
   e.problem = ShootingProblem::FromCase(e.c);
-  const std::string path = std::string(LT3B_SOURCE_DIR) + "/docs/10N/indirect_unconstrained.json";
+  const std::string path =
+      std::string(LT3B_SOURCE_DIR) + "/tests/data/10N_verify_indirect_unconstrained.json";
   const RecordedExtremal f =
       IndirectSolutionFromJson(json_io::Parse(ReadFile(path), path), e.c, path);
   e.lambda = f.solution.lambda0;

@@ -260,7 +260,8 @@ TEST(FuelSystemTest, HamiltonianIsConstantAlongASmoothExtremal) {
 // switch): the fuel propagation reaches the min-time end point.
 TEST(FuelSystemTest, AtTheMinimumTimeTheFuelExtremalIsTheMinimumTimeOne) {
   const cr3bp::Case c = TenN();
-  const std::string path = std::string(LT3B_SOURCE_DIR) + "/docs/10N/indirect_unconstrained.json";
+  const std::string path =
+      std::string(LT3B_SOURCE_DIR) + "/tests/data/10N_verify_indirect_unconstrained.json";
   const shooting::RecordedExtremal file =
       shooting::IndirectSolutionFromJson(json_io::Parse(ReadFile(path), path), c, path);
   const cr3bp::IntegratorOptions o = cr3bp::IntegratorOptions::WithTolerance(1e-13);

@@ -153,12 +153,13 @@ TEST(LadderCliTest, BadInputIsExitTwoAndWritesNothing) {
       "ladder --case 10N --thrust-n 20..1 --points 1", "--points must be >= 2, got 1", out);
   ExpectBadInput(
       "ladder --case 10N --thrust-n 20..1 --families 0", "--families must be >= 1, got 0", out);
-  const std::string docs = std::string(LT3B_SOURCE_DIR) + "/docs/10N/";
-  ExpectBadInput("ladder --case 5N --thrust-n 5..4 --from " + docs + "indirect_unconstrained.json",
-                 docs + "indirect_unconstrained.json: engine does not match case 5N",
-                 out);
-  ExpectBadInput("ladder --case 10N --thrust-n 10..4 --from " + docs + "indirect.json",
-                 "--from: " + docs +
+  const std::string fixture = std::string(LT3B_SOURCE_DIR) + "/tests/data/10N_verify_";
+  ExpectBadInput(
+      "ladder --case 5N --thrust-n 5..4 --from " + fixture + "indirect_unconstrained.json",
+      fixture + "indirect_unconstrained.json: engine does not match case 5N",
+      out);
+  ExpectBadInput("ladder --case 10N --thrust-n 10..4 --from " + fixture + "indirect.json",
+                 "--from: " + fixture +
                      "indirect.json must be a converged extremal without touches (the family "
                      "without the bound: the _unconstrained file beside a bounded one)",
                  out);

@@ -219,12 +219,12 @@ constexpr double kVelocityConsistency = 2 * 6.5e-5;  // km/s
 
 TEST(OemExportTest, TenNewtonIndirectAtTwoEpochsConformsAndStartsAtTheMappedDeparture) {
   const cr3bp::Case c = cr3bp::BuiltinCase("10N");
-  const std::string path = std::string(LT3B_SOURCE_DIR) + "/docs/10N/indirect.json";
+  const std::string path = std::string(LT3B_SOURCE_DIR) + "/tests/data/10N_verify_indirect.json";
   const double tf = json_io::Parse(ReadFile(path), path).at("tf").get<double>();
   std::vector<Vector6> departures;
   for (const std::string epoch : {"2027-01-15T00:00:00", "2031-06-03T12:00:00"}) {
     SCOPED_TRACE(epoch);
-    const Exported e = Export("docs/10N/indirect.json", epoch, kStepS);
+    const Exported e = Export("tests/data/10N_verify_indirect.json", epoch, kStepS);
     const Oem& oem = e.oem;
     for (const std::string& error : oem.errors) ADD_FAILURE() << error;
     ASSERT_GE(oem.lines.size(), 5u);
@@ -332,9 +332,9 @@ Eigen::Vector3d HermitePosition(const std::vector<DataLine>& lines, double t) {
 // step (120 s) it must reproduce the states of a 60 s export to 0.1 m, so that a reader's
 // interpolation adds nothing beside the sky's own errors (eraMoon98: 6.1 km RMS).
 TEST(OemExportTest, StatedInterpolationAtTheDefaultStepReproducesAFinerExport) {
-  const Exported fine = Export("docs/10N/indirect.json", "2027-01-15T00:00:00", 60.0);
+  const Exported fine = Export("tests/data/10N_verify_indirect.json", "2027-01-15T00:00:00", 60.0);
   const Exported coarse =
-      Export("docs/10N/indirect.json", "2027-01-15T00:00:00", OemOptions{}.step_s);
+      Export("tests/data/10N_verify_indirect.json", "2027-01-15T00:00:00", OemOptions{}.step_s);
   ASSERT_EQ(OemOptions{}.step_s, 120.0);
   const std::vector<DataLine>& f = fine.oem.lines;
   const std::vector<DataLine>& c = coarse.oem.lines;
@@ -356,9 +356,9 @@ TEST(OemExportTest, StatedInterpolationAtTheDefaultStepReproducesAFinerExport) {
 // An approx file is re-integrated from its law by its reader and exported the same way.
 TEST(OemExportTest, TenNewtonApproxStartsAtTheMappedDeparture) {
   const cr3bp::Case c = cr3bp::BuiltinCase("10N");
-  const std::string path = std::string(LT3B_SOURCE_DIR) + "/docs/10N/approx.json";
+  const std::string path = std::string(LT3B_SOURCE_DIR) + "/tests/data/10N_verify_approx.json";
   const double tf = json_io::Parse(ReadFile(path), path).at("tf").get<double>();
-  const Exported e = Export("docs/10N/approx.json", "2027-01-15T00:00:00", 600.0);
+  const Exported e = Export("tests/data/10N_verify_approx.json", "2027-01-15T00:00:00", 600.0);
   for (const std::string& error : e.oem.errors) ADD_FAILURE() << error;
   ASSERT_FALSE(e.oem.lines.empty());
   EXPECT_EQ(e.oem.values.at("OBJECT_NAME"), "10N approx transfer");
@@ -376,7 +376,7 @@ TEST(OemExportTest, TenNewtonApproxStartsAtTheMappedDeparture) {
 // 10 N extremal the largest such miss bounds the samples' error 64-fold.
 TEST(SampleEveryTest, InterpolantBetweenStepsIsWithinItsMeasuredError) {
   const cr3bp::Case c = cr3bp::BuiltinCase("10N");
-  const std::string path = std::string(LT3B_SOURCE_DIR) + "/docs/10N/indirect.json";
+  const std::string path = std::string(LT3B_SOURCE_DIR) + "/tests/data/10N_verify_indirect.json";
   const cr3bp::Trajectory steps =
       shooting::IndirectSolutionFromJson(json_io::Parse(ReadFile(path), path), c, path)
           .solution.trajectory;
@@ -415,7 +415,8 @@ TEST(SampleEveryTest, InterpolantBetweenStepsIsWithinItsMeasuredError) {
 
 TEST(OemExportCliTest, BadInputExitsTwoAndWritesNothing) {
   const std::string out = ::testing::TempDir() + "bad.oem";
-  const std::string from = " --from " + std::string(LT3B_SOURCE_DIR) + "/docs/10N/indirect.json";
+  const std::string from =
+      " --from " + std::string(LT3B_SOURCE_DIR) + "/tests/data/10N_verify_indirect.json";
   const std::string base = "export" + from + " --format oem";
   using lt3b::testing::ExpectBadInput;
   ExpectBadInput(base + " --epoch 2027-01-15",
@@ -444,7 +445,7 @@ TEST(OemExportCliTest, BadInputExitsTwoAndWritesNothing) {
                  "--step-s: 1e-06 s gives 615174751854 data lines over the transfer's 615174.8 s, "
                  "more than 1000000",
                  out);
-  const std::string fuel = std::string(LT3B_SOURCE_DIR) + "/docs/10N/fuel/fuel.json";
+  const std::string fuel = std::string(LT3B_SOURCE_DIR) + "/tests/data/10N_fuel.json";
   ExpectBadInput("export --from " + fuel + " --format oem --epoch 2027-01-15T00:00:00",
                  fuel + ": kind must be \"approx\" or \"indirect\" to be exported, got \"fuel\"",
                  out);

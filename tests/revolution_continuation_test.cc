@@ -34,7 +34,8 @@ TEST(RevolutionContinuationTest, AWholeTurnReturnsTheTarget) {
 // by its own approximate guide, not by rotation.
 TEST(RevolutionContinuationTest, FillsBothNeighboursOfTheTenNewtonExtremal) {
   const cr3bp::Case c = cr3bp::BuiltinCase("10N");
-  const std::string path = std::string(LT3B_SOURCE_DIR) + "/docs/10N/indirect_unconstrained.json";
+  const std::string path =
+      std::string(LT3B_SOURCE_DIR) + "/tests/data/10N_verify_indirect_unconstrained.json";
   const RecordedExtremal file =
       IndirectSolutionFromJson(json_io::Parse(ReadFile(path), path), c, path);
   ASSERT_EQ(file.solution.reintegration.n_rev, 5);

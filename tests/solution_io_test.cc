@@ -41,7 +41,7 @@ TEST(SolutionIoTest, RoundTripsTheLawExactly) {
 // figures were edited still reads as its law gives, not as it says.
 TEST(SolutionIoTest, ReadingReintegratesTheLawAndTrustsNoFigure) {
   const cr3bp::Case c = cr3bp::BuiltinCase("10N");
-  const std::string path = std::string(LT3B_SOURCE_DIR) + "/docs/10N/approx.json";
+  const std::string path = std::string(LT3B_SOURCE_DIR) + "/tests/data/10N_verify_approx.json";
   nlohmann::json j = json_io::Parse(ReadFile(path), path);
   const ApproxSolution back = ApproxSolutionFromJson(j, c, path);
   for (int i = 0; i < 6; ++i) {

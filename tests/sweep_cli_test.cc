@@ -188,7 +188,7 @@ TEST_F(SweepCliTest, ScanPlanIsCollectedFromItsScanJson) {
 // only transfer is the minimum-time one (shooting/README.md, "Minimum fuel"), thrust on
 // throughout, so no switches and m_p = (tmax / c) tf_min.
 TEST_F(SweepCliTest, FuelPlanIsCollectedFromItsFuelJson) {
-  const std::string from = LT3B_SOURCE_DIR "/docs/10N/indirect_unconstrained.json";
+  const std::string from = LT3B_SOURCE_DIR "/tests/data/10N_verify_indirect_unconstrained.json";
   const std::string plan = WritePlan("command = \"fuel\"\ncase = \"10N\"\n[options]\nfrom = \"" +
                                      from + "\"\ntf_ratio = 1.0\nno_plots = true\n");
   const Lt3bRun run = RunLt3b("sweep " + plan + " --out " + out_);

@@ -46,8 +46,8 @@ class SweepRunnerTest : public ::testing::Test {
     counter_ = root_ / "invocations";
     // seed 1: done; 2: a numerical failure; 3: a long run; 4: killed from outside; 5: a crash;
     // 6: verify's failure without an extremal, its report the test's no_extremal.json.
-    // --thrust-n T copies the committed docs/<T>N/report.json, as verify would write it, or for
-    // a scan docs/<T>N/scan.json to the --out file, for fuel docs/<T>N/fuel/fuel.json.
+    // --thrust-n T copies tests/data/sweep_outputs/<T>N/report.json (docs/<T>N's, as verify
+    // wrote it), or for a scan <T>N/scan.json to the --out file, for fuel <T>N/fuel/fuel.json.
     script_ = (root_ / "fake_lt3b").string();
     std::ofstream(script_)
         << "#!/bin/sh\n"
@@ -61,7 +61,7 @@ class SweepRunnerTest : public ::testing::Test {
                "'\n"
                "echo '== stage one =='\n"
                "docs='" LT3B_SOURCE_DIR
-               "/docs/'\"$thrust\"N\n"
+               "/tests/data/sweep_outputs/'\"$thrust\"N\n"
                "case $command in\n"
                "  scan) cp \"$docs/scan.json\" \"$out\"; exit 0;;\n"
                "  fuel) cp \"$docs/fuel/fuel.json\" \"$out/\"; exit 0;;\n"
@@ -215,9 +215,9 @@ TEST_F(SweepRunnerTest, CollectTabulatesTheReportsAndTheFailures) {
   ASSERT_EQ(c.rows.size(), 4u);
   // The figures as the committed reports hold them, read here without validation/report_io.
   const nlohmann::json five =
-      nlohmann::json::parse(ReadText(LT3B_SOURCE_DIR "/docs/5N/report.json"));
+      nlohmann::json::parse(ReadText(LT3B_SOURCE_DIR "/tests/data/sweep_outputs/5N/report.json"));
   const nlohmann::json ten =
-      nlohmann::json::parse(ReadText(LT3B_SOURCE_DIR "/docs/10N/report.json"));
+      nlohmann::json::parse(ReadText(LT3B_SOURCE_DIR "/tests/data/sweep_outputs/10N/report.json"));
   EXPECT_EQ(c.rows[0].status, TaskStatus::kDone);
   EXPECT_EQ(*c.rows[0].tf, five["indirect"]["tf"].get<double>());
   EXPECT_EQ(*c.rows[0].approx_tf, five["approx"]["tf"].get<double>());
@@ -290,7 +290,7 @@ TEST_F(SweepRunnerTest, CollectReadsAScanAsItsFastestFeasibleFamily) {
   const Collection c = Collect(dir_);
   ASSERT_EQ(c.rows.size(), 1u);
   const nlohmann::json scan =
-      nlohmann::json::parse(ReadText(LT3B_SOURCE_DIR "/docs/10N/scan.json"));
+      nlohmann::json::parse(ReadText(LT3B_SOURCE_DIR "/tests/data/sweep_outputs/10N/scan.json"));
   // The scan's own verdict, against which collect's reading (by CheckAltitudes) is checked.
   const int fastest = scan["fastest_feasible_n_rev"];
   const Row& row = c.rows[0];
@@ -340,8 +340,8 @@ TEST_F(SweepRunnerTest, CollectReadsAFuelSolution) {
   Run(MakePlan("thrust_n = [10]\n", "fuel"));
   const Collection c = Collect(dir_);
   ASSERT_EQ(c.rows.size(), 1u);
-  const nlohmann::json fuel =
-      nlohmann::json::parse(ReadText(LT3B_SOURCE_DIR "/docs/10N/fuel/fuel.json"));
+  const nlohmann::json fuel = nlohmann::json::parse(
+      ReadText(LT3B_SOURCE_DIR "/tests/data/sweep_outputs/10N/fuel/fuel.json"));
   const Row& row = c.rows[0];
   EXPECT_EQ(*row.tf, fuel["tf"].get<double>());
   EXPECT_EQ(*row.m_p, fuel["m_p"].get<double>());

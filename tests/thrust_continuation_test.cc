@@ -16,7 +16,7 @@ namespace lt3b::shooting {
 namespace {
 
 RecordedExtremal ReadExtremal(const cr3bp::Case& c, const std::string& name) {
-  const std::string path = std::string(LT3B_SOURCE_DIR) + "/docs/10N/" + name;
+  const std::string path = std::string(LT3B_SOURCE_DIR) + "/tests/data/10N_verify_" + name;
   return IndirectSolutionFromJson(json_io::Parse(ReadFile(path), path), c, path);
 }
 
