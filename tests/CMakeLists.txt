@@ -93,10 +93,12 @@ add_dependencies(sanitize_quick
 add_test(NAME format_check COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_format)
 set_tests_properties(format_check PROPERTIES LABELS fast TIMEOUT ${fast_timeout})
 
-# The READMEs quote committed results' tables (scripts/docs): the quotes equal the files.
+# The README and the docs quote committed results' tables (scripts/docs): the quotes equal the
+# files.
 add_test(NAME readme_quotes_test
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/docs --check README.md docs/results.md
-                 shooting/README.md docs/ladder/README.md)
+                 docs/guide.md docs/formats.md docs/design.md shooting/README.md
+                 docs/ladder/README.md)
 set_tests_properties(readme_quotes_test PROPERTIES LABELS fast TIMEOUT ${fast_timeout})
 
 # The committed approximate solutions, fixed point and free phase, re-integrated by scipy's DOP853
