@@ -1,5 +1,5 @@
 // lt3b guess: initial costates for an indirect solver from an approximate solution's thrust
-// history (indirect/README.md, "The costate guess file").
+// history (indirect/README.md, "EstimateCostates"; the file: docs/formats.md, "guess.json").
 
 #include <cstdio>
 

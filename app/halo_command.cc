@@ -1,5 +1,5 @@
 // lt3b halo: a periodic halo orbit, corrected from a case's target (its z0 held) or from
-// Richardson's third-order guess (cr3bp/halo.h; README.md, "The halo file").
+// Richardson's third-order guess (cr3bp/halo.h; the file: docs/formats.md, "halo.json").
 
 #include <cmath>
 #include <cstdio>

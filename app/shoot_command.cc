@@ -1,5 +1,5 @@
 // lt3b shoot: the minimum-time extremal by Ceres shooting from a costate guess file (lt3b guess)
-// or from an approximate solution (shooting/README.md, "The solution file").
+// or from an approximate solution (the file: docs/formats.md, "indirect.json").
 
 #include <cstdio>
 

@@ -1,8 +1,8 @@
 #ifndef LT3B_INDIRECT_GUESS_IO_H_
 #define LT3B_INDIRECT_GUESS_IO_H_
 
-// The costate guess file (`lt3b guess --out`, kind "costate_guess"; indirect/README.md, "The
-// costate guess file"): written and read here, so that `lt3b shoot --guess`, the Python module
+// The costate guess file (`lt3b guess --out`, kind "costate_guess"; docs/formats.md,
+// "guess.json"): written and read here, so that `lt3b shoot --guess`, the Python module
 // and any other indirect solver read the one schema that `lt3b guess` writes.
 
 #include <nlohmann/json.hpp>

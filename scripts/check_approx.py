@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 # Independent check of an lt3b approximate solution file (`lt3b approx --out`): integrates its
 # always-on Fourier thrust law again from "initial" and m(0) = 1 over [0, "tf"] with scipy's DOP853,
-# in synodic coordinates, the equations written out here from the README's "The approximate
-# solution file" (sharing no code with lt3b, which integrates in ECRF polar coordinates with
+# in synodic coordinates, the equations written out here from docs/formats.md, "approx.json"
+# (sharing no code with lt3b, which integrates in ECRF polar coordinates with
 # RKF78), and prints the end point's distance from where the file says it arrives: "target" for
 # an arrival of kind "point", X_h(tau) for kind "halo" (the insertion phase free: "halo_initial"
 # integrated "tau" TU along the ballistic CR3BP by the same DOP853, and compared with the file's

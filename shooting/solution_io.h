@@ -1,7 +1,7 @@
 #ifndef LT3B_SHOOTING_SOLUTION_IO_H_
 #define LT3B_SHOOTING_SOLUTION_IO_H_
 
-// The indirect solution file (shooting/README.md, "The solution file") and the extremal's CSV.
+// The indirect solution file (docs/formats.md, "indirect.json") and the extremal's CSV.
 
 #include <nlohmann/json.hpp>
 #include <optional>

@@ -29,8 +29,8 @@ TEST(RevolutionContinuationTest, AWholeTurnReturnsTheTarget) {
 }
 
 // The extremal of N_rev 5 in docs/10N (verify --case 10N) turned by one revolution either way
-// reaches the neighbouring families of the 10 N scan (README: N_rev 4 at 1.54475301 TU, from
-// `verify --seed 2`; N_rev 6 at 1.72469222 TU, from the scan's N_rev 6 row), each found there
+// reaches the neighbouring families of the 10 N scan (docs/results.md: N_rev 4 at 1.54475301 TU,
+// from `verify --seed 2`; N_rev 6 at 1.72469222 TU, from the scan's N_rev 6 row), each found there
 // by its own approximate guide, not by rotation.
 TEST(RevolutionContinuationTest, FillsBothNeighboursOfTheTenNewtonExtremal) {
   const cr3bp::Case c = cr3bp::BuiltinCase("10N");

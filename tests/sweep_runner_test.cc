@@ -245,7 +245,7 @@ TEST_F(SweepRunnerTest, CollectTabulatesTheReportsAndTheFailures) {
   const std::string md = ToMarkdown(c);
   EXPECT_NE(md.find("4 tasks: 2 done, 2 failed, 0 missing"), std::string::npos);
   EXPECT_NE(md.find("- task 1 (5N): failed: a numerical failure"), std::string::npos);
-  // The only feasible level is 5 N's, with its N_rev 8 extremal (README, docs/5N).
+  // The only feasible level is 5 N's, with its N_rev 8 extremal (docs/5N/report.md).
   EXPECT_NE(md.find("| 5 | 2.88379674 | 8 |"), std::string::npos) << md;
 
   const validation::PlotResult plots = PlotTrades(c);
