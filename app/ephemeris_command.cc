@@ -54,7 +54,7 @@ Action AddEphemerisCommand(CLI::App& app) {
     std::printf("%s\n", report.c_str());
     if (!plots.message.empty()) std::printf("%s\n", plots.message.c_str());
     std::printf("wrote ephemeris.json, ephemeris.md and the plots in %s\n", dir.string().c_str());
-    return transfer.continuation.IsSolutionUsable() ? 0 : 1;
+    return transfer.continuation.IsSolutionUsable() ? 0 : kExitRunFailed;
   };
 }
 

@@ -1,5 +1,5 @@
 // lt3b guess: initial costates for an indirect solver from an approximate solution's thrust
-// history (indirect/README.md, "The costate guess file").
+// history (indirect/README.md, "EstimateCostates"; the file: docs/formats.md, "guess.json").
 
 #include <cstdio>
 
@@ -39,7 +39,7 @@ Action AddGuessCommand(CLI::App& app) {
       std::printf("costate estimate failed (%s): %s\n",
                   std::string(indirect::ToString(guess.status)).c_str(),
                   guess.message.c_str());
-      return 1;
+      return kExitRunFailed;
     }
     std::printf("case %s from %s: N_rev %d, tf %.6f TU, %zu samples\n",
                 c.name.c_str(),

@@ -1,5 +1,5 @@
 // lt3b shoot: the minimum-time extremal by Ceres shooting from a costate guess file (lt3b guess)
-// or from an approximate solution (shooting/README.md, "The solution file").
+// or from an approximate solution (the file: docs/formats.md, "indirect.json").
 
 #include <cstdio>
 
@@ -18,7 +18,7 @@ namespace lt3b::app {
 namespace {
 
 // The file given to flag, parsed; a file that the other flag takes is refused with a line that
-// names that flag, because `--guess approx.json` was this command's interface until issue 20.
+// names that flag: `--guess approx.json` is the mistake this catches.
 json_io::Json ReadFor(const std::string& path, const std::string& flag) {
   json_io::Json j = json_io::Parse(ReadFile(path), path);
   const std::string kind = indirect::FileKind(j);
@@ -89,7 +89,7 @@ Action AddShootCommand(CLI::App& app) {
     if (!flags->csv.empty()) {
       WriteFileAtomically(flags->csv, shooting::TrajectoryCsv(shot.solution.trajectory));
     }
-    return shot.Succeeded() ? 0 : 1;
+    return shot.Succeeded() ? 0 : kExitRunFailed;
   };
 }
 

@@ -24,9 +24,9 @@ using lt3b::testing::ExpectBadInput;
 using lt3b::testing::ReadText;
 using lt3b::testing::RunLt3b;
 
-const std::string kDocs = std::string(LT3B_SOURCE_DIR) + "/docs/";
+const std::string kData = std::string(LT3B_SOURCE_DIR) + "/tests/data/";
 // 10 N's N_rev 4 family without the bound (the scan's N_rev 3 guide reached it).
-const std::string kNrev4 = kDocs + "10N/scan_n3_indirect.json";
+const std::string kNrev4 = kData + "10N_scan_n3_indirect.json";
 
 cr3bp::Vector6 Vector(const json_io::Json& a) {
   cr3bp::Vector6 v;
@@ -51,13 +51,13 @@ TEST(EphemerisCliTest, BadInputIsExitTwoWithNothingWritten) {
                  "the ephemeris's validity, 1950-01-01T00:00:00 to 2100-12-31T23:59:59 TDB "
                  "(eraMoon98's stated interval)",
                  out);
-  const std::string approx = kDocs + "10N/approx.json";
+  const std::string approx = kData + "10N_verify_approx.json";
   ExpectBadInput("ephemeris --from " + approx + " --epoch 2027-01-15T00:00:00",
                  approx +
                      ": kind must be \"indirect\" (a CR3BP minimum-time extremal) to be taken to "
                      "the ephemeris model, got \"approx\"",
                  out);
-  const std::string bounded = kDocs + "10N/indirect.json";
+  const std::string bounded = kData + "10N_verify_indirect.json";
   ExpectBadInput("ephemeris --from " + bounded + " --epoch 2027-01-15T00:00:00",
                  bounded +
                      ": touches must be empty: the ephemeris shooting has no altitude bound (use "

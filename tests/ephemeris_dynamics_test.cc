@@ -26,7 +26,8 @@ using indirect::StateCostate;
 
 const ephemeris::Epoch kEpoch = ephemeris::ParseEpoch("2027-01-15T00:00:00", "epoch");
 
-// The CR3BP extremal the tests start from: 10 N, N_rev 5, without the altitude bound.
+// The CR3BP extremal the tests start from: 10 N, N_rev 5, without the altitude bound
+// (docs/10N/indirect_unconstrained.json).
 struct Extremal {
   cr3bp::Case c;
   indirect::Costate lambda0;
@@ -34,7 +35,8 @@ struct Extremal {
 };
 
 Extremal TenNewtonExtremal() {
-  const std::string path = std::string(LT3B_SOURCE_DIR) + "/docs/10N/indirect_unconstrained.json";
+  const std::string path =
+      std::string(LT3B_SOURCE_DIR) + "/tests/data/10N_verify_indirect_unconstrained.json";
   const json_io::Json j = json_io::Parse(ReadFile(path), path);
   Extremal e{cr3bp::BuiltinCase("10N"), indirect::Costate::Zero(), j.at("tf").get<double>()};
   for (int i = 0; i < 7; ++i) e.lambda0[i] = j.at("lambda0").at(i).get<double>();

@@ -69,8 +69,8 @@ EphemerisTransfer RunEphemerisTransfer(const json_io::Json& document,
                                        const ephemeris::Epoch& epoch,
                                        const EphemerisTransferOptions& options);
 
-// The file of kind "ephemeris" (ephemeris/README.md, "The file"): everything another tool needs
-// to integrate the transfer again from its numbers.
+// The file of kind "ephemeris" (docs/formats.md): everything another tool needs to integrate the
+// transfer again from its numbers.
 json_io::Json EphemerisTransferToJson(const EphemerisTransfer& transfer,
                                       const cr3bp::Case& c,
                                       const EphemerisTransferOptions& options);
