@@ -114,6 +114,7 @@ bool ApproxSolver::Options::IsValid(std::string* error) const {
   if (!polisher.IsValid(error)) return false;
   if (!elevation_polisher.IsValid(error)) return false;
   if (screening_steps < 0) return fail("screening_steps must be >= 0");
+  if (swarm_steps_per_revolution < 0) return fail("swarm_steps_per_revolution must be >= 0");
   if (!(feasibility_tolerance >= polisher.newton_tolerance)) {
     return fail("feasibility_tolerance must be >= polisher.newton_tolerance");
   }
@@ -277,7 +278,10 @@ ApproxSolver::Penalty ApproxSolver::PenaltyOf(const std::vector<double>& decisio
   }
   const int n_rev = static_cast<int>(std::lround(decision[0]));
   const FourierLaw law = LawOf(decision.data() + 2);
-  const PolarPropagation prop = swarm_propagator_.Propagate(law, tf, initial_, false);
+  const PolarPropagation prop = options_.swarm_steps_per_revolution > 0
+                                    ? swarm_propagator_.PropagateRegularized(
+                                          law, tf, initial_, options_.swarm_steps_per_revolution)
+                                    : swarm_propagator_.Propagate(law, tf, initial_, false);
   if (prop.status != PropagationStatus::kReachedEnd) return failed(tf);
   Penalty penalty;
   penalty.finished = true;

@@ -73,6 +73,13 @@ class ApproxSolver {
     // 0.66x the evaluation at 1e-9 (bench/approx_profile_bench.cc, bench/README.md); the polish
     // integrates at polish_propagation.
     cr3bp::IntegratorOptions swarm_propagation = PolarIntegratorOptions(1e-7);
+    // Above 0: the swarm propagates with PolarPropagator::PropagateRegularized at this many fixed
+    // steps per revolution instead (swarm_propagation then gives only the guard spheres and the
+    // step limit): 0.64x the time per evaluation at 10 N and 0.54x at 1 N at 16, with the ranking
+    // kept, but the swarm's path moves with its 1e-4 differences and 10 N seed 2's polished
+    // solution came out 4.1 % slower (approx/README.md, "The swarm's propagation"), so it is not
+    // the default.
+    int swarm_steps_per_revolution = 0;
     // The polish judges terminal errors, and the solution file reports them, at this tolerance.
     cr3bp::IntegratorOptions polish_propagation = PolarIntegratorOptions(1e-13);
     // Jacobians (Newton, SQP) from the variational equations at this tolerance, and the grid the

@@ -5,10 +5,12 @@
 #include <algorithm>
 #include <array>
 #include <bit>
+#include <boost/numeric/odeint/stepper/runge_kutta_fehlberg78.hpp>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <numbers>
+#include <utility>
 
 #include "cr3bp/dynamics.h"
 #include "cr3bp/events.h"
@@ -242,6 +244,167 @@ PolarPropagation PolarPropagator::Run(const FourierLaw& law,
     run(y);
   }
   return out;
+}
+
+namespace {
+
+using PolarArray = std::array<double, kN>;
+
+// The perigee of rho on the cubic Hermite interpolant over one step (u in [0, 1]) from rho and
+// h drho/dtau at its ends, given drho/dtau < 0 at the start and >= 0 at the end: the root of the
+// interpolant's derivative between them, by bisection (it is negative at 0, non-negative at 1).
+// Returns {u, rho(u)}.
+std::pair<double, double> HermiteMinimum(double p0, double m0, double p1, double m1) {
+  const double a = 6.0 * p0 + 3.0 * m0 - 6.0 * p1 + 3.0 * m1;
+  const double b = -6.0 * p0 - 4.0 * m0 + 6.0 * p1 - 2.0 * m1;
+  double lo = 0.0;
+  double hi = 1.0;
+  for (int i = 0; i < 40; ++i) {
+    const double u = 0.5 * (lo + hi);
+    ((a * u + b) * u + m0 < 0.0 ? lo : hi) = u;
+  }
+  const double u = 0.5 * (lo + hi);
+  const double u2 = u * u;
+  const double u3 = u2 * u;
+  const double rho = (2.0 * u3 - 3.0 * u2 + 1.0) * p0 + (u3 - 2.0 * u2 + u) * m0 +
+                     (-2.0 * u3 + 3.0 * u2) * p1 + (u3 - u2) * m1;
+  return {u, rho};
+}
+
+// The law's four trigonometric values tabulated at kPointsPerOrder times its highest order
+// equal intervals of s (one point beyond each end), read by four-point Lagrange interpolation: the
+// regularised steps' times are integrated, not t + c dt, so the law cache cannot serve them, and
+// the law is most of a plain right-hand side. A harmonic of order n has n pi / (32 n) radians per
+// interval, so the interpolation error is ~(pi / 32)^4 / 40 ~ 2e-6 of its amplitude (the swarm's
+// J moves by less: approx/README.md, "The swarm's propagation").
+class TabulatedTrig {
+ public:
+  static constexpr int kPointsPerOrder = 32;
+
+  explicit TabulatedTrig(const FourierLaw& law)
+      : n_(kPointsPerOrder * std::max({1, law.delta.order(), law.phi.order()})),
+        table_(static_cast<std::size_t>(4 * (n_ + 3))) {
+    for (int k = -1; k <= n_ + 1; ++k) {
+      double delta, phi;
+      law.Evaluate(std::numbers::pi * k / n_, &delta, &phi);
+      double* v = table_.data() + 4 * (k + 1);
+      v[0] = std::sin(delta);
+      v[1] = std::cos(delta);
+      v[2] = std::sin(phi);
+      v[3] = std::cos(phi);
+    }
+  }
+
+  cr3bp::ThrustAngleTrig<double> At(double s) const {
+    const double x = s * n_;
+    const int i = std::clamp(static_cast<int>(std::floor(x)), 0, n_ - 1);
+    const double u = x - i;
+    const double w0 = -u * (u - 1.0) * (u - 2.0) / 6.0;
+    const double w1 = (u + 1.0) * (u - 1.0) * (u - 2.0) / 2.0;
+    const double w2 = -(u + 1.0) * u * (u - 2.0) / 2.0;
+    const double w3 = (u + 1.0) * u * (u - 1.0) / 6.0;
+    const double* v = table_.data() + 4 * i;  // the points i - 1 .. i + 2
+    double out[4];
+    for (int j = 0; j < 4; ++j) out[j] = w0 * v[j] + w1 * v[4 + j] + w2 * v[8 + j] + w3 * v[12 + j];
+    return {out[0], out[1], out[2], out[3]};
+  }
+
+ private:
+  int n_;
+  std::vector<double> table_;
+};
+
+}  // namespace
+
+PolarPropagation PolarPropagator::PropagateRegularized(const FourierLaw& law,
+                                                       double tf,
+                                                       const PolarState& initial,
+                                                       int steps_per_revolution) const {
+  PolarPropagation out;
+  out.final_state = initial;
+  out.min_earth_distance = std::sqrt(EarthDistance2(initial.data()));
+  out.min_moon_distance = std::sqrt(MoonDistance2(initial.data()));
+  if (steps_per_revolution < 1 || !(tf > 0.0) || !std::isfinite(tf)) {
+    out.status = PropagationStatus::kInvalidOptions;
+    return out;
+  }
+  if (initial[6] - engine_.MassFlow() * tf <= 0.0) {
+    out.status = PropagationStatus::kPropellantExhausted;
+    return out;
+  }
+  const cr3bp::Model model{cr3bp::Frame::kEarthPolar, mu_, lu_km_, 0.0};
+  const double earth_guard = model.EarthGuardLu(options_);
+  const double moon_guard = model.MoonGuardLu(options_);
+  const double sqrt_gm_earth = std::sqrt(1.0 - mu_);
+  const double sqrt_gm_moon = std::sqrt(mu_);
+  const double h = 2.0 * std::numbers::pi / steps_per_revolution;
+
+  // The state and s = t / tf, integrated in tau (see the header), or in t for the last step.
+  using Y = std::array<double, kN + 1>;
+  const TabulatedTrig trig(law);
+  bool in_tau = true;
+  auto system = [&](const Y& y, Y& dy, double /*independent variable*/) {
+    cr3bp::PolarDerivative(y.data(), trig.At(y[kN]), 1.0, engine_, mu_, dy.data());
+    double dt = 1.0;
+    if (in_tau) {
+      const double earth = std::sqrt(EarthDistance2(y.data()));
+      const double moon = std::sqrt(MoonDistance2(y.data()));
+      dt = 1.0 /
+           (sqrt_gm_earth / (earth * std::sqrt(earth)) + sqrt_gm_moon / (moon * std::sqrt(moon)));
+      for (int i = 0; i < kN; ++i) dy[i] *= dt;
+    }
+    dy[kN] = dt / tf;
+  };
+  boost::numeric::odeint::runge_kutta_fehlberg78<Y> stepper;
+
+  Y y;
+  std::copy(initial.data(), initial.data() + kN, y.begin());
+  y[kN] = 0.0;
+  Y dy, next;
+  // rho and drho/dtau at the last step's end, for the perigee test.
+  double last_rho = 0.0;
+  double last_rate = 0.0;
+  double last_s = 0.0;
+  auto finish = [&](PropagationStatus status) {
+    out.status = status;
+    out.t_end = y[kN] * tf;
+    out.final_state = Eigen::Map<const PolarState>(y.data());
+    return out;
+  };
+  while (true) {
+    in_tau = true;
+    system(y, dy, 0.0);
+    const double rho = std::sqrt(EarthDistance2(y.data()));
+    const double rho_rate = (y[0] * dy[0] + y[2] * dy[2]) / rho;
+    if (out.steps > 0 && last_rate < 0.0 && rho_rate >= 0.0) {
+      const auto [u, distance] = HermiteMinimum(last_rho, h * last_rate, rho, h * rho_rate);
+      out.perigees.push_back({(last_s + u * (y[kN] - last_s)) * tf, distance, {}});
+      out.min_earth_distance = std::min(out.min_earth_distance, distance);
+    }
+    last_rho = rho;
+    last_rate = rho_rate;
+    last_s = y[kN];
+    stepper.do_step(system, y, dy, 0.0, next, h);
+    if (next[kN] >= 1.0) {
+      // The rest, less than this step's, in t itself so that it ends on tf.
+      in_tau = false;
+      const double dt = (1.0 - y[kN]) * tf;
+      stepper.do_step(system, y, 0.0, next, dt);
+      next[kN] = 1.0;
+    }
+    y = next;
+    ++out.steps;
+    if (!std::all_of(y.begin(), y.end(), [](double v) { return std::isfinite(v); })) {
+      return finish(PropagationStatus::kNonFinite);
+    }
+    const double earth = std::sqrt(EarthDistance2(y.data()));
+    const double moon = std::sqrt(MoonDistance2(y.data()));
+    out.min_earth_distance = std::min(out.min_earth_distance, earth);
+    out.min_moon_distance = std::min(out.min_moon_distance, moon);
+    if (earth < earth_guard || moon < moon_guard) return finish(PropagationStatus::kHitPrimary);
+    if (y[kN] == 1.0) return finish(PropagationStatus::kReachedEnd);
+    if (out.steps >= options_.max_steps) return finish(PropagationStatus::kTooManySteps);
+  }
 }
 
 }  // namespace lt3b::approx

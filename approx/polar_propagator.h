@@ -80,6 +80,21 @@ class PolarPropagator {
                                    bool with_sensitivity,
                                    const std::vector<double>& grid) const;
 
+  // The swarm's propagation: RKF78's eighth-order formula at fixed steps of 2 pi /
+  // steps_per_revolution in a regularised time tau, dtau/dt = sqrt(1 - mu) / rE^(3/2) +
+  // sqrt(mu) / rM^(3/2) (rE, rM the distances from the Earth's and the Moon's centres: the mean
+  // motions of circular orbits about each, added). A circular orbit about the Earth away from the
+  // Moon is 2 pi of tau, so every revolution gets about the same number of steps whatever its
+  // size, and an eccentric one's steps shorten at perigee (in angle they are sqrt(1 + e) times the
+  // mean there); near the Moon its own term shortens them. The last step is taken in t to land on
+  // tf. No error control, no sensitivities, no events: the perigees come from each step's cubic
+  // Hermite interpolant of rE in tau, min_earth_distance from them and the step ends.
+  // approx/README.md, "The swarm's propagation", has the ranking it keeps.
+  PolarPropagation PropagateRegularized(const FourierLaw& law,
+                                        double tf,
+                                        const PolarState& initial,
+                                        int steps_per_revolution) const;
+
  private:
   PolarPropagation Run(const FourierLaw& law,
                        double tf,

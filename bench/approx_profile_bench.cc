@@ -7,8 +7,11 @@
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <numeric>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -41,6 +44,7 @@ void BM_SwarmEvaluation(benchmark::State& state) {
   ApproxSolver::Options options = ApproxSolver::Options::FromCase(c);
   options.swarm_propagation =
       PolarIntegratorOptions(std::pow(10.0, -static_cast<double>(state.range(1))));
+  options.swarm_steps_per_revolution = 0;
   const ApproxSolver solver(c, options);
   ApproxSolver::Options exact_options = options;
   exact_options.swarm_propagation = options.polish_propagation;
@@ -61,6 +65,79 @@ void BM_SwarmEvaluation(benchmark::State& state) {
 }
 BENCHMARK(BM_SwarmEvaluation)
     ->ArgsProduct({{10, 5, 2, 1}, {9, 7, 6, 5}})
+    ->Unit(benchmark::kMicrosecond);
+
+// Spearman's rank correlation of two samples without ties.
+double RankCorrelation(const std::vector<double>& a, const std::vector<double>& b) {
+  auto ranks = [](const std::vector<double>& v) {
+    std::vector<std::size_t> order(v.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::sort(
+        order.begin(), order.end(), [&](std::size_t i, std::size_t j) { return v[i] < v[j]; });
+    std::vector<double> r(v.size());
+    for (std::size_t k = 0; k < order.size(); ++k) r[order[k]] = static_cast<double>(k);
+    return r;
+  };
+  const std::vector<double> ra = ranks(a);
+  const std::vector<double> rb = ranks(b);
+  const double n = static_cast<double>(a.size());
+  double d2 = 0.0;
+  for (std::size_t k = 0; k < a.size(); ++k) d2 += (ra[k] - rb[k]) * (ra[k] - rb[k]);
+  return 1.0 - 6.0 * d2 / (n * (n * n - 1.0));
+}
+
+// Decisions of the swarm's box near the transverse spiral: every coefficient and tf moved
+// uniformly by up to a tenth of its range, N_rev anywhere in the box; the region where the swarm
+// ranks finished trajectories against each other.
+std::vector<std::vector<double>> DecisionsNearSpiral(const cr3bp::Case& c,
+                                                     const ApproxSolver& solver,
+                                                     int count) {
+  const ApproxSolver::Options options = ApproxSolver::Options::FromCase(c);
+  const std::vector<double> spiral = SpiralDecision(c, options.order_delta, options.order_phi);
+  const SearchBounds& box = solver.search_bounds();
+  std::mt19937_64 rng(1);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  std::vector<std::vector<double>> out;
+  for (int k = 0; k < count; ++k) {
+    std::vector<double> d = spiral;
+    d[0] = box.n_rev[0] + k % (box.n_rev[1] - box.n_rev[0] + 1);
+    d[1] *= 1.0 + 0.1 * unit(rng);
+    for (std::size_t i = 2; i < d.size(); ++i) d[i] += 0.1 * c.approx.harmonic_bound * unit(rng);
+    out.push_back(std::move(d));
+  }
+  return out;
+}
+
+// {thrust N, RK4 steps per revolution}: the swarm's regularised fixed-step propagation
+// (PolarPropagator::PropagateRegularized): one evaluation's time, its J_error as above, and over
+// 120 decisions near the spiral the rank correlation of its penalties with the polish
+// tolerance's (rank_agreement) and the largest penalty difference among the finished ones.
+void BM_SwarmEvaluationRegularized(benchmark::State& state) {
+  const cr3bp::Case c = CaseOf(static_cast<int>(state.range(0)));
+  ApproxSolver::Options options = ApproxSolver::Options::FromCase(c);
+  options.swarm_steps_per_revolution = static_cast<int>(state.range(1));
+  const ApproxSolver solver(c, options);
+  ApproxSolver::Options exact_options = options;
+  exact_options.swarm_steps_per_revolution = 0;
+  exact_options.swarm_propagation = options.polish_propagation;
+  const ApproxSolver exact(c, exact_options);
+  const std::vector<double> decision = SpiralDecision(c, options.order_delta, options.order_phi);
+  for (auto _ : state) benchmark::DoNotOptimize(solver.Objective(decision));
+  std::vector<double> fast, slow;
+  double worst = 0.0;
+  for (const std::vector<double>& d : DecisionsNearSpiral(c, solver, 120)) {
+    fast.push_back(solver.Objective(d));
+    slow.push_back(exact.Objective(d));
+    if (slow.back() < options.failure_penalty)
+      worst = std::max(worst, std::abs(fast.back() - slow.back()));
+  }
+  state.SetLabel(c.name);
+  state.counters["J_error"] = std::abs(solver.Objective(decision) - exact.Objective(decision));
+  state.counters["rank_agreement"] = RankCorrelation(fast, slow);
+  state.counters["max_J_difference"] = worst;
+}
+BENCHMARK(BM_SwarmEvaluationRegularized)
+    ->ArgsProduct({{10, 5, 2, 1}, {8, 12, 16, 24}})
     ->Unit(benchmark::kMicrosecond);
 
 // {thrust N, the case's orders multiplied by 1.5 (rounded up) this many times}: one propagation

@@ -7,6 +7,7 @@
 #include <numbers>
 #include <stdexcept>
 #include <utility>
+#include <vector>
 
 #include "cr3bp/case.h"
 #include "cr3bp/dynamics.h"
@@ -170,6 +171,58 @@ TEST(PolarPropagatorTest, MatchesEq28WithTheLawEvaluatedAtEveryStage) {
       1.0,
       1e-5);
   for (int i = 0; i < 7; ++i) EXPECT_NEAR(p.final_state[i], x[i], kAgreement) << i;
+}
+
+// The swarm's fixed-step regularised propagation is a convergent eighth-order method: against
+// the adaptive one at 1e-14 over 1.8 TU (4.6 turns of the fixture's law), its end point error
+// falls by at least 2^6 from 8 to 16 steps per revolution and again to 32 (an order-8 method
+// gives 2^8 once the steps are small; the margin covers the pre-asymptotic range), and at the
+// swarm's 16 it is within 1e-4 of the reference: 500 times below the swarm's dead zone (zeta
+// 5e-2). Its mass is the linear law's, and its perigees those the adaptive run locates.
+TEST(PolarPropagatorTest, RegularizedFixedStepsConvergeToTheAdaptiveReference) {
+  const Fixture f;
+  const double tf = 1.8;
+  const PolarPropagation reference = f.Propagator(1e-14).Propagate(f.law, tf, f.x0, false);
+  ASSERT_EQ(reference.status, PropagationStatus::kReachedEnd);
+  const PolarPropagator propagator = f.Propagator(1e-7);
+  std::vector<double> errors;
+  for (const int k : {8, 16, 32}) {
+    const PolarPropagation r = propagator.PropagateRegularized(f.law, tf, f.x0, k);
+    ASSERT_EQ(r.status, PropagationStatus::kReachedEnd) << k;
+    EXPECT_EQ(r.t_end, tf);
+    errors.push_back((r.final_state - reference.final_state).cwiseAbs().maxCoeff());
+    EXPECT_NEAR(r.final_state[6], 1.0 - f.c.engine().MassFlow() * tf, 1e-13) << k;
+    if (k == 16) {
+      EXPECT_LT(errors.back(), 1e-4);
+      ASSERT_EQ(r.perigees.size(), reference.perigees.size());
+      for (std::size_t i = 0; i < r.perigees.size(); ++i) {
+        EXPECT_NEAR(r.perigees[i].distance, reference.perigees[i].distance, 1e-6) << i;
+        EXPECT_NEAR(r.perigees[i].t, reference.perigees[i].t, 1e-3) << i;
+      }
+      EXPECT_NEAR(r.min_earth_distance, reference.min_earth_distance, 1e-6);
+    }
+  }
+  EXPECT_LT(errors[1], errors[0] / 64.0);
+  EXPECT_LT(errors[2], errors[1] / 64.0);
+}
+
+// The statuses the swarm's penalty relies on, as the adaptive propagation gives them.
+TEST(PolarPropagatorTest, RegularizedPropagationReportsTheSameFailures) {
+  const Fixture f;
+  const PolarPropagator propagator = f.Propagator(1e-7);
+  FourierLaw law(0, 0);
+  const std::vector<double> inward = {-std::numbers::pi, std::numbers::pi};  // delta = -pi/2
+  law.SetCoefficients(inward.data());
+  PolarState x0 = f.x0;
+  x0[4] = 0.0;
+  x0[3] = -1.0;
+  EXPECT_EQ(propagator.PropagateRegularized(law, 1.0, x0, 16).status,
+            PropagationStatus::kHitPrimary);
+  const double burnout = 1.0 / f.c.engine().MassFlow();
+  EXPECT_EQ(propagator.PropagateRegularized(f.law, 1.01 * burnout, f.x0, 16).status,
+            PropagationStatus::kPropellantExhausted);
+  EXPECT_EQ(propagator.PropagateRegularized(f.law, 1.8, f.x0, 0).status,
+            PropagationStatus::kInvalidOptions);
 }
 
 // Mass in the state follows m = 1 - (tmax/c) t exactly (METHOD.md §2).
