@@ -6,9 +6,9 @@
 
 #include "app/commands.h"
 #include "app/options.h"
+#include "app/stages.h"
 #include "cr3bp/file_io.h"
 #include "cr3bp/format.h"
-#include "cr3bp/input_error.h"
 #include "cr3bp/json_io.h"
 #include "shooting/shoot_pipeline.h"
 #include "shooting/solution_io.h"
@@ -56,17 +56,7 @@ Action AddFollowCommand(CLI::App& app) {
     case_options.case_name = flags->case_name;
     const cr3bp::Case from_case = ResolveCase(case_options);
     const cr3bp::Case at = cr3bp::CaseAtThrust(from_case, flags->to_thrust_n, "--to-thrust-n");
-    const shooting::RecordedExtremal start = shooting::IndirectSolutionFromJson(
-        json_io::Parse(ReadFile(flags->from), flags->from), from_case, flags->from);
-    if (!start.IsConverged() || !start.solution.converged) {
-      throw InputError("--from: " + flags->from + " is not a converged extremal (status " +
-                       std::string(shooting::ToString(start.record.status)) + ")");
-    }
-    if (!start.solution.touches.empty()) {
-      throw InputError("--from: " + flags->from +
-                       " touches the altitude bound; the continuation follows the family "
-                       "without it: give its unconstrained file");
-    }
+    const shooting::RecordedExtremal start = ReadFollowStart(from_case, flags->from, "--from");
     const double from_thrust_n = from_case.spacecraft.thrust_n;
     std::printf("case %s from %s: N_rev %d, tf %.9f TU at %g N, to %g N\n",
                 from_case.name.c_str(),

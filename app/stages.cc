@@ -1,13 +1,16 @@
 #include "app/stages.h"
 
 #include <cstdio>
+#include <string>
 #include <utility>
 
 #include "app/options.h"
 #include "approx/solution_io.h"
+#include "cr3bp/file_io.h"
 #include "cr3bp/format.h"
 #include "cr3bp/halo.h"
 #include "cr3bp/input_error.h"
+#include "cr3bp/json_io.h"
 #include "shooting/solution_io.h"
 #include "validation/compare.h"
 
@@ -211,6 +214,81 @@ ShotExtremal ShootFromGuess(const cr3bp::Case& c,
                                            PrintingPipelineOptions(flags),
                                            &shot.summary);
   return Recorded(c, source, std::move(shot));
+}
+
+shooting::RecordedExtremal ReadFollowStart(const cr3bp::Case& from_case,
+                                           const std::string& path,
+                                           const std::string& flag) {
+  const shooting::RecordedExtremal start =
+      shooting::IndirectSolutionFromJson(json_io::Parse(ReadFile(path), path), from_case, path);
+  if (!start.IsConverged() || !start.solution.converged) {
+    throw InputError(flag + ": " + path + " is not a converged extremal (status " +
+                     std::string(shooting::ToString(start.record.status)) + ")");
+  }
+  if (!start.solution.touches.empty()) {
+    throw InputError(flag + ": " + path +
+                     " touches the altitude bound; the continuation follows the family "
+                     "without it: give its unconstrained file");
+  }
+  return start;
+}
+
+FollowStart ReadFollowFrom(const cr3bp::Case& c,
+                           const std::string& path,
+                           const ShootOptions& flags,
+                           const std::string& flag) {
+  if (flags.arrival != "point") {
+    throw InputError(flag + ": the continuation in thrust is of the fixed target; --arrival " +
+                     flags.arrival + " is not available with it");
+  }
+  // The file's thrust from its engine: the same mass and exhaust velocity (the header check
+  // below holds them to c's), so tmax scales with thrust. Twelve digits: the file's 17 carry the
+  // rounding of tmax's normalisation, not a thrust anyone asked for.
+  const json_io::Json j = json_io::Parse(ReadFile(path), path);
+  const double tmax = json_io::Reader(j, path).Object("engine").Number("tmax");
+  FollowStart start;
+  start.path = path;
+  start.from_thrust_n = std::stod(Format("%.12g", c.spacecraft.thrust_n * tmax / c.engine().tmax));
+  if (start.from_thrust_n == c.spacecraft.thrust_n) {
+    throw InputError(flag + ": " + path + " is at the case's own thrust (" +
+                     Format("%g", start.from_thrust_n) + " N): nothing to follow");
+  }
+  const cr3bp::Case from_case = cr3bp::CaseAtThrust(c, start.from_thrust_n, flag + " (its engine)");
+  start.extremal = ReadFollowStart(from_case, path, flag);
+  return start;
+}
+
+ShotExtremal FollowFrom(const cr3bp::Case& c, const FollowStart& start, const ShootOptions& flags) {
+  std::printf("continuation in thrust from %s: N_rev %d, tf %.9f TU at %g N\n",
+              start.path.c_str(),
+              start.extremal.solution.reintegration.n_rev,
+              start.extremal.solution.tf,
+              start.from_thrust_n);
+  shooting::ThrustFollowSummary follow;
+  ShotExtremal shot;
+  shot.solution = shooting::FollowInThrust(shooting::ShootingProblem::FromCase(c),
+                                           start.extremal.solution,
+                                           start.from_thrust_n,
+                                           c.spacecraft.thrust_n,
+                                           PrintingPipelineOptions(flags),
+                                           shooting::ThrustContinuationOptions{},
+                                           &follow);
+  const shooting::ThrustContinuationTermination end = follow.thrust.termination;
+  shot.summary.has_solution = end == shooting::ThrustContinuationTermination::kConverged ||
+                              end == shooting::ThrustContinuationTermination::kNotConverged;
+  shot.summary.record = follow.record;
+  shot.summary.unconstrained = follow.unconstrained;
+  shot.summary.altitude = follow.altitude;
+  // The curve keeps the count (shooting/thrust_continuation.h), so a family asked for is the
+  // source's: a source of another count is named, as the direct route names one.
+  if (flags.family && shot.summary.has_solution &&
+      shot.solution.reintegration.n_rev != *flags.family) {
+    shot.summary.family_missed = Format("the continuation from %s keeps its N_rev %d, not %d",
+                                        start.path.c_str(),
+                                        shot.solution.reintegration.n_rev,
+                                        *flags.family);
+  }
+  return Recorded(c, start.path, std::move(shot));
 }
 
 namespace {

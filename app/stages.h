@@ -62,6 +62,27 @@ ShotExtremal Shoot(const cr3bp::Case& c,
                    const approx::ApproxSolution& approx,
                    const ShootOptions& options,
                    const std::string& source);
+// A converged extremal without touches of from_case, read from path (lt3b follow --from, verify
+// --follow-from): the start of a continuation in thrust. InputError names flag and path.
+shooting::RecordedExtremal ReadFollowStart(const cr3bp::Case& from_case,
+                                           const std::string& path,
+                                           const std::string& flag);
+// The start of verify --follow-from: path, a converged extremal without touches of case c at
+// another thrust (read from the file's engine: c's mass and exhaust velocity). InputError names
+// flag for a file of another case, of c's own thrust, or with --arrival halo (the continuation
+// is of the fixed target).
+struct FollowStart {
+  std::string path;
+  double from_thrust_n = 0.0;
+  shooting::RecordedExtremal extremal;
+};
+FollowStart ReadFollowFrom(const cr3bp::Case& c,
+                           const std::string& path,
+                           const ShootOptions& options,
+                           const std::string& flag);
+// The extremal at c's thrust reached from start's family by continuation in thrust
+// (shooting::FollowInThrust, the bound applied at c's thrust); printed as Shoot prints its.
+ShotExtremal FollowFrom(const cr3bp::Case& c, const FollowStart& start, const ShootOptions& options);
 // The same from a costate guess file's contents (lt3b shoot --guess).
 ShotExtremal ShootFromGuess(const cr3bp::Case& c,
                             const indirect::CostateGuessFile& guess,

@@ -47,6 +47,7 @@ Action AddSweepCommand(CLI::App& app) {
     std::string shard;
     int jobs = 1;
     bool retry_failed = false;
+    bool repair = false;
     std::optional<int> threads;
     std::string collect_dir;
     bool no_plots = false;
@@ -62,6 +63,10 @@ Action AddSweepCommand(CLI::App& app) {
   cmd->add_option("--shard", flags->shard, "I/N: run tasks I, I + N, I + 2N, ...");
   cmd->add_option("--jobs", flags->jobs, "tasks at a time on this machine (default 1)");
   cmd->add_flag("--retry-failed", flags->retry_failed, "run failed tasks again (done ones never)");
+  cmd->add_flag("--repair",
+                flags->repair,
+                "run no task: reach each failed verify level by continuation in thrust from the "
+                "nearest solved level of its family (sweep/README.md)");
   cmd->add_option("--threads", flags->threads, "passed to each task's command as --threads");
   CLI::App* collect = cmd->add_subcommand(
       "collect", "sweep.csv, sweep.md and the trade plots of a results directory");
@@ -109,6 +114,11 @@ Action AddSweepCommand(CLI::App& app) {
     if (flags->task && !flags->shard.empty()) {
       throw InputError("--task and --shard: give one of them");
     }
+    if (flags->repair && (flags->task || !flags->shard.empty())) {
+      throw InputError("--repair runs over the whole plan (each repair may start from another's "
+                       "level): not with --task or --shard");
+    }
+    if (flags->repair) sweep::CheckRepairable(plan);
     if (flags->task && (*flags->task < 0 || *flags->task >= count)) {
       throw InputError("--task must be a task id in [0, " + std::to_string(count - 1) +
                        "] (the plan has " + std::to_string(count) + " tasks), got " +
@@ -137,6 +147,25 @@ Action AddSweepCommand(CLI::App& app) {
     options.jobs = flags->jobs;
     options.retry_failed = flags->retry_failed;
     options.threads = flags->threads;
+    if (flags->repair) {
+      const sweep::RunSummary r = sweep::RepairTasks(plan, tasks, flags->out, options);
+      int unsolved = 0;
+      for (const sweep::Task& task : tasks) {
+        unsolved += sweep::ReadTaskState(flags->out, task.id).status != sweep::TaskStatus::kDone &&
+                    sweep::ReadRepairState(flags->out, task.id).status != sweep::TaskStatus::kDone;
+      }
+      std::printf(
+          "sweep: repairs: %d done now, %d failed now, %d complete before, %.1f s; %d of %d "
+          "levels unsolved\n",
+          r.done,
+          r.failed,
+          r.skipped,
+          r.wall_s,
+          unsolved,
+          count);
+      if (r.interrupted_by) return 128 + r.interrupted_by;
+      return unsolved > 0 ? kExitRunFailed : 0;
+    }
     const sweep::RunSummary s = sweep::RunTasks(plan, tasks, ids, flags->out, options);
     std::printf(
         "sweep: %zu task(s) of %d: %d done now, %d failed now, %d complete before, %.1f s\n",

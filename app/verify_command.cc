@@ -27,6 +27,7 @@ Action AddVerifyCommand(CLI::App& app) {
     std::string out;
     bool no_plots = false;
     std::optional<double> max_wall_s;
+    std::string follow_from;
   };
   auto flags = std::make_shared<Flags>();
   CLI::App* cmd = app.add_subcommand(
@@ -36,6 +37,11 @@ Action AddVerifyCommand(CLI::App& app) {
   AddShootOptions(cmd, &flags->shoot);
   cmd->add_option("--out", flags->out, "output directory (default out/<case>)");
   cmd->add_flag("--no-plots", flags->no_plots, "skip the gnuplot figures");
+  cmd->add_option("--follow-from",
+                  flags->follow_from,
+                  "reach the extremal by continuation in thrust from this converged extremal "
+                  "without touches of the case at another thrust (lt3b sweep --repair), instead "
+                  "of shooting from the approximate solution");
   AddWallBudgetOption(cmd, &flags->max_wall_s);
 
   return [flags]() {
@@ -47,6 +53,10 @@ Action AddVerifyCommand(CLI::App& app) {
     // The arrival's halo is corrected before anything is created or long runs, so that a target
     // that is not on one fails at once.
     flags->shoot.WithArrival(c);
+    std::optional<FollowStart> follow;
+    if (!flags->follow_from.empty()) {
+      follow = ReadFollowFrom(c, flags->follow_from, flags->shoot, "--follow-from");
+    }
     std::error_code error;
     std::filesystem::create_directories(dir, error);
     if (error) throw InputError("--out: cannot create " + dir.string() + ": " + error.message());
@@ -66,7 +76,8 @@ Action AddVerifyCommand(CLI::App& app) {
     const Clock::time_point shoot_start = Clock::now();
     ShootOptions shoot = flags->shoot;
     shoot.family = flags->case_options.nrev;  // --nrev N: family N, whichever the shot lands on
-    const ShotExtremal shot = Shoot(c, run.solution, shoot, "approx.json");
+    const ShotExtremal shot =
+        follow ? FollowFrom(c, *follow, shoot) : Shoot(c, run.solution, shoot, "approx.json");
     const double shoot_s = seconds_since(shoot_start);
 
     const validation::Report report =

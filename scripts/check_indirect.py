@@ -20,8 +20,14 @@
 # and no verdict.
 #
 #     scripts/check_indirect.py docs/2N/indirect.json [rtol, default the file's check_rel or 1e-12]
+#
+# A file with nothing to integrate (tf not positive, or lv(0) = 0: an lt3b scan before it stopped
+# writing the files of guides that produced no extremal) is named with its status, exit 1.
 import json, math, sys
 j = json.load(open(sys.argv[1]))
+if not j.get('tf', 0) > 0 or not any(j.get('lambda0', [0] * 7)[3:6]):
+    sys.exit(f"{sys.argv[1]}: no extremal to integrate (tf {j.get('tf')}, status "
+             f"{j.get('status', 'unknown')}: {j.get('message', '')})")
 tol = j.get('tolerances')
 rtol = float(sys.argv[2]) if len(sys.argv) > 2 else (tol['check_rel'] if tol else 1e-12)
 mu = j['mu']; T = j['engine']['tmax']; c = j['engine']['c']

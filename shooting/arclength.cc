@@ -158,6 +158,14 @@ std::optional<Eigen::VectorXd> Tangent(const Eigen::MatrixXd& jacobian) {
 
 }  // namespace
 
+Eigen::VectorXd TurningPointBetween(const ArclengthPoint& before, const ArclengthPoint& after) {
+  const Eigen::Index p = before.w.size() - 1;
+  const double h = (after.w - before.w).norm();
+  const double a = before.tangent[p], b = after.tangent[p];
+  const double sigma = h * a / (a - b);
+  return before.w + sigma * (before.tangent + 0.5 * (sigma / h) * (after.tangent - before.tangent));
+}
+
 ArclengthSummary Continue(const ArclengthProblem& problem,
                           const Eigen::VectorXd& start,
                           const ArclengthOptions& o,

@@ -105,6 +105,14 @@ struct ArclengthSummary {
   std::string FullReport() const;
 };
 
+// Where p turns between two accepted points whose tangents' p components differ in sign (the
+// point flagged turning and the one before it): with dw/ds taken linear in s between them (exact
+// for a curve quadratic in s), dp/ds vanishes at sigma = h a / (a - b), a and b the two p
+// components, h the chord, and w there is the integral of that linear derivative from before.
+// Its error is that of the linear model over the chord, O(h^3) in w for a smooth curve. How the
+// continuations report a fold (shooting/thrust_continuation.h).
+Eigen::VectorXd TurningPointBetween(const ArclengthPoint& before, const ArclengthPoint& after);
+
 // Follows the curve through start (corrected onto it at its own p first) until p = p_target.
 // progress, when given, sees every accepted point; stop, when given, is asked at every accepted
 // point after the start and ends the continuation there (kStopped) when it returns true: the

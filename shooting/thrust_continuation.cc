@@ -58,21 +58,12 @@ ThrustPathPoint ToPathPoint(const ArclengthPoint& point, double from_thrust_n) {
   return out;
 }
 
-// The fold between two points whose tangents' p components differ in sign: with dw/ds linear in
-// s between them (exact for a curve quadratic in s), dp/ds vanishes at sigma = h a / (a - b), a
-// and b the two p components, h the chord; w there is the integral of its linear derivative from
-// the first point.
+// The fold between two points about a turning point of p, as arclength.h locates it.
 ThrustContinuationSummary::Fold FoldBetween(const ArclengthPoint& before,
                                             const ArclengthPoint& after,
                                             double from_thrust_n) {
-  const double h = (after.w - before.w).norm();
-  const double a = before.tangent[kP], b = after.tangent[kP];
-  const double sigma = h * a / (a - b);
-  auto at_fold = [&](int i) {
-    const double d0 = before.tangent[i], d1 = after.tangent[i];
-    return before.w[i] + sigma * (d0 + 0.5 * (d1 - d0) * sigma / h);
-  };
-  return {from_thrust_n * std::exp(at_fold(kP)), at_fold(kTf), at_fold(0)};
+  const Eigen::VectorXd w = TurningPointBetween(before, after);
+  return {from_thrust_n * std::exp(w[kP]), w[kTf], w[0]};
 }
 
 }  // namespace

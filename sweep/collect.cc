@@ -36,6 +36,8 @@ std::string StatusText(TaskStatus status) {
   return "missing";
 }
 
+std::string RowStatus(const Row& row) { return row.repaired ? "repaired" : StatusText(row.status); }
+
 std::string CsvField(const std::string& s) {
   if (s.find_first_of(",\"\n") == std::string::npos) return s;
   std::string out = "\"";
@@ -108,6 +110,8 @@ void ReadVerify(const json_io::Json& j, const std::string& path, Row* row) {
   row->tf = indirect->Number("tf");
   row->n_rev = indirect->Integer("n_rev");
   row->m_p = indirect->Number("m_p");
+  // Reports written before the route was recorded have none.
+  if (indirect->Has("method")) row->route = indirect->String("method");
   const cr3bp::Altitudes reached = altitudes(*indirect);
   row->min_altitude_earth_km = reached.earth_km;
   row->touches = static_cast<int>(indirect->Objects("touches").size());
@@ -203,6 +207,36 @@ void ReadResult(const std::string& command, const fs::path& task_dir, Row* row) 
   }
 }
 
+// A failed verify task's repair (DIR/repairs/<id>/), when it ran: done, the row becomes the
+// repair's; failed, its reason joins the row's.
+void ReadRepair(const std::string& dir, Row* row) {
+  const TaskState state = ReadRepairState(dir, row->id);
+  if (state.status == TaskStatus::kMissing) return;
+  const fs::path repair_dir = fs::path(dir) / "repairs" / std::to_string(row->id);
+  const std::string source = (repair_dir / "task.json").string();
+  const json_io::Json j = json_io::Parse(ReadFile(source), source);
+  const json_io::Reader record(j, source);
+  const int from = record.Object("source").Integer("task");
+  if (state.status == TaskStatus::kFailed) {
+    row->reason +=
+        Format("; continuation in thrust from task %d failed: %s", from, state.reason.c_str());
+    return;
+  }
+  Row repaired;
+  repaired.id = row->id;
+  repaired.axes = row->axes;
+  repaired.case_name = row->case_name;
+  repaired.thrust_n = row->thrust_n;
+  repaired.status = TaskStatus::kDone;  // ReadVerify's reasons are a failed row's
+  ReadResult("verify", repair_dir, &repaired);
+  repaired.status = TaskStatus::kFailed;
+  repaired.repaired = true;
+  repaired.source_task = from;
+  repaired.reason = "direct route: " + row->reason;
+  repaired.wall_s = row->wall_s.value_or(0.0) + record.Number("wall_s");
+  *row = std::move(repaired);
+}
+
 // One column of the table, as CSV and as Markdown (md_header empty: CSV only).
 struct Column {
   std::string csv_header;
@@ -256,7 +290,7 @@ std::vector<Column> Columns(const Collection& c) {
                      false,
                      [](const Row& r) { return CsvField(r.case_name); },
                      [](const Row& r) { return MarkdownCell(r.case_name); }});
-  columns.push_back(Text("status", [](const Row& r) { return StatusText(r.status); }));
+  columns.push_back(Text("status", RowStatus));
   const Column approx_tf = Figure("approx_tf", "approx tf", &Row::approx_tf, "%.6f");
   const Column approx_n_rev = Figure("approx_n_rev", "approx N_rev", &Row::approx_n_rev, "%d");
   const Column approx_m_p = Figure("approx_m_p", "", &Row::approx_m_p, "%.6f");
@@ -297,6 +331,8 @@ std::vector<Column> Columns(const Collection& c) {
           m_p,
           altitude,
           Figure("touches", "touches", &Row::touches, "%d"),
+          Text("route", [](const Row& r) { return r.route.value_or(""); }),
+          Figure("source_task", "from task", &Row::source_task, "%d"),
           Figure("unconstrained_tf", "tf, no bound", &Row::unconstrained_tf, "%.8f"),
           Figure("unconstrained_min_altitude_earth_km",
                  "min. altitude, no bound",
@@ -340,8 +376,11 @@ std::string CommandLegend(const std::string& command) {
            "fuel problem knows no altitude bound: feasible asks only that the path miss both "
            "primaries.";
   }
-  return " touches: the extremal's active touches of the altitude bound; tf, no bound and its "
-         "altitude: the same family's extremal without the bound, where the bound changed it.";
+  return " touches: the extremal's active touches of the altitude bound; route: how the "
+         "extremal was reached; repaired: the direct route failed and the level was reached by "
+         "continuation in thrust from the solved level of the same family in `from task` "
+         "(`lt3b sweep --repair`); tf, no bound and its altitude: the same family's extremal "
+         "without the bound, where the bound changed it.";
 }
 
 }  // namespace
@@ -379,6 +418,7 @@ Collection Collect(const std::string& dir) {
       row.wall_s = json_io::Reader(record, task_source).Number("wall_s");
       ReadResult(c.command, task_dir, &row);
     }
+    if (c.command == "verify" && state.status == TaskStatus::kFailed) ReadRepair(dir, &row);
     c.rows.push_back(std::move(row));
   }
   std::sort(c.rows.begin(), c.rows.end(), [](const Row& a, const Row& b) { return a.id < b.id; });
@@ -409,13 +449,17 @@ std::string ToCsv(const Collection& c) {
 }
 
 std::string ToMarkdown(const Collection& c) {
-  int done = 0, failed = 0, missing = 0;
+  int done = 0, failed = 0, missing = 0, repaired = 0;
   for (const Row& r : c.rows) {
     (r.status == TaskStatus::kDone ? done : r.status == TaskStatus::kFailed ? failed : missing)++;
+    repaired += r.repaired;
   }
   std::string out =
       "# lt3b sweep: " + c.command + ", plan " + c.hash + "\n\n" +
-      Format("%zu tasks: %d done, %d failed, %d missing", c.rows.size(), done, failed, missing) +
+      Format("%zu tasks: %d done, %d failed", c.rows.size(), done, failed) +
+      (repaired ? Format(" (%d of them reached by continuation in thrust)", repaired)
+                : std::string()) +
+      Format(", %d missing", missing) +
       (c.temporaries ? Format(" (%d temporary directories: running, or killed)", c.temporaries)
                      : std::string()) +
       ". tf in TU, m_p the consumed mass fraction, altitude over the Earth in km "
@@ -444,8 +488,11 @@ std::string ToMarkdown(const Collection& c) {
     out += "\n## Failed and missing tasks\n\n";
     for (const Row& r : c.rows) {
       if (r.status == TaskStatus::kDone) continue;
-      out += "- task " + std::to_string(r.id) + " (" + r.case_name + "): " + StatusText(r.status) +
-             ": " + r.reason + "\n";
+      out += "- task " + std::to_string(r.id) + " (" + r.case_name + "): " + RowStatus(r) + ": " +
+             r.reason +
+             (r.repaired ? Format("; reached by %s from task %d", r.route->c_str(), *r.source_task)
+                         : std::string()) +
+             "\n";
     }
   }
   const std::vector<const Row*> fastest = FastestFeasible(c);
@@ -454,20 +501,24 @@ std::string ToMarkdown(const Collection& c) {
     out += "None: no task has a converged extremal above the required altitude.\n";
   } else {
     out +=
-        "| thrust (N) | tf (TU) | N_rev | m_p | T * tf (N TU) | task |\n"
-        "|---:|---:|---:|---:|---:|---:|\n";
+        "| thrust (N) | tf (TU) | N_rev | m_p | T * tf (N TU) | task | route |\n"
+        "|---:|---:|---:|---:|---:|---:|---|\n";
     double lo = INFINITY, hi = -INFINITY;
     for (const Row* r : fastest) {
       const double product = r->thrust_n * *r->tf;
       lo = std::min(lo, product);
       hi = std::max(hi, product);
-      out += Format("| %g | %.8f | %d | %.6f | %.4f | %d |\n",
+      const std::string route =
+          r->repaired ? Format("%s (from task %d)", r->route->c_str(), *r->source_task)
+                      : r->route.value_or("-");
+      out += Format("| %g | %.8f | %d | %.6f | %.4f | %d | %s |\n",
                     r->thrust_n,
                     *r->tf,
                     *r->n_rev,
                     *r->m_p,
                     product,
-                    r->id);
+                    r->id,
+                    MarkdownCell(route).c_str());
     }
     out += Format(
         "\nT * tf over these levels: %.4f to %.4f N TU (the largest %.1f %% above the "
@@ -489,7 +540,7 @@ validation::PlotResult PlotTrades(const Collection& c, const validation::PlotOpt
   };
   std::string data =
       "# lt3b sweep trade data: thrust [N], approx tf [TU], extremal tf [TU], T*approx tf, "
-      "T*tf [N TU], approx m_p, m_p, N_rev, task id\n";
+      "T*tf [N TU], approx m_p, m_p, N_rev, task id, repaired (1: by continuation in thrust)\n";
   int points = 0;
   for (const Row& r : c.rows) {
     if (!r.approx_tf && !r.tf) continue;
@@ -497,19 +548,27 @@ validation::PlotResult PlotTrades(const Collection& c, const validation::PlotOpt
     data += Format("%.10g ", r.thrust_n) + value(r.approx_tf) + " " + value(r.tf) + " " +
             product(r.thrust_n, r.approx_tf) + " " + product(r.thrust_n, r.tf) + " " +
             value(r.approx_m_p) + " " + value(r.m_p) + " " + value(r.n_rev) + " " +
-            std::to_string(r.id) + "\n";
+            std::to_string(r.id) + (r.repaired ? " 1" : " 0") + "\n";
   }
   validation::PlotResult result;
   if (points == 0) {
     result.message = "no task with figures: trade plots skipped";
     return result;
   }
-  data += "\n\n# index 1: the fastest feasible extremal per level: thrust, tf, N_rev, T*tf\n";
+  data +=
+      "\n\n# index 1: the fastest feasible extremal per level: thrust, tf, N_rev, T*tf, "
+      "label\n";
   const std::vector<const Row*> fastest = FastestFeasible(c);
   for (const Row* r : fastest) {
-    data += Format("%.10g %.10g %d %.10g\n", r->thrust_n, *r->tf, *r->n_rev, r->thrust_n * *r->tf);
+    data += Format("%.10g %.10g %d %.10g \"N_{rev} %d%s\"\n",
+                   r->thrust_n,
+                   *r->tf,
+                   *r->n_rev,
+                   r->thrust_n * *r->tf,
+                   *r->n_rev,
+                   r->repaired ? ", by continuation" : "");
   }
-  if (fastest.empty()) data += "NaN NaN NaN NaN\n";
+  if (fastest.empty()) data += "NaN NaN NaN NaN \"\"\n";
 
   const std::string file = GnuplotQuoted("trade.dat");
   // Labelled tics over the thrust range (0.5, 50] N and the flight times it gives: a log axis
@@ -518,6 +577,11 @@ validation::PlotResult PlotTrades(const Collection& c, const validation::PlotOpt
   const std::string kLogTics =
       kThrustTics + "set ytics (0.2, 0.3, 0.5, 0.7, 1, 1.5, 2, 3, 5, 7, 10, 15, 20, 30, 50)\n";
   const std::string extremal = "lt 1 pt 7 ps 1.3 title 'extremal (converged)'";
+  // The extremals a repair reached, apart: column 10 is 1 for them (NaN hides a point).
+  auto only = [](bool by_repair, int column) {
+    return Format("($10 == %d ? $%d : NaN)", by_repair ? 1 : 0, column);
+  };
+  const std::string repaired = "lt 4 pt 9 ps 1.5 title 'extremal, by continuation in thrust'";
   const std::string approx = "lt 2 pt 6 ps 1.3 title 'approximate'";
   struct Figure {
     const char* name;
@@ -535,13 +599,17 @@ validation::PlotResult PlotTrades(const Collection& c, const validation::PlotOpt
            kLogTics +
            "set xlabel 'thrust T [N]'\nset ylabel 't_f [TU]'\n"
            "plot " +
-           file + " index 0 using 1:3 with points " + extremal + ", " + file +
-           " index 0 using 1:2 with points " + approx + ", " + file +
+           file + " index 0 using 1:" + only(false, 3) + " with points " +
+           extremal + ", " + file + " index 0 using 1:" + only(true, 3) +
+           " with points " + repaired + ", " + file + " index 0 using 1:2 with points " + approx +
+           ", " + file +
            " index 1 using 1:2 with linespoints lt 3 pt 5 title 'fastest feasible'\n"
            "unset logscale y\nset ytics autofreq\nset ylabel 'T t_f [N TU]'\n"
            "plot " +
-           file + " index 0 using 1:5 with points " + extremal + ", " + file +
-           " index 0 using 1:4 with points " + approx + ", " + file +
+           file + " index 0 using 1:" + only(false, 5) + " with points " +
+           extremal + ", " + file + " index 0 using 1:" + only(true, 5) +
+           " with points " + repaired + ", " + file + " index 0 using 1:4 with points " + approx +
+           ", " + file +
            " index 1 using 1:4 with linespoints lt 3 pt 5 title 'fastest feasible'\n"
            "unset multiplot\n"},
       {"trade_propellant",
@@ -567,7 +635,7 @@ validation::PlotResult PlotTrades(const Collection& c, const validation::PlotOpt
            " index 1 using 1:2 with linespoints lt 3 pt 5 ps 1.3 title "
            "'fastest feasible extremal', " +
            file +
-           " index 1 using 1:2:(sprintf('N_{rev} %d', $3)) with labels offset 0,1.2 notitle\n"}};
+           " index 1 using 1:2:5 with labels offset 0,1.2 notitle\n"}};
   validation::GnuplotJob job;
   std::string script =
       "# lt3b sweep trade plots, run in this directory as gnuplot trade.gp. Each image is "

@@ -5,22 +5,26 @@
 //
 //   sweep.csv   one row per task: id, thrust_n, the other axes, case, status, the command's
 //               figures (below), converged, feasible, wall_s, reason; an absent figure is an
-//               empty field
+//               empty field; a repaired task's status is "repaired"
 //   sweep.md    the same as a Markdown table, the failed and missing tasks with their reasons,
 //               the fastest feasible extremal per thrust level and T * tf across the levels
 //   trade_tf.{png,svg}          extremal and approximate tf against thrust (log-log), with
 //                               T * tf beside it
 //   trade_propellant.{png,svg}  m_p (extremal and approximate) against thrust
 //   trade_fastest.{png,svg}     the fastest feasible extremal per level, labelled with its N_rev
+//                               (and "by continuation" where a repair reached it); in trade_tf
+//                               the repaired extremals are a series of their own
 //   trade.dat, trade.gp         the data and the gnuplot script of the three
 //
 // Each command's figures come from the file its task writes (sweep::ResultFile), read through
 // the fields named here only, so that fields added to those files later do not disturb it:
 //   verify  report.json (validation/report_io.h): approx tf, N_rev, m_p; the extremal's tf, N_rev,
 //           m_p, minimum altitude and touches of the altitude bound (the constrained extremal
-//           when the bound changed it), and the same family's tf and minimum altitude without
-//           the bound; a run that produced no extremal says so (no_extremal) and its reason
-//           joins the row's.
+//           when the bound changed it), its route (the record's method), and the same family's
+//           tf and minimum altitude without the bound; a run that produced no extremal says so
+//           (no_extremal) and its reason joins the row's. A failed task with a done repair
+//           (sweep/runner.h, RepairTasks) takes the repair's report.json: status "repaired",
+//           the source level's task beside its route.
 //   scan    scan.json (app/scan_command.cc): one row per task, not per family, so that the table
 //           stays a table of tasks (ids, status, wall, reason) and its trade plots compare
 //           levels: the fastest feasible family of the task's range (its tf, N_rev, m_p, minimum
@@ -68,6 +72,14 @@ struct Row {
   // scan: the distinct families reached, and the revolution counts the range asked for.
   std::optional<int> families;
   std::optional<int> counts;
+  // verify: how the extremal was reached, its record's method ("single shooting + altitude-bound
+  // continuation", "thrust continuation from 10 N", ...; empty in reports written before it was
+  // recorded). A failed task whose repair is done (DIR/repairs/<id>/, sweep/runner.h) is repaired:
+  // its figures, route and feasibility are the repair's, source_task the level it came from,
+  // reason still the direct route's failure; wall_s the task's and the repair's together.
+  std::optional<std::string> route;
+  bool repaired = false;
+  std::optional<int> source_task;
   // fuel: tf / tf_min, the switches of the throttle, the minimum-time m_p at tf_min.
   std::optional<double> tf_ratio;
   std::optional<int> switches;

@@ -8,15 +8,19 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <chrono>
 #include <cstring>
 #include <deque>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <optional>
+#include <set>
 #include <thread>
 
 #include "cr3bp/file_io.h"
+#include "cr3bp/format.h"
 #include "cr3bp/input_error.h"
 #include "cr3bp/json_io.h"
 
@@ -41,9 +45,15 @@ std::string HostName() {
   return name;
 }
 
-fs::path TaskDir(const std::string& dir, int id) {
-  return fs::path(dir) / "tasks" / std::to_string(id);
+// Where tasks and repairs live: DIR/tasks/<id>/, DIR/repairs/<id>/ (runner.h).
+constexpr const char* kTasks = "tasks";
+constexpr const char* kRepairs = "repairs";
+
+fs::path AreaDir(const std::string& dir, const char* area, int id) {
+  return fs::path(dir) / area / std::to_string(id);
 }
+fs::path TaskDir(const std::string& dir, int id) { return AreaDir(dir, kTasks, id); }
+
 
 // ".<id>.<kind>.<host>.", the start of a task's hidden directories, built by appending (GCC 12's
 // -Wrestrict warns, falsely, on "." + std::string).
@@ -61,6 +71,21 @@ std::string HiddenPrefix(int id, const char* kind, const std::string& host) {
 std::string Trimmed(std::string s) {
   while (!s.empty() && (s.back() == '\n' || s.back() == '\r' || s.back() == ' ')) s.pop_back();
   return s;
+}
+
+TaskState ReadState(const fs::path& task_dir) {
+  std::ifstream in(task_dir / kStatusFile);
+  TaskState state;
+  std::string line;
+  if (!in || !std::getline(in, line)) return state;
+  line = Trimmed(line);
+  if (line == "done") {
+    state.status = TaskStatus::kDone;
+  } else if (line.rfind("failed", 0) == 0) {
+    state.status = TaskStatus::kFailed;
+    state.reason = line.size() > 8 ? line.substr(8) : "";
+  }
+  return state;
 }
 
 // The line of the log that says why the command failed: its last "lt3b: " line (the one-line
@@ -100,6 +125,31 @@ bool IsExternalSignal(int signal) {
   return signal == SIGTERM || signal == SIGKILL || signal == SIGINT || signal == SIGHUP;
 }
 
+void Print(std::FILE* progress, const std::string& line) {
+  if (!progress) return;
+  std::fprintf(progress, "%s\n", line.c_str());
+  std::fflush(progress);
+}
+
+// Tasks of one family: the same values on every axis but thrust.
+bool SameFamily(const Task& a, const Task& b) {
+  if (a.axes.size() != b.axes.size()) return false;
+  for (std::size_t k = 0; k < a.axes.size(); ++k) {
+    if (a.axes[k].first != "thrust_n" && a.axes[k] != b.axes[k]) return false;
+  }
+  return true;
+}
+
+// A solved verify task's extremal without the bound: indirect_unconstrained.json where the bound
+// changed the extremal, else indirect.json, which then has no touches. None when neither exists.
+std::optional<std::string> UnboundedExtremalFile(const fs::path& task_dir) {
+  std::error_code ec;
+  for (const char* name : {"indirect_unconstrained.json", "indirect.json"}) {
+    if (fs::exists(task_dir / name, ec)) return fs::absolute(task_dir / name, ec).string();
+  }
+  return std::nullopt;
+}
+
 struct Running {
   const Task* task = nullptr;
   pid_t pid = -1;
@@ -109,28 +159,21 @@ struct Running {
   std::string partial_line;  // a log line not yet ended
 };
 
+// Runs tasks in one area (kTasks, or kRepairs with the source of the one repair it runs).
 class Runner {
  public:
-  Runner(const Plan& plan, const std::string& dir, const RunOptions& options)
-      : plan_(plan), dir_(dir), options_(options), host_(HostName()) {}
+  Runner(const Plan& plan,
+         const std::string& dir,
+         const RunOptions& options,
+         const char* area = kTasks,
+         const RepairSource* source = nullptr)
+      : plan_(plan), dir_(dir), options_(options), host_(HostName()), area_(area), source_(source) {}
 
-  RunSummary Run(const std::vector<Task>& tasks, const std::vector<int>& ids) {
+  // Runs every task of to_run; skipped is the count of complete ones left out by the caller.
+  RunSummary Run(const std::vector<const Task*>& to_run, int skipped) {
     const Clock::time_point start = Clock::now();
-    std::deque<const Task*> pending;
-    for (const int id : ids) {
-      const TaskState state = ReadTaskState(dir_, id);
-      if (state.status == TaskStatus::kDone ||
-          (state.status == TaskStatus::kFailed && !options_.retry_failed)) {
-        ++summary_.skipped;
-      } else {
-        pending.push_back(&tasks[static_cast<std::size_t>(id)]);
-      }
-    }
-    Print("sweep: %zu task(s): %d complete before (skipped), %zu to run, %d at a time",
-          ids.size(),
-          summary_.skipped,
-          pending.size(),
-          options_.jobs);
+    std::deque<const Task*> pending(to_run.begin(), to_run.end());
+    summary_.skipped = skipped;
 
     struct sigaction action {
     }, old_term{}, old_int{};
@@ -208,7 +251,7 @@ class Runner {
   void RemoveStaleTemporaries(int id) {
     const std::string prefix = HiddenPrefix(id, "tmp", host_);
     std::error_code ec;
-    for (const fs::directory_entry& entry : fs::directory_iterator(fs::path(dir_) / "tasks", ec)) {
+    for (const fs::directory_entry& entry : fs::directory_iterator(fs::path(dir_) / area_, ec)) {
       const std::string name = entry.path().filename().string();
       if (name.rfind(prefix, 0) != 0) continue;
       const pid_t pid = static_cast<pid_t>(std::strtol(name.c_str() + prefix.size(), nullptr, 10));
@@ -224,8 +267,8 @@ class Runner {
     RemoveStaleTemporaries(task.id);
     Running r;
     r.task = &task;
-    r.temp = fs::path(dir_) / "tasks" /
-             (HiddenPrefix(task.id, "tmp", host_) + std::to_string(::getpid()));
+    r.temp =
+        fs::path(dir_) / area_ / (HiddenPrefix(task.id, "tmp", host_) + std::to_string(::getpid()));
     std::error_code ec;
     fs::remove_all(r.temp, ec);
     fs::create_directories(r.temp, ec);
@@ -271,7 +314,7 @@ class Runner {
     ::close(log_fd);
     if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
     r.pid = pid;
-    Print("sweep: task %d (%s) started", task.id, task.Label().c_str());
+    Print("sweep: %s %d (%s) started", Kind(), task.id, task.Label().c_str());
     return r;
   }
 
@@ -314,7 +357,7 @@ class Runner {
       const std::string line = FailureLine(r.temp / kLogFile);
       status = "failed: " + ExitMeaning(exit_code) + (line.empty() ? "" : ": " + line);
     }
-    nlohmann::json record = {{"kind", "sweep_task"},
+    nlohmann::json record = {{"kind", source_ ? "sweep_repair" : "sweep_task"},
                              {"id", r.task->id},
                              {"label", r.task->Label()},
                              {"axes", nlohmann::json::object()},
@@ -326,16 +369,23 @@ class Runner {
                              {"wall_s", wall_s},
                              {"host", host_}};
     for (const auto& [name, value] : r.task->axes) record["axes"][name] = value;
+    if (source_) {
+      record["source"] = {{"task", source_->task},
+                          {"thrust_n", source_->thrust_n},
+                          {"repaired", source_->repaired},
+                          {"file", source_->file}};
+    }
     WriteFileAtomically((r.temp / kTaskFile).string(), record.dump(2) + "\n");
     // The status last: a temporary with a status is complete.
     WriteFileAtomically((r.temp / kStatusFile).string(), status + "\n");
     Publish(r);
     if (status == "done") {
       ++summary_.done;
-      Print("sweep: task %d (%s) done in %.1f s", r.task->id, r.task->Label().c_str(), wall_s);
+      Print("sweep: %s %d (%s) done in %.1f s", Kind(), r.task->id, r.task->Label().c_str(), wall_s);
     } else {
       ++summary_.failed;
-      Print("sweep: task %d (%s) %s (%.1f s)",
+      Print("sweep: %s %d (%s) %s (%.1f s)",
+            Kind(),
             r.task->id,
             r.task->Label().c_str(),
             status.c_str(),
@@ -347,27 +397,31 @@ class Runner {
   // twice) may have got there first: its "done" stands and ours is dropped; a "failed" one is
   // replaced (this run was asked to retry it).
   void Publish(const Running& r) {
-    const fs::path final_dir = TaskDir(dir_, r.task->id);
+    const fs::path final_dir = AreaDir(dir_, area_, r.task->id);
     std::error_code ec;
     fs::rename(r.temp, final_dir, ec);
     if (!ec) return;
-    if (ReadTaskState(dir_, r.task->id).status == TaskStatus::kDone) {
+    if (ReadState(final_dir).status == TaskStatus::kDone) {
       fs::remove_all(r.temp, ec);
       Print("sweep: task %d: already done by another run; this run's results dropped", r.task->id);
       return;
     }
-    const fs::path old = fs::path(dir_) / "tasks" /
-                         (HiddenPrefix(r.task->id, "old", host_) + std::to_string(::getpid()));
+    const fs::path old =
+        fs::path(dir_) / area_ / (HiddenPrefix(r.task->id, "old", host_) + std::to_string(::getpid()));
     fs::rename(final_dir, old, ec);
     fs::rename(r.temp, final_dir, ec);
     if (ec) throw InputError("--out: cannot rename " + r.temp.string() + ": " + ec.message());
     fs::remove_all(old, ec);
   }
 
+  const char* Kind() const { return source_ ? "repair of task" : "task"; }
+
   const Plan& plan_;
   std::string dir_;
   RunOptions options_;
   std::string host_;
+  const char* area_;
+  const RepairSource* source_;
   RunSummary summary_;
 };
 
@@ -429,19 +483,9 @@ void PrepareOutDir(const Plan& plan, const std::vector<Task>& tasks, const std::
   if (!fs::exists(plan_file, ec)) WriteFileAtomically(plan_file.string(), PlanJson(plan, tasks));
 }
 
-TaskState ReadTaskState(const std::string& dir, int id) {
-  std::ifstream in(TaskDir(dir, id) / kStatusFile);
-  TaskState state;
-  std::string line;
-  if (!in || !std::getline(in, line)) return state;
-  line = Trimmed(line);
-  if (line == "done") {
-    state.status = TaskStatus::kDone;
-  } else if (line.rfind("failed", 0) == 0) {
-    state.status = TaskStatus::kFailed;
-    state.reason = line.size() > 8 ? line.substr(8) : "";
-  }
-  return state;
+TaskState ReadTaskState(const std::string& dir, int id) { return ReadState(TaskDir(dir, id)); }
+TaskState ReadRepairState(const std::string& dir, int id) {
+  return ReadState(AreaDir(dir, kRepairs, id));
 }
 
 RunSummary RunTasks(const Plan& plan,
@@ -449,8 +493,138 @@ RunSummary RunTasks(const Plan& plan,
                     const std::vector<int>& ids,
                     const std::string& dir,
                     const RunOptions& options) {
-  Runner runner(plan, dir, options);
-  return runner.Run(tasks, ids);
+  std::vector<const Task*> to_run;
+  int skipped = 0;
+  for (const int id : ids) {
+    const TaskState state = ReadTaskState(dir, id);
+    if (state.status == TaskStatus::kDone ||
+        (state.status == TaskStatus::kFailed && !options.retry_failed)) {
+      ++skipped;
+    } else {
+      to_run.push_back(&tasks[static_cast<std::size_t>(id)]);
+    }
+  }
+  Print(options.progress,
+        Format("sweep: %zu task(s): %d complete before (skipped), %zu to run, %d at a time",
+               ids.size(),
+               skipped,
+               to_run.size(),
+               options.jobs));
+  return Runner(plan, dir, options).Run(to_run, skipped);
+}
+
+std::optional<RepairSource> NearestSolvedLevel(const std::vector<Task>& tasks,
+                                               const std::string& dir,
+                                               int id) {
+  const Task& task = tasks[static_cast<std::size_t>(id)];
+  std::optional<RepairSource> best;
+  double best_distance = 0.0;
+  for (const Task& other : tasks) {
+    if (other.thrust_n == task.thrust_n || !SameFamily(task, other)) continue;
+    bool repaired = false;
+    if (ReadTaskState(dir, other.id).status != TaskStatus::kDone) {
+      if (ReadRepairState(dir, other.id).status != TaskStatus::kDone) continue;
+      repaired = true;
+    }
+    const std::optional<std::string> file =
+        UnboundedExtremalFile(AreaDir(dir, repaired ? kRepairs : kTasks, other.id));
+    if (!file) continue;
+    const double distance = std::abs(std::log(other.thrust_n / task.thrust_n));
+    // Nearest; at equal distance the level above (more thrust: the family is further from its
+    // end going down, shooting/thrust_continuation.h); tasks come by id, so the lower id first.
+    const bool better = !best || distance < best_distance ||
+                        (distance == best_distance && other.thrust_n > task.thrust_n &&
+                         best->thrust_n < task.thrust_n);
+    if (!better) continue;
+    best = RepairSource{other.id, other.thrust_n, repaired, *file};
+    best_distance = distance;
+  }
+  return best;
+}
+
+void CheckRepairable(const Plan& plan) {
+  if (plan.command != "verify") {
+    throw InputError("--repair: only a verify plan's failed levels are reached by continuation "
+                     "in thrust; " +
+                     plan.source + " runs " + plan.command);
+  }
+}
+
+RunSummary RepairTasks(const Plan& plan,
+                       const std::vector<Task>& tasks,
+                       const std::string& dir,
+                       const RunOptions& options) {
+  CheckRepairable(plan);
+  const Clock::time_point start = Clock::now();
+  RunSummary summary;
+  std::set<int> considered;  // repaired now, skipped as complete, or tried
+  while (true) {
+    const Task* next = nullptr;
+    std::optional<RepairSource> next_source;
+    double next_distance = 0.0;
+    for (const Task& task : tasks) {
+      if (considered.count(task.id) || ReadTaskState(dir, task.id).status != TaskStatus::kFailed) {
+        continue;
+      }
+      const TaskStatus repair = ReadRepairState(dir, task.id).status;
+      if (repair == TaskStatus::kDone || (repair == TaskStatus::kFailed && !options.retry_failed)) {
+        ++summary.skipped;
+        considered.insert(task.id);
+        continue;
+      }
+      const std::optional<RepairSource> source = NearestSolvedLevel(tasks, dir, task.id);
+      if (!source) continue;
+      const double distance = std::abs(std::log(source->thrust_n / task.thrust_n));
+      if (!next || distance < next_distance) {
+        next = &task;
+        next_source = source;
+        next_distance = distance;
+      }
+    }
+    if (!next) break;
+    considered.insert(next->id);
+    Task repair = *next;
+    repair.args.push_back("--follow-from");
+    repair.args.push_back(next_source->file);
+    // The failed task's own approximate solution, for the report (a plan's --from stays).
+    const fs::path approx = TaskDir(dir, next->id) / "approx.json";
+    std::error_code ec;
+    if (std::find(repair.args.begin(), repair.args.end(), "--from") == repair.args.end() &&
+        fs::exists(approx, ec)) {
+      repair.args.push_back("--from");
+      repair.args.push_back(approx.string());
+    }
+    Print(options.progress,
+          Format("sweep: task %d (%s) failed: continuation in thrust from task %d (%g N%s)",
+                 next->id,
+                 next->Label().c_str(),
+                 next_source->task,
+                 next_source->thrust_n,
+                 next_source->repaired ? ", itself repaired" : ""));
+    fs::create_directories(fs::path(dir) / kRepairs, ec);
+    if (ec) throw InputError("--out: cannot create " + dir + "/" + kRepairs + ": " + ec.message());
+    const RunSummary one =
+        Runner(plan, dir, options, kRepairs, &*next_source).Run({&repair}, 0);
+    summary.done += one.done;
+    summary.failed += one.failed;
+    if (one.interrupted_by) {
+      summary.interrupted_by = one.interrupted_by;
+      break;
+    }
+  }
+  if (!summary.interrupted_by) {
+    for (const Task& task : tasks) {
+      if (!considered.count(task.id) && ReadTaskState(dir, task.id).status == TaskStatus::kFailed) {
+        Print(options.progress,
+              Format("sweep: task %d (%s) failed and no level of its family is solved: not "
+                     "repaired",
+                     task.id,
+                     task.Label().c_str()));
+      }
+    }
+  }
+  summary.wall_s = std::chrono::duration<double>(Clock::now() - start).count();
+  return summary;
 }
 
 }  // namespace lt3b::sweep

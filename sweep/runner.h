@@ -12,6 +12,9 @@
 //   DIR/tasks/.<id>.tmp.<host>.<pid>/   a task being run; renamed to <id> once its status is
 //                          written, so that <id> is whole or absent. One left by a killed run
 //                          is removed by the next run of that task on the same host.
+//   DIR/repairs/<id>/      a failed verify task reached by continuation in thrust from the
+//                          nearest solved level of its family (RepairTasks): the same files as a
+//                          task's, its task.json naming the source; written as a task is
 //
 // A task runs its command as a child process of the lt3b executable (isolation: a crash, a
 // leak or an exit() of the command cannot touch the runner or the other tasks), its output into
@@ -76,6 +79,39 @@ RunSummary RunTasks(const Plan& plan,
                     const std::vector<int>& ids,
                     const std::string& dir,
                     const RunOptions& options);
+
+// The repair pass (`lt3b sweep PLAN --out DIR --repair`, after the tasks): a verify task whose
+// direct route failed is run again as `verify ... --follow-from FILE`, FILE the extremal without
+// the bound of the nearest solved level of its family, the tasks whose other axes (seed, nrev,
+// min_altitude_km) are its own: the family followed in thrust to the task's level
+// (shooting::FollowInThrust), its own approximate solution (the failed task's approx.json) kept
+// for the report. A level is solved when its task is done or its repair is; repairs run one at a
+// time, nearest first (|ln T - ln T_source|, then the lower id; a source above the task's thrust
+// before one below at equal distance), so that a level repaired can be the source of the next
+// and the pass is deterministic. A repair is complete as a task is (whole or absent, its status
+// last); a rerun skips complete ones (failed ones too, unless options.retry_failed) and those
+// whose task is now done.
+struct RepairSource {
+  int task = 0;             // the source level's task id
+  double thrust_n = 0.0;    // its thrust
+  bool repaired = false;    // reached by a repair itself (its files in repairs/<task>/)
+  std::string file;         // its extremal without the bound
+};
+// The nearest solved level of task id's family, by the rule above; none when no level is solved.
+std::optional<RepairSource> NearestSolvedLevel(const std::vector<Task>& tasks,
+                                               const std::string& dir,
+                                               int id);
+TaskState ReadRepairState(const std::string& dir, int id);
+// Throws InputError naming --repair unless plan runs verify (scan finds its families and fuel
+// starts from an extremal file: neither has a direct route to repair).
+void CheckRepairable(const Plan& plan);
+// For a verify plan only (CheckRepairable): every failed task, as above.
+// Its summary counts repairs, not tasks; a failed task without any solved level in its family
+// is left as it is and named on options.progress.
+RunSummary RepairTasks(const Plan& plan,
+                       const std::vector<Task>& tasks,
+                       const std::string& dir,
+                       const RunOptions& options);
 
 }  // namespace lt3b::sweep
 

@@ -3,8 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -42,6 +44,17 @@ TEST(LadderLevelsTest, HoldTheRangeTheCaseAndThePublishedLevels) {
   for (const double t : levels) {
     const double scale = std::pow(10.0, std::floor(std::log10(t)) - 2.0);
     EXPECT_NEAR(t / scale, std::round(t / scale), 1e-9) << t;
+    // ladder.json prints each as its three digits, not the binary noise of a scaled product
+    // (1.1400000000000001): at most three significant digits in its JSON text.
+    std::string text = nlohmann::json(t).dump();
+    if (text.ends_with(".0")) text.resize(text.size() - 2);
+    std::string digits;
+    for (const char ch : text) {
+      if (std::isdigit(static_cast<unsigned char>(ch)) && !(digits.empty() && ch == '0')) {
+        digits += ch;
+      }
+    }
+    EXPECT_LE(digits.size(), 3u) << text;
   }
   // A range without the case's thrust is widened to it: the walk starts there.
   o.first_thrust_n = 5.0;
@@ -121,6 +134,21 @@ TEST(LadderCliTest, TenToNineNewtonsIsReadBackAndResumed) {
   const nlohmann::json resumed = json_io::Parse(ReadText(ladder_path), ladder_path);
   EXPECT_EQ(resumed.at("rows"), ladder.at("rows"));
   EXPECT_LT(resumed.at("wall_s").get<double>(), 0.5 * ladder.at("wall_s").get<double>());
+
+  // A ladder written while the levels were rounded by scaling held them an ulp or two off
+  // (1.1400000000000001): such a file resumes its levels as they are now, none added beside.
+  nlohmann::json old = resumed;
+  for (nlohmann::json& row : old.at("rows")) {
+    const double t = row.at("thrust_n").get<double>();
+    row.at("thrust_n") = std::nextafter(std::nextafter(t, 2.0 * t), 2.0 * t);
+  }
+  std::ofstream(ladder_path) << old.dump(2);
+  const Lt3bRun from_old = RunLt3b(command);
+  ASSERT_EQ(from_old.exit_code, 0) << from_old.stderr_text;
+  EXPECT_NE(from_old.stderr_text.find("resuming " + ladder_path + ": 2 levels done"),
+            std::string::npos)
+      << from_old.stderr_text;
+  EXPECT_EQ(json_io::Parse(ReadText(ladder_path), ladder_path).at("rows"), ladder.at("rows"));
 
   // Other settings on the same directory are refused, the ladder left as it was.
   const Lt3bRun other = RunLt3b(

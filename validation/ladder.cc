@@ -30,10 +30,23 @@ using shooting::ShootingProblem;
 // sought by rotation at the old level instead.
 constexpr double kFinestGap = 1.03;
 
-// A level to three significant digits: the levels name the folders ("7.69N").
-double RoundedLevel(double thrust_n) {
-  const double scale = std::pow(10.0, std::floor(std::log10(thrust_n)) - 2.0);
-  return std::round(thrust_n / scale) * scale;
+// A level to three significant digits: the levels name the folders ("7.69N"). Through its
+// decimal text, so that the double is the one nearest "1.14" and ladder.json prints it so
+// (scaling by a power of ten gave 1.1400000000000001).
+double RoundedLevel(double thrust_n) { return std::stod(Format("%.3g", thrust_n)); }
+
+// A level as an earlier run wrote it, mapped onto this run's: ladders written before the levels
+// were rounded through their text hold a level one or two ulps off (1.1400000000000001), which
+// must resume the level it is, not become another beside it.
+double ResumedLevel(double thrust_n, const std::vector<double>& levels) {
+  const auto near = [thrust_n](double level) {
+    return std::abs(level - thrust_n) <= 1e-12 * thrust_n;
+  };
+  for (const double level : levels) {
+    if (near(level)) return level;
+  }
+  const double rounded = RoundedLevel(thrust_n);  // a level put in between
+  return near(rounded) ? rounded : thrust_n;
 }
 
 void Say(const LadderOptions& o, const std::string& line) {
@@ -383,6 +396,7 @@ std::map<double, LadderLevel, std::greater<>> Resumed(const cr3bp::Case& c,
   }
   for (std::size_t k = 0; k < file.rows.size(); ++k) {
     LadderRow& row = file.rows[k];
+    row.thrust_n = ResumedLevel(row.thrust_n, levels);
     if (!(row.thrust_n <= levels.front() && row.thrust_n >= levels.back())) {
       throw InputError(
           Format("%s: rows[%zu].thrust_n %.17g N is outside the range of these "

@@ -63,6 +63,7 @@ Json IndirectJson(const shooting::RecordedExtremal& e, const Report& r) {
           {"n_rev", x.n_rev},
           {"converged", e.IsConverged()},
           {"status", shooting::ToString(e.record.status)},
+          {"method", e.record.method},
           {"message", e.record.message},
           {"pos_err", x.pos_err},
           {"vel_err", x.vel_err},

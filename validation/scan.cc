@@ -210,8 +210,8 @@ json_io::Json RowLedger(const ScanRow& row,
            "count the approximate "
            "solution was fixed at, approx_feasible and approx_tf its outcome, shot whether the "
            "pipeline produced an extremal, method its route, files the row's files (approx, "
-           "indirect, and the indirect without the bound when the bound mattered), written "
-           "before this ledger."},
+           "indirect when shot, and the indirect without the bound when the bound mattered), "
+           "written before this ledger."},
           {"n_rev", row.n_rev},
           {"approx_feasible", row.approx_feasible},
           {"approx_tf", row.approx_tf},
@@ -252,10 +252,12 @@ std::optional<ScanRow> ResumedRow(const cr3bp::Case& judged,
     if (!content) return std::nullopt;
     read.emplace_back(file, *content);
   }
-  // [approx, indirect, unconstrained if any], as ShootGuide writes them.
-  if (read.size() < 2) ledger.Fail("files", "must name the approx and indirect files");
-  row.file = read[1].first;
+  // [approx, indirect if shot, unconstrained if any], as ShootGuide writes them. Rows written
+  // before a row without an extremal had no indirect file name an indirect file all the same.
+  if (read.empty()) ledger.Fail("files", "must name the approx file");
   if (row.shot) {
+    if (read.size() < 2) ledger.Fail("files", "must name the approx and indirect files");
+    row.file = read[1].first;
     row.solution = shooting::IndirectSolutionFromJson(
                        json_io::Parse(read[1].second, read[1].first), judged, read[1].first)
                        .solution;
@@ -327,10 +329,14 @@ ScanRow ShootGuide(const cr3bp::Case& judged,
   if (!options.file_stem.empty()) {
     const std::string tag = "_n" + std::to_string(n);
     const std::string approx_file = options.file_stem + tag + "_approx.json";
-    row.file = options.file_stem + tag + "_indirect.json";
     shot.record.source = approx_file;
     files->emplace_back(approx_file,
                         json_io::Dump(approx::ToJson(guide, seeding, approx.polish_propagation)));
+    // A row whose pipeline produced no extremal (the estimate failed, or no solve got anywhere)
+    // has no indirect file: its tf and lambda0 would be zeros that a checker cannot integrate.
+    // The row's ledger and scan.json say shot false and name no file.
+    if (!row.shot) return row;
+    row.file = options.file_stem + tag + "_indirect.json";
     files->emplace_back(row.file,
                         json_io::Dump(shooting::ToJson(row.solution, shot.record, judged)));
     if (row.unconstrained) {
