@@ -82,7 +82,9 @@ FollowStart ReadFollowFrom(const cr3bp::Case& c,
                            const std::string& flag);
 // The extremal at c's thrust reached from start's family by continuation in thrust
 // (shooting::FollowInThrust, the bound applied at c's thrust); printed as Shoot prints its.
-ShotExtremal FollowFrom(const cr3bp::Case& c, const FollowStart& start, const ShootOptions& options);
+ShotExtremal FollowFrom(const cr3bp::Case& c,
+                        const FollowStart& start,
+                        const ShootOptions& options);
 // The same from a costate guess file's contents (lt3b shoot --guess).
 ShotExtremal ShootFromGuess(const cr3bp::Case& c,
                             const indirect::CostateGuessFile& guess,

@@ -79,17 +79,21 @@ Action AddSweepCommand(CLI::App& app) {
       const std::filesystem::path dir(flags->collect_dir);
       WriteFileAtomically((dir / "sweep.csv").string(), sweep::ToCsv(c));
       WriteFileAtomically((dir / "sweep.md").string(), sweep::ToMarkdown(c));
-      int done = 0, failed = 0;
+      int done = 0, failed = 0, repaired = 0;
       for (const sweep::Row& r : c.rows) {
         done += r.status == sweep::TaskStatus::kDone;
         failed += r.status == sweep::TaskStatus::kFailed;
+        repaired += r.repaired;
       }
-      std::printf("%zu tasks: %d done, %d failed, %zu missing; wrote sweep.csv, sweep.md in %s\n",
-                  c.rows.size(),
-                  done,
-                  failed,
-                  c.rows.size() - done - failed,
-                  dir.string().c_str());
+      std::printf(
+          "%zu tasks: %d done, %d failed (%d reached by continuation in thrust), %zu missing; "
+          "wrote sweep.csv, sweep.md in %s\n",
+          c.rows.size(),
+          done,
+          failed,
+          repaired,
+          c.rows.size() - done - failed,
+          dir.string().c_str());
       if (!flags->no_plots) std::printf("%s\n", sweep::PlotTrades(c).message.c_str());
       return 0;
     }
@@ -115,8 +119,9 @@ Action AddSweepCommand(CLI::App& app) {
       throw InputError("--task and --shard: give one of them");
     }
     if (flags->repair && (flags->task || !flags->shard.empty())) {
-      throw InputError("--repair runs over the whole plan (each repair may start from another's "
-                       "level): not with --task or --shard");
+      throw InputError(
+          "--repair runs over the whole plan (each repair may start from another's "
+          "level): not with --task or --shard");
     }
     if (flags->repair) sweep::CheckRepairable(plan);
     if (flags->task && (*flags->task < 0 || *flags->task >= count)) {

@@ -72,7 +72,8 @@ Action AddVerifyCommand(CLI::App& app) {
     if (!approx.from.empty()) approx.settings.polish = false;
     const ApproxRun run = RunApprox(c, flags->case_options.nrev, approx);
     const double approx_s = seconds_since(start);
-    std::printf("\n== indirect solution, shot from it ==\n");
+    std::printf(follow ? "\n== indirect solution, by continuation in thrust ==\n"
+                       : "\n== indirect solution, shot from it ==\n");
     const Clock::time_point shoot_start = Clock::now();
     ShootOptions shoot = flags->shoot;
     shoot.family = flags->case_options.nrev;  // --nrev N: family N, whichever the shot lands on

@@ -599,17 +599,15 @@ validation::PlotResult PlotTrades(const Collection& c, const validation::PlotOpt
            kLogTics +
            "set xlabel 'thrust T [N]'\nset ylabel 't_f [TU]'\n"
            "plot " +
-           file + " index 0 using 1:" + only(false, 3) + " with points " +
-           extremal + ", " + file + " index 0 using 1:" + only(true, 3) +
-           " with points " + repaired + ", " + file + " index 0 using 1:2 with points " + approx +
-           ", " + file +
+           file + " index 0 using 1:" + only(false, 3) + " with points " + extremal + ", " + file +
+           " index 0 using 1:" + only(true, 3) + " with points " + repaired + ", " + file +
+           " index 0 using 1:2 with points " + approx + ", " + file +
            " index 1 using 1:2 with linespoints lt 3 pt 5 title 'fastest feasible'\n"
            "unset logscale y\nset ytics autofreq\nset ylabel 'T t_f [N TU]'\n"
            "plot " +
-           file + " index 0 using 1:" + only(false, 5) + " with points " +
-           extremal + ", " + file + " index 0 using 1:" + only(true, 5) +
-           " with points " + repaired + ", " + file + " index 0 using 1:4 with points " + approx +
-           ", " + file +
+           file + " index 0 using 1:" + only(false, 5) + " with points " + extremal + ", " + file +
+           " index 0 using 1:" + only(true, 5) + " with points " + repaired + ", " + file +
+           " index 0 using 1:4 with points " + approx + ", " + file +
            " index 1 using 1:4 with linespoints lt 3 pt 5 title 'fastest feasible'\n"
            "unset multiplot\n"},
       {"trade_propellant",
@@ -634,8 +632,7 @@ validation::PlotResult PlotTrades(const Collection& c, const validation::PlotOpt
            file +
            " index 1 using 1:2 with linespoints lt 3 pt 5 ps 1.3 title "
            "'fastest feasible extremal', " +
-           file +
-           " index 1 using 1:2:5 with labels offset 0,1.2 notitle\n"}};
+           file + " index 1 using 1:2:5 with labels offset 0,1.2 notitle\n"}};
   validation::GnuplotJob job;
   std::string script =
       "# lt3b sweep trade plots, run in this directory as gnuplot trade.gp. Each image is "

@@ -72,7 +72,7 @@ struct Row {
   // scan: the distinct families reached, and the revolution counts the range asked for.
   std::optional<int> families;
   std::optional<int> counts;
-  // verify: how the extremal was reached, its record's method ("single shooting + altitude-bound
+  // verify: how the extremal was reached, its record's method ("direct + altitude-bound
   // continuation", "thrust continuation from 10 N", ...; empty in reports written before it was
   // recorded). A failed task whose repair is done (DIR/repairs/<id>/, sweep/runner.h) is repaired:
   // its figures, route and feasibility are the repair's, source_task the level it came from,

@@ -8,8 +8,8 @@
 
 #include <algorithm>
 #include <cerrno>
-#include <cmath>
 #include <chrono>
+#include <cmath>
 #include <cstring>
 #include <deque>
 #include <filesystem>
@@ -53,7 +53,6 @@ fs::path AreaDir(const std::string& dir, const char* area, int id) {
   return fs::path(dir) / area / std::to_string(id);
 }
 fs::path TaskDir(const std::string& dir, int id) { return AreaDir(dir, kTasks, id); }
-
 
 // ".<id>.<kind>.<host>.", the start of a task's hidden directories, built by appending (GCC 12's
 // -Wrestrict warns, falsely, on "." + std::string).
@@ -167,7 +166,12 @@ class Runner {
          const RunOptions& options,
          const char* area = kTasks,
          const RepairSource* source = nullptr)
-      : plan_(plan), dir_(dir), options_(options), host_(HostName()), area_(area), source_(source) {}
+      : plan_(plan),
+        dir_(dir),
+        options_(options),
+        host_(HostName()),
+        area_(area),
+        source_(source) {}
 
   // Runs every task of to_run; skipped is the count of complete ones left out by the caller.
   RunSummary Run(const std::vector<const Task*>& to_run, int skipped) {
@@ -381,7 +385,8 @@ class Runner {
     Publish(r);
     if (status == "done") {
       ++summary_.done;
-      Print("sweep: %s %d (%s) done in %.1f s", Kind(), r.task->id, r.task->Label().c_str(), wall_s);
+      Print(
+          "sweep: %s %d (%s) done in %.1f s", Kind(), r.task->id, r.task->Label().c_str(), wall_s);
     } else {
       ++summary_.failed;
       Print("sweep: %s %d (%s) %s (%.1f s)",
@@ -406,8 +411,8 @@ class Runner {
       Print("sweep: task %d: already done by another run; this run's results dropped", r.task->id);
       return;
     }
-    const fs::path old =
-        fs::path(dir_) / area_ / (HiddenPrefix(r.task->id, "old", host_) + std::to_string(::getpid()));
+    const fs::path old = fs::path(dir_) / area_ /
+                         (HiddenPrefix(r.task->id, "old", host_) + std::to_string(::getpid()));
     fs::rename(final_dir, old, ec);
     fs::rename(r.temp, final_dir, ec);
     if (ec) throw InputError("--out: cannot rename " + r.temp.string() + ": " + ec.message());
@@ -544,9 +549,10 @@ std::optional<RepairSource> NearestSolvedLevel(const std::vector<Task>& tasks,
 
 void CheckRepairable(const Plan& plan) {
   if (plan.command != "verify") {
-    throw InputError("--repair: only a verify plan's failed levels are reached by continuation "
-                     "in thrust; " +
-                     plan.source + " runs " + plan.command);
+    throw InputError(
+        "--repair: only a verify plan's failed levels are reached by continuation "
+        "in thrust; " +
+        plan.source + " runs " + plan.command);
   }
 }
 
@@ -603,8 +609,7 @@ RunSummary RepairTasks(const Plan& plan,
                  next_source->repaired ? ", itself repaired" : ""));
     fs::create_directories(fs::path(dir) / kRepairs, ec);
     if (ec) throw InputError("--out: cannot create " + dir + "/" + kRepairs + ": " + ec.message());
-    const RunSummary one =
-        Runner(plan, dir, options, kRepairs, &*next_source).Run({&repair}, 0);
+    const RunSummary one = Runner(plan, dir, options, kRepairs, &*next_source).Run({&repair}, 0);
     summary.done += one.done;
     summary.failed += one.failed;
     if (one.interrupted_by) {

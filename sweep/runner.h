@@ -92,10 +92,10 @@ RunSummary RunTasks(const Plan& plan,
 // last); a rerun skips complete ones (failed ones too, unless options.retry_failed) and those
 // whose task is now done.
 struct RepairSource {
-  int task = 0;             // the source level's task id
-  double thrust_n = 0.0;    // its thrust
-  bool repaired = false;    // reached by a repair itself (its files in repairs/<task>/)
-  std::string file;         // its extremal without the bound
+  int task = 0;           // the source level's task id
+  double thrust_n = 0.0;  // its thrust
+  bool repaired = false;  // reached by a repair itself (its files in repairs/<task>/)
+  std::string file;       // its extremal without the bound
 };
 // The nearest solved level of task id's family, by the rule above; none when no level is solved.
 std::optional<RepairSource> NearestSolvedLevel(const std::vector<Task>& tasks,

@@ -237,8 +237,7 @@ TEST(ArclengthTest, PassesTheFoldOfBratusProblemByShooting) {
               fold[0],
               fold[1],
               lambda_c);
-  EXPECT_LT(std::abs(fold[1] - lambda_c),
-            std::min(lambda_c - before.w[1], lambda_c - after.w[1]));
+  EXPECT_LT(std::abs(fold[1] - lambda_c), std::min(lambda_c - before.w[1], lambda_c - after.w[1]));
   EXPECT_LT(std::abs(fold[0] - 4.0), std::min(4.0 - before.w[0], after.w[0] - 4.0));
   // Landed on the upper branch: the closed form's s there, to RK4's error (above) divided by
   // |dF/ds|, which is of order 0.1 on that branch.

@@ -60,22 +60,9 @@ TEST(FollowCliTest, CarriesTheTenNewtonFamilyToNineAndAHalf) {
   ASSERT_GE(thrust.size(), 3u);
   EXPECT_DOUBLE_EQ(thrust.front(), 10.0);
   EXPECT_NEAR(thrust.back(), 9.5, 1e-12);
-  // The trapezoid's error is sum h^3 / 12 |f''| (f = dtf/dT), f'' bounded by the largest second
-  // divided difference of the slopes, twice (measured: 1.1e-5 TU against a bound of 2.4e-5 at
-  // f'' ~ 4e-3 N^-3 over steps of 0.30 and 0.20 N).
-  double integral = 0.0, cubes = 0.0, curvature = 0.0;
-  for (std::size_t k = 1; k < thrust.size(); ++k) {
-    const double h = thrust[k] - thrust[k - 1];
-    integral += 0.5 * (slope[k] + slope[k - 1]) * h;
-    cubes += std::abs(h * h * h);
-    if (k + 1 < thrust.size()) {
-      const double left = (slope[k] - slope[k - 1]) / h;
-      const double right = (slope[k + 1] - slope[k]) / (thrust[k + 1] - thrust[k]);
-      curvature =
-          std::max(curvature, std::abs(2.0 * (right - left) / (thrust[k + 1] - thrust[k - 1])));
-    }
-  }
-  EXPECT_NEAR(tf.back() - tf.front(), integral, 2.0 * cubes / 12.0 * curvature + 1e-8);
+  // The final solves' noise, 1e-8 TU, beside the trapezoid's error (tests/test_util.h).
+  const Trapezoid trapezoid = TrapezoidOfSlope(thrust, slope);
+  EXPECT_NEAR(tf.back() - tf.front(), trapezoid.integral, trapezoid.error_bound + 1e-8);
   EXPECT_NEAR(e.solution.tf, tf.back(), 1e-8);  // the final solve moved the curve's end little
 }
 

@@ -14,6 +14,7 @@
 #include "cr3bp/json_io.h"
 #include "shooting/solution_io.h"
 #include "tests/run_lt3b.h"
+#include "tests/test_util.h"
 #include "validation/ladder.h"
 
 namespace lt3b::testing {
@@ -105,24 +106,15 @@ TEST(LadderCliTest, TenToNineNewtonsIsReadBackAndResumed) {
   const nlohmann::json nine = json_io::Parse(ReadText(path9), path9);
   const nlohmann::json& path = nine.at("thrust_continuation").at("path");
   ASSERT_GE(path.size(), 3u);
-  double integral = 0.0, cubes = 0.0, curvature = 0.0;
-  for (std::size_t k = 1; k < path.size(); ++k) {
-    const double h =
-        path[k].at("thrust_n").get<double>() - path[k - 1].at("thrust_n").get<double>();
-    const double s0 = path[k - 1].at("dtf_dthrust").get<double>();
-    const double s1 = path[k].at("dtf_dthrust").get<double>();
-    integral += 0.5 * (s0 + s1) * h;
-    cubes += std::abs(h * h * h);
-    if (k + 1 < path.size()) {
-      const double h1 =
-          path[k + 1].at("thrust_n").get<double>() - path[k].at("thrust_n").get<double>();
-      const double s2 = path[k + 1].at("dtf_dthrust").get<double>();
-      curvature = std::max(curvature, std::abs(2.0 * ((s2 - s1) / h1 - (s1 - s0) / h) / (h + h1)));
-    }
+  std::vector<double> thrust, slope;
+  for (const nlohmann::json& point : path) {
+    thrust.push_back(point.at("thrust_n").get<double>());
+    slope.push_back(point.at("dtf_dthrust").get<double>());
   }
+  const Trapezoid trapezoid = TrapezoidOfSlope(thrust, slope);
   const double tf_start = path.front().at("tf").get<double>();
   const double tf_end = path.back().at("tf").get<double>();
-  EXPECT_NEAR(tf_end - tf_start, integral, 2.0 * cubes / 12.0 * curvature + 1e-8);
+  EXPECT_NEAR(tf_end - tf_start, trapezoid.integral, trapezoid.error_bound + 1e-8);
   EXPECT_LT(tf_start, tf10);  // the bound costs time at 10 N: the path starts without it
 
   // The rerun does nothing new: the same rows, in a fraction of the first run's time.

@@ -9,12 +9,17 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "cr3bp/case.h"
+#include "cr3bp/case_toml.h"
 #include "cr3bp/format.h"
+#include "cr3bp/json_io.h"
+#include "shooting/solution_io.h"
 #include "sweep/collect.h"
 #include "sweep/plan.h"
 #include "tests/run_lt3b.h"
+#include "tests/test_util.h"
 
 namespace {
 
@@ -163,6 +168,18 @@ TEST_F(SweepCliTest, ScanPlanIsCollectedFromItsScanJson) {
   // 1: the task failed (no feasible family), which is complete all the same.
   ASSERT_TRUE(run.exit_code == 0 || run.exit_code == 1) << run.stderr_text;
   const nlohmann::json scan = nlohmann::json::parse(ReadText(out_ + "/tasks/0/scan.json"));
+  // A guide that produced no extremal names no indirect file and leaves none (its tf and
+  // costates would be zeros that scripts/check_indirect.py cannot integrate).
+  for (const nlohmann::json& guide : scan["rows"]) {
+    const std::string stem =
+        out_ + "/tasks/0/scan_n" + std::to_string(guide["n_rev"].get<int>()) + "_indirect.json";
+    if (guide["tf"].is_null()) {
+      EXPECT_EQ(guide["file"], "") << guide.dump();
+      EXPECT_FALSE(fs::exists(stem)) << stem;
+    } else {
+      EXPECT_TRUE(fs::exists(out_ + "/tasks/0/" + guide["file"].get<std::string>()));
+    }
+  }
   ASSERT_EQ(RunLt3b("sweep collect " + out_ + " --no-plots").exit_code, 0);
   EXPECT_TRUE(fs::exists(out_ + "/sweep.csv"));
   const lt3b::sweep::Collection c = lt3b::sweep::Collect(out_);
@@ -218,6 +235,105 @@ TEST_F(SweepCliTest, FuelPlanIsCollectedFromItsFuelJson) {
               kSamePerigeeKm);
   EXPECT_LT(*row.min_altitude_earth_km, 0.0);
   EXPECT_FALSE(row.feasible);
+}
+
+// The short-swarm case at seed 3 (tests/data/sweep_small.toml, the options of the Slurm test):
+// at 9.5 N the costate estimate's extremal hits a primary, so the direct route fails; at 9 N it
+// converges (N_rev 6). --repair carries 9 N's family to 9.5 N by continuation in thrust. The
+// repaired extremal is checked apart from the route: lt3b's reader re-integrates it at 9.5 N,
+// its count is the source's, and its tf without the bound is the source's plus the integral of
+// dtf/dT over the path (the trapezoid, tests/test_util.h), the slopes coming from the curve's
+// tangents, not from its tf. A rerun repairs nothing again; collect lists the level repaired.
+TEST_F(SweepCliTest, AFailedLevelIsReachedByContinuationFromItsSolvedNeighbour) {
+  const std::string plan =
+      WritePlan("command = \"verify\"\ncase = \"" LT3B_SOURCE_DIR
+                "/tests/data/sweep_small.toml\"\n"
+                "[axes]\nthrust_n = [9, 9.5]\nseed = [3]\n[options]\nno_polish = true\n"
+                "max_iterations = 30\nno_plots = true\nthreads = 1\n");
+  const Lt3bRun run = RunLt3b("sweep " + plan + " --out " + out_ + " --jobs 2");
+  ASSERT_EQ(run.exit_code, 1) << run.stderr_text;  // the 9.5 N task failed
+  ASSERT_EQ(ReadText(out_ + "/tasks/0/status"), "done\n");
+  ASSERT_EQ(ReadText(out_ + "/tasks/1/status").rfind("failed: ", 0), 0u);
+
+  const Lt3bRun repair = RunLt3b("sweep " + plan + " --out " + out_ + " --repair");
+  ASSERT_EQ(repair.exit_code, 0) << repair.stdout_text << repair.stderr_text;
+  EXPECT_NE(repair.stderr_text.find("sweep: task 1 (thrust_n=9.5 seed=3) failed: continuation in "
+                                    "thrust from task 0 (9 N)"),
+            std::string::npos)
+      << repair.stderr_text;
+  const std::string dir = out_ + "/repairs/1/";
+  EXPECT_EQ(ReadText(dir + "status"), "done\n");
+  const nlohmann::json record = nlohmann::json::parse(ReadText(dir + "task.json"));
+  EXPECT_EQ(record["kind"], "sweep_repair");
+  EXPECT_EQ(record["source"]["task"], 0);
+  EXPECT_EQ(record["source"]["thrust_n"], 9.0);
+
+  const lt3b::cr3bp::Case small =
+      lt3b::cr3bp::LoadCase(LT3B_SOURCE_DIR "/tests/data/sweep_small.toml");
+  const lt3b::cr3bp::Case at = lt3b::cr3bp::CaseAtThrust(small, 9.5, "thrust");
+  const std::string file = dir + "indirect.json";
+  const lt3b::shooting::RecordedExtremal e = lt3b::shooting::IndirectSolutionFromJson(
+      lt3b::json_io::Parse(ReadText(file), file), at, file);
+  EXPECT_TRUE(e.IsConverged() && e.solution.converged);
+  const nlohmann::json source = nlohmann::json::parse(ReadText(out_ + "/tasks/0/indirect.json"));
+  EXPECT_EQ(e.solution.reintegration.n_rev, source["n_rev"].get<int>());
+  EXPECT_EQ(e.record.method.rfind("thrust continuation from 9 N", 0), 0u) << e.record.method;
+  // The bound is active at both levels here (one touch each): the path is the unconstrained
+  // family's, from 9 N's unconstrained file to 9.5 N's.
+  const nlohmann::json repaired = nlohmann::json::parse(ReadText(file));
+  const nlohmann::json& path = repaired.at("thrust_continuation").at("path");
+  ASSERT_GE(path.size(), 3u);
+  std::vector<double> thrust, slope;
+  for (const nlohmann::json& point : path) {
+    thrust.push_back(point.at("thrust_n").get<double>());
+    slope.push_back(point.at("dtf_dthrust").get<double>());
+  }
+  EXPECT_DOUBLE_EQ(thrust.front(), 9.0);
+  EXPECT_NEAR(thrust.back(), 9.5, 1e-12);
+  const double tf_9 =
+      nlohmann::json::parse(ReadText(out_ + "/tasks/0/indirect_unconstrained.json"))["tf"];
+  const double tf_95 = nlohmann::json::parse(ReadText(dir + "indirect_unconstrained.json"))["tf"];
+  // Beside the trapezoid's error: the path's ends are the start corrected onto the curve and the
+  // curve's last point, each within 1e-8 TU of the files' extremals (the bound
+  // tests/follow_cli_test.cc holds the final solve's move to).
+  const lt3b::testing::Trapezoid trapezoid = lt3b::testing::TrapezoidOfSlope(thrust, slope);
+  EXPECT_NEAR(tf_95 - tf_9, trapezoid.integral, trapezoid.error_bound + 2e-8);
+  EXPECT_LT(tf_95, tf_9);  // more thrust, a shorter transfer
+
+  const Lt3bRun again = RunLt3b("sweep " + plan + " --out " + out_ + " --repair");
+  ASSERT_EQ(again.exit_code, 0) << again.stderr_text;
+  EXPECT_NE(again.stdout_text.find("repairs: 0 done now, 0 failed now, 1 complete before"),
+            std::string::npos)
+      << again.stdout_text;
+
+  ASSERT_EQ(RunLt3b("sweep collect " + out_ + " --no-plots").exit_code, 0);
+  const lt3b::sweep::Collection c = lt3b::sweep::Collect(out_);
+  ASSERT_EQ(c.rows.size(), 2u);
+  const lt3b::sweep::Row& row = c.rows[1];
+  EXPECT_TRUE(row.repaired);
+  EXPECT_EQ(*row.source_task, 0);
+  EXPECT_EQ(*row.tf, e.solution.tf);
+  EXPECT_TRUE(row.feasible);
+  EXPECT_EQ(row.route->rfind("thrust continuation from 9 N", 0), 0u);
+  const std::string csv = ReadText(out_ + "/sweep.csv");
+  EXPECT_NE(csv.find("\n1,9.5,3,9.5N,repaired,"), std::string::npos) << csv;
+  EXPECT_NE(ReadText(out_ + "/sweep.md")
+                .find("2 tasks: 1 done, 1 failed (1 of them reached by "
+                      "continuation in thrust), 0 missing"),
+            std::string::npos);
+}
+
+TEST_F(SweepCliTest, RepairIsForAWholeVerifyPlan) {
+  std::string plan = WritePlan(kHead + "[axes]\nthrust_n = [9, 10]\n");
+  ExpectBadInput("sweep " + plan + " --out " + out_ + " --repair --task 0",
+                 "--repair runs over the whole plan (each repair may start from another's "
+                 "level): not with --task or --shard");
+  plan = WritePlan("command = \"scan\"\ncase = \"10N\"\n[axes]\nthrust_n = [9, 10]\n");
+  ExpectBadInput("sweep " + plan + " --out " + out_ + " --repair",
+                 "--repair: only a verify plan's failed levels are reached by continuation in "
+                 "thrust; " +
+                     plan + " runs scan");
+  EXPECT_FALSE(fs::exists(out_));
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <type_traits>
+#include <vector>
 
 #include "cr3bp/units.h"
 
@@ -32,6 +33,32 @@ auto CentralDifference(F f, double h) {
   using Value = std::decay_t<decltype(f(h))>;
   const Value result = (8.0 * (f(h) - f(-h)) - (f(2 * h) - f(-2 * h))) / (12.0 * h);
   return result;
+}
+
+// The trapezoid rule over the points (x_k, slope_k) of a continuation's path, the integral of the
+// slope from the first x to the last, and the bound of its error: sum of |h|^3 / 12 |f''| over
+// the steps, f'' bounded by twice the largest second divided difference of the slopes (the
+// curvature the path itself shows). tests/follow_cli_test.cc measured 1.1e-5 TU against a bound
+// of 2.4e-5 on 10 N to 9.5 N.
+struct Trapezoid {
+  double integral = 0.0;
+  double error_bound = 0.0;
+};
+inline Trapezoid TrapezoidOfSlope(const std::vector<double>& x, const std::vector<double>& slope) {
+  Trapezoid t;
+  double cubes = 0.0, curvature = 0.0;
+  for (std::size_t k = 1; k < x.size(); ++k) {
+    const double h = x[k] - x[k - 1];
+    t.integral += 0.5 * (slope[k] + slope[k - 1]) * h;
+    cubes += std::abs(h * h * h);
+    if (k + 1 < x.size()) {
+      const double left = (slope[k] - slope[k - 1]) / h;
+      const double right = (slope[k + 1] - slope[k]) / (x[k + 1] - x[k]);
+      curvature = std::max(curvature, std::abs(2.0 * (right - left) / (x[k + 1] - x[k - 1])));
+    }
+  }
+  t.error_bound = 2.0 * cubes / 12.0 * curvature;
+  return t;
 }
 
 }  // namespace lt3b::testing
