@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <string>
 
 #include "cr3bp/case.h"
@@ -52,6 +53,29 @@ TEST(FamilyRequestTest, AShotOnAnotherCountIsRotatedToTheOneAskedFor) {
   EXPECT_EQ(five.reintegration.n_rev, 5);
   EXPECT_NE(stopped.family_missed.find("N_rev 6 asked"), std::string::npos)
       << stopped.family_missed;
+}
+
+// The command line's side (`lt3b shoot --from FILE --nrev N`): a family the route cannot reach is
+// exit 1, and stdout and the file name where the route stopped. Two Ceres iterations without the
+// target continuation leave the 10 N guide's direct solve unconverged (its residual is 0.3 LU
+// after one), so there is no extremal to rotate from: the route stops at its first stage, in
+// half a second.
+TEST(FamilyRequestTest, AnUnreachableFamilyIsExitOneAndSaysWhereTheRouteStopped) {
+  const std::string out = ::testing::TempDir() + "family_unreached.json";
+  std::filesystem::remove(out);
+  const Lt3bRun run =
+      RunLt3b("shoot --case 10N --from " + std::string(LT3B_SOURCE_DIR) +
+              "/tests/data/10N_seed1_approx.json --nrev 6 --no-continuation --max-iterations 2 "
+              "--out " +
+              out);
+  EXPECT_EQ(run.exit_code, 1) << run.stdout_text << run.stderr_text;
+  const std::string where = "N_rev 6 asked; no extremal converged to rotate from";
+  EXPECT_NE(run.stdout_text.find("family not reached: " + where), std::string::npos)
+      << run.stdout_text;
+  const nlohmann::json j = json_io::Parse(ReadText(out), out);
+  EXPECT_EQ(j.at("family_missed"), where);
+  EXPECT_EQ(j.at("converged"), false);
+  EXPECT_EQ(j.at("n_rev"), 5);  // the guide's count, where the shot stayed
 }
 
 }  // namespace
