@@ -14,6 +14,7 @@
 #include "cr3bp/json_io.h"
 #include "shooting/solution_io.h"
 #include "tests/run_lt3b.h"
+#include "tests/test_util.h"
 
 namespace lt3b::testing {
 namespace {

@@ -12,7 +12,9 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <thread>
+#include <vector>
 
 #include "cr3bp/case.h"
 #include "cr3bp/file_io.h"
@@ -190,6 +192,49 @@ TEST_F(SweepRunnerTest, StaleTemporaryOfAKilledRunnerIsReplaced) {
   EXPECT_EQ(Temporaries(), 0);
 }
 
+// The source of a repair (runner.h, RepairTasks): the nearest solved level in |ln T| of the
+// same family (the other axes equal), its unconstrained file where it has one, a repaired level
+// as well as a done one, and none where the family has no solved level. Task ids: thrust
+// slowest, seed fastest, so (5 N, 1) 0, (5 N, 2) 1, (7 N, 1) 2, (7 N, 2) 3, (10 N, 1) 4, (10 N, 2)
+// 5; ln(7 / 5) = 0.336 < ln(10 / 7) = 0.357.
+TEST_F(SweepRunnerTest, ARepairStartsFromTheNearestSolvedLevelOfItsFamily) {
+  const Plan plan = MakePlan("thrust_n = [5, 7, 10]\nseed = [1, 2]\n");
+  const std::vector<Task> tasks = Tasks(plan);
+  PrepareOutDir(plan, tasks, dir_);
+  auto complete = [this](const char* area, int id, const char* status, const char* file) {
+    const fs::path d = fs::path(dir_) / area / std::to_string(id);
+    fs::create_directories(d);
+    std::ofstream(d / "status") << status << "\n";
+    if (file != nullptr) std::ofstream(d / file) << "{}\n";
+  };
+  complete("tasks", 0, "done", "indirect.json");
+  complete("tasks", 2, "failed: a numerical failure", nullptr);
+  complete("tasks", 4, "done", "indirect_unconstrained.json");
+  complete("tasks", 3, "failed: a numerical failure", nullptr);
+  std::optional<RepairSource> source = NearestSolvedLevel(tasks, dir_, 2);
+  ASSERT_TRUE(source.has_value());
+  EXPECT_EQ(source->task, 0);
+  EXPECT_EQ(source->thrust_n, 5.0);
+  EXPECT_FALSE(source->repaired);
+  EXPECT_EQ(fs::path(source->file).filename(), "indirect.json");
+  // 5 N's seed 2 is not solved and 10 N's seed 2 never ran: seed 2's 7 N has no source.
+  EXPECT_FALSE(NearestSolvedLevel(tasks, dir_, 3).has_value());
+  // Without 5 N, 10 N's unconstrained file.
+  fs::remove_all(fs::path(dir_) / "tasks" / "0");
+  source = NearestSolvedLevel(tasks, dir_, 2);
+  ASSERT_TRUE(source.has_value());
+  EXPECT_EQ(source->task, 4);
+  EXPECT_EQ(fs::path(source->file).filename(), "indirect_unconstrained.json");
+  // A failed task whose repair is done is a solved level: 7 N is the source of 5 N.
+  complete("tasks", 0, "failed: a numerical failure", nullptr);
+  complete("repairs", 2, "done", "indirect.json");
+  source = NearestSolvedLevel(tasks, dir_, 0);
+  ASSERT_TRUE(source.has_value());
+  EXPECT_EQ(source->task, 2);
+  EXPECT_TRUE(source->repaired);
+  EXPECT_EQ(ReadRepairState(dir_, 2).status, TaskStatus::kDone);
+}
+
 TEST_F(SweepRunnerTest, AnotherPlansDirectoryIsRefusedUnchanged) {
   const Plan plan = MakePlan("seed = [1]\n");
   Run(plan);
@@ -239,7 +284,8 @@ TEST_F(SweepRunnerTest, CollectTabulatesTheReportsAndTheFailures) {
   const std::string csv = ToCsv(c);
   EXPECT_EQ(csv.substr(0, csv.find('\n')),
             "id,thrust_n,seed,case,status,approx_tf,approx_n_rev,approx_m_p,tf,n_rev,m_p,"
-            "min_altitude_earth_km,touches,unconstrained_tf,unconstrained_min_altitude_earth_km,"
+            "min_altitude_earth_km,touches,route,source_task,unconstrained_tf,"
+            "unconstrained_min_altitude_earth_km,"
             "converged,feasible,wall_s,reason");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 5);
   const std::string md = ToMarkdown(c);
