@@ -277,10 +277,11 @@ TEST_F(SweepCliTest, AFailedLevelIsReachedByContinuationFromItsSolvedNeighbour) 
   EXPECT_TRUE(e.IsConverged() && e.solution.converged);
   const nlohmann::json source = nlohmann::json::parse(ReadText(out_ + "/tasks/0/indirect.json"));
   EXPECT_EQ(e.solution.reintegration.n_rev, source["n_rev"].get<int>());
-  EXPECT_EQ(e.record.method.rfind("thrust continuation from 9 N", 0), 0u) << e.record.method;
   // The bound is active at both levels here (one touch each): the path is the unconstrained
   // family's, from 9 N's unconstrained file to 9.5 N's.
   const nlohmann::json repaired = nlohmann::json::parse(ReadText(file));
+  const std::string method = repaired.at("method");
+  EXPECT_EQ(method.rfind("thrust continuation from 9 N", 0), 0u) << method;
   const nlohmann::json& path = repaired.at("thrust_continuation").at("path");
   ASSERT_GE(path.size(), 3u);
   std::vector<double> thrust, slope;
