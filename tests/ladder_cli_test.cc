@@ -3,8 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -12,6 +14,7 @@
 #include "cr3bp/json_io.h"
 #include "shooting/solution_io.h"
 #include "tests/run_lt3b.h"
+#include "tests/test_util.h"
 #include "validation/ladder.h"
 
 namespace lt3b::testing {
@@ -42,6 +45,17 @@ TEST(LadderLevelsTest, HoldTheRangeTheCaseAndThePublishedLevels) {
   for (const double t : levels) {
     const double scale = std::pow(10.0, std::floor(std::log10(t)) - 2.0);
     EXPECT_NEAR(t / scale, std::round(t / scale), 1e-9) << t;
+    // ladder.json prints each as its three digits, not the binary noise of a scaled product
+    // (1.1400000000000001): at most three significant digits in its JSON text.
+    std::string text = nlohmann::json(t).dump();
+    if (text.ends_with(".0")) text.resize(text.size() - 2);
+    std::string digits;
+    for (const char ch : text) {
+      if (std::isdigit(static_cast<unsigned char>(ch)) && !(digits.empty() && ch == '0')) {
+        digits += ch;
+      }
+    }
+    EXPECT_LE(digits.size(), 3u) << text;
   }
   // A range without the case's thrust is widened to it: the walk starts there.
   o.first_thrust_n = 5.0;
@@ -92,24 +106,15 @@ TEST(LadderCliTest, TenToNineNewtonsIsReadBackAndResumed) {
   const nlohmann::json nine = json_io::Parse(ReadText(path9), path9);
   const nlohmann::json& path = nine.at("thrust_continuation").at("path");
   ASSERT_GE(path.size(), 3u);
-  double integral = 0.0, cubes = 0.0, curvature = 0.0;
-  for (std::size_t k = 1; k < path.size(); ++k) {
-    const double h =
-        path[k].at("thrust_n").get<double>() - path[k - 1].at("thrust_n").get<double>();
-    const double s0 = path[k - 1].at("dtf_dthrust").get<double>();
-    const double s1 = path[k].at("dtf_dthrust").get<double>();
-    integral += 0.5 * (s0 + s1) * h;
-    cubes += std::abs(h * h * h);
-    if (k + 1 < path.size()) {
-      const double h1 =
-          path[k + 1].at("thrust_n").get<double>() - path[k].at("thrust_n").get<double>();
-      const double s2 = path[k + 1].at("dtf_dthrust").get<double>();
-      curvature = std::max(curvature, std::abs(2.0 * ((s2 - s1) / h1 - (s1 - s0) / h) / (h + h1)));
-    }
+  std::vector<double> thrust, slope;
+  for (const nlohmann::json& point : path) {
+    thrust.push_back(point.at("thrust_n").get<double>());
+    slope.push_back(point.at("dtf_dthrust").get<double>());
   }
+  const Trapezoid trapezoid = TrapezoidOfSlope(thrust, slope);
   const double tf_start = path.front().at("tf").get<double>();
   const double tf_end = path.back().at("tf").get<double>();
-  EXPECT_NEAR(tf_end - tf_start, integral, 2.0 * cubes / 12.0 * curvature + 1e-8);
+  EXPECT_NEAR(tf_end - tf_start, trapezoid.integral, trapezoid.error_bound + 1e-8);
   EXPECT_LT(tf_start, tf10);  // the bound costs time at 10 N: the path starts without it
 
   // The rerun does nothing new: the same rows, in a fraction of the first run's time.
@@ -121,6 +126,21 @@ TEST(LadderCliTest, TenToNineNewtonsIsReadBackAndResumed) {
   const nlohmann::json resumed = json_io::Parse(ReadText(ladder_path), ladder_path);
   EXPECT_EQ(resumed.at("rows"), ladder.at("rows"));
   EXPECT_LT(resumed.at("wall_s").get<double>(), 0.5 * ladder.at("wall_s").get<double>());
+
+  // A ladder written while the levels were rounded by scaling held them an ulp or two off
+  // (1.1400000000000001): such a file resumes its levels as they are now, none added beside.
+  nlohmann::json old = resumed;
+  for (nlohmann::json& row : old.at("rows")) {
+    const double t = row.at("thrust_n").get<double>();
+    row.at("thrust_n") = std::nextafter(std::nextafter(t, 2.0 * t), 2.0 * t);
+  }
+  std::ofstream(ladder_path) << old.dump(2);
+  const Lt3bRun from_old = RunLt3b(command);
+  ASSERT_EQ(from_old.exit_code, 0) << from_old.stderr_text;
+  EXPECT_NE(from_old.stderr_text.find("resuming " + ladder_path + ": 2 levels done"),
+            std::string::npos)
+      << from_old.stderr_text;
+  EXPECT_EQ(json_io::Parse(ReadText(ladder_path), ladder_path).at("rows"), ladder.at("rows"));
 
   // Other settings on the same directory are refused, the ladder left as it was.
   const Lt3bRun other = RunLt3b(
