@@ -217,8 +217,12 @@ TEST(ArclengthTest, PassesTheFoldOfBratusProblemByShooting) {
   ASSERT_GT(turn, 0u);
   for (std::size_t k = 1; k < s.path.size(); ++k) {
     // lambda up to the turning point, down after it.
-    if (k < turn) EXPECT_GT(s.path[k].w[1], s.path[k - 1].w[1]) << k;
-    if (k > turn) EXPECT_LT(s.path[k].w[1], s.path[k - 1].w[1]) << k;
+    if (k < turn) {
+      EXPECT_GT(s.path[k].w[1], s.path[k - 1].w[1]) << k;
+    }
+    if (k > turn) {
+      EXPECT_LT(s.path[k].w[1], s.path[k - 1].w[1]) << k;
+    }
     EXPECT_LT(s.path[k].w[1], lambda_c) << k;  // no solution beyond the fold
     // RK4's error at 400 steps, ~1e-11 here (h^4 = 4e-11 times derivatives of order 1), is what
     // the finer integration may find in u(1) beside the corrector's 1e-12.
