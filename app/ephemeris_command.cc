@@ -35,8 +35,7 @@ Action AddEphemerisCommand(CLI::App& app) {
   return [flags]() {
     const ephemeris::Epoch epoch = ephemeris::ParseEpoch(flags->epoch, "--epoch");
     const json_io::Json document = json_io::Parse(ReadFile(flags->from), flags->from);
-    const cr3bp::Case c = flags->case_name.empty() ? FileCase(document, flags->from)
-                                                   : cr3bp::LoadCase(flags->case_name);
+    const cr3bp::Case c = CaseOfFile(flags->case_name, document, flags->from);
     validation::EphemerisTransferOptions options;
     options.epoch_field = "--epoch";
     const validation::EphemerisTransfer transfer =

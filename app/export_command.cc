@@ -52,8 +52,7 @@ Action AddExportCommand(CLI::App& app) {
   return [flags]() {
     const ephemeris::Epoch epoch = ephemeris::ParseEpoch(flags->epoch, "--epoch");
     const json_io::Json document = json_io::Parse(ReadFile(flags->from), flags->from);
-    const cr3bp::Case c = flags->case_name.empty() ? FileCase(document, flags->from)
-                                                   : cr3bp::LoadCase(flags->case_name);
+    const cr3bp::Case c = CaseOfFile(flags->case_name, document, flags->from);
     flags->options.creation_date = UtcNow();
     const validation::OemExport result =
         validation::ExportOem(document, flags->from, c, epoch, flags->options);

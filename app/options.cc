@@ -79,6 +79,8 @@ approx::ApproxSolution ReadApproxSolution(const std::string& path, const cr3bp::
   return approx::ApproxSolutionFromJson(json_io::Parse(ReadFile(path), path), c, path);
 }
 
+namespace {
+
 cr3bp::Case FileCase(const json_io::Json& document, const std::string& path) {
   const json_io::Reader file(document, path);
   const std::string name = file.String("case");
@@ -87,6 +89,14 @@ cr3bp::Case FileCase(const json_io::Json& document, const std::string& path) {
   } catch (const InputError& e) {
     file.Fail("case", std::string(e.what()) + "; pass --case for a case file");
   }
+}
+
+}  // namespace
+
+cr3bp::Case CaseOfFile(const std::string& case_name,
+                       const json_io::Json& document,
+                       const std::string& path) {
+  return case_name.empty() ? FileCase(document, path) : cr3bp::LoadCase(case_name);
 }
 
 }  // namespace lt3b::app

@@ -44,9 +44,11 @@ cr3bp::Case ResolveCase(const CaseOptions& options);
 // InputError names the file and the field.
 approx::ApproxSolution ReadApproxSolution(const std::string& path, const cr3bp::Case& c);
 
-// The built-in case a solution file names in its "case" field; InputError names the file's field
-// and says to pass --case for a case file.
-cr3bp::Case FileCase(const json_io::Json& document, const std::string& path);
+// The case --case names when given (case_name not empty), else the built-in case the file names
+// in its "case" field; InputError names the file's field and says to pass --case for a case file.
+cr3bp::Case CaseOfFile(const std::string& case_name,
+                       const json_io::Json& document,
+                       const std::string& path);
 
 }  // namespace lt3b::app
 

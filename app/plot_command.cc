@@ -90,9 +90,7 @@ Action AddPlotCommand(CLI::App& app) {
     for (const std::string& path : flags->files) {
       documents.push_back(json_io::Parse(ReadFile(path), path));
     }
-    const cr3bp::Case c = flags->case_name.empty()
-                              ? FileCase(documents.front(), flags->files.front())
-                              : cr3bp::LoadCase(flags->case_name);
+    const cr3bp::Case c = CaseOfFile(flags->case_name, documents.front(), flags->files.front());
 
     std::vector<validation::PlotSeries> series;
     std::optional<validation::HaloDrawing> halo;
