@@ -248,8 +248,6 @@ PolarPropagation PolarPropagator::Run(const FourierLaw& law,
 
 namespace {
 
-using PolarArray = std::array<double, kN>;
-
 // The perigee of rho on the cubic Hermite interpolant over one step (u in [0, 1]) from rho and
 // h drho/dtau at its ends, given drho/dtau < 0 at the start and >= 0 at the end: the root of the
 // interpolant's derivative between them, by bisection (it is negative at 0, non-negative at 1).
