@@ -552,14 +552,28 @@ ApproxSolution ApproxSolver::Solve(Summary* summary, const Progress& progress) c
       std::vector<std::pair<int, const Candidate*>> families;
       for (const auto& [n, candidate] : best_of) families.emplace_back(n, &candidate);
       std::vector<ApproxSolution> screened(families.size());
+      // Each family's restoration can take minutes at low thrust: its lines say which family
+      // they are from, and the lock keeps the calls serial, as Progress promises.
+      std::mutex progress_mutex;
+      const auto family_progress = [&](int n) -> Progress {
+        if (!progress) return {};
+        return [&, n](const std::string& line) {
+          const std::lock_guard<std::mutex> lock(progress_mutex);
+          progress(Format("screening N_rev %d: %s", n, line.c_str()));
+        };
+      };
       const int threads =
           options_.dpso.num_threads > 0 ? options_.dpso.num_threads : omp_get_max_threads();
 #pragma omp parallel for schedule(dynamic) num_threads(threads)
       for (std::size_t i = 0; i < families.size(); ++i) {
         const std::vector<double>& x = families[i].second->x;
         Summary scratch;
-        screened[i] =
-            screener.Polish(families[i].first, x[1], LawOf(x.data() + 2), TauOf(x), &scratch);
+        screened[i] = screener.Polish(families[i].first,
+                                      x[1],
+                                      LawOf(x.data() + 2),
+                                      TauOf(x),
+                                      &scratch,
+                                      family_progress(families[i].first));
       }
       double best_tf = std::numeric_limits<double>::infinity();
       for (std::size_t i = 0; i < families.size(); ++i) {

@@ -259,7 +259,9 @@ bool Polisher::RestoreOnce(Eigen::VectorXd* p,
   // Continuation on the target: the goal moves from the law's own end point (lambda = 0) to the
   // real target (lambda = 1) along a straight line in ECRF, with Newton corrections on the way.
   // Far from the target one Newton run leaves the region where the linearisation holds; a lambda
-  // step that fails is halved.
+  // step that fails is halved. A small step is not a fold's signature: at 10 N seed 2 the
+  // winning family's fixed-tf path passes lambda 0.46-0.52 at 1/128 and then reaches 1, and
+  // giving up below 1/64 sent it to a 4 % slower basin (approx/README.md).
   constexpr double kMinStep = 1.0 / 1024;
   constexpr int kIterationsPerStep = 8;
   constexpr double kIntermediateTolerance = 1e-8;  // intermediate goals need only hold the path

@@ -2,8 +2,16 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
+#include <set>
+#include <string>
+#include <thread>
+#include <vector>
 
 #include "approx/solution_io.h"
 #include "cr3bp/case.h"
@@ -169,6 +177,46 @@ TEST(ApproxSolverTest, ScreeningAndPolishAreDeterministicAcrossThreadCounts) {
   EXPECT_EQ(a.tf, b.tf);
   EXPECT_EQ(a.law.Coefficients(), b.law.Coefficients());
   EXPECT_EQ(a.terminal_error, b.terminal_error);
+}
+
+// The families' restorations report as they go (minutes each at low thrust), each line naming its
+// family, and the calls stay serial on two threads, as Progress promises.
+TEST(ApproxSolverTest, ScreeningProgressIsSerialAndNamesTheFamily) {
+  ReachableCase rc;
+  rc.options.dpso.swarm_size = 8;
+  rc.options.dpso.max_iterations = 4;
+  rc.options.dpso.num_threads = 2;
+  rc.options.screening_steps = 2;
+  rc.options.polisher.max_descent_steps = 3;
+  const int n_rev = static_cast<int>(rc.decision[0]);
+  rc.c.approx.nrev_bounds = {n_rev, n_rev + 1};
+  rc.c.approx.tf_bounds = {0.39, 0.41};
+  rc.c.approx.a0_bounds = {0.19, 0.21};
+  rc.c.approx.c0_bounds = {std::numbers::pi - 0.01, std::numbers::pi + 0.01};
+  rc.c.approx.harmonic_bound = 0.05;
+  std::atomic<int> in_flight = 0;
+  std::atomic<int> overlaps = 0;
+  std::vector<std::string> lines;
+  const auto progress = [&](const std::string& line) {
+    if (in_flight.fetch_add(1) != 0) ++overlaps;
+    lines.push_back(line);
+    std::this_thread::sleep_for(std::chrono::microseconds(50));
+    in_flight.fetch_sub(1);
+  };
+  ApproxSolver::Summary summary;
+  ApproxSolver(rc.c, rc.options).Solve(&summary, progress);
+  EXPECT_EQ(overlaps.load(), 0);
+  std::set<int> families;
+  for (const std::string& line : lines) {
+    int n = -1;
+    if (std::sscanf(line.c_str(), "screening N_rev %d:", &n) == 1) families.insert(n);
+  }
+  EXPECT_EQ(families, (std::set<int>{n_rev, n_rev + 1}));
+  // More than the two summary lines: the families' own polish lines are there too.
+  const auto screening_lines = std::count_if(lines.begin(), lines.end(), [](const std::string& l) {
+    return l.rfind("screening N_rev", 0) == 0;
+  });
+  EXPECT_GT(screening_lines, 2);
 }
 
 // An interrupted swarm (Dpso::Options::interrupt) hands back its best point at once: the point
