@@ -722,7 +722,8 @@ IndirectSolution SolveTighter(const ShootingProblem& problem,
     const double solve_tolerance = tight.propagation.rel_tolerance / 10.0;
     tight.propagation = cr3bp::IntegratorOptions::WithTolerance(solve_tolerance);
     tight.reintegration = cr3bp::IntegratorOptions::WithTolerance(
-        std::min(tight.reintegration.rel_tolerance, solve_tolerance / 10.0));
+        std::max(kFinestCheckTolerance,
+                 std::min(tight.reintegration.rel_tolerance, solve_tolerance / 10.0)));
     ShootingSolver::Summary again;
     solution = ShootingSolver(problem, tight)
                    .Solve(solution.unit, solution.tf, &again, solution.touches, solution.tau);

@@ -30,6 +30,15 @@ using shooting::ShootingProblem;
 // sought by rotation at the old level instead.
 constexpr double kFinestGap = 1.03;
 
+// The ladder's solves are judged by a re-integration at 1e-16 and tightened down to a solve at
+// 1e-16. Over the 40-70 revolutions of its lowest levels the default check at 1e-14 shares the
+// solve's own truncation error: 0.732 N N_rev 56, converged at 1e-14 (6.9e-10 VU from the
+// target), ends 5.1e-9, 5.6e-9 and 5.9e-9 VU from it at 1e-15, 3e-16 and 1e-16 (and 5.5e-9 by
+// scripts/check_indirect.py's DOPRI5 at 1e-15), and the rotation from it to N_rev 57 stopped at
+// 1.3e-9 after a solve at 1e-14, the tightest of the default chain. Below 1e-16 the end point
+// no longer converges (5e-17, 2e-17, 1e-17: 6.5e-9, 5.5e-9, 5.1e-9): round-off.
+constexpr double kCheckTolerance = shooting::kFinestCheckTolerance;
+
 // A level to three significant digits: the levels name the folders ("7.69N"). Through its
 // decimal text, so that the double is the one nearest "1.14" and ladder.json prints it so
 // (scaling by a power of ten gave 1.1400000000000001).
@@ -159,6 +168,8 @@ struct Walk {
 
   shooting::PipelineOptions Pipeline() const {
     shooting::PipelineOptions p = shooting::ShootSettings{}.ToPipelineOptions();
+    p.solver.reintegration = cr3bp::IntegratorOptions::WithTolerance(kCheckTolerance);
+    p.tightening.tightest_solve_tolerance = kCheckTolerance;
     p.progress = [this](const std::string& line) { Say(o, "    " + line); };
     return p;
   }
@@ -231,6 +242,7 @@ struct Walk {
     const ShootingProblem problem = ShootingProblem::FromCase(at);
     const shooting::PipelineOptions pipeline = Pipeline();
     shooting::RevolutionContinuationOptions rotation;
+    rotation.tightening = pipeline.tightening;
     rotation.arclength.max_wall_s = std::min(rotation.arclength.max_wall_s, Remaining());
     shooting::RevolutionContinuationSummary summary;
     const IndirectSolution& origin = *from.unconstrained;
@@ -270,6 +282,7 @@ struct Walk {
   LadderRow Follow(const LadderRow& r, double from_thrust_n, const cr3bp::Case& at) const {
     const double to_thrust_n = at.spacecraft.thrust_n;
     shooting::ThrustContinuationOptions thrust;
+    thrust.tightening.tightest_solve_tolerance = kCheckTolerance;
     thrust.arclength.max_wall_s = std::min(thrust.arclength.max_wall_s, Remaining());
     shooting::ThrustFollowSummary summary;
     Say(o, Format("  N_rev %d: thrust continuation from %g N", r.n_rev, from_thrust_n));
@@ -328,6 +341,10 @@ struct Walk {
       if (edge == nullptr || edge->n_rev + direction < 1) break;
       std::optional<LadderRow> rotated = Rotate(from_case, *edge, direction);
       if (!rotated || RowOf(from.rows, rotated->n_rev) != nullptr) break;
+      // An earlier run's failed rotation to this count gives way to the one reached.
+      const int n_rev = rotated->n_rev;
+      std::erase_if(from.rows,
+                    [n_rev](const LadderRow& r) { return r.n_rev == n_rev && r.file.empty(); });
       from.rows.push_back(std::move(*rotated));
       Sort(&from);
       level.rows.push_back(Follow(*Edge(from, direction), from.thrust_n, at));
@@ -587,9 +604,9 @@ LadderResult RunLadder(const cr3bp::Case& c, const LadderOptions& o) {
       if (i >= levels.size()) break;
       if (done.count(levels[i]) != 0) {
         if (reached(done.at(levels[i]))) continue;
-        result.stopped.push_back(
-            Format("no family of %g N reached %g N", levels[from_index], levels[i]));
-        break;
+        // A level that no family reached is where an earlier run stopped: tried again, so
+        // that a rerun resumes the walk there (with the same build it stops there again).
+        done.erase(levels[i]);
       }
       if (walk.Remaining() <= 0.0) {
         result.timed_out = true;
