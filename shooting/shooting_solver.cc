@@ -715,11 +715,15 @@ IndirectSolution SolveTighter(const ShootingProblem& problem,
                               ShootingSolver::Summary* summary,
                               const std::function<void(const std::string&)>& report) {
   ShootingSolver::Options tight = options;
+  // The next solve's tolerance against the tightest up to the rounding of the divisions by 10
+  // (1e-13 / 10 / 10 / 10 is 1.0000000000000001e-16, which a plain comparison takes for a
+  // tolerance above 1e-16 and tightens once more).
+  const auto next = [&] { return tight.propagation.rel_tolerance / 10.0; };
   while (!solution.converged && summary->status == ShootingStatus::kNotConverged &&
          std::max(solution.reintegration.pos_err, solution.reintegration.vel_err) <
              tightening.below &&
-         tight.propagation.rel_tolerance > tightening.tightest_solve_tolerance) {
-    const double solve_tolerance = tight.propagation.rel_tolerance / 10.0;
+         next() >= tightening.tightest_solve_tolerance * (1.0 - 1e-9)) {
+    const double solve_tolerance = next();
     tight.propagation = cr3bp::IntegratorOptions::WithTolerance(solve_tolerance);
     tight.reintegration = cr3bp::IntegratorOptions::WithTolerance(
         std::max(kFinestCheckTolerance,

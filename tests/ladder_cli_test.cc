@@ -68,7 +68,8 @@ TEST(LadderLevelsTest, HoldTheRangeTheCaseAndThePublishedLevels) {
 // converged extremal by lt3b's reader, which re-integrates it at the row's thrust; the 9 N row's
 // tf is the 10 N family's plus the integral of dtf/dT over its thrust path (the trapezoid, with
 // the same error bound as tests/follow_cli_test.cc), and the rotation to N_rev 6 at 9 N is kept
-// because N_rev 5 is the fastest and the window's edge. A rerun reads it all back.
+// because N_rev 5 is the fastest and the window's edge. A rerun reads it all back, and computes
+// again a level that no family reached.
 TEST(LadderCliTest, TenToNineNewtonsIsReadBackAndResumed) {
   const std::string dir = ::testing::TempDir() + "ladder_10_9";
   std::filesystem::remove_all(dir);
@@ -140,6 +141,22 @@ TEST(LadderCliTest, TenToNineNewtonsIsReadBackAndResumed) {
   EXPECT_NE(from_old.stderr_text.find("resuming " + ladder_path + ": 2 levels done"),
             std::string::npos)
       << from_old.stderr_text;
+  EXPECT_EQ(json_io::Parse(ReadText(ladder_path), ladder_path).at("rows"), ladder.at("rows"));
+
+  // A level that no family reached is where an earlier run stopped: a rerun tries it again
+  // instead of stopping there, and computes the rows the first run did.
+  nlohmann::json stopped = json_io::Parse(ReadText(ladder_path), ladder_path);
+  for (nlohmann::json& row : stopped.at("rows")) {
+    if (row.at("thrust_n").get<double>() != 9.0) continue;
+    row.at("converged") = false;
+    row.at("file") = row.at("unconstrained_file") = "";
+    row.at("route") = "thrust continuation from 10 N: the curve stopped";
+  }
+  std::ofstream(ladder_path) << stopped.dump(2);
+  const Lt3bRun retried = RunLt3b(command);
+  ASSERT_EQ(retried.exit_code, 0) << retried.stderr_text;
+  EXPECT_NE(retried.stderr_text.find("level 9 N from 10 N"), std::string::npos)
+      << retried.stderr_text;
   EXPECT_EQ(json_io::Parse(ReadText(ladder_path), ladder_path).at("rows"), ladder.at("rows"));
 
   // Other settings on the same directory are refused, the ladder left as it was.

@@ -6,6 +6,8 @@
 #include <optional>
 #include <random>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "cr3bp/case.h"
 #include "shooting/shooting_solver.h"
@@ -272,6 +274,45 @@ TEST(ShootingSolverTest, TheReintegrationDecidesNotCeres) {
   EXPECT_EQ(summary.status, ShootingStatus::kNotConverged);
   EXPECT_FALSE(s.converged);
   EXPECT_GT(s.reintegration.pos_err, options.position_tolerance);
+}
+
+// SolveTighter's chain: each solve's integration 10 times tighter than the last and its check 10
+// times tighter still, the check never below kFinestCheckTolerance (1e-16, where RKF78's end
+// point stops converging), down to the tightening's tightest solve. A verdict no integration can
+// give (1e-30 LU and VU) runs the chain to its end: from the defaults (solve 1e-13, check 1e-14)
+// the default tightening stops at a solve at 1e-14 checked at 1e-15, one tightened to 1e-16 goes
+// on to 1e-15 and 1e-16, both checked at 1e-16.
+TEST(ShootingSolverTest, TighteningStopsItsCheckAtTheFinestTolerance) {
+  const Extremal e = DrawExtremal(kSeed, kTf);
+  ShootingSolver::Options options;
+  options.position_tolerance = options.velocity_tolerance = 1e-30;
+  const auto chain = [&](const Tightening& tightening) {
+    ShootingSolver::Summary summary;
+    IndirectSolution s = ShootingSolver(e.problem, options).Solve(e.lambda, e.tf, &summary);
+    EXPECT_EQ(summary.status, ShootingStatus::kNotConverged) << summary.message;
+    std::vector<std::string> lines;
+    s = SolveTighter(
+        e.problem, options, tightening, std::move(s), &summary, [&](const std::string& l) {
+          lines.push_back(l.substr(0, l.find(':')));
+        });
+    EXPECT_FALSE(s.converged);
+    EXPECT_TRUE(summary.tolerances.has_value());
+    return std::make_pair(lines, summary.tolerances.value_or(SolveTolerances{}));
+  };
+  const auto [default_lines, default_last] = chain(Tightening{});
+  EXPECT_EQ(default_lines,
+            std::vector<std::string>{"solve again with the integration at 1e-14 (check at 1e-15)"});
+  EXPECT_DOUBLE_EQ(default_last.check_rel, 1e-15);
+  Tightening finest;
+  finest.tightest_solve_tolerance = kFinestCheckTolerance;
+  const auto [lines, last] = chain(finest);
+  EXPECT_EQ(
+      lines,
+      (std::vector<std::string>{"solve again with the integration at 1e-14 (check at 1e-15)",
+                                "solve again with the integration at 1e-15 (check at 1e-16)",
+                                "solve again with the integration at 1e-16 (check at 1e-16)"}));
+  EXPECT_DOUBLE_EQ(last.solve_rel, 1e-16);
+  EXPECT_EQ(last.check_rel, kFinestCheckTolerance);
 }
 
 // METHOD.md §5: random costates almost never converge on the real 10 N transfer. The solver
