@@ -11,6 +11,7 @@
 #include "cr3bp/events.h"
 #include "cr3bp/format.h"
 #include "cr3bp/state.h"
+#include "shooting/finest_tolerance.h"
 #include "shooting/solve_support.h"
 
 namespace lt3b::shooting {

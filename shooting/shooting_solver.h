@@ -383,16 +383,10 @@ ConvergenceCheck CheckConvergence(const ShootingProblem& problem,
                                   int touches = 0,
                                   std::optional<double> tau = std::nullopt);
 
-// The tightest re-integration that still converges: over 56 revolutions (0.732 N) RKF78's end
-// point moves by 8e-10 VU from 1e-15 to 1e-16 and scatters by ~1e-9 between 5e-17, 2e-17 and
-// 1e-17 (round-off).
-inline constexpr double kFinestCheckTolerance = 1e-16;
-
 // A solve that ends within `below` (LU and VU, on its re-integration) of the target without
 // meeting it is solved again from its end with the solve's integration 10 times tighter and the
-// check 10 times tighter still (but not below kFinestCheckTolerance), down to
-// tightest_solve_tolerance: over 10 revolutions (5 N) the integrations at 1e-13 and 1e-14 differ
-// by ~1e-9 at the end, the convergence threshold itself.
+// check 10 times tighter still, down to tightest_solve_tolerance: over 10 revolutions (5 N) the
+// integrations at 1e-13 and 1e-14 differ by ~1e-9 at the end, the convergence threshold itself.
 struct Tightening {
   double below = 1e-6;
   double tightest_solve_tolerance = 1e-14;

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "cr3bp/case.h"
+#include "shooting/finest_tolerance.h"
 #include "shooting/shooting_solver.h"
 #include "shooting/target_continuation.h"
 #include "tests/shooting_extremal.h"

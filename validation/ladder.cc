@@ -14,6 +14,7 @@
 #include "cr3bp/format.h"
 #include "cr3bp/input_error.h"
 #include "cr3bp/json_io.h"
+#include "shooting/finest_tolerance.h"
 #include "shooting/revolution_continuation.h"
 #include "shooting/solution_io.h"
 #include "shooting/thrust_continuation.h"
