@@ -15,11 +15,11 @@ set xtics (0.5, 1, 2, 3, 5, 7, 10, 15, 20, 30, 50)
 set ytics (0.2, 0.3, 0.5, 0.7, 1, 1.5, 2, 3, 5, 7, 10, 15, 20, 30, 50)
 set xlabel 'thrust T [N]'
 set ylabel 't_f [TU]'
-plot 'trade.dat' index 0 using 1:3 with points lt 1 pt 7 ps 1.3 title 'extremal (converged)', 'trade.dat' index 0 using 1:2 with points lt 2 pt 6 ps 1.3 title 'approximate', 'trade.dat' index 1 using 1:2 with linespoints lt 3 pt 5 title 'fastest feasible'
+plot 'trade.dat' index 0 using 1:($10 == 0 ? $3 : NaN) with points lt 1 pt 7 ps 1.3 title 'extremal (converged)', 'trade.dat' index 0 using 1:($10 == 1 ? $3 : NaN) with points lt 4 pt 9 ps 1.5 title 'extremal, by continuation in thrust', 'trade.dat' index 0 using 1:2 with points lt 2 pt 6 ps 1.3 title 'approximate', 'trade.dat' index 1 using 1:2 with linespoints lt 3 pt 5 title 'fastest feasible'
 unset logscale y
 set ytics autofreq
 set ylabel 'T t_f [N TU]'
-plot 'trade.dat' index 0 using 1:5 with points lt 1 pt 7 ps 1.3 title 'extremal (converged)', 'trade.dat' index 0 using 1:4 with points lt 2 pt 6 ps 1.3 title 'approximate', 'trade.dat' index 1 using 1:4 with linespoints lt 3 pt 5 title 'fastest feasible'
+plot 'trade.dat' index 0 using 1:($10 == 0 ? $5 : NaN) with points lt 1 pt 7 ps 1.3 title 'extremal (converged)', 'trade.dat' index 0 using 1:($10 == 1 ? $5 : NaN) with points lt 4 pt 9 ps 1.5 title 'extremal, by continuation in thrust', 'trade.dat' index 0 using 1:4 with points lt 2 pt 6 ps 1.3 title 'approximate', 'trade.dat' index 1 using 1:4 with linespoints lt 3 pt 5 title 'fastest feasible'
 unset multiplot
 unset output
 
@@ -36,11 +36,11 @@ set xtics (0.5, 1, 2, 3, 5, 7, 10, 15, 20, 30, 50)
 set ytics (0.2, 0.3, 0.5, 0.7, 1, 1.5, 2, 3, 5, 7, 10, 15, 20, 30, 50)
 set xlabel 'thrust T [N]'
 set ylabel 't_f [TU]'
-plot 'trade.dat' index 0 using 1:3 with points lt 1 pt 7 ps 1.3 title 'extremal (converged)', 'trade.dat' index 0 using 1:2 with points lt 2 pt 6 ps 1.3 title 'approximate', 'trade.dat' index 1 using 1:2 with linespoints lt 3 pt 5 title 'fastest feasible'
+plot 'trade.dat' index 0 using 1:($10 == 0 ? $3 : NaN) with points lt 1 pt 7 ps 1.3 title 'extremal (converged)', 'trade.dat' index 0 using 1:($10 == 1 ? $3 : NaN) with points lt 4 pt 9 ps 1.5 title 'extremal, by continuation in thrust', 'trade.dat' index 0 using 1:2 with points lt 2 pt 6 ps 1.3 title 'approximate', 'trade.dat' index 1 using 1:2 with linespoints lt 3 pt 5 title 'fastest feasible'
 unset logscale y
 set ytics autofreq
 set ylabel 'T t_f [N TU]'
-plot 'trade.dat' index 0 using 1:5 with points lt 1 pt 7 ps 1.3 title 'extremal (converged)', 'trade.dat' index 0 using 1:4 with points lt 2 pt 6 ps 1.3 title 'approximate', 'trade.dat' index 1 using 1:4 with linespoints lt 3 pt 5 title 'fastest feasible'
+plot 'trade.dat' index 0 using 1:($10 == 0 ? $5 : NaN) with points lt 1 pt 7 ps 1.3 title 'extremal (converged)', 'trade.dat' index 0 using 1:($10 == 1 ? $5 : NaN) with points lt 4 pt 9 ps 1.5 title 'extremal, by continuation in thrust', 'trade.dat' index 0 using 1:4 with points lt 2 pt 6 ps 1.3 title 'approximate', 'trade.dat' index 1 using 1:4 with linespoints lt 3 pt 5 title 'fastest feasible'
 unset multiplot
 unset output
 
@@ -87,7 +87,7 @@ set autoscale fix
 set xtics (0.5, 1, 2, 3, 5, 7, 10, 15, 20, 30, 50)
 set ytics (0.2, 0.3, 0.5, 0.7, 1, 1.5, 2, 3, 5, 7, 10, 15, 20, 30, 50)
 set offsets graph 0.05, graph 0.1, graph 0.2, graph 0.05
-plot 'trade.dat' index 1 using 1:2 with linespoints lt 3 pt 5 ps 1.3 title 'fastest feasible extremal', 'trade.dat' index 1 using 1:2:(sprintf('N_{rev} %d', $3)) with labels offset 0,1.2 notitle
+plot 'trade.dat' index 1 using 1:2 with linespoints lt 3 pt 5 ps 1.3 title 'fastest feasible extremal', 'trade.dat' index 1 using 1:2:5 with labels offset 0,1.2 notitle
 unset output
 
 reset
@@ -103,5 +103,5 @@ set autoscale fix
 set xtics (0.5, 1, 2, 3, 5, 7, 10, 15, 20, 30, 50)
 set ytics (0.2, 0.3, 0.5, 0.7, 1, 1.5, 2, 3, 5, 7, 10, 15, 20, 30, 50)
 set offsets graph 0.05, graph 0.1, graph 0.2, graph 0.05
-plot 'trade.dat' index 1 using 1:2 with linespoints lt 3 pt 5 ps 1.3 title 'fastest feasible extremal', 'trade.dat' index 1 using 1:2:(sprintf('N_{rev} %d', $3)) with labels offset 0,1.2 notitle
+plot 'trade.dat' index 1 using 1:2 with linespoints lt 3 pt 5 ps 1.3 title 'fastest feasible extremal', 'trade.dat' index 1 using 1:2:5 with labels offset 0,1.2 notitle
 unset output
