@@ -19,8 +19,9 @@
 // in between and reached first (ladder.json's inserted_levels).
 // Each level's files are written whole, then the ladder's file, before the next level starts;
 // a rerun with the same settings reads the ladder's file and the families' files of its last
-// levels and goes on from there. The walk starts at the case's thrust; a range that does not
-// hold it is widened to it.
+// levels and goes on from there; a level that no family reached is computed again. Every solve
+// is judged at RKF78 1e-16 and tightened down to 1e-16 (ladder.cc says why). The walk starts at the
+// case's thrust; a range that does not hold it is widened to it.
 
 #include <array>
 #include <functional>
