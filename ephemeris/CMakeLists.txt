@@ -3,6 +3,7 @@ lt3b_add_stage(ephemeris
   epoch.cc
   forces.cc
   frame.cc
+  fuel_system.cc
   min_time_system.cc
 )
 # No public header includes erfa.h: ERFA is linked only (a static library's consumers still link

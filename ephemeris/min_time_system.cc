@@ -41,13 +41,23 @@ void Set3(double* out, const Vector3& value) {
   out[2] = value[2];
 }
 
-void FlowOf(const cr3bp::Engine& engine, const Local& l, double* dy) {
+// The flow with the thrust scaled by the throttle u (1: the minimum-time system).
+void FlowOf(const cr3bp::Engine& engine, const Local& l, double u, double* dy) {
   Set3(dy, l.v);
-  Set3(dy + 3, Gravity(l.r, l.bodies) + l.a * l.alpha);
-  dy[6] = -engine.MassFlow();
+  Set3(dy + 3, Gravity(l.r, l.bodies) + u * l.a * l.alpha);
+  dy[6] = -u * engine.MassFlow();
   Set3(dy + indirect::kLr, -l.gradient * l.lv);
   Set3(dy + indirect::kLv, -l.lr);
-  dy[indirect::kLm] = -engine.tmax * l.lv_norm / (l.m * l.m);
+  dy[indirect::kLm] = -u * engine.tmax * l.lv_norm / (l.m * l.m);
+}
+
+// df/du at fixed y: the thrust's terms of FlowOf over u.
+StateCostate ThrottleColumn(const cr3bp::Engine& engine, const Local& l) {
+  StateCostate out = StateCostate::Zero();
+  out.segment<3>(3) = l.a * l.alpha;
+  out[6] = -engine.MassFlow();
+  out[indirect::kLm] = -engine.tmax * l.lv_norm / (l.m * l.m);
+  return out;
 }
 
 // T = d(G lv)/dr, summed over the three bodies.
@@ -58,17 +68,29 @@ Matrix3 ThirdDerivative(const Local& l) {
          l.bodies.sun_gm * PointMassKDerivative(l.r - b.sun_r, l.lv);
 }
 
-// A x for one column x of Phi (or psi), A in the blocks of the header.
-void ApplyA(const Local& l, const Matrix3& third, const double* x, double* out) {
+// A x for one column x of Phi (or psi), A in the blocks of the header with the thrust's terms
+// scaled by u, plus df/du (du/dy . x) for a throttle that depends on y (du_dy null: it does not).
+void ApplyA(const Local& l,
+            const Matrix3& third,
+            double u,
+            const StateCostate& throttle_column,
+            const StateCostate* du_dy,
+            const double* x,
+            double* out) {
   const Eigen::Map<const Vector3> xr(x), xv(x + 3), xlr(x + indirect::kLr), xlv(x + indirect::kLv);
   const double xm = x[6];
   const Vector3 lv_perp = xlv - l.alpha * l.alpha.dot(xlv);
+  const double ua = u * l.a;
   Set3(out, xv);
-  Set3(out + 3, l.gradient * xr - (l.a / l.m) * l.alpha * xm - (l.a / l.lv_norm) * lv_perp);
+  Set3(out + 3, l.gradient * xr - (ua / l.m) * l.alpha * xm - (ua / l.lv_norm) * lv_perp);
   out[6] = 0.0;
   Set3(out + indirect::kLr, -third * xr - l.gradient * xlv);
   Set3(out + indirect::kLv, -xlr);
-  out[indirect::kLm] = 2.0 * l.a * l.lv_norm / (l.m * l.m) * xm + (l.a / l.m) * l.alpha.dot(xlv);
+  out[indirect::kLm] = 2.0 * ua * l.lv_norm / (l.m * l.m) * xm + (ua / l.m) * l.alpha.dot(xlv);
+  if (du_dy != nullptr) {
+    const double du = du_dy->dot(Eigen::Map<const StateCostate>(x));
+    Eigen::Map<StateCostate>(out) += du * throttle_column;
+  }
 }
 
 // df/deps: the Moon's place moves by moon_r_per_eps, the Sun's GM by sun_gm_per_eps.
@@ -106,10 +128,7 @@ Bodies EphemerisMinTimeSystem::BodiesOrNan(double t, bool* ok) const {
 }
 
 bool EphemerisMinTimeSystem::Derivative(double t, const double* y, double* dy) const {
-  bool ok;
-  const Bodies bodies = BodiesOrNan(t, &ok);
-  FlowOf(engine_, At(engine_, bodies, y), dy);
-  return ok;
+  return DerivativeAt(t, y, 1.0, dy);
 }
 
 StateCostate EphemerisMinTimeSystem::Derivative(double t, const StateCostate& y) const {
@@ -119,13 +138,30 @@ StateCostate EphemerisMinTimeSystem::Derivative(double t, const StateCostate& y)
 }
 
 bool EphemerisMinTimeSystem::StmDerivative(double t, const double* y, double* dy) const {
+  return StmDerivativeAt(t, y, 1.0, nullptr, dy);
+}
+
+Matrix14 EphemerisMinTimeSystem::Jacobian(double t, const StateCostate& y) const {
+  return JacobianAt(t, y, 1.0, nullptr);
+}
+
+bool EphemerisMinTimeSystem::DerivativeAt(double t, const double* y, double u, double* dy) const {
+  bool ok;
+  const Bodies bodies = BodiesOrNan(t, &ok);
+  FlowOf(engine_, At(engine_, bodies, y), u, dy);
+  return ok;
+}
+
+bool EphemerisMinTimeSystem::StmDerivativeAt(
+    double t, const double* y, double u, const StateCostate* du_dy, double* dy) const {
   bool ok;
   const Bodies bodies = BodiesOrNan(t, &ok);
   const Local l = At(engine_, bodies, y);
-  FlowOf(engine_, l, dy);
+  FlowOf(engine_, l, u, dy);
   const Matrix3 third = ThirdDerivative(l);
+  const StateCostate throttle_column = ThrottleColumn(engine_, l);
   for (int column = 0; column <= kN; ++column) {
-    ApplyA(l, third, y + kN * (1 + column), dy + kN * (1 + column));
+    ApplyA(l, third, u, throttle_column, du_dy, y + kN * (1 + column), dy + kN * (1 + column));
   }
   double eps_column[kN];
   EpsColumn(l, eps_column);
@@ -133,16 +169,31 @@ bool EphemerisMinTimeSystem::StmDerivative(double t, const double* y, double* dy
   return ok;
 }
 
-Matrix14 EphemerisMinTimeSystem::Jacobian(double t, const StateCostate& y) const {
+Matrix14 EphemerisMinTimeSystem::JacobianAt(double t,
+                                            const StateCostate& y,
+                                            double u,
+                                            const StateCostate* du_dy) const {
   bool ok;
   const Local l = At(engine_, BodiesOrNan(t, &ok), y.data());
   const Matrix3 third = ThirdDerivative(l);
+  const StateCostate throttle_column = ThrottleColumn(engine_, l);
   Matrix14 a;
   const Matrix14 identity = Matrix14::Identity();
   for (int column = 0; column < kN; ++column) {
-    ApplyA(l, third, identity.col(column).data(), a.col(column).data());
+    ApplyA(l, third, u, throttle_column, du_dy, identity.col(column).data(), a.col(column).data());
   }
   return a;
+}
+
+StateCostate EphemerisMinTimeSystem::ThrottleDerivative(double t, const StateCostate& y) const {
+  bool ok;
+  return ThrottleColumn(engine_, At(engine_, BodiesOrNan(t, &ok), y.data()));
+}
+
+double EphemerisMinTimeSystem::GravityWork(double t, const StateCostate& y) const {
+  bool ok;
+  const Local l = At(engine_, BodiesOrNan(t, &ok), y.data());
+  return l.lr.dot(l.v) + l.lv.dot(Gravity(l.r, l.bodies));
 }
 
 StateCostate EphemerisMinTimeSystem::EpsDerivative(double t, const StateCostate& y) const {
@@ -156,8 +207,7 @@ StateCostate EphemerisMinTimeSystem::EpsDerivative(double t, const StateCostate&
 double EphemerisMinTimeSystem::Hamiltonian(double t, const StateCostate& y) const {
   bool ok;
   const Local l = At(engine_, BodiesOrNan(t, &ok), y.data());
-  return lambda0_ + l.lr.dot(l.v) + l.lv.dot(Gravity(l.r, l.bodies)) -
-         engine_.tmax * l.lv_norm / l.m - l.lm * engine_.MassFlow();
+  return lambda0_ + GravityWork(t, y) - engine_.tmax * l.lv_norm / l.m - l.lm * engine_.MassFlow();
 }
 
 double EphemerisMinTimeSystem::HamiltonianTimeRate(double t, const StateCostate& y) const {

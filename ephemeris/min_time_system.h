@@ -56,6 +56,19 @@ class EphemerisMinTimeSystem {
   // d(dy/dt)/deps at fixed y and t.
   StateCostate EpsDerivative(double t, const StateCostate& y) const;
   double Hamiltonian(double t, const StateCostate& y) const;
+
+  // The same flow with the thrust scaled by a throttle u in [0, 1] (the arcs of the minimum-fuel
+  // system, ephemeris/fuel_system.h): v' = g + u a alpha, m' = -u tmax / c, lm' = -u tmax |lv| /
+  // m^2. du_dy, when not null, is the gradient of a throttle that depends on y (the smoothed
+  // one's ramp): A gains df/du du/dy^T.
+  bool DerivativeAt(double t, const double* y, double u, double* dy) const;
+  bool StmDerivativeAt(
+      double t, const double* y, double u, const StateCostate* du_dy, double* dy) const;
+  Matrix14 JacobianAt(double t, const StateCostate& y, double u, const StateCostate* du_dy) const;
+  // df/du at fixed (t, y): [0, a alpha, -tmax / c, 0, 0, -tmax |lv| / m^2].
+  StateCostate ThrottleDerivative(double t, const StateCostate& y) const;
+  // The terms of H that do not involve the thrust: lr . v + lv . g.
+  double GravityWork(double t, const StateCostate& y) const;
   // The explicit dH/dt = lv . dg/dt, the bodies moving: d g / d r_b = k_b (K(d_b) - K(r_b)).
   double HamiltonianTimeRate(double t, const StateCostate& y) const;
 

@@ -12,7 +12,14 @@
 #   right-hand side call (lt3b interpolates a table of them), and its end against the arrival
 #   recomputed here, in km and m/s.
 # PASS when the end point is within the file's convergence tolerances (pos_err_lu, vel_err_vu),
-# as lt3b's own re-integration judged it; exit 1 on FAIL. rtol defaults to the file's check_rel,
+# as lt3b's own re-integration judged it; exit 1 on FAIL.
+#
+# A minimum-fuel file (kind "ephemeris_fuel") is integrated with its throttle: S = 1 - c |lv| / m
+# - lm, u = 1 where S <= 0 and u = 0 where S > 0 (the file's smoothing must be 0: bang-bang),
+# thrust, m' and lm' scaled by u; bang-bang arcs end at solve_ivp's terminal events on S (a burn at
+# S rising through 0, a coast at S falling) and the next starts there with u flipped. PASS when
+# the end point and lm(tf) are within the file's tolerances and the switches are the file's in
+# number and direction. rtol defaults to the file's check_rel,
 # raised to scipy's floor for DOP853 (100 machine epsilons, 2.2e-14): at that floor the check's
 # own integration error is ~2e-10 LU over 5 N's eight revolutions, ~2e-11 on 10 N's.
 #
@@ -28,9 +35,13 @@ DAY_S = erfa.DAYSEC
 RTOL_FLOOR = 2.3e-14
 
 j = json.load(open(sys.argv[1]))
-rtol = float(sys.argv[2]) if len(sys.argv) > 2 else max(j['tolerances']['check_rel'], RTOL_FLOOR)
-if j.get('kind') != 'ephemeris':
-    sys.exit('%s: kind must be "ephemeris"' % sys.argv[1])
+if j.get('kind') not in ('ephemeris', 'ephemeris_fuel'):
+    sys.exit('%s: kind must be "ephemeris" or "ephemeris_fuel"' % sys.argv[1])
+fuel = j['kind'] == 'ephemeris_fuel'
+if fuel and j['smoothing'] != 0:
+    sys.exit('%s: smoothing must be 0 (bang-bang), got %g' % (sys.argv[1], j['smoothing']))
+file_rtol = j['tolerances']['reintegration' if fuel else 'check_rel']
+rtol = float(sys.argv[2]) if len(sys.argv) > 2 else max(file_rtol, RTOL_FLOOR)
 mu = j['mu']; lu = j['units']['lu_km']; tu = j['units']['tu_s']
 tmax = j['engine']['tmax']; c = j['engine']['c']
 model = j['model']
@@ -85,7 +96,11 @@ def K(d):
     return np.eye(3) / n**3 - 3 * np.outer(d, d) / n**5
 
 
-def rhs(t, y):
+def switching(y):
+    return 1.0 - c * np.linalg.norm(y[10:13]) / y[6] - y[13]
+
+
+def rhs(t, y, u=1.0):
     r, v, mass, lr, lv, lm = y[:3], y[3:6], y[6], y[7:10], y[10:13], y[13]
     rm, rs = bodies(t)
     g = -gm_e * pull(r) - gm_m * (pull(r - rm) + pull(rm)) - gm_s * (pull(r - rs) + pull(rs))
@@ -93,12 +108,46 @@ def rhs(t, y):
     n = np.linalg.norm(lv)
     dy = np.empty(14)
     dy[:3] = v
-    dy[3:6] = g - tmax / mass * lv / n
-    dy[6] = -tmax / c
+    dy[3:6] = g - u * tmax / mass * lv / n
+    dy[6] = -u * tmax / c
     dy[7:10] = -G @ lv
     dy[10:13] = -lr
-    dy[13] = -tmax * n / mass**2
+    dy[13] = -u * tmax * n / mass**2
     return dy
+
+
+# solve_ivp looks for sign changes of S only at its step ends: steps of at most 1e-3 TU see any
+# arc longer than that (as scripts/check_fuel.py in the CR3BP).
+MAX_STEP = 1e-3
+
+
+def integrate_fuel(y0):
+    # Arc by arc, u constant on each; returns the end and the switches (t, "on" / "off").
+    y, t, switches, steps = y0, 0.0, [], 0
+    u = 1.0 if switching(y) <= 0 else 0.0
+    while t < tf:
+        ev = lambda tt, yy, uu: switching(yy)
+        ev.terminal = True
+        ev.direction = 1.0 if u == 1.0 else -1.0
+        if switches:
+            # Off the switch just located (1e-9 TU on the new arc), so that its own root is not
+            # found again as the new arc's first event.
+            nudge = solve_ivp(rhs, (t, min(tf, t + 1e-9)), y, method='DOP853', rtol=rtol,
+                              atol=rtol, args=(u,))
+            t, y = nudge.t[-1], nudge.y[:, -1]
+        sol = solve_ivp(rhs, (t, tf), y, method='DOP853', rtol=rtol, atol=rtol, args=(u,),
+                        events=ev, max_step=MAX_STEP)
+        if not sol.success:
+            return None, switches, steps, sol
+        steps += sol.t.size - 1
+        if sol.status == 1 and len(sol.t_events[0]) > 0 and sol.t_events[0][0] > t:
+            t, y = sol.t_events[0][0], sol.y_events[0][0]
+            u = 1.0 - u
+            switches.append((t, 'on' if u == 1.0 else 'off'))
+        else:
+            t, y = sol.t[-1], sol.y[:, -1]
+            break
+    return y, switches, steps, sol
 
 
 departure = mapped(j['initial'], 0.0, False)
@@ -110,17 +159,30 @@ print('arrival:   |recomputed - file| %.3e LU, %.3e VU' %
       (np.linalg.norm(arrival[:3] - j['arrival'][:3]),
        np.linalg.norm(arrival[3:] - j['arrival'][3:])))
 y0 = np.concatenate([departure, [1.0], lam])
-sol = solve_ivp(rhs, (0.0, tf), y0, method='DOP853', rtol=rtol, atol=rtol)
-if not sol.success:
-    sys.exit('integration failed: ' + sol.message)
-yf = sol.y[:, -1]
+if fuel:
+    yf, switches, steps, sol = integrate_fuel(y0)
+    if yf is None:
+        sys.exit('integration failed: ' + sol.message)
+else:
+    sol = solve_ivp(rhs, (0.0, tf), y0, method='DOP853', rtol=rtol, atol=rtol)
+    if not sol.success:
+        sys.exit('integration failed: ' + sol.message)
+    yf, steps = sol.y[:, -1], sol.t.size - 1
 dr = np.linalg.norm(yf[:3] - arrival[:3]); dv = np.linalg.norm(yf[3:6] - arrival[3:])
 vu_mps = lu * 1e3 / tu
 print('DOP853 rtol %g, %d steps: |r(tf) - arrival| %.3e LU (%.3e km), |v(tf) - arrival| %.3e VU '
       '(%.3e m/s), m(tf) %.12f against 1 - m_p %.12f, lm(tf) %.2e' %
-      (rtol, sol.t.size - 1, dr, dr * lu, dv, dv * vu_mps, yf[6], 1 - j['m_p'], yf[13]))
+      (rtol, steps, dr, dr * lu, dv, dv * vu_mps, yf[6], 1 - j['m_p'], yf[13]))
 tol = j['tolerances']
 ok = dr < tol['pos_err_lu'] and dv < tol['vel_err_vu']
-print('%s: end point within the file\'s tolerances, %.1e LU and %.1e VU' %
-      ('PASS' if ok else 'FAIL', tol['pos_err_lu'], tol['vel_err_vu']))
+if fuel:
+    file_sw = j['switches']
+    same = len(switches) == len(file_sw) and all(a[1] == b['to'] for a, b in zip(switches, file_sw))
+    dt = max((abs(a[0] - b['t']) for a, b in zip(switches, file_sw)), default=0.0)
+    print('switches: %d (file %d, same directions: %s), max |t_switch - file| %.2e TU' %
+          (len(switches), len(file_sw), same, dt))
+    ok = ok and abs(yf[13]) < tol['lm_tf'] and same
+print('%s: end point within the file\'s tolerances, %.1e LU and %.1e VU%s' %
+      ('PASS' if ok else 'FAIL', tol['pos_err_lu'], tol['vel_err_vu'],
+       ', lm(tf) and the switches' if fuel else ''))
 sys.exit(0 if ok else 1)

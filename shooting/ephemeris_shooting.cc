@@ -1,5 +1,6 @@
 #include "shooting/ephemeris_shooting.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -343,6 +344,172 @@ EphemerisContinuation ContinueToEphemeris(const EphemerisProblem& problem,
                                 last[kUnitCostateSize],
                                 out.curve.IsSolutionUsable() ? 1.0 : last[kUnknowns],
                                 &out.summary);
+  out.wall_s = Seconds(start);
+  return out;
+}
+
+namespace {
+
+constexpr int kFuelRows[7] = {0, 1, 2, 3, 4, 5, indirect::kLm};
+
+FuelVector FuelRows(const StateCostate& v) {
+  FuelVector out;
+  for (int i = 0; i < 7; ++i) out[i] = v[kFuelRows[i]];
+  return out;
+}
+
+StateCostate FuelStart(const EphemerisProblem& problem,
+                       const indirect::Costate& lambda,
+                       double eps) {
+  StateCostate y0;
+  y0 << problem.Departure(eps).x, 1.0, lambda;
+  return y0;
+}
+
+}  // namespace
+
+FuelEvaluation EvaluateEphemerisFuel(const EphemerisProblem& problem,
+                                     const cr3bp::IntegratorOptions& propagation,
+                                     const indirect::Costate& lambda,
+                                     double tf,
+                                     double eps,
+                                     double smoothing,
+                                     bool with_jacobian) {
+  FuelEvaluation out;
+  if (!(tf > 0.0) || !lambda.allFinite() || !(smoothing >= 0.0) ||
+      lambda.segment<3>(3).norm() == 0.0) {
+    out.detail = "tf <= 0, smoothing < 0, a non-finite costate or lv(0) = 0";
+    return out;
+  }
+  const ephemeris::EphemerisFuelSystem system(problem.engine, problem.model, eps, smoothing);
+  const ephemeris::EphemerisFuelPropagator propagator(system, propagation, problem.units.lu_km);
+  const BoundaryPoint start = problem.Departure(eps);
+  const indirect::FuelPropagation run =
+      propagator.Propagate(FuelStart(problem, lambda, eps), 0.0, tf, with_jacobian);
+  if (!run.ok()) {
+    out.detail = std::string(cr3bp::ToString(run.status)) + ": " + run.detail;
+    return out;
+  }
+  const BoundaryPoint end = problem.Target(tf, eps);
+  StateCostate target = StateCostate::Zero();
+  target.head<6>() = end.x;
+  out.residual = FuelRows(run.final_state - target);
+  out.switches = static_cast<int>(run.switches.size());
+  if (with_jacobian) {
+    for (int i = 0; i < 7; ++i) {
+      out.d_lambda.row(i) = run.stm.row(kFuelRows[i]).segment<7>(indirect::kLr);
+    }
+    StateCostate end_rate = StateCostate::Zero();
+    end_rate.head<6>() = end.rate;
+    out.d_tf = FuelRows(system.Derivative(tf, run.final_state) - end_rate);
+    StateCostate end_per_eps = StateCostate::Zero();
+    end_per_eps.head<6>() = end.per_eps;
+    out.d_eps = FuelRows(run.d_eps + run.stm.leftCols<6>() * start.per_eps - end_per_eps);
+  }
+  out.ok = out.residual.allFinite();
+  return out;
+}
+
+EphemerisFuelReintegration ReintegrateEphemerisFuel(const EphemerisProblem& problem,
+                                                    const cr3bp::IntegratorOptions& options,
+                                                    const indirect::Costate& lambda,
+                                                    double tf,
+                                                    double eps,
+                                                    double smoothing) {
+  EphemerisFuelReintegration out;
+  const ephemeris::EphemerisFuelSystem system(problem.engine, problem.model, eps, smoothing);
+  const ephemeris::EphemerisFuelPropagator propagator(system, options, problem.units.lu_km);
+  const indirect::FuelPropagation run =
+      propagator.Propagate(FuelStart(problem, lambda, eps), 0.0, tf, false, &out.samples);
+  out.status = run.status;
+  out.switches = run.switches;
+  out.arrival = problem.Target(tf, eps).x;
+  const StateCostate& yf = run.final_state;
+  out.pos_err = (yf.head<3>() - out.arrival.head<3>()).norm();
+  out.vel_err = (yf.segment<3>(3) - out.arrival.tail<3>()).norm();
+  out.lm_tf = yf[indirect::kLm];
+  out.m_final = yf[6];
+  for (std::size_t k = 0; k < run.switches.size(); ++k) {
+    const indirect::FuelSwitch& s = run.switches[k];
+    out.max_switch_s = std::max(out.max_switch_s, std::abs(s.s));
+    out.min_switch_rate =
+        k == 0 ? std::abs(s.rate) : std::min(out.min_switch_rate, std::abs(s.rate));
+  }
+  if (!run.ok()) out.pos_err = out.vel_err = std::numeric_limits<double>::infinity();
+  return out;
+}
+
+indirect::Costate MappedCostate(const EphemerisProblem& problem, const indirect::Costate& synodic) {
+  StateCostate y;
+  y << problem.departure, 1.0, synodic;
+  return problem.Circular().ToInertial(y, 0.0).tail<7>();
+}
+
+EphemerisFuelContinuation ContinueFuelToEphemeris(const EphemerisProblem& problem,
+                                                  const FuelOptions& options,
+                                                  const ArclengthOptions& arclength,
+                                                  const indirect::Costate& synodic_lambda,
+                                                  double tf,
+                                                  double smoothing) {
+  const auto start = std::chrono::steady_clock::now();
+  EphemerisFuelContinuation out;
+  const indirect::Costate image = MappedCostate(problem, synodic_lambda);
+  // The unknowns are lambda / |lambda_image|, as the CR3BP's stages scale theirs, so that the
+  // continuation's step norm weighs the costates and eps alike.
+  const double scale = image.norm();
+  ArclengthProblem curve;
+  curve.unknowns = 7;
+  curve.evaluate = [&](const Eigen::VectorXd& w, Eigen::VectorXd* f, Eigen::MatrixXd* j) {
+    const FuelEvaluation e = EvaluateEphemerisFuel(problem,
+                                                   options.propagation,
+                                                   indirect::Costate(scale * w.head<7>()),
+                                                   tf,
+                                                   w[7],
+                                                   smoothing,
+                                                   j != nullptr);
+    if (!e.ok) return false;
+    *f = e.residual;
+    if (j != nullptr) {
+      j->resize(7, 8);
+      j->leftCols<7>() = e.d_lambda * scale;
+      j->col(7) = e.d_eps;
+    }
+    return true;
+  };
+  Eigen::VectorXd w0(8);
+  w0 << image / scale, 0.0;
+  ArclengthOptions o = arclength;
+  o.p_target = 1.0;
+  o.p_min = -0.5;
+  o.p_max = 1.5;
+  out.curve = Continue(curve, w0, o);
+  const Eigen::VectorXd& last = out.curve.path.empty() ? w0 : out.curve.path.back().w;
+  indirect::Costate lambda = scale * last.head<7>();
+  const double eps = out.curve.IsSolutionUsable() ? 1.0 : last[7];
+  const auto deadline = start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                    std::chrono::duration<double>(options.max_wall_s));
+  NewtonOnFuel(
+      [&](const indirect::Costate& l, bool with_jacobian) {
+        return EvaluateEphemerisFuel(
+            problem, options.propagation, l, tf, eps, smoothing, with_jacobian);
+      },
+      options,
+      &lambda,
+      deadline,
+      &out.newton);
+  EphemerisFuelSolution& s = out.solution;
+  s.lambda0 = lambda;
+  s.tf = tf;
+  s.eps = eps;
+  s.smoothing = smoothing;
+  s.reintegration =
+      ReintegrateEphemerisFuel(problem, options.reintegration, lambda, tf, eps, smoothing);
+  const EphemerisFuelReintegration& r = s.reintegration;
+  s.m_p = 1.0 - r.m_final;
+  s.converged = r.status == indirect::PropagationStatus::kReachedEnd &&
+                r.pos_err <= options.position_tolerance &&
+                r.vel_err <= options.velocity_tolerance &&
+                std::abs(r.lm_tf) <= options.lm_tolerance;
   out.wall_s = Seconds(start);
   return out;
 }

@@ -31,8 +31,10 @@
 #include "ephemeris/epoch.h"
 #include "ephemeris/forces.h"
 #include "ephemeris/frame.h"
+#include "ephemeris/fuel_system.h"
 #include "ephemeris/min_time_system.h"
 #include "shooting/arclength.h"
+#include "shooting/fuel_shooting.h"
 #include "shooting/shooting_solver.h"
 
 namespace lt3b::shooting {
@@ -155,6 +157,73 @@ EphemerisContinuation ContinueToEphemeris(const EphemerisProblem& problem,
                                           const ArclengthOptions& arclength,
                                           const indirect::Costate& synodic_lambda,
                                           double tf);
+
+// The minimum-fuel problem in the model (ephemeris/fuel_system.h) at a fixed tf, as
+// shooting/fuel_shooting.h's in the CR3BP: unknowns lambda(0) = [lr, lv, lm] (7, inertial, cost
+// multiplier 1), residuals (7) r(tf) - r_f(tf), v(tf) - v_f(tf), lm(tf), departure and target
+// at eps as above (the target at the fixed tf: no H condition). d_lambda from the STM's costate
+// columns (across switches by saltation), d_tf = f(y(tf)) - dx_f/dt, d_eps = psi + Phi dx_0/deps -
+// dx_f/deps at the given smoothing.
+FuelEvaluation EvaluateEphemerisFuel(const EphemerisProblem& problem,
+                                     const cr3bp::IntegratorOptions& propagation,
+                                     const indirect::Costate& lambda,
+                                     double tf,
+                                     double eps,
+                                     double smoothing,
+                                     bool with_jacobian);
+
+// The fuel extremal from lambda integrated again at options, judged as the CR3BP's
+// (FuelReintegration's end-point errors; no synodic angle, no located periapses here).
+struct EphemerisFuelReintegration {
+  indirect::PropagationStatus status = indirect::PropagationStatus::kReachedEnd;
+  cr3bp::Vector6 arrival = cr3bp::Vector6::Zero();  // the target at tf
+  double pos_err = 0.0;                             // LU
+  double vel_err = 0.0;                             // VU
+  double lm_tf = 0.0;
+  double m_final = 0.0;
+  double max_switch_s = 0.0;     // max |S| at the located switches
+  double min_switch_rate = 0.0;  // min |dS/dt| there (0 without switches)
+  std::vector<indirect::FuelSwitch> switches;
+  std::vector<indirect::FuelSample> samples;  // accepted steps, inertial
+};
+EphemerisFuelReintegration ReintegrateEphemerisFuel(const EphemerisProblem& problem,
+                                                    const cr3bp::IntegratorOptions& options,
+                                                    const indirect::Costate& lambda,
+                                                    double tf,
+                                                    double eps,
+                                                    double smoothing);
+
+// The CR3BP fuel extremal's costates (synodic, multiplier 1) mapped onto the circling frame at
+// t = 0: lambda = M^-T lambda_s (CircularImage), the multiplier unchanged.
+indirect::Costate MappedCostate(const EphemerisProblem& problem, const indirect::Costate& synodic);
+
+// From a CR3BP fuel extremal at smoothing s (its costates, synodic, and its tf): its image at
+// eps = 0, followed by Continue in w = [lambda / |lambda_image|, eps] to eps = 1 at s and the
+// same tf, then NewtonOnFuel at eps = 1 (bang-bang for s = 0, the rule `lt3b fuel`'s final
+// solution is converged with), judged by the re-integration at options.reintegration within
+// options' position, velocity and lm tolerances.
+struct EphemerisFuelSolution {
+  indirect::Costate lambda0 = indirect::Costate::Zero();  // inertial, multiplier 1
+  double tf = 0.0;
+  double eps = 0.0;
+  double smoothing = 0.0;
+  double m_p = 0.0;  // 1 - m(tf) of the re-integration
+  EphemerisFuelReintegration reintegration;
+  bool converged = false;
+};
+struct EphemerisFuelContinuation {
+  ArclengthSummary curve;
+  FuelStage newton;
+  EphemerisFuelSolution solution;  // at eps = 1, or the last point reached
+  double wall_s = 0.0;
+  bool IsSolutionUsable() const { return solution.converged && solution.eps == 1.0; }
+};
+EphemerisFuelContinuation ContinueFuelToEphemeris(const EphemerisProblem& problem,
+                                                  const FuelOptions& options,
+                                                  const ArclengthOptions& arclength,
+                                                  const indirect::Costate& synodic_lambda,
+                                                  double tf,
+                                                  double smoothing);
 
 }  // namespace lt3b::shooting
 

@@ -192,6 +192,55 @@ std::string FuelSummary::FullReport() const {
   return out;
 }
 
+bool NewtonOnFuel(const FuelResidualFunction& evaluate,
+                  const FuelOptions& options,
+                  Costate* lambda,
+                  Clock::time_point deadline,
+                  FuelStage* stage) {
+  const auto start = Clock::now();
+  *stage = FuelStage();
+  stage->name = "bang-bang";
+  bool ok = false;
+  FuelEvaluation e = evaluate(*lambda, true);
+  ++stage->evaluations;
+  if (!e.ok) {
+    stage->termination = "does not propagate";
+  } else {
+    for (int it = 0;; ++it) {
+      const double norm = e.residual.norm();
+      if (norm <= options.newton_tolerance) {
+        ok = true;
+        stage->termination = Format("|F| %.1e", norm);
+        break;
+      }
+      if (it >= options.max_newton_iterations || Clock::now() > deadline) {
+        stage->termination = Format("stalled at |F| %.1e", norm);
+        break;
+      }
+      const Costate step = e.d_lambda.fullPivLu().solve(-e.residual);
+      double alpha = 1.0;
+      bool improved = false;
+      for (int ls = 0; ls < 12; ++ls, alpha *= 0.5) {
+        FuelEvaluation trial = evaluate(*lambda + alpha * step, true);
+        ++stage->evaluations;
+        if (trial.ok && trial.residual.norm() < norm) {
+          *lambda += alpha * step;
+          e = std::move(trial);
+          improved = true;
+          break;
+        }
+      }
+      stage->points = it + 1;
+      if (!improved) {
+        stage->termination = Format("line search failed at |F| %.1e", norm);
+        break;
+      }
+    }
+  }
+  stage->wall_s = Seconds(start);
+  return ok;
+}
+
 double MinimumTimeScale(const ShootingProblem& problem,
                         const cr3bp::IntegratorOptions& propagation,
                         const Costate& lambda,
@@ -347,55 +396,22 @@ FuelSolution Finish(const ShootingProblem& problem,
   return out;
 }
 
-// Newton on F(lambda, tf, 0) with a backtracking line search on |F|.
+// Newton on F(lambda, tf, 0) of the CR3BP (stage D).
 bool BangBangNewton(const ShootingProblem& problem,
                     const FuelOptions& options,
                     Costate* lambda,
                     double tf,
                     Clock::time_point deadline,
                     FuelSummary* summary) {
-  const auto start = Clock::now();
   FuelStage stage;
-  stage.name = "bang-bang";
-  bool ok = false;
-  FuelEvaluation e = EvaluateFuel(problem, options.propagation, *lambda, tf, 0.0, true);
-  ++stage.evaluations;
-  if (!e.ok) {
-    stage.termination = "does not propagate";
-  } else {
-    for (int it = 0;; ++it) {
-      const double norm = e.residual.norm();
-      if (norm <= options.newton_tolerance) {
-        ok = true;
-        stage.termination = Format("|F| %.1e", norm);
-        break;
-      }
-      if (it >= options.max_newton_iterations || Clock::now() > deadline) {
-        stage.termination = Format("stalled at |F| %.1e", norm);
-        break;
-      }
-      const Costate step = e.d_lambda.fullPivLu().solve(-e.residual);
-      double alpha = 1.0;
-      bool improved = false;
-      for (int ls = 0; ls < 12; ++ls, alpha *= 0.5) {
-        FuelEvaluation trial =
-            EvaluateFuel(problem, options.propagation, *lambda + alpha * step, tf, 0.0, true);
-        ++stage.evaluations;
-        if (trial.ok && trial.residual.norm() < norm) {
-          *lambda += alpha * step;
-          e = std::move(trial);
-          improved = true;
-          break;
-        }
-      }
-      stage.points = it + 1;
-      if (!improved) {
-        stage.termination = Format("line search failed at |F| %.1e", norm);
-        break;
-      }
-    }
-  }
-  stage.wall_s = Seconds(start);
+  const bool ok = NewtonOnFuel(
+      [&](const Costate& l, bool with_jacobian) {
+        return EvaluateFuel(problem, options.propagation, l, tf, 0.0, with_jacobian);
+      },
+      options,
+      lambda,
+      deadline,
+      &stage);
   summary->stages.push_back(stage);
   return ok;
 }

@@ -22,6 +22,7 @@
 // Every continuation is shooting/arclength.h's.
 
 #include <Eigen/Core>
+#include <chrono>
 #include <functional>
 #include <limits>
 #include <string>
@@ -46,6 +47,8 @@ struct FuelEvaluation {
   FuelVector residual = FuelVector::Zero();
   FuelJacobian d_lambda = FuelJacobian::Zero();
   FuelVector d_tf = FuelVector::Zero();
+  // dF/deps: eps the smoothing here; the forces' homotopy parameter in the ephemeris model's
+  // fuel shooting (shooting/ephemeris_shooting.h), whose smoothing is held fixed.
   FuelVector d_eps = FuelVector::Zero();
   int switches = 0;
 };
@@ -193,6 +196,18 @@ std::vector<FuelSweepPoint> SweepFuel(const ShootingProblem& problem,
                                       const std::vector<double>& tfs,
                                       const FuelOptions& options,
                                       const std::function<void(const FuelSweepPoint&)>& progress);
+
+// Newton with a backtracking line search on |F| (stage D) for a fixed-tf fuel problem on any
+// dynamics: evaluate gives F(lambda) and, asked for the Jacobian, dF/dlambda (d_lambda). At most
+// options.max_newton_iterations, until |F| <= options.newton_tolerance or the deadline; stage
+// records it ("bang-bang"). True when |F| reached the tolerance.
+using FuelResidualFunction =
+    std::function<FuelEvaluation(const indirect::Costate& lambda, bool with_jacobian)>;
+bool NewtonOnFuel(const FuelResidualFunction& evaluate,
+                  const FuelOptions& options,
+                  indirect::Costate* lambda,
+                  std::chrono::steady_clock::time_point deadline,
+                  FuelStage* stage);
 
 // Newton on the bang-bang problem at tf from lambda (stage D alone).
 FuelSolution SolveBangBang(const ShootingProblem& problem,

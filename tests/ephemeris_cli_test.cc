@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 #include <string>
 
@@ -52,16 +53,41 @@ TEST(EphemerisCliTest, BadInputIsExitTwoWithNothingWritten) {
                  "(eraMoon98's stated interval)",
                  out);
   const std::string approx = kData + "10N_verify_approx.json";
-  ExpectBadInput("ephemeris --from " + approx + " --epoch 2027-01-15T00:00:00",
-                 approx +
-                     ": kind must be \"indirect\" (a CR3BP minimum-time extremal) to be taken to "
-                     "the ephemeris model, got \"approx\"",
-                 out);
+  ExpectBadInput(
+      "ephemeris --from " + approx + " --epoch 2027-01-15T00:00:00",
+      approx +
+          ": kind must be \"indirect\" or \"fuel\" (a CR3BP minimum-time or minimum-fuel "
+          "extremal) to be taken to the ephemeris model, got \"approx\"",
+      out);
   const std::string bounded = kData + "10N_verify_indirect.json";
   ExpectBadInput("ephemeris --from " + bounded + " --epoch 2027-01-15T00:00:00",
                  bounded +
                      ": touches must be empty: the ephemeris shooting has no altitude bound (use "
                      "the extremal without it, the file's _unconstrained sibling)",
+                 out);
+}
+
+// A fuel file the fuel runner cannot continue: a smoothed one (an unfinished homotopy) and one
+// that is not converged, each named by its field.
+TEST(EphemerisCliTest, AFuelFileThatCannotBeContinuedIsExitTwoNamingItsField) {
+  const std::string out = ::testing::TempDir() + "ephemeris_fuel_bad";
+  json_io::Json fuel = json_io::Parse(ReadText(kData + "10N_fuel.json"), "10N_fuel.json");
+  const auto variant = [&](const std::string& name, const std::string& key, json_io::Json value) {
+    json_io::Json j = fuel;
+    j[key] = std::move(value);
+    const std::string path = ::testing::TempDir() + name;
+    std::ofstream(path) << json_io::Dump(j);
+    return path;
+  };
+  const std::string smoothed = variant("fuel_smoothed.json", "eps", 0.01);
+  ExpectBadInput("ephemeris --from " + smoothed + " --epoch 2027-01-15T00:00:00",
+                 smoothed +
+                     ": eps must be 0, the bang-bang extremal a converged `lt3b fuel` writes (a "
+                     "smoothed one is an unfinished homotopy, which cannot be continued), got 0.01",
+                 out);
+  const std::string unconverged = variant("fuel_unconverged.json", "converged", false);
+  ExpectBadInput("ephemeris --from " + unconverged + " --epoch 2027-01-15T00:00:00",
+                 unconverged + ": converged must be true to be taken to the ephemeris",
                  out);
 }
 

@@ -14,6 +14,7 @@
 #include "ephemeris/epoch.h"
 #include "shooting/arclength.h"
 #include "shooting/ephemeris_shooting.h"
+#include "shooting/fuel_shooting.h"
 #include "shooting/shooting_solver.h"
 #include "validation/plot.h"
 
@@ -35,6 +36,9 @@ struct EphemerisTransferOptions {
   // moves to.
   double table_margin_tu = 1.0;
   std::string epoch_field = "epoch";
+  // The fuel runner's: its propagation, re-integration, tolerances, Newton and wall clock (the
+  // arclength settings above are both runners').
+  shooting::FuelOptions fuel;
 };
 
 // The CR3BP transfer's image flown open-loop in the ephemeris model (eps = 1): from the fixed
@@ -99,6 +103,51 @@ EphemerisFile ReadEphemerisFile(const json_io::Json& document,
                                 const std::string& source,
                                 const cr3bp::Case& c,
                                 std::span<const double> stop_times = {});
+
+// The fuel runner of `lt3b ephemeris`: a CR3BP minimum-fuel extremal (a file of kind "fuel",
+// bang-bang) taken to the sky at an epoch at its own tf. Its image flown open-loop in the model
+// (eps = 1), then re-converged by continuation in eps at the file's smoothing (0: bang-bang, the
+// switches located as events throughout) and Newton at eps = 1
+// (shooting::ContinueFuelToEphemeris).
+struct EphemerisFuelTransfer {
+  std::string source;
+  ephemeris::Epoch epoch;
+  double tf = 0.0;  // the CR3BP's, kept (the fuel problem's time is fixed)
+  double smoothing = 0.0;
+  double cr3bp_m_p = 0.0;
+  int cr3bp_n_rev = 0;
+  int cr3bp_switches = 0;              // of the file's re-integration
+  cr3bp::Trajectory cr3bp_trajectory;  // synodic, the file's re-integration, thrust u alpha
+  OpenLoopMiss open_loop;
+  shooting::EphemerisFuelContinuation continuation;
+  double wall_s = 0.0;
+};
+
+// Reads the fuel file document (source names it) and runs the whole. InputError naming the
+// field: "kind" for a file that is not a fuel extremal, "eps" for a smoothing other than 0 (a
+// converged fuel file is bang-bang; a smoothed one is an unfinished homotopy), "converged" for
+// a file that is not converged, and the epoch field for a transfer outside the validity.
+EphemerisFuelTransfer RunEphemerisFuelTransfer(const json_io::Json& document,
+                                               const std::string& source,
+                                               const cr3bp::Case& c,
+                                               const ephemeris::Epoch& epoch,
+                                               const EphemerisTransferOptions& options);
+
+// The file of kind "ephemeris_fuel" (docs/formats.md): the model, epoch, frame, units, costate
+// scale and switching rule, so that another tool integrates the transfer again from its numbers.
+json_io::Json EphemerisFuelTransferToJson(const EphemerisFuelTransfer& transfer,
+                                          const cr3bp::Case& c,
+                                          const EphemerisTransferOptions& options);
+
+// The report: m_p and the switches against the CR3BP, the open-loop miss, the continuation.
+std::string EphemerisFuelTransferReport(const EphemerisFuelTransfer& transfer,
+                                        const cr3bp::Case& c);
+
+// The re-converged fuel transfer and the CR3BP one, as PlotEphemerisTransfer draws them.
+PlotResult PlotEphemerisFuelTransfer(const EphemerisFuelTransfer& transfer,
+                                     const cr3bp::Case& c,
+                                     const std::string& out_dir,
+                                     const PlotOptions& options = {});
 
 }  // namespace lt3b::validation
 
