@@ -129,8 +129,9 @@ add_test(NAME check_fuel_ladder_10N_n5
 set_tests_properties(check_fuel_ladder_10N_n5 PROPERTIES LABELS fast TIMEOUT ${fast_timeout})
 # The committed ephemeris transfers re-integrated from their files' numbers with python3-erfa's
 # Moon and Sun at every step and scipy's DOP853 (scripts/check_ephemeris_transfer.py, exit 1 on
-# FAIL): 10 N's N_rev 5 and 5 N's fastest family, N_rev 8, from 2027-01-15.
-foreach(run 10N-n5-2027-01-15 5N-n8-2027-01-15)
+# FAIL): 10 N's N_rev 5 and 5 N's fastest family, N_rev 8, from 2027-01-15, and 10 N's
+# minimum-fuel extremal (N_rev 5, 12 switches) from the same epoch, integrated across its switches.
+foreach(run 10N-n5-2027-01-15 5N-n8-2027-01-15 10N-fuel-n5-2027-01-15)
   string(MAKE_C_IDENTIFIER ${run} id)
   add_test(NAME check_ephemeris_transfer_${id}
            COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check_ephemeris_transfer.py
