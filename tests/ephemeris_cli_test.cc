@@ -14,6 +14,7 @@
 #include "cr3bp/state.h"
 #include "ephemeris/epoch.h"
 #include "ephemeris/frame.h"
+#include "ephemeris/fuel_system.h"
 #include "ephemeris/min_time_system.h"
 #include "shooting/ephemeris_shooting.h"
 #include "tests/run_lt3b.h"
@@ -169,6 +170,53 @@ TEST(EphemerisCliTest, ReconvergesTenNewtonsNrev4AndItsFileReproducesItsEnd) {
                  "--epoch: an ephemeris file departs at its own epoch, 2027-01-15T00:00:00.000, "
                  "not at 2027-01-16T00:00:00.000000");
   EXPECT_FALSE(std::filesystem::exists(out + "/other.oem"));
+}
+
+// The fuel rule: the re-integration within 1e-8 LU, VU and of lm(tf) = 0 (fuel.json's); the
+// other stepper at 1e-13 keeps its own error below it on this 5-revolution arc with 12 switches
+// (scipy's DOP853 at 2.3e-14 ends within 2.6e-10 LU and 8.7e-10 VU of it: docs/ephemeris).
+constexpr double kFuelRule = 1e-8;
+
+TEST(EphemerisCliTest, ReconvergesTenNewtonsFuelExtremalAndItsFileReproducesItsEnd) {
+  const std::string out = ::testing::TempDir() + "ephemeris_fuel";
+  std::filesystem::remove_all(out);
+  const std::string from = kData + "10N_fuel.json";
+  const auto run =
+      RunLt3b("ephemeris --from " + from + " --epoch 2027-01-15T00:00:00 --out " + out);
+  ASSERT_EQ(run.exit_code, 0) << run.stdout_text;
+  const std::string path = out + "/ephemeris.json";
+  const json_io::Json j = json_io::Parse(ReadText(path), path);
+  const json_io::Json cr3bp = json_io::Parse(ReadText(from), from);
+  ASSERT_TRUE(j.at("converged").get<bool>());
+  EXPECT_EQ(j.at("kind"), "ephemeris_fuel");
+  EXPECT_EQ(j.at("smoothing").get<double>(), 0.0);
+  EXPECT_EQ(j.at("tf").get<double>(), cr3bp.at("tf").get<double>());
+  EXPECT_EQ(j.at("cr3bp").at("switches").get<int>(), static_cast<int>(cr3bp.at("switches").size()));
+
+  // Its extremal from its numbers under the other stepper, with the sign rule, ends there with
+  // the file's switches.
+  const cr3bp::Case c = cr3bp::BuiltinCase("10N");
+  const ephemeris::Epoch epoch = ephemeris::ParseEpoch(j.at("epoch").get<std::string>(), "epoch");
+  const double tf = j.at("tf").get<double>();
+  const shooting::EphemerisProblem problem =
+      shooting::EphemerisProblem::FromCase(c, epoch, tf, "epoch");
+  indirect::StateCostate y0;
+  y0.head<6>() = Vector(j.at("departure"));
+  y0[6] = 1.0;
+  for (int i = 0; i < 7; ++i) y0[7 + i] = j.at("lambda0").at(i).get<double>();
+  cr3bp::IntegratorOptions o = cr3bp::IntegratorOptions::WithTolerance(1e-13);
+  o.stepper = cr3bp::StepperKind::kDopri5;
+  const indirect::FuelPropagation end =
+      ephemeris::EphemerisFuelPropagator(
+          ephemeris::EphemerisFuelSystem(c.engine(), problem.model, 1.0, 0.0), o, c.units.lu_km)
+          .Propagate(y0, 0.0, tf, false);
+  ASSERT_TRUE(end.ok()) << end.detail;
+  EXPECT_EQ(end.switches.size(), j.at("switches").size());
+  const cr3bp::Vector6 arrival = Vector(j.at("arrival"));
+  EXPECT_LT((end.final_state.head<3>() - arrival.head<3>()).norm(), kFuelRule);
+  EXPECT_LT((end.final_state.segment<3>(3) - arrival.tail<3>()).norm(), kFuelRule);
+  EXPECT_LT(std::abs(end.final_state[indirect::kLm]), kFuelRule);
+  EXPECT_NEAR(end.final_state[6], 1.0 - j.at("m_p").get<double>(), kFuelRule);
 }
 
 }  // namespace
