@@ -1,9 +1,7 @@
 // lt3b export: a solution file as a CCSDS OEM 2.0 ephemeris at an epoch
 // (validation/oem_export.h).
 
-#include <chrono>
 #include <cstdio>
-#include <ctime>
 
 #include "app/commands.h"
 #include "app/options.h"
@@ -14,18 +12,6 @@
 #include "validation/oem_export.h"
 
 namespace lt3b::app {
-namespace {
-
-std::string UtcNow() {
-  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
-  std::tm utc{};
-  gmtime_r(&now, &utc);
-  char text[32];
-  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%S", &utc);
-  return text;
-}
-
-}  // namespace
 
 Action AddExportCommand(CLI::App& app) {
   struct Flags {
@@ -53,7 +39,7 @@ Action AddExportCommand(CLI::App& app) {
     const ephemeris::Epoch epoch = ephemeris::ParseEpoch(flags->epoch, "--epoch");
     const json_io::Json document = json_io::Parse(ReadFile(flags->from), flags->from);
     const cr3bp::Case c = CaseOfFile(flags->case_name, document, flags->from);
-    flags->options.creation_date = UtcNow();
+    flags->options.creation_date = validation::CreationDateNow();
     const validation::OemExport result =
         validation::ExportOem(document, flags->from, c, epoch, flags->options);
     WriteFileAtomically(flags->out, result.text);

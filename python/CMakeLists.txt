@@ -11,7 +11,7 @@ find_package(Python3 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
 # numpy at run time; the test suite's packages only when the tests are built.
 set(needed numpy)
 if(LT3B_BUILD_TESTS)
-  string(APPEND needed ", scipy, pytest, matplotlib")
+  string(APPEND needed ", scipy, pytest, matplotlib, erfa")
 endif()
 execute_process(
   COMMAND ${Python3_EXECUTABLE} -c "import ${needed}"
@@ -29,7 +29,7 @@ set(LT3B_PYTHON_DIR ${PROJECT_BINARY_DIR}/python CACHE INTERNAL "")
 # NO_EXTRAS: no LTO, which the static stage libraries do not have and which doubles the link.
 pybind11_add_module(lt3b_python MODULE NO_EXTRAS
                     src/module.cc src/common.cc src/cr3bp.cc src/approx.cc src/indirect.cc
-                    src/shooting.cc src/validation.cc)
+                    src/shooting.cc src/validation.cc src/export.cc)
 set_target_properties(lt3b_python PROPERTIES
   OUTPUT_NAME _lt3b
   LIBRARY_OUTPUT_DIRECTORY ${LT3B_PYTHON_DIR}/lt3b)

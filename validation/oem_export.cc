@@ -1,6 +1,8 @@
 #include "validation/oem_export.h"
 
+#include <chrono>
 #include <cmath>
+#include <ctime>
 
 #include "approx/solution_io.h"
 #include "cr3bp/dynamics.h"
@@ -243,6 +245,15 @@ std::string OemStepError(double step_s, double duration_s) {
                   kMaxOemLines);
   }
   return "";
+}
+
+std::string CreationDateNow() {
+  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm utc{};
+  gmtime_r(&now, &utc);
+  char text[32];
+  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%S", &utc);
+  return text;
 }
 
 OemExport ExportOem(const json_io::Json& document,

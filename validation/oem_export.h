@@ -44,12 +44,15 @@ struct OemOptions {
   double step_s = 120.0;
   // The map of the samples: fixed keeps the departure's size (ephemeris/frame.h).
   ephemeris::LengthScale scale = ephemeris::LengthScale::kFixed;
-  std::string creation_date;  // CREATION_DATE, UTC "YYYY-MM-DDThh:mm:ss"
+  std::string creation_date;  // CREATION_DATE, UTC "YYYY-MM-DDThh:mm:ss" (CreationDateNow)
   // The names InputError gives the step and the epoch (the command line's "--step-s" and
   // "--epoch").
   std::string step_field = "step_s";
   std::string epoch_field = "epoch";
 };
+
+// The current UTC time as CREATION_DATE states it, to the second.
+std::string CreationDateNow();
 
 // What one export wrote.
 struct OemExport {

@@ -152,6 +152,7 @@ void RegisterApprox(py::module_& m);      // ApproxResult, approx
 void RegisterIndirect(py::module_& m);    // CostateGuess, guess, MinTimeSystem, propagate
 void RegisterShooting(py::module_& m);    // IndirectResult, shoot
 void RegisterValidation(py::module_& m);  // VerifyResult, verify, ScanResult, scan
+void RegisterExport(py::module_& m);      // OemExport, export, EphemerisResult, ephemeris
 
 }  // namespace lt3b::python
 

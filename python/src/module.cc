@@ -19,10 +19,12 @@ constexpr char kModuleDoc[] = R"doc(
 lt3b: low-thrust minimum-time transfers in the Earth-Moon CR3BP (GTO to L1 halo).
 
 The C++ stages of the command line, exposed as they are: approx (Fourier/DPSO approximate
-solution), guess (costate estimate), shoot (Ceres shooting of the minimum-time extremal) and
-verify (both, beside the published values), with the dynamics for your own solvers (the CR3BP
-and minimum-time state-costate right-hand sides, the Jacobian, and propagate on the project's
-integration core). Normalised CR3BP units throughout: LU, TU, mass fraction.
+solution), guess (costate estimate), shoot (Ceres shooting of the minimum-time extremal), verify
+(both, beside the published values), scan (one extremal per revolution count), ephemeris (an
+extremal re-converged in the Earth-Moon-Sun model at an epoch) and export (a CCSDS OEM of a
+solution at an epoch), with the dynamics for your own solvers (the CR3BP and minimum-time
+state-costate right-hand sides, the Jacobian, and propagate on the project's integration core).
+Normalised CR3BP units throughout: LU, TU, mass fraction.
 
 Every result holds its file's JSON document (to_json() gives the bytes `lt3b ... --out` writes,
 from_json() reads such a file with the command line's checks) and its trajectory as numpy
@@ -57,4 +59,5 @@ PYBIND11_MODULE(_lt3b, m) {
   RegisterIndirect(m);
   RegisterShooting(m);
   RegisterValidation(m);
+  RegisterExport(m);
 }
