@@ -1,5 +1,7 @@
-"""Type hints of the lt3b extension (python/src/module.cc holds the docstrings)."""
+"""Type hints of the lt3b extension (python/src/*.cc hold the docstrings; tests/test_stubs.py
+checks these against the compiled module)."""
 
+import os
 from typing import Any, Callable, Literal, Optional, Sequence, Union, overload
 
 import numpy as np
@@ -9,6 +11,8 @@ Array = npt.NDArray[np.float64]
 ArrayLike = npt.ArrayLike
 # A minimum altitude override: km, or "off" for the unconstrained problem (None keeps the case's).
 MinAltitude = Union[float, Literal["off"]]
+# A file's path, as the command line's --from takes it.
+Path = Union[str, os.PathLike[str]]
 
 class InputError(ValueError): ...
 
@@ -314,18 +318,6 @@ class Propagation:
 
 @overload
 def propagate(
-    system: MinTimeSystem,
-    y0: ArrayLike,
-    t1: float,
-    *,
-    t0: float = 0.0,
-    t_eval: Optional[Sequence[float]] = None,
-    rtol: float = 1e-12,
-    atol: float = 1e-12,
-    stepper: str = "rkf78",
-) -> Propagation: ...
-@overload
-def propagate(
     system: Cr3bpSystem,
     y0: ArrayLike,
     t1: float,
@@ -338,3 +330,73 @@ def propagate(
     atol: float = 1e-12,
     stepper: str = "rkf78",
 ) -> Propagation: ...
+@overload
+def propagate(
+    system: MinTimeSystem,
+    y0: ArrayLike,
+    t1: float,
+    *,
+    t0: float = 0.0,
+    t_eval: Optional[Sequence[float]] = None,
+    rtol: float = 1e-12,
+    atol: float = 1e-12,
+    stepper: str = "rkf78",
+) -> Propagation: ...
+
+class EphemerisResult:
+    """`lt3b ephemeris`'s result: the fields of ephemeris.json and ephemeris.md's text."""
+    def to_json(self) -> str: ...
+    def to_dict(self) -> dict[str, Any]: ...
+    def report_markdown(self) -> str: ...
+    @property
+    def converged(self) -> bool: ...
+    @property
+    def status(self) -> str: ...
+    @property
+    def message(self) -> str: ...
+    @property
+    def epoch(self) -> str: ...
+    @property
+    def tf(self) -> float: ...
+    @property
+    def m_p(self) -> float: ...
+    @property
+    def lambda0(self) -> list[float]: ...
+    @property
+    def open_loop(self) -> dict[str, Any]: ...
+    @property
+    def source(self) -> str: ...
+    @property
+    def trajectory(self) -> Trajectory: ...
+
+def ephemeris(
+    case: Case,
+    indirect: Union[ApproxResult, IndirectResult, EphemerisResult, Path],
+    epoch: str,
+    *,
+    source: Optional[str] = None,
+) -> EphemerisResult: ...
+
+class OemExport:
+    @property
+    def text(self) -> str: ...
+    @property
+    def kind(self) -> str: ...
+    @property
+    def data_lines(self) -> int: ...
+    @property
+    def start_time(self) -> str: ...
+    @property
+    def stop_time(self) -> str: ...
+    @property
+    def tf(self) -> float: ...
+
+def export(
+    case: Case,
+    solution: Union[ApproxResult, IndirectResult, EphemerisResult, Path],
+    epoch: str,
+    *,
+    step_s: float = 120.0,
+    creation_date: Optional[str] = None,
+    source: Optional[str] = None,
+) -> OemExport: ...
