@@ -194,7 +194,10 @@ def test_ephemeris_is_the_command_lines_file_field_by_field(ephemeris_n4, cli_ep
     ours = ephemeris_n4.to_dict()
     assert ephemeris_n4.converged and theirs["converged"]
     assert without_wall_time(ours) == without_wall_time(theirs)
-    assert ephemeris_n4.report_markdown() == (cli_ephemeris / "ephemeris.md").read_text()
+    # The report is the file's but for its wall times.
+    wall = re.compile(r"\d+\.\d+ s\b")
+    assert (wall.sub("<s>", ephemeris_n4.report_markdown())
+            == wall.sub("<s>", (cli_ephemeris / "ephemeris.md").read_text()))
     assert ephemeris_n4.tf == theirs["tf"]
     assert ephemeris_n4.source == str(NREV4)
 
