@@ -276,7 +276,6 @@ bool Polisher::RestoreOnce(Eigen::VectorXd* p,
     TerminalVector goal;
     for (int i = 0; i < 6; ++i) goal[i] = (1.0 - next) * e0[i];
     Eigen::VectorXd trial = x;
-    const int iterations_before = report->newton_iterations;
     if (Correct(&trial,
                 goal,
                 last ? options_.newton_tolerance : kIntermediateTolerance,
@@ -287,9 +286,7 @@ bool Polisher::RestoreOnce(Eigen::VectorXd* p,
                 &chord)) {
       x = std::move(trial);
       lambda = next;
-      // A corrector that needed more than half its iterations is near the edge of where the
-      // linearisation holds: doubling its step would fail and cost a whole corrector.
-      if (report->newton_iterations - iterations_before <= kIterationsPerStep / 2) step *= 2.0;
+      step *= 2.0;
       if (progress) {
         progress(Format("polish restore%s: lambda %.4f reached after %d Newton iterations",
                         move_tf ? " (tf free)" : "",
