@@ -286,6 +286,9 @@ bool Polisher::RestoreOnce(Eigen::VectorXd* p,
                 &chord)) {
       x = std::move(trial);
       lambda = next;
+      // Doubled after every corrector that passes, slow ones too: doubling only after those
+      // that needed at most half their iterations saved 0.79-0.99x of 10 N's wall, but sent
+      // 2 N's N_rev 22 to a basin 9 % slower and the solution with it (docs/results.md).
       step *= 2.0;
       if (progress) {
         progress(Format("polish restore%s: lambda %.4f reached after %d Newton iterations",
