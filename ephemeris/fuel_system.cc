@@ -124,26 +124,17 @@ indirect::FuelPropagation EphemerisFuelPropagator::Propagate(
     return out;
   }
   const Arcs arcs{&system_};
-  return with_stm ? indirect::detail::RunFuelArcs<true>(arcs,
-                                                        model_,
-                                                        options_,
-                                                        switch_time_tolerance,
-                                                        max_switches,
-                                                        y0,
-                                                        t0,
-                                                        t1,
-                                                        samples,
-                                                        record_events)
-                  : indirect::detail::RunFuelArcs<false>(arcs,
-                                                         model_,
-                                                         options_,
-                                                         switch_time_tolerance,
-                                                         max_switches,
-                                                         y0,
-                                                         t0,
-                                                         t1,
-                                                         samples,
-                                                         record_events);
+  return indirect::detail::RunFuelArcsWith(with_stm,
+                                           arcs,
+                                           model_,
+                                           options_,
+                                           switch_time_tolerance,
+                                           max_switches,
+                                           y0,
+                                           t0,
+                                           t1,
+                                           samples,
+                                           record_events);
 }
 
 }  // namespace lt3b::ephemeris

@@ -158,26 +158,17 @@ FuelPropagation FuelPropagator::Propagate(const StateCostate& y0,
     return out;
   }
   const Cr3bpArcs arcs{&system_};
-  return with_stm ? detail::RunFuelArcs<true>(arcs,
-                                              model_,
-                                              options_,
-                                              switch_time_tolerance,
-                                              max_switches,
-                                              y0,
-                                              t0,
-                                              t1,
-                                              samples,
-                                              record_events)
-                  : detail::RunFuelArcs<false>(arcs,
-                                               model_,
-                                               options_,
-                                               switch_time_tolerance,
-                                               max_switches,
-                                               y0,
-                                               t0,
-                                               t1,
-                                               samples,
-                                               record_events);
+  return detail::RunFuelArcsWith(with_stm,
+                                 arcs,
+                                 model_,
+                                 options_,
+                                 switch_time_tolerance,
+                                 max_switches,
+                                 y0,
+                                 t0,
+                                 t1,
+                                 samples,
+                                 record_events);
 }
 
 }  // namespace lt3b::indirect

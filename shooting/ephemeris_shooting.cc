@@ -424,17 +424,7 @@ EphemerisFuelReintegration ReintegrateEphemerisFuel(const EphemerisProblem& prob
   out.status = run.status;
   out.switches = run.switches;
   out.arrival = problem.Target(tf, eps).x;
-  const StateCostate& yf = run.final_state;
-  out.pos_err = (yf.head<3>() - out.arrival.head<3>()).norm();
-  out.vel_err = (yf.segment<3>(3) - out.arrival.tail<3>()).norm();
-  out.lm_tf = yf[indirect::kLm];
-  out.m_final = yf[6];
-  for (std::size_t k = 0; k < run.switches.size(); ++k) {
-    const indirect::FuelSwitch& s = run.switches[k];
-    out.max_switch_s = std::max(out.max_switch_s, std::abs(s.s));
-    out.min_switch_rate =
-        k == 0 ? std::abs(s.rate) : std::min(out.min_switch_rate, std::abs(s.rate));
-  }
+  JudgeFuelEndPoint(run, out.arrival, &out);
   if (!run.ok()) out.pos_err = out.vel_err = std::numeric_limits<double>::infinity();
   return out;
 }

@@ -103,17 +103,7 @@ FuelReintegration ReintegrateFuel(const ShootingProblem& problem,
   for (const auto& [which, y] : run.recorded) note(y, which);
   out.min_altitude = {earth_lu * problem.lu_km - cr3bp::kEarthRadiusKm,
                       moon_lu * problem.lu_km - cr3bp::kMoonRadiusKm};
-  const StateCostate& yf = run.final_state;
-  out.pos_err = (yf.head<3>() - problem.target.head<3>()).norm();
-  out.vel_err = (yf.segment<3>(3) - problem.target.tail<3>()).norm();
-  out.lm_tf = yf[indirect::kLm];
-  out.m_final = yf[6];
-  for (std::size_t k = 0; k < run.switches.size(); ++k) {
-    const indirect::FuelSwitch& s = run.switches[k];
-    out.max_switch_s = std::max(out.max_switch_s, std::abs(s.s));
-    out.min_switch_rate =
-        k == 0 ? std::abs(s.rate) : std::min(out.min_switch_rate, std::abs(s.rate));
-  }
+  JudgeFuelEndPoint(run, problem.target, &out);
   const double h0 = system.Hamiltonian(y0);
   cr3bp::Trajectory path;
   for (const indirect::FuelSample& s : out.samples) {

@@ -22,7 +22,10 @@
 // Every continuation is shooting/arclength.h's.
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <cstddef>
 #include <functional>
 #include <limits>
 #include <string>
@@ -76,6 +79,25 @@ struct FuelReintegration {
   std::vector<indirect::FuelSwitch> switches;
   std::vector<indirect::FuelSample> samples;  // accepted steps
 };
+// The end point of a fuel run judged against target, and its switches' margins: the fields both
+// models' re-integrations share (FuelReintegration, EphemerisFuelReintegration).
+template <class Reintegration>
+void JudgeFuelEndPoint(const indirect::FuelPropagation& run,
+                       const cr3bp::Vector6& target,
+                       Reintegration* out) {
+  const indirect::StateCostate& yf = run.final_state;
+  out->pos_err = (yf.head<3>() - target.head<3>()).norm();
+  out->vel_err = (yf.segment<3>(3) - target.tail<3>()).norm();
+  out->lm_tf = yf[indirect::kLm];
+  out->m_final = yf[6];
+  for (std::size_t k = 0; k < run.switches.size(); ++k) {
+    const indirect::FuelSwitch& s = run.switches[k];
+    out->max_switch_s = std::max(out->max_switch_s, std::abs(s.s));
+    out->min_switch_rate =
+        k == 0 ? std::abs(s.rate) : std::min(out->min_switch_rate, std::abs(s.rate));
+  }
+}
+
 FuelReintegration ReintegrateFuel(const ShootingProblem& problem,
                                   const cr3bp::IntegratorOptions& propagation,
                                   const indirect::Costate& lambda,

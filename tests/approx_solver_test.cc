@@ -148,10 +148,9 @@ TEST(ApproxSolverTest, SwarmIsDeterministicAcrossThreadCounts) {
   EXPECT_EQ(a.terminal_error, b.terminal_error);
 }
 
-// The screening polishes its families in parallel: the answer must not depend on the threads.
-// The swarm's box is narrow around the reachable law, so that its family restores and descends
-// in a few steps; the neighbouring N_rev cannot be restored (2 pi more angle in 0.4 TU).
-TEST(ApproxSolverTest, ScreeningAndPolishAreDeterministicAcrossThreadCounts) {
+// A small swarm in a box narrow around the reachable law, so that its family restores and
+// descends in a few steps; the neighbouring N_rev cannot be restored (2 pi more angle in 0.4 TU).
+ReachableCase ScreeningCase() {
   ReachableCase rc;
   rc.options.dpso.swarm_size = 8;
   rc.options.dpso.max_iterations = 4;
@@ -163,6 +162,12 @@ TEST(ApproxSolverTest, ScreeningAndPolishAreDeterministicAcrossThreadCounts) {
   rc.c.approx.a0_bounds = {0.19, 0.21};
   rc.c.approx.c0_bounds = {std::numbers::pi - 0.01, std::numbers::pi + 0.01};
   rc.c.approx.harmonic_bound = 0.05;
+  return rc;
+}
+
+// The screening polishes its families in parallel: the answer must not depend on the threads.
+TEST(ApproxSolverTest, ScreeningAndPolishAreDeterministicAcrossThreadCounts) {
+  ReachableCase rc = ScreeningCase();
   ApproxSolver::Summary one, two;
   rc.options.dpso.num_threads = 1;
   const ApproxSolution a = ApproxSolver(rc.c, rc.options).Solve(&one);
@@ -182,18 +187,9 @@ TEST(ApproxSolverTest, ScreeningAndPolishAreDeterministicAcrossThreadCounts) {
 // The families' restorations report as they go (minutes each at low thrust), each line naming its
 // family, and the calls stay serial on two threads, as Progress promises.
 TEST(ApproxSolverTest, ScreeningProgressIsSerialAndNamesTheFamily) {
-  ReachableCase rc;
-  rc.options.dpso.swarm_size = 8;
-  rc.options.dpso.max_iterations = 4;
+  ReachableCase rc = ScreeningCase();
   rc.options.dpso.num_threads = 2;
-  rc.options.screening_steps = 2;
-  rc.options.polisher.max_descent_steps = 3;
   const int n_rev = static_cast<int>(rc.decision[0]);
-  rc.c.approx.nrev_bounds = {n_rev, n_rev + 1};
-  rc.c.approx.tf_bounds = {0.39, 0.41};
-  rc.c.approx.a0_bounds = {0.19, 0.21};
-  rc.c.approx.c0_bounds = {std::numbers::pi - 0.01, std::numbers::pi + 0.01};
-  rc.c.approx.harmonic_bound = 0.05;
   std::atomic<int> in_flight = 0;
   std::atomic<int> overlaps = 0;
   std::vector<std::string> lines;

@@ -185,6 +185,41 @@ FuelPropagation RunFuelArcs(const Arcs& arcs,
   return out;
 }
 
+// The same with the STM chosen at run time, as the propagators' Propagate takes it.
+template <class Arcs>
+FuelPropagation RunFuelArcsWith(bool with_stm,
+                                const Arcs& arcs,
+                                const cr3bp::Model& model,
+                                const cr3bp::IntegratorOptions& options,
+                                double switch_time_tolerance,
+                                int max_switches,
+                                const StateCostate& y0,
+                                double t0,
+                                double t1,
+                                std::vector<FuelSample>* samples,
+                                std::span<const cr3bp::Event> record_events) {
+  return with_stm ? RunFuelArcs<true>(arcs,
+                                      model,
+                                      options,
+                                      switch_time_tolerance,
+                                      max_switches,
+                                      y0,
+                                      t0,
+                                      t1,
+                                      samples,
+                                      record_events)
+                  : RunFuelArcs<false>(arcs,
+                                       model,
+                                       options,
+                                       switch_time_tolerance,
+                                       max_switches,
+                                       y0,
+                                       t0,
+                                       t1,
+                                       samples,
+                                       record_events);
+}
+
 }  // namespace lt3b::indirect::detail
 
 #endif  // LT3B_INDIRECT_DETAIL_FUEL_ARCS_H_
