@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cstdio>
+#include <limits>
 #include <numbers>
 
 #include "cr3bp/format.h"
@@ -98,7 +99,19 @@ ApproxSolution ApproxSolutionFromJson(const Json& j,
     options.arrival = arrival->Arrival(c);
     tau = arrival->tau;
   }
-  return ApproxSolver(c, options).Evaluate(n_rev, tf, law, tau);
+  ApproxSolution solution = ApproxSolver(c, options).Evaluate(n_rev, tf, law, tau);
+  // Where the law came from is the file's word, not a figure to recompute: a file taken as it is,
+  // or polished again, still holds the law that seed's swarm found.
+  solution.polished = file.Boolean("polished");
+  solution.seed =
+      static_cast<std::uint64_t>(file.Integer("seed", 0, std::numeric_limits<int>::max()));
+  if (file.Has("optimizer") && !j["optimizer"].is_null()) {
+    const std::string name = file.String("optimizer");
+    solution.optimizer = OptimizerFromName(name);
+    if (!solution.optimizer)
+      file.Fail("optimizer", "is not an optimiser lt3b knows: '" + name + "'");
+  }
+  return solution;
 }
 
 std::string TrajectoryCsv(const ApproxSolution& s, double mu) {
@@ -159,11 +172,18 @@ ApproxSolution PolishFile(const cr3bp::Case& c,
   }
   const ApproxSolver solver(c, options);
   const std::optional<double> tau = options.arrival ? file.tau : std::nullopt;
-  if (options.polish) return solver.Polish(file.n_rev, file.tf, law, tau, summary, progress);
-  *summary = ApproxSolver::Summary{};
-  ApproxSolution solution = solver.Evaluate(file.n_rev, file.tf, law, tau);
-  summary->termination = solver.IsFeasible(solution) ? ApproxSolver::Termination::kFeasible
-                                                     : ApproxSolver::Termination::kInfeasible;
+  ApproxSolution solution;
+  if (options.polish) {
+    solution = solver.Polish(file.n_rev, file.tf, law, tau, summary, progress);
+  } else {
+    *summary = ApproxSolver::Summary{};
+    solution = solver.Evaluate(file.n_rev, file.tf, law, tau);
+    summary->termination = solver.IsFeasible(solution) ? ApproxSolver::Termination::kFeasible
+                                                       : ApproxSolver::Termination::kInfeasible;
+    solution.polished = file.polished;
+  }
+  solution.seed = file.seed;
+  solution.optimizer = file.optimizer;
   return solution;
 }
 

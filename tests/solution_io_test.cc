@@ -96,6 +96,32 @@ TEST(SolutionIoTest, WritesTheDocumentedFields) {
 }
 
 // Each malformed file is refused with the file and the field named.
+// A file taken as it is or polished again keeps where its law came from: a verify --from
+// wrote "polished": false, seed 0 and no optimiser for the seed-1 swarm's polished law.
+TEST(SolutionIoTest, TheLawsProvenanceSurvivesReadingAndPolishingAgain) {
+  const cr3bp::Case c = cr3bp::BuiltinCase("10N");
+  ApproxSolution s = Sample(c);
+  s.polished = true;
+  s.seed = 7;
+  s.optimizer = Optimizer::kSade;
+  const std::string text = json_io::Dump(ToJson(s, c, PolarIntegratorOptions(1e-13)));
+  const ApproxSolution back = ApproxSolutionFromJson(json_io::Parse(text, "s.json"), c, "s.json");
+  EXPECT_TRUE(back.polished);
+  EXPECT_EQ(back.seed, 7u);
+  EXPECT_EQ(back.optimizer, Optimizer::kSade);
+
+  ApproxSolver::Options as_it_is = ApproxSolver::Options::FromCase(c);
+  as_it_is.order_delta = s.law.delta.order();
+  as_it_is.order_phi = s.law.phi.order();
+  as_it_is.polish = false;
+  ApproxSolver::Summary summary;
+  const ApproxSolution taken = PolishFile(c, back, "s.json", as_it_is, &summary);
+  EXPECT_TRUE(taken.polished);
+  EXPECT_EQ(taken.seed, 7u);
+  EXPECT_EQ(taken.optimizer, Optimizer::kSade);
+  EXPECT_EQ(taken.law.Coefficients(), s.law.Coefficients());
+}
+
 TEST(SolutionIoTest, RejectsMalformedFiles) {
   const cr3bp::Case c = cr3bp::BuiltinCase("10N");
   const nlohmann::json good = ToJson(Sample(c), c, PolarIntegratorOptions(1e-13));
@@ -121,6 +147,9 @@ TEST(SolutionIoTest, RejectsMalformedFiles) {
          j["initial"] = {1, 2, 3};
        },
        "f.json: initial must hold 6 numbers, got 3"},
+      {"optimizer",
+       [](auto& j) { j["optimizer"] = "nelder"; },
+       "f.json: optimizer is not an optimiser lt3b knows: 'nelder'"},
   };
   for (const Bad& bad : cases) {
     nlohmann::json j = good;
