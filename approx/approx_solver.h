@@ -38,7 +38,8 @@ struct ApproxSolution {
   std::optional<double> required_min_altitude_km;
   bool polished = false;
   std::uint64_t seed = 0;
-  // The swarm optimiser that found the law; none when the law was only polished or evaluated.
+  // The swarm (optimiser and seed) that found the law, kept when a file's law is polished again
+  // or taken as it is (PolishFile); none for a law no swarm found.
   std::optional<Optimizer> optimizer;
   std::int64_t evaluations = 0;
   double wall_s = 0.0;
