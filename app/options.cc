@@ -49,6 +49,10 @@ void AddCaseOptions(CLI::App* cmd, CaseOptions* options, bool with_nrev) {
   cmd->add_option("--order-cap",
                   options->order_cap,
                   "order elevation's cap ND,NP, or 'off' (default: the case's)");
+  AddProblemOptions(cmd, options);
+}
+
+void AddProblemOptions(CLI::App* cmd, CaseOptions* options) {
   cmd->add_option("--min-altitude-km",
                   options->min_altitude,
                   "minimum altitude over the Earth in km, or 'off'");

@@ -37,6 +37,9 @@ CLI::Option* AddCaseOption(CLI::App* cmd,
 // For the subcommands that run the approximate solver: --case (required), --seed, --nrev (unless
 // with_nrev is false: scan takes a range), --order, --order-cap, --min-altitude-km, --thrust-n.
 void AddCaseOptions(CLI::App* cmd, CaseOptions* options, bool with_nrev = true);
+// --min-altitude-km and --thrust-n: the problem's overrides, for shoot too, whose input file fixes
+// the approximate solver's settings but not the problem it is solved for.
+void AddProblemOptions(CLI::App* cmd, CaseOptions* options);
 // The case with the command line's overrides applied.
 cr3bp::Case ResolveCase(const CaseOptions& options);
 

@@ -44,6 +44,7 @@ Action AddShootCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "shoot", "minimum-time extremal by shooting from a costate guess or an approx file");
   AddCaseOption(cmd, &flags->case_options.case_name)->required();
+  AddProblemOptions(cmd, &flags->case_options);
   CLI::Option* guess =
       cmd->add_option("--guess", flags->guess, "costate guess file (lt3b guess --out)");
   CLI::Option* from = cmd->add_option(

@@ -274,6 +274,27 @@ TEST(CliTest, SolutionFileOfAnotherCaseIsBadInput) {
   ExpectBadInput("shoot --case 10N --from " + path, path + ": engine does not match case 10N");
 }
 
+// shoot --thrust-n rescales the 10 N case as verify's does; the built-in 5 N case is the same
+// problem written out in its own file, so both read the 5 N approximate file alike and shoot the
+// same extremal from it, to the last digit.
+TEST(CliTest, ShootAtAnotherThrustIsTheCaseAtThatThrust) {
+  const std::string from = std::string(LT3B_SOURCE_DIR) + "/tests/data/5N_seed1_approx.json";
+  const std::string scaled = testing::TempDir() + "lt3b_cli_shoot_10N_at_5.json";
+  const std::string builtin = testing::TempDir() + "lt3b_cli_shoot_5N.json";
+  const lt3b::testing::Lt3bRun a =
+      RunLt3b("shoot --case 10N --thrust-n 5 --from " + from + " --out " + scaled);
+  const lt3b::testing::Lt3bRun b = RunLt3b("shoot --case 5N --from " + from + " --out " + builtin);
+  ASSERT_EQ(a.exit_code, 0) << a.stdout_text << a.stderr_text;
+  ASSERT_EQ(b.exit_code, 0) << b.stdout_text << b.stderr_text;
+  const nlohmann::json ja = nlohmann::json::parse(ReadText(scaled));
+  const nlohmann::json jb = nlohmann::json::parse(ReadText(builtin));
+  EXPECT_EQ(ja.at("tf"), jb.at("tf"));
+  EXPECT_EQ(ja.at("lambda0"), jb.at("lambda0"));
+  EXPECT_EQ(ja.at("engine"), jb.at("engine"));
+  ExpectBadInput("shoot --case 10N --thrust-n 0.1 --from " + from,
+                 "--thrust-n must be a thrust in (0.5, 50] N, got 0.1");
+}
+
 TEST(CliTest, SolutionFileOfAnotherKindIsBadInput) {
   const std::string path =
       EditedApprox("lt3b_cli_kind.json", [](auto& j) { j["kind"] = "indirect"; });
