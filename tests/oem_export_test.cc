@@ -371,6 +371,120 @@ TEST(OemExportTest, TenNewtonApproxStartsAtTheMappedDeparture) {
             kPrinted * departure.head<3>().norm());
 }
 
+// A minimum-fuel export against the file's own switch list: the throttle of each line is the
+// switching rule's between the listed switches (full thrust or none), and the mass falls by
+// (tmax / c) t over the burns alone, a closed form; velocities agree with positions away from
+// the switches (where the acceleration jumps by the thrust's); it starts at start and ends at end
+// within the file's end-point error.
+void ExpectFuelExportFollowsItsSwitches(const Exported& e,
+                                        const std::string& path,
+                                        const std::string& epoch,
+                                        const Vector6& start,
+                                        const Vector6& end,
+                                        double end_km) {
+  const cr3bp::Case c = cr3bp::BuiltinCase("10N");
+  const nlohmann::json j = json_io::Parse(ReadFile(path), path);
+  for (const std::string& error : e.oem.errors) ADD_FAILURE() << error;
+  ASSERT_GE(e.oem.lines.size(), 5u);
+  struct Switch {
+    double t;
+    bool to_on;
+  };
+  std::vector<Switch> switches;
+  for (const nlohmann::json& w : j.at("switches")) {
+    switches.push_back({w.at("t").get<double>(), w.at("to") == "on"});
+  }
+  ASSERT_FALSE(switches.empty());
+  // On before the first switch iff it turns the engine off.
+  const auto on_at = [&](double t) {
+    bool on = !switches.front().to_on;
+    for (const Switch& w : switches) {
+      if (w.t <= t) on = w.to_on;
+    }
+    return on;
+  };
+  const auto burned_by = [&](double t) {  // TU of full thrust over [0, t]
+    double burned = 0.0, from = 0.0;
+    bool on = !switches.front().to_on;
+    for (const Switch& w : switches) {
+      if (w.t >= t) break;
+      if (on) burned += w.t - from;
+      from = w.t;
+      on = w.to_on;
+    }
+    return burned + (on ? t - from : 0.0);
+  };
+  const auto near_switch = [&](double t, double margin) {
+    for (const Switch& w : switches) {
+      if (std::abs(w.t - t) < margin) return true;
+    }
+    return false;
+  };
+  const double step_tu = kStepS / c.units.tu_s;
+  ASSERT_EQ(e.oem.data_comments.size(), e.oem.lines.size() + 1);
+  int on_lines = 0;
+  for (std::size_t i = 0; i < e.oem.lines.size(); ++i) {
+    std::istringstream row(e.oem.data_comments[i + 1]);
+    std::string when;
+    double mass = 0.0, thrust = 0.0;
+    row >> when >> mass >> thrust;
+    const double t = SecondsBetween(epoch, when) / c.units.tu_s;
+    if (near_switch(t, 1e-9)) continue;
+    const bool on = on_at(t);
+    on_lines += on;
+    ASSERT_EQ(thrust, on ? c.spacecraft.thrust_n : 0.0) << when;
+    ASSERT_NEAR(mass, c.spacecraft.mass_kg * (1.0 - c.engine().MassFlow() * burned_by(t)), 2e-6)
+        << when;
+  }
+  EXPECT_GT(on_lines, 0);
+  EXPECT_LT(on_lines, static_cast<int>(e.oem.lines.size()));
+
+  double worst = 0.0;
+  for (std::size_t i = 2; i + 3 < e.oem.lines.size(); ++i) {
+    const double t = SecondsBetween(epoch, e.oem.lines[i].epoch) / c.units.tu_s;
+    if (near_switch(t, 2.5 * step_tu)) continue;
+    const auto r = [&](int k) { return e.oem.lines[i + k].state.head<3>(); };
+    const Eigen::Vector3d rate = (8.0 * (r(1) - r(-1)) - (r(2) - r(-2))) / (12.0 * kStepS);
+    worst = std::max(worst, (rate - e.oem.lines[i].state.tail<3>()).cwiseAbs().maxCoeff());
+  }
+  std::printf("velocity vs position differences away from switches: largest %.3e km/s\n", worst);
+  EXPECT_LT(worst, kVelocityConsistency);
+
+  const Vector6& first = e.oem.lines.front().state;
+  EXPECT_LT((first.head<3>() - start.head<3>()).norm(), kPrinted * start.head<3>().norm());
+  EXPECT_LT((first.tail<3>() - start.tail<3>()).norm(), kPrinted * start.tail<3>().norm());
+  EXPECT_LT((e.oem.lines.back().state.head<3>() - end.head<3>()).norm(), end_km);
+}
+
+TEST(OemExportTest, FuelFileFollowsItsSwitchesFromTheMappedDeparture) {
+  const cr3bp::Case c = cr3bp::BuiltinCase("10N");
+  const std::string path = std::string(LT3B_SOURCE_DIR) + "/tests/data/10N_fuel.json";
+  const std::string epoch = "2027-01-15T00:00:00";
+  const Exported e = Export("tests/data/10N_fuel.json", epoch, kStepS);
+  const nlohmann::json j = json_io::Parse(ReadFile(path), path);
+  const double tf = j.at("tf").get<double>();
+  const ephemeris::SynodicMap map(TestEpoch(), c.mu, c.units, ephemeris::LengthScale::kFixed);
+  // The end: the target mapped at tf, missed by the file's pos_err (LU) and the printing.
+  const double end_km = (j.at("reintegration").at("pos_err").get<double>() + 1e-12) * c.units.lu_km;
+  ExpectFuelExportFollowsItsSwitches(
+      e, path, epoch, map.ToInertial(c.initial, 0.0), map.ToInertial(c.target, tf), end_km);
+}
+
+TEST(OemExportTest, EphemerisFuelFileFollowsItsSwitchesFromItsDeparture) {
+  const std::string path =
+      std::string(LT3B_SOURCE_DIR) + "/tests/data/10N_fuel_ephemeris_2027-01-15.json";
+  const std::string epoch = "2027-01-15T00:00:00";
+  const Exported e = Export("tests/data/10N_fuel_ephemeris_2027-01-15.json", epoch, kStepS);
+  const nlohmann::json j = json_io::Parse(ReadFile(path), path);
+  const auto km = [&](const char* key) {
+    Vector6 v;
+    for (int i = 0; i < 6; ++i) v[i] = j.at(key).at(i).get<double>();
+    return v;
+  };
+  const double end_km = j.at("reintegration").at("pos_err_km").get<double>() + 1e-6;
+  ExpectFuelExportFollowsItsSwitches(e, path, epoch, km("departure_km"), km("arrival_km"), end_km);
+}
+
 // The samples between steps are SampleEvery's quintic, whose error grows as h^6: sampled from
 // every other accepted step (2h), it misses the steps left out by 64 times its error at h. On the
 // 10 N extremal the largest such miss bounds the samples' error 64-fold.
@@ -445,12 +559,20 @@ TEST(OemExportCliTest, BadInputExitsTwoAndWritesNothing) {
                  "--step-s: 1e-06 s gives 615174751854 data lines over the transfer's 615174.8 s, "
                  "more than 1000000",
                  out);
-  const std::string fuel = std::string(LT3B_SOURCE_DIR) + "/tests/data/10N_fuel.json";
-  ExpectBadInput(
-      "export --from " + fuel + " --format oem --epoch 2027-01-15T00:00:00",
-      fuel +
-          ": kind must be \"approx\", \"indirect\" or \"ephemeris\" to be exported, got \"fuel\"",
-      out);
+  const std::string report =
+      std::string(LT3B_SOURCE_DIR) + "/tests/data/sweep_outputs/10N/report.json";
+  ExpectBadInput("export --from " + report + " --format oem --epoch 2027-01-15T00:00:00",
+                 report +
+                     ": kind must be \"approx\", \"indirect\", \"fuel\", \"ephemeris\" or "
+                     "\"ephemeris_fuel\" to be exported, got \"report\"",
+                 out);
+  // An ephemeris file departs at its own epoch.
+  ExpectBadInput("export --from " + std::string(LT3B_SOURCE_DIR) +
+                     "/tests/data/10N_fuel_ephemeris_2027-01-15.json --format oem --epoch "
+                     "2027-04-01T00:00:00",
+                 "--epoch: an ephemeris file departs at its own epoch, 2027-01-15T00:00:00.000, "
+                 "not at 2027-04-01T00:00:00.000000",
+                 out);
 }
 
 }  // namespace

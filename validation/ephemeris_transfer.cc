@@ -9,6 +9,7 @@
 #include "ephemeris/frame.h"
 #include "ephemeris/min_time_system.h"
 #include "shooting/solution_io.h"
+#include "validation/fuel_report.h"
 
 namespace lt3b::validation {
 namespace {
@@ -304,17 +305,32 @@ EphemerisFile ReadEphemerisFile(const json_io::Json& document,
   return out;
 }
 
-namespace {
-
-// The fuel re-integration's samples as an inertial trajectory, thrust u alpha.
-cr3bp::Trajectory FuelTrajectory(const std::vector<indirect::FuelSample>& samples) {
-  cr3bp::Trajectory out;
-  for (const indirect::FuelSample& s : samples) {
-    out.samples.push_back(
-        {s.t, s.y.head<6>(), s.y[6], s.u * indirect::MinTimeSystem::ThrustDirection(s.y)});
+EphemerisFuelFile ReadEphemerisFuelFile(const json_io::Json& document,
+                                        const std::string& source,
+                                        const cr3bp::Case& c) {
+  const json_io::Reader file(document, source);
+  json_io::CheckSolutionHeader(file, "ephemeris_fuel", c);
+  const ephemeris::Epoch epoch = ephemeris::ParseEpoch(file.String("epoch"), source + ": epoch");
+  const double tf = json_io::FinalTime(file, c);
+  const json_io::Reader model = file.Object("model");
+  if (model.Number("eps") != 1.0) {
+    model.Fail("eps", "must be 1 (a transfer re-converged in the ephemeris model)");
   }
-  return out;
+  const double smoothing = file.Number("smoothing");
+  if (smoothing < 0.0) {
+    file.Fail("smoothing", Format("must be >= 0 (0: bang-bang), got %g", smoothing));
+  }
+  const std::vector<double> numbers = file.Numbers("lambda0", 7);
+  indirect::Costate lambda;
+  for (int i = 0; i < 7; ++i) lambda[i] = numbers[i];
+  shooting::EphemerisProblem problem =
+      shooting::EphemerisProblem::FromCase(c, epoch, tf, source + ": epoch");
+  shooting::EphemerisFuelReintegration reintegration = shooting::ReintegrateEphemerisFuel(
+      problem, shooting::FuelOptions{}.reintegration, lambda, tf, 1.0, smoothing);
+  return {std::move(problem), tf, smoothing, lambda, std::move(reintegration)};
 }
+
+namespace {
 
 Json SwitchesJson(const std::vector<indirect::FuelSwitch>& switches) {
   Json out = Json::array();
@@ -333,27 +349,22 @@ EphemerisFuelTransfer RunEphemerisFuelTransfer(const json_io::Json& document,
                                                const EphemerisTransferOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   const json_io::Reader file(document, source);
-  json_io::CheckSolutionHeader(file, "fuel", c);
-  const double smoothing = file.Number("eps");
+  const FuelFile read = ReadFuelFile(document, source, c, options.fuel.reintegration);
+  const double smoothing = read.eps;
   if (smoothing != 0.0) {
     file.Fail("eps",
               Format("must be 0, the bang-bang extremal a converged `lt3b fuel` writes (a "
                      "smoothed one is an unfinished homotopy, which cannot be continued), got %g",
                      smoothing));
   }
-  if (!file.Boolean("converged")) {
-    file.Fail("converged", "must be true to be taken to the ephemeris");
-  }
+  if (!read.converged) file.Fail("converged", "must be true to be taken to the ephemeris");
   EphemerisFuelTransfer out;
   out.source = source;
   out.epoch = epoch;
-  out.tf = json_io::FinalTime(file, c);
+  out.tf = read.tf;
   out.smoothing = smoothing;
-  const std::vector<double> numbers = file.Numbers("lambda0", 7);
-  indirect::Costate lambda;
-  for (int i = 0; i < 7; ++i) lambda[i] = numbers[i];
-  const shooting::FuelReintegration cr3bp = shooting::ReintegrateFuel(
-      shooting::ShootingProblem::FromCase(c), options.fuel.reintegration, lambda, out.tf, 0.0);
+  const indirect::Costate& lambda = read.lambda0;
+  const shooting::FuelReintegration& cr3bp = read.reintegration;
   out.cr3bp_m_p = 1.0 - cr3bp.m_final;
   out.cr3bp_n_rev = cr3bp.n_rev;
   out.cr3bp_switches = static_cast<int>(cr3bp.switches.size());

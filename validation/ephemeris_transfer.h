@@ -104,6 +104,20 @@ EphemerisFile ReadEphemerisFile(const json_io::Json& document,
                                 const cr3bp::Case& c,
                                 std::span<const double> stop_times = {});
 
+// A file of kind "ephemeris_fuel" read back: the transfer integrated again in its model from its
+// numbers at its smoothing (shooting::ReintegrateEphemerisFuel at the fuel re-integration's
+// tolerance, eps = 1), samples inertial at the accepted steps. InputError naming the field.
+struct EphemerisFuelFile {
+  shooting::EphemerisProblem problem;  // the case at the file's epoch, over [0, tf]
+  double tf = 0.0;
+  double smoothing = 0.0;
+  indirect::Costate lambda0 = indirect::Costate::Zero();
+  shooting::EphemerisFuelReintegration reintegration;
+};
+EphemerisFuelFile ReadEphemerisFuelFile(const json_io::Json& document,
+                                        const std::string& source,
+                                        const cr3bp::Case& c);
+
 // The fuel runner of `lt3b ephemeris`: a CR3BP minimum-fuel extremal (a file of kind "fuel",
 // bang-bang) taken to the sky at an epoch at its own tf. Its image flown open-loop in the model
 // (eps = 1), then re-converged by continuation in eps at the file's smoothing (0: bang-bang, the

@@ -9,6 +9,7 @@
 #include "cr3bp/format.h"
 #include "cr3bp/integrator.h"
 #include "cr3bp/json_io.h"
+#include "indirect/min_time_system.h"
 
 namespace lt3b::validation {
 namespace {
@@ -328,6 +329,33 @@ PlotResult PlotFuelSweep(const std::vector<shooting::FuelSweepPoint>& points,
                 "plot 'fuel_sweep.dat' using 1:2 with linespoints pt 7 title " +
                     GnuplotQuoted(c.name) + "\nunset output\n"}};
   return RunGnuplot(job, dir);
+}
+
+FuelFile ReadFuelFile(const Json& document,
+                      const std::string& source,
+                      const cr3bp::Case& c,
+                      const cr3bp::IntegratorOptions& reintegration) {
+  const json_io::Reader file(document, source);
+  json_io::CheckSolutionHeader(file, "fuel", c);
+  FuelFile out;
+  out.tf = json_io::FinalTime(file, c);
+  out.eps = file.Number("eps");
+  if (out.eps < 0.0) file.Fail("eps", Format("must be >= 0 (0: bang-bang), got %g", out.eps));
+  out.converged = file.Boolean("converged");
+  const std::vector<double> lambda = file.Numbers("lambda0", 7);
+  for (int i = 0; i < 7; ++i) out.lambda0[i] = lambda[i];
+  out.reintegration = shooting::ReintegrateFuel(
+      shooting::ShootingProblem::FromCase(c), reintegration, out.lambda0, out.tf, out.eps);
+  return out;
+}
+
+cr3bp::Trajectory FuelTrajectory(const std::vector<indirect::FuelSample>& samples) {
+  cr3bp::Trajectory out;
+  for (const indirect::FuelSample& s : samples) {
+    out.samples.push_back(
+        {s.t, s.y.head<6>(), s.y[6], s.u * indirect::MinTimeSystem::ThrustDirection(s.y)});
+  }
+  return out;
 }
 
 }  // namespace lt3b::validation

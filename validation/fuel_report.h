@@ -55,6 +55,25 @@ PlotResult PlotFuelSweep(const std::vector<shooting::FuelSweepPoint>& points,
                          const cr3bp::Case& c,
                          const std::string& dir);
 
+// fuel.json read back (kind "fuel", case c): its costates, tf and smoothing, and the extremal
+// integrated again from them by the rule the file states (shooting::ReintegrateFuel at
+// reintegration's tolerance). InputError names the file and the field.
+struct FuelFile {
+  indirect::Costate lambda0 = indirect::Costate::Zero();
+  double tf = 0.0;
+  double eps = 0.0;
+  bool converged = false;
+  shooting::FuelReintegration reintegration;
+};
+FuelFile ReadFuelFile(
+    const nlohmann::json& document,
+    const std::string& source,
+    const cr3bp::Case& c,
+    const cr3bp::IntegratorOptions& reintegration = shooting::FuelOptions{}.reintegration);
+// A fuel re-integration's accepted steps as a trajectory: thrust u alpha, so that its norm is the
+// throttle.
+cr3bp::Trajectory FuelTrajectory(const std::vector<indirect::FuelSample>& samples);
+
 }  // namespace lt3b::validation
 
 #endif  // LT3B_VALIDATION_FUEL_REPORT_H_

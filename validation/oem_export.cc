@@ -8,8 +8,10 @@
 #include "cr3bp/dynamics.h"
 #include "cr3bp/format.h"
 #include "cr3bp/input_error.h"
+#include "ephemeris/fuel_system.h"
 #include "shooting/solution_io.h"
 #include "validation/ephemeris_transfer.h"
+#include "validation/fuel_report.h"
 
 namespace lt3b::validation {
 namespace {
@@ -28,17 +30,18 @@ Vector7 Derivative(const cr3bp::TrajectorySample& s, const cr3bp::Case& c) {
   return dy;
 }
 
-// The quintic Hermite of the position from r, v and a at both ends (u = (t - ta) / h), and its
-// derivative for the velocity, so that the samples' velocity is their position's rate; the mass
-// is linear between steps (the throttle is the step's).
+// The quintic Hermite of the position from r, v and a at both ends (u = (t - ta) / h; da and db
+// the rates [v, a, m'] there in the samples' own frame), and its derivative for the velocity, so
+// that the samples' velocity is their position's rate; the mass is linear between steps (the
+// throttle is the step's).
 cr3bp::TrajectorySample Interpolate(const cr3bp::TrajectorySample& a,
                                     const cr3bp::TrajectorySample& b,
-                                    const cr3bp::Case& c,
+                                    const Vector7& da,
+                                    const Vector7& db,
                                     double t) {
   const double h = b.t - a.t;
   const double u = (t - a.t) / h;
   const double u2 = u * u, u3 = u2 * u, u4 = u3 * u, u5 = u4 * u;
-  const Vector7 da = Derivative(a, c), db = Derivative(b, c);
   const cr3bp::Vector3 ra = a.state.head<3>(), va = a.state.tail<3>(), aa = da.segment<3>(3);
   const cr3bp::Vector3 rb = b.state.head<3>(), vb = b.state.tail<3>(), ab = db.segment<3>(3);
   cr3bp::TrajectorySample s;
@@ -59,6 +62,30 @@ cr3bp::TrajectorySample Interpolate(const cr3bp::TrajectorySample& a,
   const double throttle = a.thrust.norm();
   s.thrust = blend.norm() > 0.0 ? cr3bp::Vector3(throttle * blend.normalized()) : blend;
   return s;
+}
+
+// Samples every step from steps[0].t, interpolated between the accepted steps with their rates,
+// and the end point: SampleEvery for samples in any frame whose rates the caller has.
+cr3bp::Trajectory SampleAlong(const cr3bp::Trajectory& steps,
+                              const std::vector<Vector7>& rates,
+                              double step) {
+  cr3bp::Trajectory out;
+  if (steps.empty()) return out;
+  const double t0 = steps.front().t, t1 = steps.back().t;
+  std::size_t k = 0;  // steps.samples[k].t <= t < steps.samples[k + 1].t
+  for (long i = 0;; ++i) {
+    const double t = t0 + static_cast<double>(i) * step;
+    // A sample within a millionth of a step of the end is the end, added below: printed to the
+    // microsecond the two could share an epoch.
+    if (t >= t1 - 1e-6 * step) break;
+    while (k + 2 < steps.size() && steps.samples[k + 1].t <= t) ++k;
+    out.samples.push_back(
+        steps.size() == 1
+            ? steps.front()
+            : Interpolate(steps.samples[k], steps.samples[k + 1], rates[k], rates[k + 1], t));
+  }
+  out.samples.push_back(steps.back());
+  return out;
 }
 
 // A data value after its separating space, to 16 significant digits: a double's round-off, so
@@ -159,6 +186,57 @@ std::vector<double> SampleTimes(double tf, double step) {
   return times;
 }
 
+// An ephemeris file departs at its own epoch, which the export's must be.
+void CheckOwnEpoch(const json_io::Reader& file,
+                   const std::string& source,
+                   const ephemeris::Epoch& epoch,
+                   const OemOptions& options) {
+  const ephemeris::Epoch file_epoch =
+      ephemeris::ParseEpoch(file.String("epoch"), source + ": epoch");
+  if (std::abs(file_epoch.SecondsSince(epoch)) > 1e-3) {
+    throw InputError(options.epoch_field + ": an ephemeris file departs at its own epoch, " +
+                     file.String("epoch") + ", not at " + DataEpoch(epoch));
+  }
+}
+
+void CheckStep(double tf, const cr3bp::Case& c, const OemOptions& options) {
+  if (const std::string error = OemStepError(options.step_s, tf * c.units.tu_s); !error.empty()) {
+    throw InputError(options.step_field + ": " + error);
+  }
+}
+
+// Inertial samples (normalised, thrust u alpha) as data rows from epoch.
+std::vector<OemRow> InertialRows(const cr3bp::Trajectory& samples,
+                                 const cr3bp::Case& c,
+                                 const ephemeris::Epoch& epoch) {
+  std::vector<OemRow> rows;
+  const double vu_kms = c.units.lu_km / c.units.tu_s;
+  for (const cr3bp::TrajectorySample& s : samples.samples) {
+    cr3bp::Vector6 km;
+    km << s.state.head<3>() * c.units.lu_km, s.state.tail<3>() * vu_kms;
+    const double throttle = s.thrust.norm();
+    rows.push_back({epoch.Plus(s.t * c.units.tu_s),
+                    km,
+                    s.mass * c.spacecraft.mass_kg,
+                    throttle * c.spacecraft.thrust_n,
+                    throttle > 0.0 ? cr3bp::Vector3(s.thrust / throttle) : cr3bp::Vector3::Zero()});
+  }
+  return rows;
+}
+
+OemExport Finish(const std::vector<OemRow>& rows,
+                 const cr3bp::Case& c,
+                 const OemOptions& options,
+                 const std::string& source,
+                 OemExport out,
+                 const std::string& how) {
+  out.text = OemText(rows, c, options, source, out.kind, how);
+  out.data_lines = static_cast<int>(rows.size());
+  out.start_time = DataEpoch(rows.front().at);
+  out.stop_time = DataEpoch(rows.back().at);
+  return out;
+}
+
 // An ephemeris file's transfer, integrated in its model and stopped exactly at each sample time:
 // its states are inertial already.
 OemExport ExportEphemerisFile(const json_io::Json& document,
@@ -170,16 +248,8 @@ OemExport ExportEphemerisFile(const json_io::Json& document,
   OemExport out;
   out.kind = "ephemeris";
   out.tf = json_io::FinalTime(file, c);
-  const ephemeris::Epoch file_epoch =
-      ephemeris::ParseEpoch(file.String("epoch"), source + ": epoch");
-  if (std::abs(file_epoch.SecondsSince(epoch)) > 1e-3) {
-    throw InputError(options.epoch_field + ": an ephemeris file departs at its own epoch, " +
-                     file.String("epoch") + ", not at " + DataEpoch(epoch));
-  }
-  if (const std::string error = OemStepError(options.step_s, out.tf * c.units.tu_s);
-      !error.empty()) {
-    throw InputError(options.step_field + ": " + error);
-  }
+  CheckOwnEpoch(file, source, epoch, options);
+  CheckStep(out.tf, c, options);
   const std::vector<double> times = SampleTimes(out.tf, options.step_s / c.units.tu_s);
   const EphemerisFile read = ReadEphemerisFile(document, source, c, times);
   if (read.status != cr3bp::PropagationStatus::kReachedEnd ||
@@ -187,50 +257,84 @@ OemExport ExportEphemerisFile(const json_io::Json& document,
     throw RunFailure(source + ": the re-integration stopped before tf (" +
                      std::string(cr3bp::ToString(read.status)) + "): nothing exported");
   }
-  std::vector<OemRow> rows;
-  const double vu_kms = c.units.lu_km / c.units.tu_s;
-  for (const cr3bp::TrajectorySample& s : read.trajectory.samples) {
-    cr3bp::Vector6 km;
-    km << s.state.head<3>() * c.units.lu_km, s.state.tail<3>() * vu_kms;
-    rows.push_back({epoch.Plus(s.t * c.units.tu_s),
-                    km,
-                    s.mass * c.spacecraft.mass_kg,
-                    c.spacecraft.thrust_n,
-                    s.thrust});
+  return Finish(InertialRows(read.trajectory, c, epoch),
+                c,
+                options,
+                source,
+                out,
+                "the transfer re-converged in the Earth-Moon-Sun ephemeris model, integrated "
+                "there again from the file's numbers and stopped every " +
+                    ShortestDecimal(options.step_s) + " s and at its end\n");
+}
+
+// A fuel re-integration's accepted steps for interpolation: a switch point is recorded once, at
+// the end of the arc it closes and with that arc's throttle, so it is given again with the next
+// arc's, and every interval between two samples then has its own arc's throttle at both ends.
+std::vector<indirect::FuelSample> StepsWithSwitchesTwice(
+    const std::vector<indirect::FuelSample>& samples,
+    const std::vector<indirect::FuelSwitch>& switches) {
+  std::vector<indirect::FuelSample> out;
+  std::size_t next = 0;
+  for (const indirect::FuelSample& s : samples) {
+    out.push_back(s);
+    if (next < switches.size() && s.t == switches[next].t) {
+      out.push_back(s);
+      out.back().u = switches[next].to_on ? 1.0 : 0.0;
+      ++next;
+    }
   }
-  out.text = OemText(rows,
-                     c,
-                     options,
-                     source,
-                     out.kind,
-                     "the transfer re-converged in the Earth-Moon-Sun ephemeris model, "
-                     "integrated there again from the file's numbers and stopped every " +
-                         ShortestDecimal(options.step_s) + " s and at its end\n");
-  out.data_lines = static_cast<int>(rows.size());
-  out.start_time = DataEpoch(rows.front().at);
-  out.stop_time = DataEpoch(rows.back().at);
   return out;
+}
+
+void ThrowIfShort(indirect::PropagationStatus status, const std::string& source) {
+  if (status != cr3bp::PropagationStatus::kReachedEnd) {
+    throw RunFailure(source + ": the re-integration stopped before tf (" +
+                     std::string(cr3bp::ToString(status)) + "): nothing exported");
+  }
+}
+
+// A minimum-fuel transfer re-converged in the ephemeris model: integrated there again with its
+// switching rule, its inertial steps interpolated with the model's own rates.
+OemExport ExportEphemerisFuelFile(const json_io::Json& document,
+                                  const std::string& source,
+                                  const cr3bp::Case& c,
+                                  const ephemeris::Epoch& epoch,
+                                  const OemOptions& options) {
+  const json_io::Reader file(document, source);
+  OemExport out;
+  out.kind = "ephemeris_fuel";
+  out.tf = json_io::FinalTime(file, c);
+  CheckOwnEpoch(file, source, epoch, options);
+  CheckStep(out.tf, c, options);
+  const EphemerisFuelFile read = ReadEphemerisFuelFile(document, source, c);
+  ThrowIfShort(read.reintegration.status, source);
+  const ephemeris::EphemerisFuelSystem system(
+      read.problem.engine, read.problem.model, 1.0, read.smoothing);
+  const std::vector<indirect::FuelSample> steps =
+      StepsWithSwitchesTwice(read.reintegration.samples, read.reintegration.switches);
+  std::vector<Vector7> rates;
+  for (const indirect::FuelSample& s : steps) {
+    rates.push_back(system.DerivativeAt(s.t, s.y, s.u).head<7>());
+  }
+  const cr3bp::Trajectory samples =
+      SampleAlong(FuelTrajectory(steps), rates, options.step_s / c.units.tu_s);
+  return Finish(InertialRows(samples, c, epoch),
+                c,
+                options,
+                source,
+                out,
+                "the minimum-fuel transfer re-converged in the Earth-Moon-Sun ephemeris model, "
+                "integrated there again from the file's numbers with its switching rule, "
+                "sampled every " +
+                    ShortestDecimal(options.step_s) + " s and at its end\n");
 }
 
 }  // namespace
 
 cr3bp::Trajectory SampleEvery(const cr3bp::Trajectory& steps, const cr3bp::Case& c, double step) {
-  cr3bp::Trajectory out;
-  if (steps.empty()) return out;
-  const double t0 = steps.front().t, t1 = steps.back().t;
-  std::size_t k = 0;  // steps.samples[k].t <= t < steps.samples[k + 1].t
-  for (long i = 0;; ++i) {
-    const double t = t0 + static_cast<double>(i) * step;
-    // A sample within a millionth of a step of the end is the end, added below: printed to the
-    // microsecond the two could share an epoch.
-    if (t >= t1 - 1e-6 * step) break;
-    while (k + 2 < steps.size() && steps.samples[k + 1].t <= t) ++k;
-    out.samples.push_back(steps.size() == 1
-                              ? steps.front()
-                              : Interpolate(steps.samples[k], steps.samples[k + 1], c, t));
-  }
-  out.samples.push_back(steps.back());
-  return out;
+  std::vector<Vector7> rates;
+  for (const cr3bp::TrajectorySample& s : steps.samples) rates.push_back(Derivative(s, c));
+  return SampleAlong(steps, rates, step);
 }
 
 std::string OemStepError(double step_s, double duration_s) {
@@ -271,20 +375,25 @@ OemExport ExportOem(const json_io::Json& document,
     steps = std::move(s.trajectory);
   } else if (out.kind == "ephemeris") {
     return ExportEphemerisFile(document, source, c, epoch, options);
+  } else if (out.kind == "ephemeris_fuel") {
+    return ExportEphemerisFuelFile(document, source, c, epoch, options);
+  } else if (out.kind == "fuel") {
+    const FuelFile read = ReadFuelFile(document, source, c);
+    ThrowIfShort(read.reintegration.status, source);
+    out.tf = read.tf;
+    steps = FuelTrajectory(
+        StepsWithSwitchesTwice(read.reintegration.samples, read.reintegration.switches));
   } else if (out.kind == "indirect") {
     shooting::IndirectSolution s = shooting::IndirectSolutionFromJson(document, c, source).solution;
     // A re-integration that stops short (at a primary, out of steps) is a part of the transfer,
     // not the transfer: a numerical failure, as lt3b plot warns of it.
-    if (s.reintegration.status != cr3bp::PropagationStatus::kReachedEnd) {
-      throw RunFailure(source + ": the re-integration stopped before tf (" +
-                       std::string(cr3bp::ToString(s.reintegration.status)) +
-                       "): nothing exported");
-    }
+    ThrowIfShort(s.reintegration.status, source);
     out.tf = s.tf;
     steps = std::move(s.trajectory);
   } else {
     file.Fail("kind",
-              "must be \"approx\", \"indirect\" or \"ephemeris\" to be exported, got \"" +
+              "must be \"approx\", \"indirect\", \"fuel\", \"ephemeris\" or "
+              "\"ephemeris_fuel\" to be exported, got \"" +
                   out.kind + "\"");
   }
   const double duration_s = out.tf * c.units.tu_s;

@@ -57,18 +57,20 @@ std::string CreationDateNow();
 // What one export wrote.
 struct OemExport {
   std::string text;  // the whole file
-  std::string kind;  // the solution file's: "approx" or "indirect"
+  std::string kind;  // the solution file's
   int data_lines = 0;
   std::string start_time, stop_time;  // TDB
   double tf = 0.0;                    // TU
 };
 
 // The OEM of the solution file document (source names it in messages) written for case c, its
-// transfer starting at epoch. Kinds "approx" and "indirect" are re-integrated by their readers
-// (approx::ApproxSolutionFromJson, shooting::IndirectSolutionFromJson) and mapped by the
-// options' scale; kind "ephemeris" (validation/ephemeris_transfer.h) is integrated in its own
-// model from its own epoch, which epoch must equal, and stopped exactly at each sample: its
-// states are inertial already. InputError names the field: "kind" for another kind, the step
+// transfer starting at epoch. Kinds "approx", "indirect" and "fuel" are re-integrated by their
+// readers (approx::ApproxSolutionFromJson, shooting::IndirectSolutionFromJson, ReadFuelFile: its
+// switching rule, switches located as events) and mapped by the options' scale; kinds
+// "ephemeris" and "ephemeris_fuel" (validation/ephemeris_transfer.h) are integrated in their own
+// model from their own epoch, which epoch must equal, the first stopped exactly at each sample,
+// the second interpolated between its steps with the model's rates: their states are inertial
+// already. InputError names the field: "kind" for another kind, the step
 // (OemStepError), the epoch for a transfer that ends outside the ephemeris's validity or an
 // ephemeris file's other epoch, and whatever the reader refuses; RunFailure for a file whose
 // re-integration does not reach its tf.
