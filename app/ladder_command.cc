@@ -10,11 +10,9 @@
 #include "app/commands.h"
 #include "app/options.h"
 #include "app/wall_budget.h"
-#include "cr3bp/file_io.h"
 #include "cr3bp/format.h"
 #include "cr3bp/input_error.h"
 #include "cr3bp/json_io.h"
-#include "shooting/solution_io.h"
 #include "validation/ladder.h"
 
 namespace lt3b::app {
@@ -68,6 +66,13 @@ Action AddLadderCommand(CLI::App& app) {
       throw InputError("--thrust-n must be A..B with two thrusts in N, got '" + range + "'");
     }
     validation::LadderOptions ladder = flags->ladder;
+    ladder.thrust_n_field = "--thrust-n";
+    ladder.points_field = "--points";
+    ladder.families_field = "--families";
+    ladder.scan_n_rev_field = "--scan-nrev";
+    ladder.max_wall_s_field = "--max-wall-s";
+    ladder.dir_field = "--out";
+    ladder.tracked_field = "--from";
     ladder.first_thrust_n = ParseThrust(range.substr(0, dots), range);
     ladder.last_thrust_n = ParseThrust(range.substr(dots + 2), range);
     ladder.max_wall_s = flags->max_wall_s.value_or(0.0);
@@ -81,14 +86,7 @@ Action AddLadderCommand(CLI::App& app) {
     }
     ladder.Validate();
     if (!flags->from.empty()) {
-      shooting::RecordedExtremal start = shooting::IndirectSolutionFromJson(
-          json_io::Parse(ReadFile(flags->from), flags->from), c, flags->from);
-      if (!start.IsConverged() || !start.solution.touches.empty()) {
-        throw InputError("--from: " + flags->from +
-                         " must be a converged extremal without touches (the family without "
-                         "the bound: the _unconstrained file beside a bounded one)");
-      }
-      ladder.tracked = std::move(start.solution);
+      ladder.tracked = validation::ReadTrackedStart(c, flags->from, ladder.tracked_field);
       ladder.tracked_source = flags->from;
     }
     ladder.dir = flags->out.empty() ? "out/" + c.name + "-ladder" : flags->out;

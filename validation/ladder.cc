@@ -408,9 +408,9 @@ std::map<double, LadderLevel, std::greater<>> Resumed(const cr3bp::Case& c,
                     file.families == o.families && file.tracked_source == o.tracked_source &&
                     file.scan_n_rev == o.scan_n_rev;
   if (!same) {
-    throw InputError("--out: " + path +
-                     " is a ladder of other settings (case, --thrust-n, --points, --families or "
-                     "--from); rerun with those, or give another --out");
+    throw InputError(o.dir_field + ": " + path + " is a ladder of other settings (case, " +
+                     o.thrust_n_field + ", " + o.points_field + ", " + o.families_field + " or " +
+                     o.tracked_field + "); rerun with those, or give another " + o.dir_field);
   }
   for (std::size_t k = 0; k < file.rows.size(); ++k) {
     LadderRow& row = file.rows[k];
@@ -490,26 +490,41 @@ LadderFile ReadLadderFile(const std::string& path, const cr3bp::Case* start) {
 void LadderOptions::Validate() const {
   for (const double t : {first_thrust_n, last_thrust_n}) {
     if (!std::isfinite(t) || t <= cr3bp::kMinThrustN || t > cr3bp::kMaxThrustN) {
-      throw InputError(Format("--thrust-n: each end must be a thrust in (%g, %g] N, got %g",
-                              cr3bp::kMinThrustN,
-                              cr3bp::kMaxThrustN,
-                              t));
+      throw InputError(thrust_n_field + Format(": each end must be a thrust in (%g, %g] N, got %g",
+                                               cr3bp::kMinThrustN,
+                                               cr3bp::kMaxThrustN,
+                                               t));
     }
   }
   if (first_thrust_n == last_thrust_n) {
-    throw InputError(
-        Format("--thrust-n: the range %g..%g is one point", first_thrust_n, last_thrust_n));
+    throw InputError(thrust_n_field +
+                     Format(": the range %g..%g is one point", first_thrust_n, last_thrust_n));
   }
-  if (points < 2) throw InputError(Format("--points must be >= 2, got %d", points));
-  if (families < 1) throw InputError(Format("--families must be >= 1, got %d", families));
+  if (points < 2) throw InputError(points_field + Format(" must be >= 2, got %d", points));
+  if (families < 1) {
+    throw InputError(families_field + Format(" must be >= 1, got %d", families));
+  }
   if (scan_n_rev && ((*scan_n_rev)[0] < 1 || (*scan_n_rev)[0] > (*scan_n_rev)[1])) {
-    throw InputError(Format("--scan-nrev must be A..B with 1 <= A <= B, got %d..%d",
-                            (*scan_n_rev)[0],
-                            (*scan_n_rev)[1]));
+    throw InputError(scan_n_rev_field + Format(" must be A..B with 1 <= A <= B, got %d..%d",
+                                               (*scan_n_rev)[0],
+                                               (*scan_n_rev)[1]));
   }
   if (max_wall_s < 0.0 || !std::isfinite(max_wall_s)) {
-    throw InputError(Format("--max-wall-s must be > 0, got %g", max_wall_s));
+    throw InputError(max_wall_s_field + Format(" must be > 0, got %g", max_wall_s));
   }
+}
+
+shooting::IndirectSolution ReadTrackedStart(const cr3bp::Case& c,
+                                            const std::string& path,
+                                            const std::string& field) {
+  shooting::RecordedExtremal start =
+      shooting::IndirectSolutionFromJson(json_io::Parse(ReadFile(path), path), c, path);
+  if (!start.IsConverged() || !start.solution.touches.empty()) {
+    throw InputError(field + ": " + path +
+                     " must be a converged extremal without touches (the family without the "
+                     "bound: the _unconstrained file beside a bounded one)");
+  }
+  return std::move(start.solution);
 }
 
 std::vector<double> LadderLevels(const LadderOptions& o, double case_thrust_n) {

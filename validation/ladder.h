@@ -61,10 +61,25 @@ struct LadderOptions {
   std::string dir;
   double max_wall_s = 0.0;  // 0: none; else no level starts after it
   std::function<void(const std::string&)> progress;
+  // The names InputError gives the fields (the command line's "--thrust-n", ...).
+  std::string thrust_n_field = "thrust_n";
+  std::string points_field = "points";
+  std::string families_field = "families";
+  std::string scan_n_rev_field = "scan_nrev";
+  std::string max_wall_s_field = "max_wall_s";
+  std::string dir_field = "out";
+  std::string tracked_field = "from";
 
   // Throws InputError naming the field.
   void Validate() const;
 };
+
+// The family a ladder follows from its start (LadderOptions::tracked): the extremal of case c in
+// the file at path, converged and without touches (the family without the bound). InputError
+// naming field (and the file) for anything else.
+shooting::IndirectSolution ReadTrackedStart(const cr3bp::Case& c,
+                                            const std::string& path,
+                                            const std::string& field);
 
 // One family at one level.
 struct LadderRow {
