@@ -395,6 +395,7 @@ FuelEvaluation EvaluateEphemerisFuel(const EphemerisProblem& problem,
   target.head<6>() = end.x;
   out.residual = FuelRows(run.final_state - target);
   out.switches = static_cast<int>(run.switches.size());
+  out.m_final = run.final_state[6];
   if (with_jacobian) {
     for (int i = 0; i < 7; ++i) {
       out.d_lambda.row(i) = run.stm.row(kFuelRows[i]).segment<7>(indirect::kLr);

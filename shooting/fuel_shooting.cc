@@ -64,6 +64,7 @@ FuelEvaluation EvaluateFuel(const ShootingProblem& problem,
   out.residual = Rows(run.final_state - target);
   out.residual[6] = run.final_state[indirect::kLm];
   out.switches = static_cast<int>(run.switches.size());
+  out.m_final = run.final_state[6];
   if (with_jacobian) {
     for (int i = 0; i < 7; ++i) {
       out.d_lambda.row(i) = run.stm.row(kRows[i]).segment<7>(indirect::kLr);
@@ -160,6 +161,26 @@ std::string_view ToString(FuelTermination termination) {
   return "unknown";
 }
 
+std::string FuelStep::ToText() const {
+  const std::string where =
+      stage == "bang-bang" ? Format("iteration %d", index) : Format("point %d", index);
+  const std::string scale_text = stage == "scale" ? Format("k/k* %.6f, ", scale) : "";
+  const std::string work = stage == "bang-bang" ? Format("step 2^-%d", line_search_halvings)
+                                                : Format("%d corrector iteration%s",
+                                                         corrector_iterations,
+                                                         corrector_iterations == 1 ? "" : "s");
+  return Format("fuel %s %s: %stf %.8f TU, eps %.4g, m_p %.6f, |F| %.1e, %s, %.1f s",
+                stage.c_str(),
+                where.c_str(),
+                scale_text.c_str(),
+                tf,
+                eps,
+                m_p,
+                residual,
+                work.c_str(),
+                wall_s);
+}
+
 std::string FuelSummary::BriefReport() const {
   return Format("Fuel homotopy: %s (%s); last tf %.8f, eps %.3g; %.2f s",
                 std::string(ToString(termination)).c_str(),
@@ -186,7 +207,8 @@ bool NewtonOnFuel(const FuelResidualFunction& evaluate,
                   const FuelOptions& options,
                   Costate* lambda,
                   Clock::time_point deadline,
-                  FuelStage* stage) {
+                  FuelStage* stage,
+                  const FuelNewtonObserver& accepted) {
   const auto start = Clock::now();
   *stage = FuelStage();
   stage->name = "bang-bang";
@@ -217,6 +239,7 @@ bool NewtonOnFuel(const FuelResidualFunction& evaluate,
           *lambda += alpha * step;
           e = std::move(trial);
           improved = true;
+          if (accepted) accepted(it + 1, ls, e);
           break;
         }
       }
@@ -259,16 +282,46 @@ struct StageResult {
   Eigen::VectorXd w;
 };
 
+// A continuation stage's curve, and what its points are in the homotopy's terms for
+// FuelOptions::progress: step sets a step's scale, tf and eps from w, and last is the curve's last
+// evaluation, which at an accepted point is that point's (the corrector returns the point it has
+// just evaluated and found within tolerance).
+struct StageCurve {
+  ArclengthProblem problem;
+  std::function<void(const Eigen::VectorXd& w, FuelStep* step)> step;
+  FuelEvaluation last;
+};
+
+// Continue's progress for options.progress (none without it): each accepted point as a FuelStep.
+std::function<void(const ArclengthPoint&)> StepReporter(const std::string& name,
+                                                        const StageCurve& curve,
+                                                        const FuelOptions& options) {
+  if (!options.progress) return {};
+  return [&name, &curve, &options, index = 0, start = Clock::now()](
+             const ArclengthPoint& point) mutable {
+    FuelStep step;
+    step.stage = name;
+    step.index = index++;
+    curve.step(point.w, &step);
+    step.residual = curve.last.residual.norm();
+    step.m_p = 1.0 - curve.last.m_final;
+    step.corrector_iterations = point.corrector_iterations;
+    step.wall_s = Seconds(start);
+    options.progress(step);
+  };
+}
+
 // Runs one continuation stage and records it.
 StageResult RunStage(const std::string& name,
-                     const ArclengthProblem& problem,
+                     const StageCurve& curve,
                      const Eigen::VectorXd& start,
                      ArclengthOptions o,
                      bool accept_max_points,
                      Clock::time_point deadline,
+                     const FuelOptions& options,
                      FuelSummary* summary) {
   o.max_wall_s = std::max(1e-3, std::chrono::duration<double>(deadline - Clock::now()).count());
-  const ArclengthSummary s = Continue(problem, start, o);
+  const ArclengthSummary s = Continue(curve.problem, start, o, StepReporter(name, curve, options));
   FuelStage stage;
   stage.name = name;
   stage.termination = std::string(ToString(s.termination));
@@ -294,11 +347,13 @@ StageResult ContinueOnTf(const ShootingProblem& problem,
                          double scale,
                          Clock::time_point deadline,
                          FuelSummary* summary) {
-  ArclengthProblem p;
+  StageCurve curve;
+  ArclengthProblem& p = curve.problem;
   p.unknowns = 7;
   p.evaluate = [&](const Eigen::VectorXd& w, Eigen::VectorXd* f, Eigen::MatrixXd* j) {
     const Costate l = scale * w.head<7>();
-    const FuelEvaluation e = EvaluateFuel(problem, options.propagation, l, w[7], eps, j != nullptr);
+    const FuelEvaluation& e = curve.last =
+        EvaluateFuel(problem, options.propagation, l, w[7], eps, j != nullptr);
     if (!e.ok) return false;
     *f = e.residual;
     if (j != nullptr) {
@@ -308,6 +363,10 @@ StageResult ContinueOnTf(const ShootingProblem& problem,
     }
     return true;
   };
+  curve.step = [eps](const Eigen::VectorXd& w, FuelStep* step) {
+    step->tf = w[7];
+    step->eps = eps;
+  };
   Eigen::VectorXd start(8);
   start << lambda / scale, tf0;
   ArclengthOptions o = options.arclength;
@@ -315,7 +374,7 @@ StageResult ContinueOnTf(const ShootingProblem& problem,
   o.p_target = tf1;
   o.p_min = 0.5 * std::min(tf0, tf1);
   o.p_max = 2.0 * std::max(tf0, tf1);
-  return RunStage("tf", p, start, o, false, deadline, summary);
+  return RunStage("tf", curve, start, o, false, deadline, options, summary);
 }
 
 // Stage C: lambda / s and p = log10(eps) at tf, from eps = 1 to eps_min.
@@ -328,12 +387,14 @@ StageResult ContinueOnEps(const ShootingProblem& problem,
                           double eps_to,
                           Clock::time_point deadline,
                           FuelSummary* summary) {
-  ArclengthProblem p;
+  StageCurve curve;
+  ArclengthProblem& p = curve.problem;
   p.unknowns = 7;
   p.evaluate = [&](const Eigen::VectorXd& w, Eigen::VectorXd* f, Eigen::MatrixXd* j) {
     const Costate l = scale * w.head<7>();
     const double eps = std::pow(10.0, w[7]);
-    const FuelEvaluation e = EvaluateFuel(problem, options.propagation, l, tf, eps, j != nullptr);
+    const FuelEvaluation& e = curve.last =
+        EvaluateFuel(problem, options.propagation, l, tf, eps, j != nullptr);
     if (!e.ok) return false;
     *f = e.residual;
     if (j != nullptr) {
@@ -343,6 +404,10 @@ StageResult ContinueOnEps(const ShootingProblem& problem,
     }
     return true;
   };
+  curve.step = [tf](const Eigen::VectorXd& w, FuelStep* step) {
+    step->tf = tf;
+    step->eps = std::pow(10.0, w[7]);
+  };
   Eigen::VectorXd start(8);
   start << lambda / scale, std::log10(eps_from);
   ArclengthOptions o = options.arclength;
@@ -350,7 +415,7 @@ StageResult ContinueOnEps(const ShootingProblem& problem,
   o.p_target = std::log10(eps_to);
   o.p_min = o.p_target - 1.0;
   o.p_max = 0.5;
-  return RunStage("eps", p, start, o, false, deadline, summary);
+  return RunStage("eps", curve, start, o, false, deadline, options, summary);
 }
 
 // The wall-clock guard of a solve that started at start.
@@ -394,6 +459,21 @@ bool BangBangNewton(const ShootingProblem& problem,
                     Clock::time_point deadline,
                     FuelSummary* summary) {
   FuelStage stage;
+  FuelNewtonObserver accepted;
+  if (options.progress) {
+    accepted = [&options, tf, start = Clock::now()](
+                   int iteration, int halvings, const FuelEvaluation& e) {
+      FuelStep step;
+      step.stage = "bang-bang";
+      step.index = iteration;
+      step.tf = tf;
+      step.residual = e.residual.norm();
+      step.m_p = 1.0 - e.m_final;
+      step.line_search_halvings = halvings;
+      step.wall_s = Seconds(start);
+      options.progress(step);
+    };
+  }
   const bool ok = NewtonOnFuel(
       [&](const Costate& l, bool with_jacobian) {
         return EvaluateFuel(problem, options.propagation, l, tf, 0.0, with_jacobian);
@@ -401,7 +481,8 @@ bool BangBangNewton(const ShootingProblem& problem,
       options,
       lambda,
       deadline,
-      &stage);
+      &stage,
+      accepted);
   summary->stages.push_back(stage);
   return ok;
 }
@@ -534,11 +615,12 @@ FuelSolution SolveFuelFromMinimumTime(const ShootingProblem& problem,
     return out;
   }
 
-  ArclengthProblem a;
-  a.unknowns = 7;
-  a.evaluate = [&](const Eigen::VectorXd& w, Eigen::VectorXd* f, Eigen::MatrixXd* j) {
+  StageCurve a;
+  a.problem.unknowns = 7;
+  a.problem.evaluate = [&](const Eigen::VectorXd& w, Eigen::VectorXd* f, Eigen::MatrixXd* j) {
     const Costate l = s * (w[7] * lhat + q * w.head<6>());
-    const FuelEvaluation e = EvaluateFuel(problem, options.propagation, l, w[6], 1.0, j != nullptr);
+    const FuelEvaluation& e = a.last =
+        EvaluateFuel(problem, options.propagation, l, w[6], 1.0, j != nullptr);
     if (!e.ok) return false;
     *f = e.residual;
     if (j != nullptr) {
@@ -549,6 +631,11 @@ FuelSolution SolveFuelFromMinimumTime(const ShootingProblem& problem,
     }
     return true;
   };
+  a.step = [](const Eigen::VectorXd& w, FuelStep* step) {
+    step->scale = w[7];
+    step->tf = w[6];
+    step->eps = 1.0;
+  };
   Eigen::VectorXd wa(8);
   wa << Eigen::VectorXd::Zero(6), tf_min, options.start_scale;
   ArclengthOptions oa = options.arclength;
@@ -557,7 +644,7 @@ FuelSolution SolveFuelFromMinimumTime(const ShootingProblem& problem,
   oa.p_min = 0.01;
   oa.p_max = 2.0 * options.start_scale;
   oa.max_points = options.scale_points + 1;
-  const StageResult ra = RunStage("scale", a, wa, oa, true, deadline, summary);
+  const StageResult ra = RunStage("scale", a, wa, oa, true, deadline, options, summary);
   if (!ra.ok || ra.w.size() != 8 || !(ra.w[6] > tf_min)) {
     summary->termination = FuelTermination::kNotConverged;
     summary->message = "the continuation down the costate scale did not leave tf_min";

@@ -54,6 +54,7 @@ struct FuelEvaluation {
   // fuel shooting (shooting/ephemeris_shooting.h), whose smoothing is held fixed.
   FuelVector d_eps = FuelVector::Zero();
   int switches = 0;
+  double m_final = 0.0;  // m(tf), the mass fraction at the end
 };
 FuelEvaluation EvaluateFuel(const ShootingProblem& problem,
                             const cr3bp::IntegratorOptions& propagation,
@@ -104,6 +105,23 @@ FuelReintegration ReintegrateFuel(const ShootingProblem& problem,
                                   double tf,
                                   double eps);
 
+// One accepted step of the homotopy, for progress (FuelOptions::progress): a point of a
+// continuation stage (its start on the curve included) or an iteration of the bang-bang Newton
+// that the line search accepted.
+struct FuelStep {
+  std::string stage;   // FuelStage::name: "scale", "tf", "eps" or "bang-bang"
+  int index = 0;       // the stage's point (0: its start) or Newton's iteration (from 1)
+  double scale = 0.0;  // k / k*, in stage "scale" only (0 elsewhere)
+  double tf = 0.0;
+  double eps = 0.0;
+  double residual = 0.0;         // |F| (2-norm) at the step
+  double m_p = 0.0;              // 1 - m(tf) of the step's propagation
+  int corrector_iterations = 0;  // a continuation's point: its corrector's Newton iterations
+  int line_search_halvings = 0;  // a Newton iteration: its step was 2^-halvings of the full one
+  double wall_s = 0.0;           // since the stage began
+  std::string ToText() const;    // one line
+};
+
 struct FuelOptions {
   // Inside the solves (residuals and STM) and in the re-integration that judges the result.
   cr3bp::IntegratorOptions propagation = cr3bp::IntegratorOptions::WithTolerance(1e-13);
@@ -126,6 +144,8 @@ struct FuelOptions {
   double newton_tolerance = 1e-10;
   // Wall clock for the whole homotopy, seconds.
   double max_wall_s = 300.0;
+  // Told each accepted step as it is taken (none by default); it changes no step.
+  std::function<void(const FuelStep&)> progress;
 
   bool IsValid(std::string* error) const;
 };
@@ -222,14 +242,19 @@ std::vector<FuelSweepPoint> SweepFuel(const ShootingProblem& problem,
 // Newton with a backtracking line search on |F| (stage D) for a fixed-tf fuel problem on any
 // dynamics: evaluate gives F(lambda) and, asked for the Jacobian, dF/dlambda (d_lambda). At most
 // options.max_newton_iterations, until |F| <= options.newton_tolerance or the deadline; stage
-// records it ("bang-bang"). True when |F| reached the tolerance.
+// records it ("bang-bang"). accepted, if set, is told each iteration the line search accepted
+// (its number from 1, the halvings of its step, the evaluation at the new lambda). True when |F|
+// reached the tolerance.
 using FuelResidualFunction =
     std::function<FuelEvaluation(const indirect::Costate& lambda, bool with_jacobian)>;
+using FuelNewtonObserver =
+    std::function<void(int iteration, int halvings, const FuelEvaluation& evaluation)>;
 bool NewtonOnFuel(const FuelResidualFunction& evaluate,
                   const FuelOptions& options,
                   indirect::Costate* lambda,
                   std::chrono::steady_clock::time_point deadline,
-                  FuelStage* stage);
+                  FuelStage* stage,
+                  const FuelNewtonObserver& accepted = {});
 
 // Newton on the bang-bang problem at tf from lambda (stage D alone).
 FuelSolution SolveBangBang(const ShootingProblem& problem,

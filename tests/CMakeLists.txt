@@ -11,6 +11,7 @@ set(slow_altitude_bound_test AltitudeContinuationTest.AddsATouchOnTheWayAndStall
 set(slow_approx_solver_test ApproxSolverTest.ScreeningAndPolishAreDeterministicAcrossThreadCounts)
 set(slow_ladder_cli_test LadderCliTest.TenToNineNewtonsIsReadBackAndResumed)  # ~12 s alone
 set(slow_fuel_shooting_test FuelShootingTest.ASweepStepStaysInTheFamily)  # ~19 s alone
+set(slow_fuel_run_test FuelRunTest.ItReachesTheCommittedTransferAndReportsEveryStep)  # ~9 s
 set(slow_scan_resume_cli_test ScanResumeCliTest.ARerunReadsTheRowsBack)  # ~15 s alone
 set(slow_revolution_continuation_test
     RevolutionContinuationTest.FillsBothNeighboursOfTheTenNewtonExtremal)

@@ -14,29 +14,13 @@
 #include "cr3bp/case.h"
 #include "cr3bp/file_io.h"
 #include "cr3bp/json_io.h"
-#include "shooting/solution_io.h"
+#include "tests/ten_n_rev5.h"
 
 namespace lt3b::shooting {
 namespace {
 
-struct Extremal {
-  cr3bp::Case c;
-  ShootingProblem problem;
-  indirect::Costate lambda;
-  double tf = 0.0;
-};
-
-Extremal TenNRev5() {
-  Extremal e{cr3bp::BuiltinCase("10N"), {}, indirect::Costate::Zero(), 0.0};
-  e.problem = ShootingProblem::FromCase(e.c);
-  const std::string path =
-      std::string(LT3B_SOURCE_DIR) + "/tests/data/10N_verify_indirect_unconstrained.json";
-  const RecordedExtremal f =
-      IndirectSolutionFromJson(json_io::Parse(ReadFile(path), path), e.c, path);
-  e.lambda = f.solution.lambda0;
-  e.tf = f.solution.tf;
-  return e;
-}
+using Extremal = testing::TenNRev5Extremal;
+using testing::TenNRev5;
 
 TEST(FuelShootingTest, DefaultsAreValid) {
   std::string error;

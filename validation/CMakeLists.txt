@@ -3,6 +3,7 @@ lt3b_add_stage(validation
   ephemeris_transfer.cc
   families.cc
   fuel_report.cc
+  fuel_run.cc
   ladder.cc
   oem_export.cc
   plot.cc

@@ -221,14 +221,13 @@ std::string FuelSolutionText(const shooting::FuelSolution& s, const cr3bp::Case&
       s.reintegration.h_drift);
 }
 
-std::string FuelFamiliesMarkdown(const std::vector<FuelFamilyResult>& results,
+std::string FuelFamiliesMarkdown(const std::vector<FuelFamilyRun>& runs,
                                  const cr3bp::Case& c,
                                  const std::string& ladder_dir) {
   const shooting::FuelSolution* best = nullptr;
-  for (const FuelFamilyResult& r : results) {
-    const shooting::FuelSweepPoint& p = r.point;
-    const shooting::FuelSolution& s = p.solution;
-    if (s.converged && !p.other_family &&
+  for (const FuelFamilyRun& r : runs) {
+    const shooting::FuelSolution& s = r.points.back().solution;
+    if (r.status == FuelRunStatus::kConverged &&
         (best == nullptr || s.reintegration.m_final > best->reintegration.m_final)) {
       best = &s;
     }
@@ -242,14 +241,13 @@ std::string FuelFamiliesMarkdown(const std::vector<FuelFamilyResult>& results,
   table +=
       "| family N_rev | tf_min (days) | tf (days) | tf / tf_min | m_p | propellant (kg) | "
       "switches | N_rev | converged |\n|---|---|---|---|---|---|---|---|---|\n";
-  for (const FuelFamilyResult& r : results) {
-    const shooting::FuelSweepPoint& p = r.point;
-    const shooting::FuelSolution& s = p.solution;
+  for (const FuelFamilyRun& r : runs) {
+    const shooting::FuelSolution& s = r.points.back().solution;
     const bool bold = &s == best;
     const double m_p = 1.0 - s.reintegration.m_final;
     table += Format("| %s%d%s | %.4f | %.4f | %.4f | %.6f | %.3f | %zu | %d | %s |\n",
                     bold ? "**" : "",
-                    r.family_n_rev,
+                    r.n_rev,
                     bold ? "**" : "",
                     s.family_tf_min * days,
                     s.tf * days,
@@ -258,7 +256,7 @@ std::string FuelFamiliesMarkdown(const std::vector<FuelFamilyResult>& results,
                     m_p * c.spacecraft.mass_kg,
                     s.reintegration.switches.size(),
                     s.reintegration.n_rev,
-                    s.converged && !p.other_family ? "yes" : "no");
+                    r.status == FuelRunStatus::kConverged ? "yes" : "no");
   }
   return table;
 }

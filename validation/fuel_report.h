@@ -11,6 +11,7 @@
 
 #include "cr3bp/case.h"
 #include "shooting/fuel_shooting.h"
+#include "validation/fuel_run.h"
 #include "validation/plot.h"
 
 namespace lt3b::validation {
@@ -30,12 +31,9 @@ std::string FuelSolutionText(const shooting::FuelSolution& s, const cr3bp::Case&
 PlotResult PlotFuel(const cr3bp::Case& c, const std::string& dir);
 
 // fuel_families.md (`lt3b fuel --ladder`): one fixed tf solved from each family of a ladder's
-// level, a row per family, the least propellant among the converged ones in bold.
-struct FuelFamilyResult {
-  int family_n_rev = 0;
-  shooting::FuelSweepPoint point;
-};
-std::string FuelFamiliesMarkdown(const std::vector<FuelFamilyResult>& results,
+// level (each run's last point), a row per family, the least propellant among the converged ones
+// in bold.
+std::string FuelFamiliesMarkdown(const std::vector<FuelFamilyRun>& runs,
                                  const cr3bp::Case& c,
                                  const std::string& ladder_dir);
 
