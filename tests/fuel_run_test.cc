@@ -109,7 +109,7 @@ TEST(FuelRunTest, TheStartIsGivenOnce) {
   ExpectBadInput(
       "neither",
       [](FuelRunOptions* o) { o->extremal.reset(); },
-      "fuel needs a start: one of from, ladder and extremal");
+      "fuel needs a start: from, ladder or extremal");
   ExpectBadInput(
       "both",
       [](FuelRunOptions* o) {

@@ -339,10 +339,14 @@ void FuelRunOptions::Validate() const {
   if (!ladder.empty()) given.push_back(&ladder_field);
   if (extremal) given.push_back(&extremal_field);
   if (given.empty()) {
-    throw InputError(Format("fuel needs a start: one of %s, %s and %s",
-                            from_field.c_str(),
-                            ladder_field.c_str(),
-                            extremal_field.c_str()));
+    // A caller may give the file and the extremal one name (Python's start).
+    std::vector<std::string> names = {from_field, ladder_field};
+    if (extremal_field != from_field) names.push_back(extremal_field);
+    std::string list = names.front();
+    for (std::size_t k = 1; k < names.size(); ++k) {
+      list += (k + 1 == names.size() ? " or " : ", ") + names[k];
+    }
+    throw InputError("fuel needs a start: " + list);
   }
   if (given.size() > 1) {
     throw InputError(

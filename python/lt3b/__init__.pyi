@@ -239,6 +239,50 @@ def scan(
     progress: Optional[Callable[[str], None]] = None,
 ) -> ScanResult: ...
 
+class FuelFamily:
+    """One family's homotopies in `lt3b fuel`'s result."""
+    @property
+    def n_rev(self) -> int: ...
+    @property
+    def source(self) -> str: ...
+    @property
+    def tf_min(self) -> float: ...
+    @property
+    def status(self) -> str: ...
+    @property
+    def points(self) -> list[dict[str, Any]]: ...
+    @property
+    def files(self) -> list[str]: ...
+
+class FuelResult:
+    """`lt3b fuel`'s result: each family's minimum-fuel solutions (fuel.json's fields) and files."""
+    @property
+    def status(self) -> str: ...
+    @property
+    def converged(self) -> bool: ...
+    @property
+    def message(self) -> str: ...
+    @property
+    def families(self) -> list[FuelFamily]: ...
+    @property
+    def files(self) -> list[str]: ...
+
+def fuel(
+    case: Case,
+    start: Optional[Union[IndirectResult, Path]] = None,
+    *,
+    out: Path,
+    ladder: Optional[Path] = None,
+    tf_ratio: Optional[float] = None,
+    tf: Optional[float] = None,
+    tf_days: Optional[float] = None,
+    sweep: Optional[tuple[float, float]] = None,
+    sweep_points: int = 6,
+    thrust_n: Optional[float] = None,
+    plots: bool = True,
+    progress: Optional[Callable[[str], None]] = None,
+) -> FuelResult: ...
+
 def approx(
     case: Case,
     *,

@@ -151,7 +151,7 @@ void RegisterCr3bp(py::module_& m);       // Case and its parts, Trajectory, Cr3
 void RegisterApprox(py::module_& m);      // ApproxResult, approx
 void RegisterIndirect(py::module_& m);    // CostateGuess, guess, MinTimeSystem, propagate
 void RegisterShooting(py::module_& m);    // IndirectResult, shoot
-void RegisterValidation(py::module_& m);  // VerifyResult, verify, ScanResult, scan
+void RegisterValidation(py::module_& m);  // VerifyResult, verify, ScanResult, scan, fuel
 void RegisterExport(py::module_& m);      // OemExport, export, EphemerisResult, ephemeris
 
 }  // namespace lt3b::python

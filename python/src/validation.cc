@@ -1,15 +1,21 @@
-// The validation stage: `lt3b verify` (both stages beside the published values) and `lt3b scan`
-// (one extremal per revolution count, each family under the bound), with their reports.
+// The validation stage: `lt3b verify` (both stages beside the published values), `lt3b scan`
+// (one extremal per revolution count, each family under the bound) and `lt3b fuel` (minimum fuel
+// at a fixed tf from minimum-time extremals), with their reports.
 
 #include <pybind11/functional.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
 
+#include <filesystem>
 #include <utility>
+#include <variant>
 #include <vector>
 
 #include "python/src/bindings.h"
 #include "validation/compare.h"
+#include "validation/fuel_report.h"
+#include "validation/fuel_run.h"
 #include "validation/report_io.h"
 #include "validation/scan.h"
 
@@ -31,9 +37,148 @@ struct ScanResult {
   std::vector<std::pair<std::string, std::string>> files;
 };
 
+// `lt3b fuel`'s outcome (validation::FuelRunSummary), each point as the fuel.json document its
+// family's files hold.
+struct FuelFamily {
+  int n_rev = 0;
+  std::string source;
+  double tf_min = 0.0;
+  std::string status;
+  std::vector<Json> points;
+  std::vector<std::string> files;
+};
+struct FuelResult {
+  std::string status;
+  bool converged = false;  // FuelRunSummary::Succeeded: the command's exit 0
+  std::string message;
+  std::vector<FuelFamily> families;
+  std::vector<std::string> files;
+};
+
+FuelResult FuelResultOf(const cr3bp::Case& c, const validation::FuelRunSummary& summary) {
+  FuelResult r{std::string(validation::ToString(summary.status)),
+               summary.Succeeded(),
+               summary.message,
+               {},
+               summary.files};
+  for (const validation::FuelFamilyRun& run : summary.families) {
+    FuelFamily f{run.n_rev,
+                 run.source,
+                 run.tf_min,
+                 std::string(validation::ToString(run.status)),
+                 {},
+                 run.files};
+    for (const shooting::FuelSweepPoint& p : run.points) {
+      f.points.push_back(validation::FuelToJson(p.solution, p.summary, c, run.source));
+    }
+    r.families.push_back(std::move(f));
+  }
+  return r;
+}
+
+using FuelStartInput = std::variant<const IndirectResult*, std::filesystem::path>;
+
+void RegisterFuel(py::module_& m) {
+  py::class_<FuelFamily>(m, "FuelFamily", "One family's homotopies in `lt3b fuel`'s result.")
+      .def_readonly("n_rev", &FuelFamily::n_rev)
+      .def_readonly("source", &FuelFamily::source, "the minimum-time extremal it started from")
+      .def_readonly("tf_min", &FuelFamily::tf_min, "TU")
+      .def_readonly("status", &FuelFamily::status, "'converged', 'not converged' or 'other family'")
+      .def_property_readonly(
+          "points",
+          [](const FuelFamily& f) {
+            py::list points;
+            for (const Json& j : f.points) points.append(FromJson(j));
+            return points;
+          },
+          "one per tf asked, up to the first that did not converge on the family: the fields of "
+          "fuel.json")
+      .def_readonly("files", &FuelFamily::files, "the paths written");
+  py::class_<FuelResult>(
+      m, "FuelResult", "`lt3b fuel`'s result: each family's minimum-fuel solutions and files.")
+      .def_readonly("status",
+                    &FuelResult::status,
+                    "'converged', 'not converged', 'other family' or 'below every family'")
+      .def_readonly(
+          "converged", &FuelResult::converged, "status 'converged' (the command's exit 0)")
+      .def_readonly("message", &FuelResult::message, "why, when not converged")
+      .def_readonly("families", &FuelResult::families)
+      .def_readonly("files", &FuelResult::files, "fuel_families.md's path with a ladder");
+
+  const validation::FuelRunOptions defaults;
+  m.def(
+      "fuel",
+      [](const cr3bp::Case& given_case,
+         const std::optional<FuelStartInput>& start,
+         const std::filesystem::path& out,
+         const std::optional<std::filesystem::path>& ladder,
+         std::optional<double> tf_ratio,
+         std::optional<double> tf,
+         std::optional<double> tf_days,
+         const std::optional<std::array<double, 2>>& sweep,
+         int sweep_points,
+         std::optional<double> thrust_n,
+         bool plots,
+         const Progress& progress) {
+        const cr3bp::Case c =
+            thrust_n ? cr3bp::CaseAtThrust(given_case, *thrust_n, "thrust_n") : given_case;
+        validation::FuelRunOptions options;
+        options.from_field = options.extremal_field = "start";
+        if (start && std::holds_alternative<std::filesystem::path>(*start)) {
+          options.from = std::get<std::filesystem::path>(*start).string();
+        } else if (start) {
+          const IndirectResult& r = *std::get<const IndirectResult*>(*start);
+          options.extremal = r.solution;
+          options.extremal_source = r.source;
+        }
+        options.ladder = ladder ? ladder->string() : "";
+        options.tf_ratio = tf_ratio;
+        options.tf = tf;
+        options.tf_days = tf_days;
+        options.sweep = sweep;
+        options.sweep_points = sweep_points;
+        options.out = out.string();
+        options.plots = plots;
+        options.report = options.progress = WithGil(progress);
+        Interruption interruption;
+        options.fuel.arclength.interrupt = interruption.Predicate();
+        validation::FuelRunSummary summary;
+        {
+          py::gil_scoped_release release;
+          summary = validation::RunFuel(c, options);
+        }
+        interruption.RaiseIfSignalled();
+        return FuelResultOf(c, summary);
+      },
+      py::arg("case"),
+      py::arg("start") = py::none(),
+      py::kw_only(),
+      py::arg("out"),
+      py::arg("ladder") = py::none(),
+      py::arg("tf_ratio") = py::none(),
+      py::arg("tf") = py::none(),
+      py::arg("tf_days") = py::none(),
+      py::arg("sweep") = py::none(),
+      py::arg("sweep_points") = defaults.sweep_points,
+      py::arg("thrust_n") = py::none(),
+      py::arg("plots") = true,
+      py::arg("progress") = py::none(),
+      "`lt3b fuel`: the minimum-fuel transfer at a fixed tf by homotopy from a minimum-time "
+      "extremal without touches: start (an IndirectResult, or the path of an indirect file, as "
+      "--from) or every family of a ladder's level at the case's thrust (ladder, the directory "
+      "of `lt3b ladder --out`; thrust_n sets the thrust, as --thrust-n). One of tf_ratio (a "
+      "multiple of each family's minimum time, >= 1), tf (TU), tf_days, or sweep = (A, B), tf "
+      "ratios at sweep_points points (>= 2), one family's. The files go to out, as --out DIR "
+      "writes them; plots=False skips the figures. progress(line) receives the command's lines "
+      "and each accepted step of the homotopy. Non-convergence is the result's status; bad input "
+      "an InputError naming the keyword. The GIL is released while it runs; Ctrl-C stops it at "
+      "the next continuation step and raises KeyboardInterrupt.");
+}
+
 }  // namespace
 
 void RegisterValidation(py::module_& m) {
+  RegisterFuel(m);
   py::class_<VerifyResult>(m,
                            "VerifyResult",
                            "`lt3b verify`'s result: the approximate solution, the extremal shot "
