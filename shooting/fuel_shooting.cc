@@ -418,6 +418,56 @@ StageResult ContinueOnEps(const ShootingProblem& problem,
   return RunStage("eps", curve, start, o, false, deadline, options, summary);
 }
 
+// Stage A, down the costate ray from k = start_scale k* at tf_min, in the coordinates lambda =
+// s (p lhat + Q a), p = k / k*, with lhat the min-time costate's direction and Q an orthonormal
+// basis of its complement; unknowns [a, tf]. The last point's costate goes to *lambda.
+StageResult ContinueDownTheRay(const ShootingProblem& problem,
+                               const FuelOptions& options,
+                               const Costate& lambda_min_time,
+                               double s,
+                               double tf_min,
+                               Clock::time_point deadline,
+                               FuelSummary* summary,
+                               Costate* lambda) {
+  const Costate lhat = lambda_min_time.normalized();
+  const Eigen::Matrix<double, 7, 7> full =
+      Eigen::HouseholderQR<Eigen::Matrix<double, 7, 1>>(lhat).householderQ() *
+      Eigen::Matrix<double, 7, 7>::Identity();
+  const Eigen::Matrix<double, 7, 6> q = full.rightCols<6>();
+  StageCurve a;
+  a.problem.unknowns = 7;
+  a.problem.evaluate = [&](const Eigen::VectorXd& w, Eigen::VectorXd* f, Eigen::MatrixXd* j) {
+    const Costate l = s * (w[7] * lhat + q * w.head<6>());
+    const FuelEvaluation& e = a.last =
+        EvaluateFuel(problem, options.propagation, l, w[6], 1.0, j != nullptr);
+    if (!e.ok) return false;
+    *f = e.residual;
+    if (j != nullptr) {
+      j->resize(7, 8);
+      j->leftCols<6>() = e.d_lambda * s * q;
+      j->col(6) = e.d_tf;
+      j->col(7) = e.d_lambda * s * lhat;
+    }
+    return true;
+  };
+  a.step = [](const Eigen::VectorXd& w, FuelStep* step) {
+    step->scale = w[7];
+    step->tf = w[6];
+    step->eps = 1.0;
+  };
+  Eigen::VectorXd wa(8);
+  wa << Eigen::VectorXd::Zero(6), tf_min, options.start_scale;
+  ArclengthOptions oa = options.arclength;
+  oa.direction = -1.0;
+  oa.p_target = 0.0;
+  oa.p_min = 0.01;
+  oa.p_max = 2.0 * options.start_scale;
+  oa.max_points = options.scale_points + 1;
+  const StageResult ra = RunStage("scale", a, wa, oa, true, deadline, options, summary);
+  if (ra.w.size() == 8) *lambda = s * (ra.w[7] * lhat + q * ra.w.head<6>());
+  return ra;
+}
+
 // The wall-clock guard of a solve that started at start.
 Clock::time_point DeadlineAfter(Clock::time_point start, double max_wall_s) {
   return start +
@@ -590,14 +640,7 @@ FuelSolution SolveFuelFromMinimumTime(const ShootingProblem& problem,
     summary->message = "the minimum-time extremal does not propagate with u = 1 (not an extremal?)";
     return out;
   }
-  // The coordinates of stage A: lambda = s (p lhat + Q a), p = k / k*, with lhat the min-time
-  // costate's direction and Q an orthonormal basis of its complement; unknowns [a, tf].
   const double s = k_star * lambda_min_time.norm();
-  const Costate lhat = lambda_min_time.normalized();
-  const Eigen::Matrix<double, 7, 7> full =
-      Eigen::HouseholderQR<Eigen::Matrix<double, 7, 1>>(lhat).householderQ() *
-      Eigen::Matrix<double, 7, 7>::Identity();
-  const Eigen::Matrix<double, 7, 6> q = full.rightCols<6>();
   summary->last_tf = tf_min;
   summary->last_eps = 1.0;
 
@@ -615,43 +658,15 @@ FuelSolution SolveFuelFromMinimumTime(const ShootingProblem& problem,
     return out;
   }
 
-  StageCurve a;
-  a.problem.unknowns = 7;
-  a.problem.evaluate = [&](const Eigen::VectorXd& w, Eigen::VectorXd* f, Eigen::MatrixXd* j) {
-    const Costate l = s * (w[7] * lhat + q * w.head<6>());
-    const FuelEvaluation& e = a.last =
-        EvaluateFuel(problem, options.propagation, l, w[6], 1.0, j != nullptr);
-    if (!e.ok) return false;
-    *f = e.residual;
-    if (j != nullptr) {
-      j->resize(7, 8);
-      j->leftCols<6>() = e.d_lambda * s * q;
-      j->col(6) = e.d_tf;
-      j->col(7) = e.d_lambda * s * lhat;
-    }
-    return true;
-  };
-  a.step = [](const Eigen::VectorXd& w, FuelStep* step) {
-    step->scale = w[7];
-    step->tf = w[6];
-    step->eps = 1.0;
-  };
-  Eigen::VectorXd wa(8);
-  wa << Eigen::VectorXd::Zero(6), tf_min, options.start_scale;
-  ArclengthOptions oa = options.arclength;
-  oa.direction = -1.0;
-  oa.p_target = 0.0;
-  oa.p_min = 0.01;
-  oa.p_max = 2.0 * options.start_scale;
-  oa.max_points = options.scale_points + 1;
-  const StageResult ra = RunStage("scale", a, wa, oa, true, deadline, options, summary);
+  Costate la = Costate::Zero();
+  const StageResult ra =
+      ContinueDownTheRay(problem, options, lambda_min_time, s, tf_min, deadline, summary, &la);
   if (!ra.ok || ra.w.size() != 8 || !(ra.w[6] > tf_min)) {
     summary->termination = FuelTermination::kNotConverged;
     summary->message = "the continuation down the costate scale did not leave tf_min";
     summary->wall_s = Seconds(start);
     return out;
   }
-  const Costate la = s * (ra.w[7] * lhat + q * ra.w.head<6>());
   summary->last_tf = ra.w[6];
   const StageResult rb = ContinueOnTf(problem, options, la, ra.w[6], tf, 1.0, s, deadline, summary);
   if (!rb.ok) {

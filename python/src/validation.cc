@@ -78,7 +78,7 @@ FuelResult FuelResultOf(const cr3bp::Case& c, const validation::FuelRunSummary& 
 
 using FuelStartInput = std::variant<const IndirectResult*, std::filesystem::path>;
 
-void RegisterFuel(py::module_& m) {
+void RegisterFuelResult(py::module_& m) {
   py::class_<FuelFamily>(m, "FuelFamily", "One family's homotopies in `lt3b fuel`'s result.")
       .def_readonly("n_rev", &FuelFamily::n_rev)
       .def_readonly("source", &FuelFamily::source, "the minimum-time extremal it started from")
@@ -104,7 +104,9 @@ void RegisterFuel(py::module_& m) {
       .def_readonly("message", &FuelResult::message, "why, when not converged")
       .def_readonly("families", &FuelResult::families)
       .def_readonly("files", &FuelResult::files, "fuel_families.md's path with a ladder");
+}
 
+void RegisterFuel(py::module_& m) {
   const validation::FuelRunOptions defaults;
   m.def(
       "fuel",
@@ -178,6 +180,7 @@ void RegisterFuel(py::module_& m) {
 }  // namespace
 
 void RegisterValidation(py::module_& m) {
+  RegisterFuelResult(m);
   RegisterFuel(m);
   py::class_<VerifyResult>(m,
                            "VerifyResult",
