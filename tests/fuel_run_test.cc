@@ -159,6 +159,13 @@ TEST(FuelRunTest, AStartThatIsNoFuelStartIsBadInput) {
       "no_out", [](FuelRunOptions* o) { o->out.clear(); }, "out must name the output directory");
 }
 
+TEST(FuelRunTest, BadHomotopySettingsAreBadInput) {
+  ExpectBadInput(
+      "settings",
+      [](FuelRunOptions* o) { o->fuel.eps_min = 1.0; },
+      "FuelOptions::eps_min must be in (0, 1), got 1");
+}
+
 // At tf = tf_min the fuel transfer is the minimum-time one, full thrust throughout: m_p =
 // (tmax / c) tf_min, to the re-integration's round-off, written to the run's three files.
 TEST(FuelRunTest, AtTheMinimumTimeItWritesTheMinimumTimeTransfer) {

@@ -360,6 +360,8 @@ void FuelRunOptions::Validate() const {
                             ladder_field.c_str()));
   }
   if (out.empty()) throw InputError(out_field + " must name the output directory");
+  std::string error;
+  if (!fuel.IsValid(&error)) throw InputError(error);
 }
 
 FuelRunSummary RunFuel(const cr3bp::Case& c, const FuelRunOptions& options) {

@@ -64,7 +64,8 @@ struct FuelRunOptions {
   std::string out_field = "out";
 
   // InputError naming the field: the flight time alone (for a caller that checks it before it
-  // shoots the start), and the whole (the start given once, the flight time, out).
+  // shoots the start), and the whole (the start given once, the flight time, out, and fuel's
+  // own IsValid).
   void ValidateFlightTime() const;
   void Validate() const;
 };
