@@ -484,6 +484,81 @@ ApproxSolution ApproxSolver::Polish(int n_rev,
   return solution;
 }
 
+void ApproxSolver::ScreenFamilies(const std::map<int, Candidate>& best_of,
+                                  Summary* summary,
+                                  const Progress& progress,
+                                  Choice* choice,
+                                  std::int64_t* evaluations) const {
+  // The families are compared at the case's orders, with the exact Hessians of the final
+  // polish: the quasi-Newton polish (0.5x the screening's time at 10 N) ranked 5 N seed 1's
+  // families otherwise and went on with N_rev 10 at tf 3.149064, where these give N_rev 9.
+  ApproxSolver::Options screening = options_;
+  screening.order_cap.reset();
+  screening.polisher.max_descent_steps = options_.screening_steps;
+  const ApproxSolver screener(case_, screening);
+  // The families are independent and each one's restoration is serial Newton steps, so they
+  // run side by side (their Hessians then serially inside each); every family's result is
+  // the same whatever the thread count, and they are compared in N_rev order.
+  // Each family's restoration can take minutes at low thrust: its lines say which family
+  // they are from, and the lock keeps the calls serial, as Progress promises.
+  std::mutex progress_mutex;
+  const auto family_progress = [&](int n) -> Progress {
+    if (!progress) return {};
+    return [&, n](const std::string& line) {
+      const std::lock_guard<std::mutex> lock(progress_mutex);
+      progress(Format("screening N_rev %d: %s", n, line.c_str()));
+    };
+  };
+  const int threads =
+      options_.dpso.num_threads > 0 ? options_.dpso.num_threads : omp_get_max_threads();
+  double best_tf = std::numeric_limits<double>::infinity();
+  const auto screen = [&](const std::vector<std::pair<int, const Candidate*>>& families) {
+    std::vector<ApproxSolution> screened(families.size());
+#pragma omp parallel for schedule(dynamic) num_threads(threads)
+    for (std::size_t i = 0; i < families.size(); ++i) {
+      const std::vector<double>& x = families[i].second->x;
+      Summary scratch;
+      screened[i] = screener.Polish(families[i].first,
+                                    x[1],
+                                    LawOf(x.data() + 2),
+                                    TauOf(x),
+                                    &scratch,
+                                    family_progress(families[i].first));
+    }
+    for (std::size_t i = 0; i < families.size(); ++i) {
+      const auto [n, candidate] = families[i];
+      ApproxSolution& s = screened[i];
+      *evaluations += s.evaluations;
+      const double screened_tf = IsFeasible(s) ? s.tf : std::numeric_limits<double>::infinity();
+      summary->screening.push_back({n, candidate->value, screened_tf});
+      if (progress) {
+        progress(Format("screening N_rev %d: swarm J %.4f, tf %.6f after %d polish steps",
+                        n,
+                        candidate->value,
+                        screened_tf,
+                        options_.screening_steps));
+      }
+      if (screened_tf < best_tf) {
+        best_tf = screened_tf;
+        *choice = {n, s.tf, std::move(s.law), s.tau};
+      }
+    }
+  };
+  // The box's fewest revolutions are screened only when no other count restores: at the
+  // case's orders their laws lost every screening measured (10 N seeds 1-5: 1.9387 TU
+  // against 1.69-1.76; 5 N seeds 1 and 2, 2 N and 1 N: infeasible), and their restorations
+  // were the longest (618-1175 Newton iterations at 10 N against 5-459): a law of a few
+  // harmonics held on turns about as the transverse spiral does, and the box's lowest count
+  // asks for fewer turns (docs/results.md, "The screening's lowest count").
+  std::vector<std::pair<int, const Candidate*>> families, fewest;
+  for (const auto& [n, candidate] : best_of) {
+    const bool lowest = n == bounds_.n_rev[0] && best_of.size() > 2;
+    (lowest ? fewest : families).emplace_back(n, &candidate);
+  }
+  screen(families);
+  if (!std::isfinite(best_tf) && !fewest.empty()) screen(fewest);
+}
+
 ApproxSolution ApproxSolver::Solve(Summary* summary, const Progress& progress) const {
   const auto start = std::chrono::steady_clock::now();
   *summary = Summary{};
@@ -505,10 +580,6 @@ ApproxSolution ApproxSolver::Solve(Summary* summary, const Progress& progress) c
   // The best point the swarm evaluated for each revolution count, whichever particle found it:
   // the minimum over a deterministic set of evaluations, ties broken by the point itself, so it
   // does not depend on the order the threads finish in.
-  struct Candidate {
-    double value = std::numeric_limits<double>::infinity();
-    std::vector<double> x;
-  };
   std::map<int, Candidate> best_of;
   std::mutex best_of_mutex;
   Dpso::Problem recording = problem;
@@ -537,67 +608,13 @@ ApproxSolution ApproxSolver::Solve(Summary* summary, const Progress& progress) c
   const bool interrupted = summary->swarm.termination == Dpso::Termination::kInterrupted;
   const bool polish = options_.polish && !interrupted;
   std::int64_t screening_evaluations = 0;
-  if (polish && options_.screening_steps > 0) {
-    if (best_of.size() > 1) {
-      // The families are compared at the case's orders, with the exact Hessians of the final
-      // polish: the quasi-Newton polish (0.5x the screening's time at 10 N) ranked 5 N seed 1's
-      // families otherwise and went on with N_rev 10 at tf 3.149064, where these give N_rev 9.
-      ApproxSolver::Options screening = options_;
-      screening.order_cap.reset();
-      screening.polisher.max_descent_steps = options_.screening_steps;
-      const ApproxSolver screener(case_, screening);
-      // The families are independent and each one's restoration is serial Newton steps, so they
-      // run side by side (their Hessians then serially inside each); every family's result is
-      // the same whatever the thread count, and they are compared in N_rev order.
-      std::vector<std::pair<int, const Candidate*>> families;
-      for (const auto& [n, candidate] : best_of) families.emplace_back(n, &candidate);
-      std::vector<ApproxSolution> screened(families.size());
-      // Each family's restoration can take minutes at low thrust: its lines say which family
-      // they are from, and the lock keeps the calls serial, as Progress promises.
-      std::mutex progress_mutex;
-      const auto family_progress = [&](int n) -> Progress {
-        if (!progress) return {};
-        return [&, n](const std::string& line) {
-          const std::lock_guard<std::mutex> lock(progress_mutex);
-          progress(Format("screening N_rev %d: %s", n, line.c_str()));
-        };
-      };
-      const int threads =
-          options_.dpso.num_threads > 0 ? options_.dpso.num_threads : omp_get_max_threads();
-#pragma omp parallel for schedule(dynamic) num_threads(threads)
-      for (std::size_t i = 0; i < families.size(); ++i) {
-        const std::vector<double>& x = families[i].second->x;
-        Summary scratch;
-        screened[i] = screener.Polish(families[i].first,
-                                      x[1],
-                                      LawOf(x.data() + 2),
-                                      TauOf(x),
-                                      &scratch,
-                                      family_progress(families[i].first));
-      }
-      double best_tf = std::numeric_limits<double>::infinity();
-      for (std::size_t i = 0; i < families.size(); ++i) {
-        const auto [n, candidate] = families[i];
-        ApproxSolution& s = screened[i];
-        screening_evaluations += s.evaluations;
-        const double screened_tf = IsFeasible(s) ? s.tf : std::numeric_limits<double>::infinity();
-        summary->screening.push_back({n, candidate->value, screened_tf});
-        if (progress) {
-          progress(Format("screening N_rev %d: swarm J %.4f, tf %.6f after %d polish steps",
-                          n,
-                          candidate->value,
-                          screened_tf,
-                          options_.screening_steps));
-        }
-        if (screened_tf < best_tf) {
-          best_tf = screened_tf;
-          n_rev = n;
-          tf = s.tf;
-          law = std::move(s.law);
-          tau = s.tau;
-        }
-      }
-    }
+  if (polish && options_.screening_steps > 0 && best_of.size() > 1) {
+    Choice choice{n_rev, tf, std::move(law), tau};
+    ScreenFamilies(best_of, summary, progress, &choice, &screening_evaluations);
+    n_rev = choice.n_rev;
+    tf = choice.tf;
+    law = std::move(choice.law);
+    tau = choice.tau;
   }
 
   ApproxSolution solution = polish ? Polish(n_rev, tf, std::move(law), tau, summary, progress)

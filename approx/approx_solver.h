@@ -4,6 +4,8 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <limits>
+#include <map>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -235,6 +237,26 @@ class ApproxSolver {
   // tau, or the fixed target's phase when tau is none, with Options::arrival; none without.
   std::optional<double> PhaseOrTarget(std::optional<double> tau) const;
   Dpso::Problem SwarmProblem() const;
+  // The best point the swarm evaluated for one revolution count.
+  struct Candidate {
+    double value = std::numeric_limits<double>::infinity();
+    std::vector<double> x;
+  };
+  // What goes on to the full polish.
+  struct Choice {
+    int n_rev = 0;
+    double tf = 0.0;
+    FourierLaw law{0, 0};
+    std::optional<double> tau;
+  };
+  // Each family of best_of polished for Options::screening_steps, side by side; choice becomes
+  // the one with the lowest feasible tf, and stays as it is when none is feasible. The table goes
+  // to summary, the polishes' evaluations are added to evaluations.
+  void ScreenFamilies(const std::map<int, Candidate>& best_of,
+                      Summary* summary,
+                      const Progress& progress,
+                      Choice* choice,
+                      std::int64_t* evaluations) const;
 
   cr3bp::Case case_;
   Options options_;

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <numbers>
 #include <set>
 #include <string>
@@ -182,6 +183,29 @@ TEST(ApproxSolverTest, ScreeningAndPolishAreDeterministicAcrossThreadCounts) {
   EXPECT_EQ(a.tf, b.tf);
   EXPECT_EQ(a.law.Coefficients(), b.law.Coefficients());
   EXPECT_EQ(a.terminal_error, b.terminal_error);
+}
+
+// With three counts or more the box's lowest is screened only when no other count restores
+// (its laws lost every screening measured, at the highest cost: approx_solver.cc): after the
+// others, or not at all.
+TEST(ApproxSolverTest, TheBoxsLowestCountIsScreenedOnlyWhenNoOtherRestores) {
+  ReachableCase rc = ScreeningCase();
+  const int n_rev = static_cast<int>(rc.decision[0]);
+  rc.c.approx.nrev_bounds = {n_rev, n_rev + 2};
+  rc.options.dpso.max_iterations = 8;
+  ApproxSolver::Summary summary;
+  ApproxSolver(rc.c, rc.options).Solve(&summary);
+  const auto& screened = summary.screening;
+  ASSERT_GE(screened.size(), 2u) << summary.FullReport();
+  EXPECT_EQ(screened[0].n_rev, n_rev + 1);
+  EXPECT_EQ(screened[1].n_rev, n_rev + 2);
+  const bool another_restored = std::isfinite(screened[0].tf) || std::isfinite(screened[1].tf);
+  if (another_restored) {
+    EXPECT_EQ(screened.size(), 2u) << summary.FullReport();
+  } else {
+    ASSERT_EQ(screened.size(), 3u) << summary.FullReport();
+    EXPECT_EQ(screened[2].n_rev, n_rev);
+  }
 }
 
 // The families' restorations report as they go (minutes each at low thrust), each line naming its
