@@ -4,7 +4,6 @@
 #include <array>
 #include <charconv>
 #include <cstdio>
-#include <filesystem>
 #include <string>
 
 #include "app/commands.h"
@@ -90,11 +89,6 @@ Action AddLadderCommand(CLI::App& app) {
       ladder.tracked_source = flags->from;
     }
     ladder.dir = flags->out.empty() ? "out/" + c.name + "-ladder" : flags->out;
-    std::error_code error;
-    std::filesystem::create_directories(ladder.dir, error);
-    if (error) {
-      throw InputError("--out: cannot create " + ladder.dir + ": " + error.message());
-    }
     ladder.progress = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
     const validation::LadderResult result = validation::RunLadder(c, ladder);
     std::printf("%s", validation::ToMarkdown(c, result).c_str());

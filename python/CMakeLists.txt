@@ -29,7 +29,7 @@ set(LT3B_PYTHON_DIR ${PROJECT_BINARY_DIR}/python CACHE INTERNAL "")
 # NO_EXTRAS: no LTO, which the static stage libraries do not have and which doubles the link.
 pybind11_add_module(lt3b_python MODULE NO_EXTRAS
                     src/module.cc src/common.cc src/cr3bp.cc src/approx.cc src/indirect.cc
-                    src/shooting.cc src/validation.cc src/export.cc)
+                    src/shooting.cc src/validation.cc src/export.cc src/ladder.cc)
 set_target_properties(lt3b_python PROPERTIES
   OUTPUT_NAME _lt3b
   LIBRARY_OUTPUT_DIRECTORY ${LT3B_PYTHON_DIR}/lt3b)

@@ -196,6 +196,7 @@ struct Walk {
       return ReadFile((dir / name).string());
     };
     scan.report = [this](const std::string& line) { Say(o, "    " + line); };
+    scan.interrupt = o.interrupt;
     Say(o, Format("level %g N (start): scan over N_rev %d..%d", thrust, box[0], box[1]));
     const ScanResult result = Scan(at, scan);
     for (const auto& [name, text] : result.files) WriteFileAtomically((dir / name).string(), text);
@@ -245,6 +246,7 @@ struct Walk {
     shooting::RevolutionContinuationOptions rotation;
     rotation.tightening = pipeline.tightening;
     rotation.arclength.max_wall_s = std::min(rotation.arclength.max_wall_s, Remaining());
+    rotation.arclength.interrupt = o.interrupt;
     shooting::RevolutionContinuationSummary summary;
     const IndirectSolution& origin = *from.unconstrained;
     Say(o, Format("  rotation from N_rev %d to %d", from.n_rev, from.n_rev + direction));
@@ -285,6 +287,7 @@ struct Walk {
     shooting::ThrustContinuationOptions thrust;
     thrust.tightening.tightest_solve_tolerance = kCheckTolerance;
     thrust.arclength.max_wall_s = std::min(thrust.arclength.max_wall_s, Remaining());
+    thrust.arclength.interrupt = o.interrupt;
     shooting::ThrustFollowSummary summary;
     Say(o, Format("  N_rev %d: thrust continuation from %g N", r.n_rev, from_thrust_n));
     const IndirectSolution bounded = shooting::FollowInThrust(ShootingProblem::FromCase(at),
@@ -564,6 +567,9 @@ std::vector<double> LadderLevels(const LadderOptions& o, double case_thrust_n) {
 
 LadderResult RunLadder(const cr3bp::Case& c, const LadderOptions& o) {
   o.Validate();
+  std::error_code error;
+  std::filesystem::create_directories(o.dir, error);
+  if (error) throw InputError(o.dir_field + ": cannot create " + o.dir + ": " + error.message());
   const Walk walk{c, o, Clock::now()};
   LadderResult result;
   std::vector<double> levels = LadderLevels(o, c.spacecraft.thrust_n);
@@ -623,6 +629,11 @@ LadderResult RunLadder(const cr3bp::Case& c, const LadderOptions& o) {
         // A level that no family reached is where an earlier run stopped: tried again, so
         // that a rerun resumes the walk there (with the same build it stops there again).
         done.erase(levels[i]);
+      }
+      if (o.interrupt && o.interrupt()) {
+        result.interrupted = true;
+        result.stopped.push_back(Format("interrupted before %g N", levels[i]));
+        break;
       }
       if (walk.Remaining() <= 0.0) {
         result.timed_out = true;

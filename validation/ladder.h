@@ -61,6 +61,9 @@ struct LadderOptions {
   std::string dir;
   double max_wall_s = 0.0;  // 0: none; else no level starts after it
   std::function<void(const std::string&)> progress;
+  // The caller's cancellation (the Python module's Ctrl-C), asked before each level and each
+  // continuation step: true ends the walk there, the levels finished kept for a rerun.
+  std::function<bool()> interrupt;
   // The names InputError gives the fields (the command line's "--thrust-n", ...).
   std::string thrust_n_field = "thrust_n";
   std::string points_field = "points";
@@ -109,6 +112,7 @@ struct LadderResult {
   std::vector<LadderLevel> levels;   // by thrust, descending
   std::vector<std::string> stopped;  // where a direction of the walk ended early, and why
   bool timed_out = false;
+  bool interrupted = false;  // LadderOptions::interrupt said so
   double wall_s = 0.0;
   PlotResult plots;  // PlotLadder's, once the walk has ended
 };
@@ -134,7 +138,8 @@ LadderFile ReadLadderFile(const std::string& path, const cr3bp::Case* start = nu
 // merged where within 0.1 % of each other; descending.
 std::vector<double> LadderLevels(const LadderOptions& options, double case_thrust_n);
 
-// Runs the ladder for c (its thrust is the start; its minimum altitude, if any, the bound).
+// Runs the ladder for c (its thrust is the start; its minimum altitude, if any, the bound),
+// creating options.dir (InputError naming dir_field when it cannot).
 LadderResult RunLadder(const cr3bp::Case& c, const LadderOptions& options);
 
 nlohmann::json ToJson(const cr3bp::Case& c, const LadderOptions& options, const LadderResult& r);

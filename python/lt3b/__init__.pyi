@@ -267,6 +267,38 @@ class FuelResult:
     @property
     def files(self) -> list[str]: ...
 
+class LadderResult:
+    """`lt3b ladder`'s result: ladder.json's document (its rows and the fastest family per level), ladder.md, where the walk stopped early"""
+    @property
+    def document(self) -> dict[str, Any]: ...
+    @property
+    def rows(self) -> list[dict[str, Any]]: ...
+    @property
+    def fastest(self) -> list[dict[str, Any]]: ...
+    @property
+    def markdown(self) -> str: ...
+    @property
+    def stopped(self) -> list[str]: ...
+    @property
+    def timed_out(self) -> bool: ...
+    @property
+    def plots(self) -> list[str]: ...
+
+def ladder(
+    case: Case,
+    thrust_n: tuple[float, float],
+    *,
+    out: Path,
+    points: int = 12,
+    families: int = 3,
+    scan_nrev: Optional[tuple[int, int]] = None,
+    start: Optional[Path] = None,
+    threads: int = 0,
+    max_wall_s: Optional[float] = None,
+    min_altitude_km: Optional[MinAltitude] = None,
+    progress: Optional[Callable[[str], None]] = None,
+) -> LadderResult: ...
+
 def fuel(
     case: Case,
     start: Optional[Union[IndirectResult, Path]] = None,

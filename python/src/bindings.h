@@ -153,6 +153,7 @@ void RegisterIndirect(py::module_& m);    // CostateGuess, guess, MinTimeSystem,
 void RegisterShooting(py::module_& m);    // IndirectResult, shoot
 void RegisterValidation(py::module_& m);  // VerifyResult, verify, ScanResult, scan, fuel
 void RegisterExport(py::module_& m);      // OemExport, export, EphemerisResult, ephemeris
+void RegisterLadder(py::module_& m);      // LadderResult, ladder
 
 }  // namespace lt3b::python
 

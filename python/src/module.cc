@@ -20,7 +20,8 @@ lt3b: low-thrust minimum-time transfers in the Earth-Moon CR3BP (GTO to L1 halo)
 
 The C++ stages of the command line, exposed as they are: approx (Fourier/DPSO approximate
 solution), guess (costate estimate), shoot (Ceres shooting of the minimum-time extremal), verify
-(both, beside the published values), scan (one extremal per revolution count), ephemeris (an
+(both, beside the published values), scan (one extremal per revolution count), fuel (minimum
+fuel at a fixed tf), ladder (the families over a range of thrust levels), ephemeris (an
 extremal re-converged in the Earth-Moon-Sun model at an epoch) and export (a CCSDS OEM of a
 solution at an epoch), with the dynamics for your own solvers (the CR3BP and minimum-time
 state-costate right-hand sides, the Jacobian, and propagate on the project's integration core).
@@ -60,4 +61,5 @@ PYBIND11_MODULE(_lt3b, m) {
   RegisterShooting(m);
   RegisterValidation(m);
   RegisterExport(m);
+  RegisterLadder(m);
 }
