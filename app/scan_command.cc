@@ -63,6 +63,7 @@ Action AddScanCommand(CLI::App& app) {
     options.threads = flags->approx.settings.threads;
     options.optimizer = flags->approx.settings.optimizer;
     options.shoot = flags->shoot;
+    options.out_field = "--out";
     options.rotation = !flags->no_rotation;
     // The rows' files as each row ends, beside --out: a run cut short (--max-wall-s, a kill)
     // keeps them, and a rerun reads them back instead of running those rows again.

@@ -41,6 +41,8 @@ void AddSwarmOptions(CLI::App* cmd, ApproxOptions* options) {
       ->check(known);
   cmd->add_option("--threads", options->settings.threads, "swarm threads (0 = all cores)")
       ->check(CLI::Range(0, 256));
+  options->settings.optimizer_field = "--optimizer";
+  options->settings.arrival_field = "--arrival";
 }
 
 void AddApproxOptions(CLI::App* cmd, ApproxOptions* options) {
@@ -120,6 +122,7 @@ nlohmann::json ApproxRun::File(const cr3bp::Case& c) const {
 }
 
 void AddShootOptions(CLI::App* cmd, ShootOptions* options) {
+  options->arrival_field = "--arrival";
   cmd->add_option("--max-iterations", options->max_iterations, "Ceres iteration cap")
       ->check(CLI::PositiveNumber);
   cmd->add_flag("--dogleg", options->dogleg, "Powell's dogleg instead of Levenberg-Marquardt");

@@ -52,12 +52,12 @@ ApproxSolver::Options ApproxSettings::ToOptions(const cr3bp::Case& c) const {
   options.dpso.num_threads = threads;
   options.optimizer = optimizer;
   if (options.dpso.swarm_size < MinimumPopulation(optimizer)) {
-    throw InputError("--optimizer " + OptimizerName(optimizer) +
+    throw InputError(optimizer_field + " " + OptimizerName(optimizer) +
                      " needs a population of at least " +
                      std::to_string(MinimumPopulation(optimizer)) +
                      ", but the case's swarm_size is " + std::to_string(options.dpso.swarm_size));
   }
-  options.arrival = cr3bp::ResolveArrival(c, arrival);
+  options.arrival = cr3bp::ResolveArrival(c, arrival, arrival_field);
   std::string error;
   if (!options.IsValid(&error)) throw InputError(error);
   return options;

@@ -276,9 +276,12 @@ struct ApproxSettings {
   int threads = 0;  // the swarm's and the screening's (0: all cores)
   Optimizer optimizer = Optimizer::kDpso;
   std::string arrival = "point";  // "point" or "halo" (cr3bp::ResolveArrival)
+  // The names InputError gives them (the command line's "--optimizer", "--arrival").
+  std::string optimizer_field = "optimizer";
+  std::string arrival_field = "arrival";
 
-  // Options::FromCase(c) with these. Throws InputError naming --optimizer when the case's swarm
-  // is smaller than the optimiser's population, or --arrival (cr3bp::ResolveArrival), and
+  // Options::FromCase(c) with these. Throws InputError naming optimizer_field when the case's
+  // swarm is smaller than the optimiser's population, or arrival_field (cr3bp::ResolveArrival), and
   // RunFailure when the case's target corrects onto no halo.
   ApproxSolver::Options ToOptions(const cr3bp::Case& c) const;
 };

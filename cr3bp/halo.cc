@@ -509,19 +509,19 @@ CaseHalo CorrectCaseTarget(const Case& c, HaloCorrectorOptions options, double m
   return out;
 }
 
-std::optional<HaloArrival> ResolveArrival(const Case& c, const std::string& arrival) {
+std::optional<HaloArrival> ResolveArrival(const Case& c,
+                                          const std::string& arrival,
+                                          const std::string& field) {
   if (arrival == "point") return std::nullopt;
-  if (arrival != "halo") {
-    throw InputError("--arrival must be point or halo, got '" + arrival + "'");
-  }
+  if (arrival != "halo") throw InputError(field + " must be point or halo, got '" + arrival + "'");
   const CaseHalo halo = CorrectCaseTarget(c, HaloCorrectorOptions{}, c.mu);
   if (halo.correction.summary.status == HaloStatus::kNotAPerpendicularCrossing) {
-    throw InputError("--arrival halo: case " + c.name +
+    throw InputError(field + " halo: case " + c.name +
                      ": boundary.target is not a perpendicular y = 0 crossing: " +
                      halo.correction.summary.message);
   }
   if (!halo.correction.summary.IsSolutionUsable()) {
-    throw RunFailure("--arrival halo: the case's target does not correct onto a halo: " +
+    throw RunFailure(field + " halo: the case's target does not correct onto a halo: " +
                      halo.correction.summary.message);
   }
   return HaloArrival{halo.correction.orbit, halo.target_tau};

@@ -228,11 +228,14 @@ struct HaloArrival {
   HaloOrbit orbit;
   double target_tau = 0.0;  // TU from orbit.initial() along the ballistic flow
 };
-// The arrival that --arrival names for case c: none for "point" (the paper's fixed target), the
+// The arrival that arrival names for case c: none for "point" (the paper's fixed target), the
 // case's halo (CorrectCaseTarget, as `lt3b halo --case` reports it) for "halo". Throws InputError
-// naming --arrival for any other value or a target that is not a perpendicular y = 0 crossing,
-// and RunFailure (cr3bp/input_error.h) when the correction does not converge.
-std::optional<HaloArrival> ResolveArrival(const Case& c, const std::string& arrival);
+// naming field (the caller's name for the setting) for any other value or a target that is not a
+// perpendicular y = 0 crossing, and RunFailure (cr3bp/input_error.h) when the correction does not
+// converge.
+std::optional<HaloArrival> ResolveArrival(const Case& c,
+                                          const std::string& arrival,
+                                          const std::string& field = "arrival");
 
 }  // namespace lt3b::cr3bp
 

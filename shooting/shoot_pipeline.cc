@@ -59,7 +59,7 @@ PipelineOptions ShootSettings::ToPipelineOptions() const {
 
 ShootingProblem ShootSettings::WithArrival(const cr3bp::Case& c) const {
   ShootingProblem problem = ShootingProblem::FromCase(c);
-  problem.arrival = cr3bp::ResolveArrival(c, arrival);
+  problem.arrival = cr3bp::ResolveArrival(c, arrival, arrival_field);
   return problem;
 }
 

@@ -73,12 +73,14 @@ struct ShootSettings {
   // "point" (the paper's fixed target) or "halo" (the insertion phase on the target's halo
   // free: FreeTheArrivalPhase); the problem carries the halo (WithArrival).
   std::string arrival = "point";
+  // The name InputError gives the arrival (the command line's "--arrival").
+  std::string arrival_field = "arrival";
 
   PipelineOptions ToPipelineOptions() const;
   // The problem of case c with this arrival: for "halo" the target corrected onto its halo
-  // (cr3bp::CorrectCaseTarget, as `lt3b halo --case` does). Throws InputError naming --arrival
-  // for any other value or a target that is not a perpendicular y = 0 crossing, and RunFailure
-  // (cr3bp/input_error.h) when the halo's correction does not converge.
+  // (cr3bp::CorrectCaseTarget, as `lt3b halo --case` does). Throws InputError naming
+  // arrival_field for any other value or a target that is not a perpendicular y = 0 crossing, and
+  // RunFailure (cr3bp/input_error.h) when the halo's correction does not converge.
   ShootingProblem WithArrival(const cr3bp::Case& c) const;
 };
 

@@ -234,9 +234,9 @@ std::optional<ScanRow> ResumedRow(const cr3bp::Case& judged,
   const json_io::Json j = json_io::Parse(*text, name);
   const json_io::Reader ledger(j, name);
   if (ledger.Field("settings") != RowSettings(judged, options)) {
-    throw InputError("--out: the rows beside it were found with other settings (" + name + ": " +
-                     ledger.Field("settings").dump() +
-                     "); rerun with those, or give another --out");
+    throw InputError(options.out_field + ": the rows beside it were found with other settings (" +
+                     name + ": " + ledger.Field("settings").dump() +
+                     "); rerun with those, or give another " + options.out_field);
   }
   ScanRow row;
   row.n_rev = ledger.Integer("n_rev");

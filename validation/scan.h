@@ -42,6 +42,8 @@ struct ScanOptions {
   // The stem of the files' names ("scan" gives scan_n5_approx.json, scan_n5_indirect.json, ...);
   // empty: ScanResult::files stays empty and the tables name no file.
   std::string file_stem;
+  // The name InputError gives the directory the rows are resumed from (the command line's "--out").
+  std::string out_field = "out";
   // One line as each stage ends (the guide, the shooting), and the long runs' progress (the
   // swarm's iterations, the curves' points).
   std::function<void(const std::string&)> report;

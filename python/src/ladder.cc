@@ -1,6 +1,8 @@
 // `lt3b ladder`: the minimum-time families over a range of thrust levels, level by level
 // (validation/ladder.h), into a directory a rerun resumes.
 
+#include "validation/ladder.h"
+
 #include <pybind11/functional.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -13,7 +15,6 @@
 #include <vector>
 
 #include "python/src/bindings.h"
-#include "validation/ladder.h"
 
 namespace lt3b::python {
 namespace {
@@ -35,10 +36,8 @@ void RegisterLadder(py::module_& m) {
                         "LadderResult",
                         "`lt3b ladder`'s result: ladder.json's document (its rows and the "
                         "fastest family per level), ladder.md, where the walk stopped early")
-      .def_property_readonly("document",
-                             [](const LadderRun& r) { return FromJson(r.document); })
-      .def_property_readonly("rows",
-                             [](const LadderRun& r) { return Field(r.document, "rows"); })
+      .def_property_readonly("document", [](const LadderRun& r) { return FromJson(r.document); })
+      .def_property_readonly("rows", [](const LadderRun& r) { return Field(r.document, "rows"); })
       .def_property_readonly("fastest",
                              [](const LadderRun& r) { return Field(r.document, "fastest"); })
       .def_readonly("markdown", &LadderRun::markdown)
