@@ -396,10 +396,7 @@ OemExport ExportOem(const json_io::Json& document,
               "\"ephemeris_fuel\" to be exported, got \"" +
                   out.kind + "\"");
   }
-  const double duration_s = out.tf * c.units.tu_s;
-  if (const std::string error = OemStepError(options.step_s, duration_s); !error.empty()) {
-    throw InputError(options.step_field + ": " + error);
-  }
+  CheckStep(out.tf, c, options);
   const ephemeris::Epoch stop = epoch.Plus(steps.back().t * c.units.tu_s);
   ephemeris::CheckInRange(
       stop, options.epoch_field, "the transfer's end, " + DataEpoch(stop) + " TDB,");
@@ -407,20 +404,16 @@ OemExport ExportOem(const json_io::Json& document,
   const char* scale = options.scale == ephemeris::LengthScale::kFixed
                           ? "fixed length unit (the case's lu_km)"
                           : "pulsating length unit (the Earth-Moon distance)";
-  out.text = OemText(
-      MappedRows(samples, c, epoch, options),
-      c,
-      options,
-      source,
-      out.kind,
-      "the synodic CR3BP transfer re-integrated from the file's numbers, sampled every " +
-          ShortestDecimal(options.step_s) + " s and at its end\n" +
-          "COMMENT mapped through the instantaneous Earth-Moon frame of eraMoon98 with the " +
-          scale + " (ephemeris/README.md); not propagated in an ephemeris model\n");
-  out.data_lines = static_cast<int>(samples.size());
-  out.start_time = DataEpoch(epoch.Plus(samples.front().t * c.units.tu_s));
-  out.stop_time = DataEpoch(stop);
-  return out;
+  return Finish(MappedRows(samples, c, epoch, options),
+                c,
+                options,
+                source,
+                out,
+                "the synodic CR3BP transfer re-integrated from the file's numbers, sampled every " +
+                    ShortestDecimal(options.step_s) + " s and at its end\n" +
+                    "COMMENT mapped through the instantaneous Earth-Moon frame of eraMoon98 with "
+                    "the " +
+                    scale + " (ephemeris/README.md); not propagated in an ephemeris model\n");
 }
 
 }  // namespace lt3b::validation
