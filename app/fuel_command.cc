@@ -58,6 +58,7 @@ Action AddFuelCommand(CLI::App& app) {
     std::string from, ladder, out, tf_ratio, tf, tf_days, sweep;
     int sweep_points = 6;
     bool no_plots = false;
+    double homotopy_max_s = shooting::FuelOptions{}.max_wall_s;
   };
   auto flags = std::make_shared<Flags>();
   CLI::App* cmd = app.add_subcommand(
@@ -74,6 +75,10 @@ Action AddFuelCommand(CLI::App& app) {
   cmd->add_option("--sweep-points", flags->sweep_points, "points of --sweep (>= 2)");
   cmd->add_option("--out", flags->out, "output directory (default out/<case>-fuel)");
   cmd->add_flag("--no-plots", flags->no_plots, "skip the gnuplot figures");
+  cmd->add_option("--homotopy-max-s",
+                  flags->homotopy_max_s,
+                  "wall clock of each family's homotopy in s, past which it stops where it is "
+                  "(default 300; low thrust needs more)");
 
   return [flags]() {
     const cr3bp::Case c = ResolveCase(flags->case_options);
@@ -87,6 +92,8 @@ Action AddFuelCommand(CLI::App& app) {
     options.sweep_field = "--sweep";
     options.sweep_points_field = "--sweep-points";
     options.out_field = "--out";
+    options.homotopy_max_s_field = "--homotopy-max-s";
+    options.fuel.max_wall_s = flags->homotopy_max_s;
     options.from = flags->from;
     options.ladder = flags->ladder;
     if (!flags->tf_ratio.empty()) options.tf_ratio = ParseRatio(flags->tf_ratio, "--tf-ratio");

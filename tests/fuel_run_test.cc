@@ -164,6 +164,10 @@ TEST(FuelRunTest, BadHomotopySettingsAreBadInput) {
       "settings",
       [](FuelRunOptions* o) { o->fuel.eps_min = 1.0; },
       "FuelOptions::eps_min must be in (0, 1), got 1");
+  ExpectBadInput(
+      "homotopy_max_s",
+      [](FuelRunOptions* o) { o->fuel.max_wall_s = 0.0; },
+      "homotopy_max_s must be > 0 s, got 0");
 }
 
 // At tf = tf_min the fuel transfer is the minimum-time one, full thrust throughout: m_p =

@@ -360,6 +360,9 @@ void FuelRunOptions::Validate() const {
                             ladder_field.c_str()));
   }
   if (out.empty()) throw InputError(out_field + " must name the output directory");
+  if (!(fuel.max_wall_s > 0.0)) {
+    throw InputError(homotopy_max_s_field + Format(" must be > 0 s, got %g", fuel.max_wall_s));
+  }
   std::string error;
   if (!fuel.IsValid(&error)) throw InputError(error);
 }

@@ -62,6 +62,7 @@ struct FuelRunOptions {
   std::string sweep_field = "sweep";
   std::string sweep_points_field = "sweep_points";
   std::string out_field = "out";
+  std::string homotopy_max_s_field = "homotopy_max_s";  // fuel.max_wall_s, per homotopy
 
   // InputError naming the field: the flight time alone (for a caller that checks it before it
   // shoots the start), and the whole (the start given once, the flight time, out, and fuel's

@@ -311,6 +311,7 @@ def fuel(
     sweep: Optional[tuple[float, float]] = None,
     sweep_points: int = 6,
     thrust_n: Optional[float] = None,
+    homotopy_max_s: float = 300.0,
     plots: bool = True,
     progress: Optional[Callable[[str], None]] = None,
 ) -> FuelResult: ...

@@ -120,6 +120,7 @@ void RegisterFuel(py::module_& m) {
          const std::optional<std::array<double, 2>>& sweep,
          int sweep_points,
          std::optional<double> thrust_n,
+         double homotopy_max_s,
          bool plots,
          const Progress& progress) {
         const cr3bp::Case c =
@@ -141,6 +142,7 @@ void RegisterFuel(py::module_& m) {
         options.sweep_points = sweep_points;
         options.out = out.string();
         options.plots = plots;
+        options.fuel.max_wall_s = homotopy_max_s;
         options.report = options.progress = WithGil(progress);
         Interruption interruption;
         options.fuel.arclength.interrupt = interruption.Predicate();
@@ -163,6 +165,7 @@ void RegisterFuel(py::module_& m) {
       py::arg("sweep") = py::none(),
       py::arg("sweep_points") = defaults.sweep_points,
       py::arg("thrust_n") = py::none(),
+      py::arg("homotopy_max_s") = shooting::FuelOptions{}.max_wall_s,
       py::arg("plots") = true,
       py::arg("progress") = py::none(),
       "`lt3b fuel`: the minimum-fuel transfer at a fixed tf by homotopy from a minimum-time "
@@ -171,7 +174,8 @@ void RegisterFuel(py::module_& m) {
       "of `lt3b ladder --out`; thrust_n sets the thrust, as --thrust-n). One of tf_ratio (a "
       "multiple of each family's minimum time, >= 1), tf (TU), tf_days, or sweep = (A, B), tf "
       "ratios at sweep_points points (>= 2), one family's. The files go to out, as --out DIR "
-      "writes them; plots=False skips the figures. progress(line) receives the command's lines "
+      "writes them; plots=False skips the figures; homotopy_max_s (s) stops each family's homotopy "
+      "where it is. progress(line) receives the command's lines "
       "and each accepted step of the homotopy. Non-convergence is the result's status; bad input "
       "an InputError naming the keyword. The GIL is released while it runs; Ctrl-C stops it at "
       "the next continuation step and raises KeyboardInterrupt.");
