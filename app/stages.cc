@@ -150,12 +150,8 @@ void AddArrivalOption(CLI::App* cmd, std::string* arrival) {
                   *arrival,
                   "point (the fixed target, default) or halo (anywhere on the target's halo, the "
                   "insertion phase free)")
-      ->check(CLI::Validator(
-          [](const std::string& text) -> std::string {
-            return text == "point" || text == "halo" ? std::string()
-                                                     : "must be point or halo, got '" + text + "'";
-          },
-          "point|halo"));
+      ->check(CLI::Validator([](const std::string& text) { return cr3bp::ArrivalError(text); },
+                             "point|halo"));
 }
 
 namespace {

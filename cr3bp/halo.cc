@@ -509,11 +509,18 @@ CaseHalo CorrectCaseTarget(const Case& c, HaloCorrectorOptions options, double m
   return out;
 }
 
+std::string ArrivalError(const std::string& arrival) {
+  if (arrival == "point" || arrival == "halo") return "";
+  return "must be point or halo, got '" + arrival + "'";
+}
+
 std::optional<HaloArrival> ResolveArrival(const Case& c,
                                           const std::string& arrival,
                                           const std::string& field) {
+  if (const std::string error = ArrivalError(arrival); !error.empty()) {
+    throw InputError(field + " " + error);
+  }
   if (arrival == "point") return std::nullopt;
-  if (arrival != "halo") throw InputError(field + " must be point or halo, got '" + arrival + "'");
   const CaseHalo halo = CorrectCaseTarget(c, HaloCorrectorOptions{}, c.mu);
   if (halo.correction.summary.status == HaloStatus::kNotAPerpendicularCrossing) {
     throw InputError(field + " halo: case " + c.name +

@@ -228,6 +228,10 @@ struct HaloArrival {
   HaloOrbit orbit;
   double target_tau = 0.0;  // TU from orbit.initial() along the ballistic flow
 };
+// "" when arrival is "point" or "halo", else what is wrong with it ("must be point or halo, got
+// 'x'"): the one check of the setting, which the command line runs at parsing and the Python
+// module before a stage, and ResolveArrival itself.
+std::string ArrivalError(const std::string& arrival);
 // The arrival that arrival names for case c: none for "point" (the paper's fixed target), the
 // case's halo (CorrectCaseTarget, as `lt3b halo --case` reports it) for "halo". Throws InputError
 // naming field (the caller's name for the setting) for any other value or a target that is not a

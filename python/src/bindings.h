@@ -117,8 +117,8 @@ cr3bp::Case Overridden(cr3bp::Case c,
                        const std::optional<cr3bp::MinAltitude>& min_altitude_km,
                        const std::optional<cr3bp::FourierOrders>& order_cap = std::nullopt);
 
-// The arrival keyword's value checked with the keyword's own name (cr3bp::ResolveArrival names the
-// command line's flag).
+// The arrival keyword's value checked (cr3bp::ArrivalError) with the keyword's name, before a stage
+// runs.
 const std::string& CheckedArrival(const std::string& arrival);
 
 // The swarm and polish of `lt3b approx` for c with seed (the case's when unset) and settings

@@ -3,6 +3,7 @@
 
 #include <pybind11/pybind11.h>
 
+#include "cr3bp/halo.h"
 #include "cr3bp/input_error.h"
 #include "python/src/bindings.h"
 
@@ -57,8 +58,8 @@ cr3bp::Case Overridden(cr3bp::Case c,
 }
 
 const std::string& CheckedArrival(const std::string& arrival) {
-  if (arrival != "point" && arrival != "halo") {
-    throw InputError("arrival must be 'point' or 'halo', got '" + arrival + "'");
+  if (const std::string error = cr3bp::ArrivalError(arrival); !error.empty()) {
+    throw InputError("arrival " + error);
   }
   return arrival;
 }

@@ -43,7 +43,7 @@ def test_a_free_phase_approximate_solution_reads_back_with_its_phase(case10):
 
 
 def test_an_unknown_arrival_names_the_keyword(case10, stored_approx):
-    with pytest.raises(ValueError, match=r"^arrival must be 'point' or 'halo', got 'orbit'$"):
+    with pytest.raises(ValueError, match=r"^arrival must be point or halo, got 'orbit'$"):
         lt3b.shoot(case10, stored_approx, arrival="orbit")
-    with pytest.raises(ValueError, match=r"^arrival must be 'point' or 'halo', got 'orbit'$"):
+    with pytest.raises(ValueError, match=r"^arrival must be point or halo, got 'orbit'$"):
         lt3b.approx(case10, arrival="orbit")
