@@ -595,13 +595,12 @@ ApproxSolution ApproxSolver::Solve(Summary* summary, const Progress& progress) c
   summary->optimizer = options_.optimizer;
   summary->swarm = Minimize(options_.optimizer, recording, options_.dpso, on_iteration);
   const std::vector<double>& best = summary->swarm.best_x;
-  int n_rev = static_cast<int>(std::lround(best[0]));
-  double tf = best[1];
-  FourierLaw law = LawOf(best.data() + 2);
-  std::optional<double> tau = TauOf(best);
-  summary->swarm_nrev = n_rev;
-  summary->swarm_tf = tf;
-  summary->swarm_terminal_error = Evaluate(n_rev, tf, law, tau).terminal_error;
+  Choice choice{
+      static_cast<int>(std::lround(best[0])), best[1], LawOf(best.data() + 2), TauOf(best)};
+  summary->swarm_nrev = choice.n_rev;
+  summary->swarm_tf = choice.tf;
+  summary->swarm_terminal_error =
+      Evaluate(choice.n_rev, choice.tf, choice.law, choice.tau).terminal_error;
 
   // An interrupted swarm's best so far is returned as it is: the caller wants control back, not
   // the seconds the screening and the polish would take.
@@ -609,16 +608,12 @@ ApproxSolution ApproxSolver::Solve(Summary* summary, const Progress& progress) c
   const bool polish = options_.polish && !interrupted;
   std::int64_t screening_evaluations = 0;
   if (polish && options_.screening_steps > 0 && best_of.size() > 1) {
-    Choice choice{n_rev, tf, std::move(law), tau};
     ScreenFamilies(best_of, summary, progress, &choice, &screening_evaluations);
-    n_rev = choice.n_rev;
-    tf = choice.tf;
-    law = std::move(choice.law);
-    tau = choice.tau;
   }
 
-  ApproxSolution solution = polish ? Polish(n_rev, tf, std::move(law), tau, summary, progress)
-                                   : Evaluate(n_rev, tf, law, tau);
+  ApproxSolution solution =
+      polish ? Polish(choice.n_rev, choice.tf, std::move(choice.law), choice.tau, summary, progress)
+             : Evaluate(choice.n_rev, choice.tf, choice.law, choice.tau);
   solution.seed = options_.dpso.seed;
   solution.optimizer = options_.optimizer;
   solution.evaluations += summary->swarm.evaluations + screening_evaluations;

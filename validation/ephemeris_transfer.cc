@@ -280,27 +280,50 @@ PlotResult PlotEphemerisTransfer(const EphemerisTransfer& transfer,
   return PlotSolutions(c, series, out_dir, options);
 }
 
+namespace {
+
+// What both kinds of ephemeris file state alike (WriteSky's reader): the kind, the departure
+// epoch, tf, lambda0, and the model's eps, which must be 1.
+struct SkyFileHead {
+  ephemeris::Epoch epoch;
+  double tf = 0.0;
+  indirect::Costate lambda0 = indirect::Costate::Zero();
+};
+SkyFileHead ReadSkyHead(const json_io::Reader& file,
+                        const std::string& kind,
+                        const std::string& source,
+                        const cr3bp::Case& c) {
+  json_io::CheckSolutionHeader(file, kind, c);
+  SkyFileHead head;
+  head.epoch = ephemeris::ParseEpoch(file.String("epoch"), source + ": epoch");
+  head.tf = json_io::FinalTime(file, c);
+  const std::vector<double> lambda = file.Numbers("lambda0", 7);
+  for (int i = 0; i < 7; ++i) head.lambda0[i] = lambda[i];
+  const json_io::Reader model = file.Object("model");
+  if (model.Number("eps") != 1.0) {
+    model.Fail("eps", "must be 1 (a transfer re-converged in the ephemeris model)");
+  }
+  return head;
+}
+
+}  // namespace
+
 EphemerisFile ReadEphemerisFile(const json_io::Json& document,
                                 const std::string& source,
                                 const cr3bp::Case& c,
                                 std::span<const double> stop_times) {
-  const json_io::Reader file(document, source);
-  json_io::CheckSolutionHeader(file, "ephemeris", c);
+  const SkyFileHead head = ReadSkyHead(json_io::Reader(document, source), "ephemeris", source, c);
   EphemerisFile out;
-  out.epoch = ephemeris::ParseEpoch(file.String("epoch"), source + ": epoch");
-  out.tf = json_io::FinalTime(file, c);
-  const std::vector<double> lambda = file.Numbers("lambda0", 7);
-  for (int i = 0; i < 7; ++i) out.lambda0[i] = lambda[i];
-  const json_io::Reader model = file.Object("model");
-  const double eps = model.Number("eps");
-  if (eps != 1.0) model.Fail("eps", "must be 1 (a transfer re-converged in the ephemeris model)");
+  out.epoch = head.epoch;
+  out.tf = head.tf;
+  out.lambda0 = head.lambda0;
   const shooting::EphemerisProblem problem =
       shooting::EphemerisProblem::FromCase(c, out.epoch, out.tf, source + ": epoch");
-  const ephemeris::EphemerisMinTimeSystem system(c.engine(), problem.model, eps, 1.0);
+  const ephemeris::EphemerisMinTimeSystem system(c.engine(), problem.model, 1.0, 1.0);
   const ephemeris::EphemerisPropagator propagator(
       system, shooting::ShootingSolver::Options{}.reintegration, c.units.lu_km);
   indirect::StateCostate y0;
-  y0 << problem.Departure(eps).x, 1.0, out.lambda0;
+  y0 << problem.Departure(1.0).x, 1.0, out.lambda0;
   out.status = propagator.Propagate(y0, 0.0, out.tf, &out.trajectory, stop_times).status;
   return out;
 }
@@ -309,25 +332,16 @@ EphemerisFuelFile ReadEphemerisFuelFile(const json_io::Json& document,
                                         const std::string& source,
                                         const cr3bp::Case& c) {
   const json_io::Reader file(document, source);
-  json_io::CheckSolutionHeader(file, "ephemeris_fuel", c);
-  const ephemeris::Epoch epoch = ephemeris::ParseEpoch(file.String("epoch"), source + ": epoch");
-  const double tf = json_io::FinalTime(file, c);
-  const json_io::Reader model = file.Object("model");
-  if (model.Number("eps") != 1.0) {
-    model.Fail("eps", "must be 1 (a transfer re-converged in the ephemeris model)");
-  }
+  const SkyFileHead head = ReadSkyHead(file, "ephemeris_fuel", source, c);
   const double smoothing = file.Number("smoothing");
   if (smoothing < 0.0) {
     file.Fail("smoothing", Format("must be >= 0 (0: bang-bang), got %g", smoothing));
   }
-  const std::vector<double> numbers = file.Numbers("lambda0", 7);
-  indirect::Costate lambda;
-  for (int i = 0; i < 7; ++i) lambda[i] = numbers[i];
   shooting::EphemerisProblem problem =
-      shooting::EphemerisProblem::FromCase(c, epoch, tf, source + ": epoch");
+      shooting::EphemerisProblem::FromCase(c, head.epoch, head.tf, source + ": epoch");
   shooting::EphemerisFuelReintegration reintegration = shooting::ReintegrateEphemerisFuel(
-      problem, shooting::FuelOptions{}.reintegration, lambda, tf, 1.0, smoothing);
-  return {std::move(problem), tf, smoothing, lambda, std::move(reintegration)};
+      problem, shooting::FuelOptions{}.reintegration, head.lambda0, head.tf, 1.0, smoothing);
+  return {std::move(problem), head.tf, smoothing, head.lambda0, std::move(reintegration)};
 }
 
 namespace {

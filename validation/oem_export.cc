@@ -237,6 +237,28 @@ OemExport Finish(const std::vector<OemRow>& rows,
   return out;
 }
 
+void ThrowIfShort(indirect::PropagationStatus status, const std::string& source) {
+  if (status != cr3bp::PropagationStatus::kReachedEnd) {
+    throw RunFailure(source + ": the re-integration stopped before tf (" +
+                     std::string(cr3bp::ToString(status)) + "): nothing exported");
+  }
+}
+
+// The export of an ephemeris file of kind: its tf, its own epoch and the step checked.
+OemExport EphemerisExport(const json_io::Reader& file,
+                          const std::string& kind,
+                          const std::string& source,
+                          const cr3bp::Case& c,
+                          const ephemeris::Epoch& epoch,
+                          const OemOptions& options) {
+  OemExport out;
+  out.kind = kind;
+  out.tf = json_io::FinalTime(file, c);
+  CheckOwnEpoch(file, source, epoch, options);
+  CheckStep(out.tf, c, options);
+  return out;
+}
+
 // An ephemeris file's transfer, integrated in its model and stopped exactly at each sample time:
 // its states are inertial already.
 OemExport ExportEphemerisFile(const json_io::Json& document,
@@ -244,12 +266,8 @@ OemExport ExportEphemerisFile(const json_io::Json& document,
                               const cr3bp::Case& c,
                               const ephemeris::Epoch& epoch,
                               const OemOptions& options) {
-  const json_io::Reader file(document, source);
-  OemExport out;
-  out.kind = "ephemeris";
-  out.tf = json_io::FinalTime(file, c);
-  CheckOwnEpoch(file, source, epoch, options);
-  CheckStep(out.tf, c, options);
+  const OemExport out =
+      EphemerisExport(json_io::Reader(document, source), "ephemeris", source, c, epoch, options);
   const std::vector<double> times = SampleTimes(out.tf, options.step_s / c.units.tu_s);
   const EphemerisFile read = ReadEphemerisFile(document, source, c, times);
   if (read.status != cr3bp::PropagationStatus::kReachedEnd ||
@@ -286,13 +304,6 @@ std::vector<indirect::FuelSample> StepsWithSwitchesTwice(
   return out;
 }
 
-void ThrowIfShort(indirect::PropagationStatus status, const std::string& source) {
-  if (status != cr3bp::PropagationStatus::kReachedEnd) {
-    throw RunFailure(source + ": the re-integration stopped before tf (" +
-                     std::string(cr3bp::ToString(status)) + "): nothing exported");
-  }
-}
-
 // A minimum-fuel transfer re-converged in the ephemeris model: integrated there again with its
 // switching rule, its inertial steps interpolated with the model's own rates.
 OemExport ExportEphemerisFuelFile(const json_io::Json& document,
@@ -300,12 +311,8 @@ OemExport ExportEphemerisFuelFile(const json_io::Json& document,
                                   const cr3bp::Case& c,
                                   const ephemeris::Epoch& epoch,
                                   const OemOptions& options) {
-  const json_io::Reader file(document, source);
-  OemExport out;
-  out.kind = "ephemeris_fuel";
-  out.tf = json_io::FinalTime(file, c);
-  CheckOwnEpoch(file, source, epoch, options);
-  CheckStep(out.tf, c, options);
+  const OemExport out = EphemerisExport(
+      json_io::Reader(document, source), "ephemeris_fuel", source, c, epoch, options);
   const EphemerisFuelFile read = ReadEphemerisFuelFile(document, source, c);
   ThrowIfShort(read.reintegration.status, source);
   const ephemeris::EphemerisFuelSystem system(
