@@ -19,9 +19,15 @@
 # thrust, m' and lm' scaled by u; bang-bang arcs end at solve_ivp's terminal events on S (a burn at
 # S rising through 0, a coast at S falling) and the next starts there with u flipped. PASS when
 # the end point and lm(tf) are within the file's tolerances and the switches are the file's in
-# number and direction. rtol defaults to the file's check_rel,
-# raised to scipy's floor for DOP853 (100 machine epsilons, 2.2e-14): at that floor the check's
-# own integration error is ~2e-10 LU over 5 N's eight revolutions, ~2e-11 on 10 N's.
+# number and direction.
+#
+# The independent variable is Sundman's s, dt/ds = |r| (r from the Earth), with t integrated as a
+# 15th component and the end located as the event t = tf: DOP853's floor (rtol 100 machine
+# epsilons, 2.2e-14, on an RMS norm) is too loose for the perigee passes in t. Measured on 5 N's
+# N_rev 8 fuel file (docs/ephemeris/README.md): in t the end point moves from 8.5e-8 VU (rtol
+# 1e-13) to 1.6e-8 (2.3e-14), and halving the largest step changes it by 10 %; in s it ends
+# 5.2e-9 VU from the arrival at both, where lt3b's RKF78 ends at 1e-15 and 1e-16 (4.1e-9, 5.0e-9).
+# rtol defaults to the file's check_rel (fuel: its re-integration's), raised to that floor.
 #
 #     /usr/bin/python3 scripts/check_ephemeris_transfer.py docs/ephemeris/10N-n5-2027-01-15/ephemeris.json [rtol]
 import json, re, sys
@@ -116,38 +122,53 @@ def rhs(t, y, u=1.0):
     return dy
 
 
-# solve_ivp looks for sign changes of S only at its step ends: steps of at most 1e-3 TU see any
-# arc longer than that (as scripts/check_fuel.py in the CR3BP).
+def rhs_s(s, z, u=1.0):
+    # z = [y, t]: dz/ds = |r| [dy/dt, 1].
+    r = np.linalg.norm(z[:3])
+    return r * np.append(rhs(z[14], z[:14], u), 1.0)
+
+
+def at_tf(s, z, u):
+    return z[14] - tf
+
+
+at_tf.terminal = True
+
+# solve_ivp looks for sign changes of S only at its step ends: steps of at most 1e-3 in s (1e-3
+# |r| TU, and the transfer stays within 1 LU of the Earth) see any arc longer than 1e-3 TU (as
+# scripts/check_fuel.py in the CR3BP).
 MAX_STEP = 1e-3
 
 
-def integrate_fuel(y0):
-    # Arc by arc, u constant on each; returns the end and the switches (t, "on" / "off").
-    y, t, switches, steps = y0, 0.0, [], 0
-    u = 1.0 if switching(y) <= 0 else 0.0
-    while t < tf:
-        ev = lambda tt, yy, uu: switching(yy)
-        ev.terminal = True
-        ev.direction = 1.0 if u == 1.0 else -1.0
+def integrate(y0, with_switches):
+    # Arc by arc in s, u constant on each; returns the state at t = tf (None if the integration
+    # failed), the switches (t, "on" / "off"), the steps and the last solve_ivp result.
+    z, s, switches, steps = np.append(y0, 0.0), 0.0, [], 0
+    u = 1.0 if not with_switches or switching(z) <= 0 else 0.0
+    while True:
+        events, max_step = [at_tf], np.inf
+        if with_switches:
+            sw = lambda ss, zz, uu: switching(zz)
+            sw.terminal = True
+            sw.direction = 1.0 if u == 1.0 else -1.0
+            events, max_step = [at_tf, sw], MAX_STEP
         if switches:
-            # Off the switch just located (1e-9 TU on the new arc), so that its own root is not
+            # Off the switch just located (1e-9 in s on the new arc), so that its own root is not
             # found again as the new arc's first event.
-            nudge = solve_ivp(rhs, (t, min(tf, t + 1e-9)), y, method='DOP853', rtol=rtol,
-                              atol=rtol, args=(u,))
-            t, y = nudge.t[-1], nudge.y[:, -1]
-        sol = solve_ivp(rhs, (t, tf), y, method='DOP853', rtol=rtol, atol=rtol, args=(u,),
-                        events=ev, max_step=MAX_STEP)
-        if not sol.success:
-            return None, switches, steps, sol
+            nudge = solve_ivp(rhs_s, (s, s + 1e-9), z, method='DOP853', rtol=rtol, atol=rtol,
+                              args=(u,))
+            s, z = nudge.t[-1], nudge.y[:, -1]
+        # s never reaches the span's end: the event t = tf ends every last arc.
+        sol = solve_ivp(rhs_s, (s, s + 1e3), z, method='DOP853', rtol=rtol, atol=rtol, args=(u,),
+                        events=events, max_step=max_step)
         steps += sol.t.size - 1
-        if sol.status == 1 and len(sol.t_events[0]) > 0 and sol.t_events[0][0] > t:
-            t, y = sol.t_events[0][0], sol.y_events[0][0]
-            u = 1.0 - u
-            switches.append((t, 'on' if u == 1.0 else 'off'))
-        else:
-            t, y = sol.t[-1], sol.y[:, -1]
-            break
-    return y, switches, steps, sol
+        if sol.status != 1:
+            return None, switches, steps, sol
+        if sol.t_events[0].size > 0:
+            return sol.y_events[0][0][:14], switches, steps, sol
+        s, z = sol.t_events[1][0], sol.y_events[1][0]
+        u = 1.0 - u
+        switches.append((z[14], 'on' if u == 1.0 else 'off'))
 
 
 departure = mapped(j['initial'], 0.0, False)
@@ -159,18 +180,12 @@ print('arrival:   |recomputed - file| %.3e LU, %.3e VU' %
       (np.linalg.norm(arrival[:3] - j['arrival'][:3]),
        np.linalg.norm(arrival[3:] - j['arrival'][3:])))
 y0 = np.concatenate([departure, [1.0], lam])
-if fuel:
-    yf, switches, steps, sol = integrate_fuel(y0)
-    if yf is None:
-        sys.exit('integration failed: ' + sol.message)
-else:
-    sol = solve_ivp(rhs, (0.0, tf), y0, method='DOP853', rtol=rtol, atol=rtol)
-    if not sol.success:
-        sys.exit('integration failed: ' + sol.message)
-    yf, steps = sol.y[:, -1], sol.t.size - 1
+yf, switches, steps, sol = integrate(y0, fuel)
+if yf is None:
+    sys.exit('integration failed: ' + (sol.message if sol.status < 0 else 'tf not reached'))
 dr = np.linalg.norm(yf[:3] - arrival[:3]); dv = np.linalg.norm(yf[3:6] - arrival[3:])
 vu_mps = lu * 1e3 / tu
-print('DOP853 rtol %g, %d steps: |r(tf) - arrival| %.3e LU (%.3e km), |v(tf) - arrival| %.3e VU '
+print('DOP853 in s, rtol %g, %d steps: |r(tf) - arrival| %.3e LU (%.3e km), |v(tf) - arrival| %.3e VU '
       '(%.3e m/s), m(tf) %.12f against 1 - m_p %.12f, lm(tf) %.2e' %
       (rtol, steps, dr, dr * lu, dv, dv * vu_mps, yf[6], 1 - j['m_p'], yf[13]))
 tol = j['tolerances']

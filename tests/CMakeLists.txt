@@ -129,14 +129,17 @@ add_test(NAME check_fuel_ladder_10N_n5
                  ${PROJECT_SOURCE_DIR}/docs/ladder/fuel/10N/n5/fuel.json)
 set_tests_properties(check_fuel_ladder_10N_n5 PROPERTIES LABELS fast TIMEOUT ${fast_timeout})
 # The committed ephemeris transfers re-integrated from their files' numbers with python3-erfa's
-# Moon and Sun at every step and scipy's DOP853 (scripts/check_ephemeris_transfer.py, exit 1 on
-# FAIL): 10 N's N_rev 5 and 5 N's fastest family, N_rev 8, from 2027-01-15, and 10 N's
-# minimum-fuel extremal (N_rev 5, 12 switches) from the same epoch, integrated across its switches.
-foreach(run 10N-n5-2027-01-15 5N-n8-2027-01-15 10N-fuel-n5-2027-01-15)
+# Moon and Sun at every step and scipy's DOP853 in Sundman's s (scripts/check_ephemeris_transfer.py,
+# exit 1 on FAIL): 10 N's N_rev 5 and 5 N's fastest family, N_rev 8, from 2027-01-15, and the
+# minimum-fuel extremals of 10 N (N_rev 5, 12 switches) and 5 N (N_rev 8, 4 switches) from the same
+# epoch, integrated across their switches (5 N's 20000 steps take ~22 s: slow).
+foreach(run 10N-n5-2027-01-15 5N-n8-2027-01-15 10N-fuel-n5-2027-01-15 5N-fuel-n8-2027-01-15)
   string(MAKE_C_IDENTIFIER ${run} id)
   add_test(NAME check_ephemeris_transfer_${id}
            COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check_ephemeris_transfer.py
                    ${PROJECT_SOURCE_DIR}/docs/ephemeris/${run}/ephemeris.json)
   set_tests_properties(check_ephemeris_transfer_${id} PROPERTIES LABELS fast TIMEOUT ${fast_timeout})
 endforeach()
+set_tests_properties(check_ephemeris_transfer__5N_fuel_n8_2027_01_15
+                     PROPERTIES LABELS slow TIMEOUT ${slow_timeout})
 target_link_libraries(ephemeris_test PRIVATE ERFA::erfa)  # checks our Moon and Sun against ERFA's
