@@ -482,7 +482,7 @@ EphemerisFuelContinuation ContinueFuelToEphemeris(const EphemerisProblem& proble
   NewtonOnFuel(
       [&](const indirect::Costate& l, bool with_jacobian) {
         return EvaluateEphemerisFuel(
-            problem, options.propagation, l, tf, eps, smoothing, with_jacobian);
+            problem, options.newton_propagation, l, tf, eps, smoothing, with_jacobian);
       },
       options,
       &lambda,

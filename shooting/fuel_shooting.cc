@@ -124,7 +124,10 @@ bool FuelOptions::IsValid(std::string* error) const {
     if (error != nullptr) *error = std::move(message);
     return false;
   };
-  if (!propagation.IsValid(error) || !reintegration.IsValid(error)) return false;
+  if (!propagation.IsValid(error) || !newton_propagation.IsValid(error) ||
+      !reintegration.IsValid(error)) {
+    return false;
+  }
   if (!(position_tolerance > 0.0) || !(velocity_tolerance > 0.0) || !(lm_tolerance > 0.0)) {
     return fail("FuelOptions: the tolerances must be > 0");
   }
@@ -526,7 +529,7 @@ bool BangBangNewton(const ShootingProblem& problem,
   }
   const bool ok = NewtonOnFuel(
       [&](const Costate& l, bool with_jacobian) {
-        return EvaluateFuel(problem, options.propagation, l, tf, 0.0, with_jacobian);
+        return EvaluateFuel(problem, options.newton_propagation, l, tf, 0.0, with_jacobian);
       },
       options,
       lambda,

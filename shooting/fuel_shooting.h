@@ -36,6 +36,7 @@
 #include "cr3bp/trajectory.h"
 #include "indirect/fuel_system.h"
 #include "shooting/arclength.h"
+#include "shooting/finest_tolerance.h"
 #include "shooting/shooting_solver.h"
 
 namespace lt3b::shooting {
@@ -123,9 +124,18 @@ struct FuelStep {
 };
 
 struct FuelOptions {
-  // Inside the solves (residuals and STM) and in the re-integration that judges the result.
+  // Inside the homotopy's solves (residuals and STM).
   cr3bp::IntegratorOptions propagation = cr3bp::IntegratorOptions::WithTolerance(1e-13);
-  cr3bp::IntegratorOptions reintegration = cr3bp::IntegratorOptions::WithTolerance(1e-14);
+  // Inside the bang-bang Newton (stage D), and in the re-integration that judges its result.
+  // Over the 6-14 revolutions of 8-3 N a bang-bang end point at 1e-14 still shares the solve's
+  // truncation error: solved at 1e-13 and judged at 1e-14 within 0.7-7.3e-9 VU, five of the
+  // ladder's fuel extremals ended 1.4-2.6e-8 VU from the target at 1e-16, where
+  // scripts/check_fuel.py's DOP853 in Sundman's s agreed; solved at 1e-15, all sixteen end
+  // within 6.4e-9 at 1e-16 and 1.2e-9 by the script (shooting/README.md, "Minimum fuel: the
+  // finish at 1e-15").
+  cr3bp::IntegratorOptions newton_propagation = cr3bp::IntegratorOptions::WithTolerance(1e-15);
+  cr3bp::IntegratorOptions reintegration =
+      cr3bp::IntegratorOptions::WithTolerance(kFinestCheckTolerance);
   // Converged: the bang-bang re-integration within these of the target (LU, VU) and of lm(tf) = 0.
   double position_tolerance = 1e-8;
   double velocity_tolerance = 1e-8;

@@ -124,10 +124,16 @@ foreach(file ladder/2N/n21_indirect.json ladder/9N/n6_indirect.json)
   set_tests_properties(check_indirect_${id} PROPERTIES LABELS fast TIMEOUT ${fast_timeout}
                        PASS_REGULAR_EXPRESSION "the file's tolerances: all met")
 endforeach()
-add_test(NAME check_fuel_ladder_10N_n5
-         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check_fuel.py
-                 ${PROJECT_SOURCE_DIR}/docs/ladder/fuel/10N/n5/fuel.json)
-set_tests_properties(check_fuel_ladder_10N_n5 PROPERTIES LABELS fast TIMEOUT ${fast_timeout})
+# Fuel extremals of 5 and 14 revolutions (10 N N_rev 5, 3 N N_rev 14): over 14 the bang-bang end
+# point needs the finish at 1e-15 and the check at 1e-16 (shooting/README.md, "Minimum fuel: the
+# finish at 1e-15").
+foreach(level 10N/n5 3N/n14)
+  string(MAKE_C_IDENTIFIER ${level} id)
+  add_test(NAME check_fuel_ladder_${id}
+           COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check_fuel.py
+                   ${PROJECT_SOURCE_DIR}/docs/ladder/fuel/${level}/fuel.json)
+  set_tests_properties(check_fuel_ladder_${id} PROPERTIES LABELS fast TIMEOUT ${fast_timeout})
+endforeach()
 # The committed ephemeris transfers re-integrated from their files' numbers with python3-erfa's
 # Moon and Sun at every step and scipy's DOP853 in Sundman's s (scripts/check_ephemeris_transfer.py,
 # exit 1 on FAIL): 10 N's N_rev 5 and 5 N's fastest family, N_rev 8, from 2027-01-15, and the

@@ -450,6 +450,7 @@ json_io::Json EphemerisFuelTransferToJson(const EphemerisFuelTransfer& transfer,
       {"min_switch_rate", r.min_switch_rate},
       {"lowest_step_altitude_km", LowestStepAltitudeKm(FuelTrajectory(r.samples), c.units.lu_km)}};
   j["tolerances"] = {{"propagation", options.fuel.propagation.rel_tolerance},
+                     {"newton_propagation", options.fuel.newton_propagation.rel_tolerance},
                      {"reintegration", options.fuel.reintegration.rel_tolerance},
                      {"pos_err_lu", options.fuel.position_tolerance},
                      {"vel_err_vu", options.fuel.velocity_tolerance},
