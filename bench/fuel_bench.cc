@@ -8,7 +8,7 @@
 #include "shooting/fuel_shooting.h"
 #include "shooting/solution_io.h"
 
-// Minimum fuel (issue 18's target: the 10 N 1.1 tf_min homotopy from the minimum-time extremal
+// Minimum fuel (the target: the 10 N 1.1 tf_min homotopy from the minimum-time extremal
 // under 30 s on this machine). From docs/10N/indirect_unconstrained.json (N_rev 5) and its fuel
 // solution docs/10N/fuel/fuel.json: one residual evaluation (with and without the Jacobian,
 // smoothed and bang-bang), the bang-bang Newton from a 1e-7 perturbation of the solution, and the

@@ -14,7 +14,7 @@
 #include "shooting/shoot_pipeline.h"
 #include "shooting/shooting_solver.h"
 
-// The shoot from an approximate solution (issue 4's target: 10 N under 2 s of wall time): the
+// The shoot from an approximate solution (the target: 10 N under 2 s of wall time): the
 // costate estimate on the approximate trajectory, then the single or the multiple-shooting solve,
 // from the stored files tests/data/<case>_seed1_approx.json (`lt3b approx --case <case> --seed 1`).
 // Each run is one full solve; the counters say what it found. Wall time (the machines' cores are
