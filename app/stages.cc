@@ -257,6 +257,13 @@ FollowStart ReadFollowFrom(const cr3bp::Case& c,
   return start;
 }
 
+namespace {
+
+// Going down from 3 N to 2 N the fastest count grows from 14 to 21 (docs/ladder).
+constexpr int kMaxWalkRotations = 12;
+
+}  // namespace
+
 ShotExtremal FollowFrom(const cr3bp::Case& c, const FollowStart& start, const ShootOptions& flags) {
   std::printf("continuation in thrust from %s: N_rev %d, tf %.9f TU at %g N\n",
               start.path.c_str(),
@@ -265,13 +272,16 @@ ShotExtremal FollowFrom(const cr3bp::Case& c, const FollowStart& start, const Sh
               start.from_thrust_n);
   shooting::ThrustFollowSummary follow;
   ShotExtremal shot;
-  shot.solution = shooting::FollowInThrust(shooting::ShootingProblem::FromCase(c),
-                                           start.extremal.solution,
-                                           start.from_thrust_n,
-                                           c.spacecraft.thrust_n,
-                                           PrintingPipelineOptions(flags),
-                                           shooting::ThrustContinuationOptions{},
-                                           &follow);
+  // A family asked for (--nrev) is followed alone; otherwise, where it ends short of the
+  // case's thrust, the next counts take over by rotation.
+  shot.solution = shooting::WalkInThrust(shooting::ShootingProblem::FromCase(c),
+                                         start.extremal.solution,
+                                         start.from_thrust_n,
+                                         c.spacecraft.thrust_n,
+                                         PrintingPipelineOptions(flags),
+                                         shooting::ThrustContinuationOptions{},
+                                         flags.family ? 0 : kMaxWalkRotations,
+                                         &follow);
   const shooting::ThrustContinuationTermination end = follow.thrust.termination;
   shot.summary.has_solution = end == shooting::ThrustContinuationTermination::kConverged ||
                               end == shooting::ThrustContinuationTermination::kNotConverged;

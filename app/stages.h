@@ -80,8 +80,9 @@ FollowStart ReadFollowFrom(const cr3bp::Case& c,
                            const std::string& path,
                            const ShootOptions& options,
                            const std::string& flag);
-// The extremal at c's thrust reached from start's family by continuation in thrust
-// (shooting::FollowInThrust, the bound applied at c's thrust); printed as Shoot prints its.
+// The extremal at c's thrust reached from start's family by continuation in thrust, the next
+// counts taking over by rotation where it ends short unless options.family asks for it alone
+// (shooting::WalkInThrust, the bound applied at c's thrust); printed as Shoot prints its.
 ShotExtremal FollowFrom(const cr3bp::Case& c,
                         const FollowStart& start,
                         const ShootOptions& options);

@@ -1,5 +1,6 @@
 #include "shooting/shoot_pipeline.h"
 
+#include <cmath>
 #include <optional>
 #include <stdexcept>
 #include <utility>
@@ -514,6 +515,99 @@ IndirectSolution FollowInThrust(const ShootingProblem& at_target,
                               &summary->unconstrained,
                               &summary->altitude,
                               &record);
+}
+
+IndirectSolution WalkInThrust(const ShootingProblem& at_target,
+                              const IndirectSolution& start,
+                              double from_thrust_n,
+                              double to_thrust_n,
+                              const PipelineOptions& options,
+                              const ThrustContinuationOptions& continuation,
+                              int max_rotations,
+                              ThrustFollowSummary* summary) {
+  const int direction = to_thrust_n < from_thrust_n ? 1 : -1;
+  IndirectSolution current = start;
+  double at = from_thrust_n;
+  std::string route = Format("N_rev %d", start.reintegration.n_rev);
+  // The last leg's method names its start ("thrust continuation from T N[ + altitude-bound
+  // continuation]"): the route goes in front of what follows that start. A walk that never left
+  // its family is FollowInThrust's, and keeps its record as it is.
+  const auto finish = [&](IndirectSolution solution, const std::string& tail) {
+    if (at == from_thrust_n && tail.empty()) return solution;
+    std::string& method = summary->record.method;
+    const std::string leg = Format("thrust continuation from %g N", at);
+    const std::string rest = method.rfind(leg, 0) == 0 ? method.substr(leg.size()) : "";
+    method = Format("thrust continuation from %g N, ", from_thrust_n) + route + tail + rest;
+    return solution;
+  };
+  for (int rotations = 0;; ++rotations) {
+    IndirectSolution solution =
+        FollowInThrust(at_target, current, at, to_thrust_n, options, continuation, summary);
+    const ThrustContinuationSummary& t = summary->thrust;
+    const bool ended_short = t.termination == ThrustContinuationTermination::kFold ||
+                             t.termination == ThrustContinuationTermination::kCurveStopped;
+    if (!ended_short || t.path.empty() || rotations == max_rotations) {
+      return finish(std::move(solution), "");
+    }
+    const double end = t.fold ? t.fold->thrust_n : t.path.back().thrust_n;
+    const double mid = std::sqrt(at * end);
+    // A family that ends at once leaves nowhere to rotate before its end.
+    if (!(std::abs(std::log(mid / at)) > 1e-3)) {
+      return finish(std::move(solution), Format(" (ends at %.6g N)", end));
+    }
+    ThrustContinuationSummary leg;
+    ThrustContinuationOptions to_mid = continuation;
+    if (options.interrupt) to_mid.arclength.interrupt = options.interrupt;
+    const IndirectSolution at_mid =
+        SolveByThrustContinuation(WithThrustRatio(at_target, at / to_thrust_n),
+                                  options.solver,
+                                  to_mid,
+                                  current.lambda0,
+                                  current.tf,
+                                  at,
+                                  mid,
+                                  &leg);
+    const int from_n_rev = current.reintegration.n_rev;
+    if (!leg.IsSolutionUsable()) {
+      return finish(std::move(solution),
+                    Format(" (ends at %.6g N); not reached again at %.6g N (%s)",
+                           end,
+                           mid,
+                           std::string(ToString(leg.termination)).c_str()));
+    }
+    RevolutionContinuationOptions rotation;
+    if (options.interrupt) rotation.arclength.interrupt = options.interrupt;
+    RevolutionContinuationSummary turn;
+    IndirectSolution rotated =
+        SolveByRevolutionContinuation(WithThrustRatio(at_target, mid / to_thrust_n),
+                                      options.solver,
+                                      rotation,
+                                      at_mid.lambda0,
+                                      at_mid.tf,
+                                      from_n_rev,
+                                      direction,
+                                      &turn);
+    Report(options,
+           Format("N_rev %d ends at %.6g N: rotation to %d at %.6g N: ",
+                  from_n_rev,
+                  end,
+                  from_n_rev + direction,
+                  mid) +
+               turn.BriefReport());
+    if (!turn.IsSolutionUsable() || !rotated.converged ||
+        rotated.reintegration.n_rev != from_n_rev + direction) {
+      return finish(std::move(solution),
+                    Format(" (ends at %.6g N); rotation to %d at %.6g N stopped (%s)",
+                           end,
+                           from_n_rev + direction,
+                           mid,
+                           std::string(ToString(turn.termination)).c_str()));
+    }
+    route +=
+        Format(" (ends at %.6g N); rotation to %d at %.6g N", end, from_n_rev + direction, mid);
+    current = std::move(rotated);
+    at = mid;
+  }
 }
 
 }  // namespace lt3b::shooting

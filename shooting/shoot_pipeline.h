@@ -184,6 +184,23 @@ IndirectSolution FollowInThrust(const ShootingProblem& at_target,
                                 const ThrustContinuationOptions& continuation,
                                 ThrustFollowSummary* summary);
 
+// FollowInThrust, and where the family ends short of to_thrust_n (its fold, or a curve that
+// stops as its cost multiplier vanishes), the next count takes over, as in the ladder
+// (validation/ladder.h, 3.): the family is followed halfway in ln T to where it ended, rotated
+// there by one revolution (SolveByRevolutionContinuation; +1 going down in thrust, where the
+// counts grow, -1 going up), and that family followed on; at most max_rotations rotations.
+// summary is the last leg's, its record's method the whole route ("thrust continuation from 3
+// N, N_rev 15; rotation to 16 at 2.81 N; ..."); where a rotation fails the walk ends there, with
+// the last leg's result and the failure in the route.
+IndirectSolution WalkInThrust(const ShootingProblem& at_target,
+                              const IndirectSolution& start,
+                              double from_thrust_n,
+                              double to_thrust_n,
+                              const PipelineOptions& options,
+                              const ThrustContinuationOptions& continuation,
+                              int max_rotations,
+                              ThrustFollowSummary* summary);
+
 }  // namespace lt3b::shooting
 
 #endif  // LT3B_SHOOTING_SHOOT_PIPELINE_H_

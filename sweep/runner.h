@@ -84,7 +84,7 @@ RunSummary RunTasks(const Plan& plan,
 // direct route failed is run again as `verify ... --follow-from FILE`, FILE the extremal without
 // the bound of the nearest solved level of its family, the tasks whose other axes (seed, nrev,
 // min_altitude_km) are its own: the family followed in thrust to the task's level
-// (shooting::FollowInThrust), its own approximate solution (the failed task's approx.json) kept
+// (shooting::WalkInThrust), its own approximate solution (the failed task's approx.json) kept
 // for the report. A level is solved when its task is done or its repair is; repairs run one at a
 // time, nearest first (|ln T - ln T_source|, then the lower id; a source above the task's thrust
 // before one below at equal distance), so that a level repaired can be the source of the next

@@ -16,6 +16,7 @@ set(slow_scan_resume_cli_test ScanResumeCliTest.ARerunReadsTheRowsBack)  # ~15 s
 set(slow_revolution_continuation_test
     RevolutionContinuationTest.FillsBothNeighboursOfTheTenNewtonExtremal)
 set(slow_shoot_pipeline_test ShootPipelineTest.AnInterruptSkipsTheStagesAfterIt)
+set(slow_thrust_continuation_test ThrustWalkTest.AFamilyThatEndsHandsOverToTheNextCountByRotation)  # ~60 s
 set(slow_sweep_cli_test SweepCliTest.ScanPlanIsCollectedFromItsScanJson)
 
 include(GoogleTest)

@@ -10,6 +10,7 @@
 #include "cr3bp/case.h"
 #include "cr3bp/file_io.h"
 #include "cr3bp/json_io.h"
+#include "shooting/shoot_pipeline.h"
 #include "shooting/solution_io.h"
 
 namespace lt3b::shooting {
@@ -141,6 +142,52 @@ TEST(ThrustContinuationTest, DtfDthrustAgreesWithTheMassCostateAndNeighbouringEx
   // Less thrust, a longer transfer.
   EXPECT_GT(at_9.tf, e.solution.tf);
   EXPECT_LT(difference, 0.0);
+}
+
+// Going down in thrust the 10 N N_rev 4 family ends (its cost multiplier vanishes near 8.91 N,
+// its tf doubled), and the walk rotates it to N_rev 5 halfway there and follows that to 8 N. The
+// ladder reached 8 N's N_rev 5 by another route (docs/ladder: the 9 N level's N_rev 5 followed
+// down, that from 10 N's by continuation and rotation at other levels): 1.858773782947763 TU
+// (docs/ladder/8N/n5_indirect.json); one family, so the two ends agree to the solves' 1e-9.
+TEST(ThrustWalkTest, AFamilyThatEndsHandsOverToTheNextCountByRotation) {
+  const cr3bp::Case c = cr3bp::BuiltinCase("10N");
+  const std::string path = std::string(LT3B_SOURCE_DIR) + "/tests/data/10N_scan_n3_indirect.json";
+  const RecordedExtremal start =
+      IndirectSolutionFromJson(json_io::Parse(ReadFile(path), path), c, path);
+  ASSERT_EQ(start.solution.reintegration.n_rev, 4);
+  const cr3bp::Case at_8 = cr3bp::CaseAtThrust(c, 8.0, "thrust_n");
+  ThrustFollowSummary summary;
+  const IndirectSolution walked = WalkInThrust(ShootingProblem::FromCase(at_8),
+                                               start.solution,
+                                               10.0,
+                                               8.0,
+                                               PipelineOptions{},
+                                               ThrustContinuationOptions{},
+                                               /*max_rotations=*/3,
+                                               &summary);
+  ASSERT_TRUE(summary.IsSolutionUsable())
+      << summary.record.method << ": " << summary.record.message;
+  EXPECT_TRUE(walked.converged);
+  EXPECT_EQ(walked.reintegration.n_rev, 5);
+  EXPECT_NEAR(walked.tf, 1.858773782947763, 1e-8);
+  std::printf("route: %s; tf %.12f TU\n", summary.record.method.c_str(), walked.tf);
+  EXPECT_NE(summary.record.method.find("N_rev 4 (ends at 8.9"), std::string::npos)
+      << summary.record.method;
+  EXPECT_NE(summary.record.method.find("rotation to 5 at"), std::string::npos)
+      << summary.record.method;
+
+  // No rotation allowed: the family's own end is where the walk stops.
+  ThrustFollowSummary alone;
+  WalkInThrust(ShootingProblem::FromCase(at_8),
+               start.solution,
+               10.0,
+               8.0,
+               PipelineOptions{},
+               ThrustContinuationOptions{},
+               /*max_rotations=*/0,
+               &alone);
+  EXPECT_FALSE(alone.IsSolutionUsable());
+  EXPECT_EQ(alone.thrust.termination, ThrustContinuationTermination::kCurveStopped);
 }
 
 }  // namespace
