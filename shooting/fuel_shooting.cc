@@ -340,6 +340,23 @@ StageResult RunStage(const std::string& name,
   return out;
 }
 
+// The residual and Jacobian of stages B and C, whose unknowns are w = [lambda / scale, p]: F and
+// [dF/dlambda scale | dF/dp].
+bool CostateAndParameterResidual(const FuelEvaluation& e,
+                                 double scale,
+                                 const FuelVector& d_p,
+                                 Eigen::VectorXd* f,
+                                 Eigen::MatrixXd* j) {
+  if (!e.ok) return false;
+  *f = e.residual;
+  if (j != nullptr) {
+    j->resize(7, 8);
+    j->leftCols<7>() = e.d_lambda * scale;
+    j->col(7) = d_p;
+  }
+  return true;
+}
+
 // Stage B: lambda / s and tf, at eps from lambda at tf0 to tf1.
 StageResult ContinueOnTf(const ShootingProblem& problem,
                          const FuelOptions& options,
@@ -357,14 +374,7 @@ StageResult ContinueOnTf(const ShootingProblem& problem,
     const Costate l = scale * w.head<7>();
     const FuelEvaluation& e = curve.last =
         EvaluateFuel(problem, options.propagation, l, w[7], eps, j != nullptr);
-    if (!e.ok) return false;
-    *f = e.residual;
-    if (j != nullptr) {
-      j->resize(7, 8);
-      j->leftCols<7>() = e.d_lambda * scale;
-      j->col(7) = e.d_tf;
-    }
-    return true;
+    return CostateAndParameterResidual(e, scale, e.d_tf, f, j);
   };
   curve.step = [eps](const Eigen::VectorXd& w, FuelStep* step) {
     step->tf = w[7];
@@ -398,14 +408,7 @@ StageResult ContinueOnEps(const ShootingProblem& problem,
     const double eps = std::pow(10.0, w[7]);
     const FuelEvaluation& e = curve.last =
         EvaluateFuel(problem, options.propagation, l, tf, eps, j != nullptr);
-    if (!e.ok) return false;
-    *f = e.residual;
-    if (j != nullptr) {
-      j->resize(7, 8);
-      j->leftCols<7>() = e.d_lambda * scale;
-      j->col(7) = e.d_eps * eps * std::numbers::ln10;
-    }
-    return true;
+    return CostateAndParameterResidual(e, scale, e.d_eps * eps * std::numbers::ln10, f, j);
   };
   curve.step = [tf](const Eigen::VectorXd& w, FuelStep* step) {
     step->tf = tf;
