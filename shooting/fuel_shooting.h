@@ -128,7 +128,7 @@ struct FuelOptions {
   cr3bp::IntegratorOptions propagation = cr3bp::IntegratorOptions::WithTolerance(1e-13);
   // Inside the bang-bang Newton (stage D), and in the re-integration that judges its result.
   // Over the 6-14 revolutions of 8-3 N a bang-bang end point at 1e-14 still shares the solve's
-  // truncation error: solved at 1e-13 and judged at 1e-14 within 0.7-7.3e-9 VU, five of the
+  // truncation error: solved at 1e-13 and judged at 1e-14 within 0.8-7.3e-9 VU, five of the
   // ladder's fuel extremals ended 1.4-2.6e-8 VU from the target at 1e-16, where
   // scripts/check_fuel.py's DOP853 in Sundman's s agreed; solved at 1e-15, all sixteen end
   // within 6.4e-9 at 1e-16 and 1.2e-9 by the script (shooting/README.md, "Minimum fuel: the
