@@ -118,7 +118,7 @@ Action AddFuelCommand(CLI::App& app) {
       if (!options.extremal) return kExitRunFailed;
       options.extremal_source = "lt3b shoot";
     }
-    return validation::RunFuel(c, options).Succeeded() ? 0 : kExitRunFailed;
+    return validation::RunFuel(c, options).IsSolutionUsable() ? 0 : kExitRunFailed;
   };
 }
 

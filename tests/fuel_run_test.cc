@@ -177,7 +177,7 @@ TEST(FuelRunTest, AtTheMinimumTimeItWritesTheMinimumTimeTransfer) {
   FuelRunOptions o = FromTenNRev5("tf_min");
   o.tf_ratio = 1.0;
   const FuelRunSummary summary = RunFuel(e.c, o);
-  ASSERT_TRUE(summary.Succeeded()) << summary.message;
+  ASSERT_TRUE(summary.IsSolutionUsable()) << summary.message;
   ASSERT_EQ(summary.families.size(), 1u);
   const FuelFamilyRun& run = summary.families.front();
   EXPECT_EQ(run.n_rev, 5);
@@ -210,7 +210,7 @@ TEST(FuelRunTest, ItReachesTheCommittedTransferAndReportsEveryStep) {
     ++lines[line.substr(prefix.size(), line.find(' ', prefix.size()) - prefix.size())];
   };
   const FuelRunSummary summary = RunFuel(e.c, o);
-  ASSERT_TRUE(summary.Succeeded()) << summary.message;
+  ASSERT_TRUE(summary.IsSolutionUsable()) << summary.message;
   const shooting::FuelSweepPoint& p = summary.families.front().points.back();
   const std::string committed = std::string(LT3B_SOURCE_DIR) + "/tests/data/10N_fuel.json";
   const json_io::Json j = json_io::Parse(ReadFile(committed), committed);

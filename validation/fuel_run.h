@@ -97,7 +97,7 @@ struct FuelRunSummary {
   std::vector<std::string> files;       // fuel_families.md with a ladder
   std::string message;                  // why, when not kConverged
 
-  bool Succeeded() const { return status == FuelRunStatus::kConverged; }
+  bool IsSolutionUsable() const { return status == FuelRunStatus::kConverged; }
 };
 
 // Runs the homotopies of options on case c (its thrust picks a ladder's level).

@@ -49,7 +49,7 @@ struct FuelFamily {
 };
 struct FuelResult {
   std::string status;
-  bool converged = false;  // FuelRunSummary::Succeeded: the command's exit 0
+  bool converged = false;  // FuelRunSummary::IsSolutionUsable: the command's exit 0
   std::string message;
   std::vector<FuelFamily> families;
   std::vector<std::string> files;
@@ -57,7 +57,7 @@ struct FuelResult {
 
 FuelResult FuelResultOf(const cr3bp::Case& c, const validation::FuelRunSummary& summary) {
   FuelResult r{std::string(validation::ToString(summary.status)),
-               summary.Succeeded(),
+               summary.IsSolutionUsable(),
                summary.message,
                {},
                summary.files};
