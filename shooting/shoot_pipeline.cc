@@ -529,15 +529,14 @@ IndirectSolution WalkInThrust(const ShootingProblem& at_target,
   IndirectSolution current = start;
   double at = from_thrust_n;
   std::string route = Format("N_rev %d", start.reintegration.n_rev);
-  // The last leg's method names its start ("thrust continuation from T N[ + altitude-bound
-  // continuation]"): the route goes in front of what follows that start. A walk that never left
-  // its family is FollowInThrust's, and keeps its record as it is.
+  // The last leg's method is FollowInThrust's, "thrust continuation from <at> N" and what the
+  // bound added: the route replaces that start. A walk that never left its family keeps it.
   const auto finish = [&](IndirectSolution solution, const std::string& tail) {
     if (at == from_thrust_n && tail.empty()) return solution;
-    std::string& method = summary->record.method;
-    const std::string leg = Format("thrust continuation from %g N", at);
-    const std::string rest = method.rfind(leg, 0) == 0 ? method.substr(leg.size()) : "";
-    method = Format("thrust continuation from %g N, ", from_thrust_n) + route + tail + rest;
+    summary->record.method.replace(
+        0,
+        Format("thrust continuation from %g N", at).size(),
+        Format("thrust continuation from %g N, ", from_thrust_n) + route + tail);
     return solution;
   };
   for (int rotations = 0;; ++rotations) {
