@@ -1,7 +1,9 @@
 #include "shooting/solution_io.h"
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -51,6 +53,53 @@ Json TolerancesJson(const SolveTolerances& t) {
           {"touch_radial_speed_vu", t.velocity},
           {"transversality", t.transversality},
           {"residual", t.residual}};
+}
+
+// What ToJson writes of a record beside its status and tolerances, read back when present (files
+// of older versions lack some), so that a file read and written again keeps how it was reached.
+void ReadRecordRest(const json_io::Reader& file, SolveRecord* record) {
+  if (file.Has("method")) record->method = file.String("method");
+  if (file.Has("message")) record->message = file.String("message");
+  if (file.Has("source")) record->source = file.String("source");
+  if (file.Has("iterations")) record->iterations = file.Integer("iterations");
+  if (file.Has("wall_s")) record->wall_s = file.Number("wall_s");
+  if (file.Has("altitude_continuation") && !file.Field("altitude_continuation").is_null()) {
+    const json_io::Reader a = file.Object("altitude_continuation");
+    SolveRecord::Altitude altitude;
+    altitude.termination = a.String("termination");
+    altitude.start_bound_km = a.Number("start_bound_km");
+    altitude.reached_bound_km = a.Number("reached_bound_km");
+    const Json& changes = a.Field("changes");
+    if (!changes.is_array()) a.Fail("changes", "must be an array of strings");
+    for (const Json& change : changes) {
+      if (!change.is_string()) a.Fail("changes", "must be an array of strings");
+      altitude.changes.push_back(change.get<std::string>());
+    }
+    for (const json_io::Reader& point : a.Objects("path")) {
+      AltitudePathPoint p{point.Number("bound_km"), point.Number("tf"), {}};
+      for (const json_io::Reader& t : point.Objects("touches")) {
+        p.touches.push_back(Touch{t.Number("t"), t.Number("nu")});
+      }
+      altitude.path.push_back(std::move(p));
+    }
+    record->altitude = std::move(altitude);
+  }
+  if (file.Has("thrust_continuation") && !file.Field("thrust_continuation").is_null()) {
+    const json_io::Reader t = file.Object("thrust_continuation");
+    SolveRecord::Thrust thrust;
+    thrust.from_thrust_n = t.Number("from_thrust_n");
+    thrust.termination = t.String("termination");
+    for (const json_io::Reader& point : t.Objects("path")) {
+      ThrustPathPoint p;
+      p.thrust_n = point.Number("thrust_n");
+      p.tf = point.Number("tf");
+      // JSON has no infinity: the writer's null is a fold's infinite slope.
+      p.dtf_dthrust = point.Field("dtf_dthrust").is_null() ? std::numeric_limits<double>::infinity()
+                                                           : point.Number("dtf_dthrust");
+      thrust.path.push_back(p);
+    }
+    record->thrust = std::move(thrust);
+  }
 }
 
 }  // namespace
@@ -207,6 +256,11 @@ RecordedExtremal IndirectSolutionFromJson(const Json& j,
       s.touches.push_back(t);
     }
   }
+  ReadRecordRest(file, &out.record);
+  if (file.Has("residual")) {
+    const std::vector<double> r = file.Numbers("residual", kPhysicalResidualSize);
+    s.residual = Eigen::Map<const Eigen::Matrix<double, kPhysicalResidualSize, 1>>(r.data());
+  }
   // Files written before the tolerances were recorded were judged by the defaults.
   if (file.Has("tolerances") && !file.Field("tolerances").is_null()) {
     const json_io::Reader t = file.Object("tolerances");
@@ -245,6 +299,49 @@ RecordedExtremal IndirectSolutionFromJson(const Json& j,
                   ", got " + std::to_string(n_rev));
   }
   return out;
+}
+
+std::optional<RecordedExtremal> JudgedAgain(const ShootingProblem& problem,
+                                            RecordedExtremal extremal,
+                                            double check_tolerance,
+                                            const std::function<void(const std::string&)>& report) {
+  SolveRecord& record = extremal.record;
+  const SolveTolerances recorded =
+      record.tolerances.value_or(TolerancesOf(ShootingSolver::Options{}));
+  // The file's tolerances went through a decimal text: 1e-16 may come back an ulp away.
+  const bool looser = recorded.check_rel > check_tolerance * (1.0 + 1e-9) ||
+                      recorded.check_abs > check_tolerance * (1.0 + 1e-9);
+  if (!extremal.IsConverged() || !looser) return std::nullopt;
+  ShootingSolver::Options options = WithTolerances({}, recorded);
+  options.reintegration = cr3bp::IntegratorOptions::WithTolerance(check_tolerance);
+  IndirectSolution& s = extremal.solution;
+  const auto started = std::chrono::steady_clock::now();
+  s.reintegration = ShootingSolver(problem, options)
+                        .Reintegrate(s.lambda0, s.tf, &s.trajectory, s.touches, s.tau);
+  const ConvergenceCheck check = CheckConvergence(
+      problem, options, s.reintegration, static_cast<int>(s.touches.size()), s.tau);
+  s.converged = check.converged;
+  ShootingSolver::Summary summary;
+  summary.status = s.converged ? ShootingStatus::kConverged : ShootingStatus::kNotConverged;
+  summary.message = Format("judged again at %s (the file's check: %s): ",
+                           ShortestDecimal(check_tolerance).c_str(),
+                           ShortestDecimal(recorded.check_rel).c_str()) +
+                    check.message;
+  summary.tolerances = TolerancesOf(options);
+  summary.wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  if (report) report(summary.message);
+  if (!s.converged) {
+    Tightening tightening;
+    tightening.tightest_solve_tolerance = check_tolerance;
+    s = SolveTighter(problem, options, tightening, std::move(s), &summary, report);
+  }
+  record.status = summary.status;
+  record.message = summary.message;
+  record.tolerances = summary.tolerances;
+  record.iterations += summary.iterations;
+  record.wall_s += summary.wall_s;
+  return extremal;
 }
 
 std::string TrajectoryCsv(const cr3bp::Trajectory& t) {

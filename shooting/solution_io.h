@@ -3,6 +3,7 @@
 
 // The indirect solution file (docs/formats.md, "indirect.json") and the extremal's CSV.
 
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -75,13 +76,31 @@ nlohmann::json UnconstrainedToJson(const IndirectSolution& unconstrained,
 // The extremal a file written for case c states, re-derived from its numbers: lambda0, tf, the
 // touches' times and multipliers and a free phase's tau (on the halo of its arrival) re-integrated
 // and judged by CheckConvergence with the file's tolerances (the defaults for a file that records
-// none), so that the residuals, altitudes, jumps and trajectory are recomputed, not trusted. The
-// record holds the file's status (how the solve that wrote it ended; "converged" must agree) and
-// tolerances. InputError names the file and the field of anything missing, malformed, belonging to
-// another case, or an n_rev the re-integration does not count.
+// none), so that the altitudes, jumps and trajectory are recomputed, not trusted. The record holds
+// the file's status (how the solve that wrote it ended; "converged" must agree), tolerances and
+// the rest of what ToJson wrote of it (method, message, source, iterations, wall time, the
+// continuations' paths), and the solution the residual of the solve, so that ToJson writes the file
+// again as it was. InputError names the file and the field of anything missing, malformed,
+// belonging to another case, or an n_rev the re-integration does not count.
 RecordedExtremal IndirectSolutionFromJson(const nlohmann::json& j,
                                           const cr3bp::Case& c,
                                           const std::string& source);
+
+// extremal, read from a file for problem (IndirectSolutionFromJson) and converged there, judged
+// again by a re-integration at check_tolerance (both RKF78 tolerances; the LU and VU rule as the
+// file states it) when the file was judged looser, and where it misses there solved again from its
+// numbers with the solve's integration ten times tighter per solve down to check_tolerance
+// (SolveTighter). Over 33-56 revolutions 1e-14 shares the solve's truncation error: files of
+// docs/ladder judged converged there ended up to 7.6e-9 VU from the target at 1e-16. The record
+// keeps its method, source and continuations; its status, message and tolerances become the
+// judgement's, its iterations and wall time add the solves'. A file judged at check_tolerance or
+// tighter, or not converged, is none: nothing to judge again. report, if set, gets the judgement
+// and one line per solve.
+std::optional<RecordedExtremal> JudgedAgain(
+    const ShootingProblem& problem,
+    RecordedExtremal extremal,
+    double check_tolerance,
+    const std::function<void(const std::string&)>& report = {});
 
 // t, synodic state, m and the unit thrust vector (synodic), one row per sample.
 std::string TrajectoryCsv(const cr3bp::Trajectory& trajectory);

@@ -234,6 +234,8 @@ struct Walk {
       level.rows.push_back(std::move(row));
     }
     Sort(&level);
+    // The scan judges at its default, 1e-14: its files are judged again as an earlier run's are.
+    JudgeAgain(&level);
     return level;
   }
 
@@ -278,6 +280,52 @@ struct Walk {
           shooting::IndirectSolutionFromJson(json_io::Parse(ReadFile(path), path), at, path);
       if (file.solution.converged) row.unconstrained = std::move(file.solution);
     }
+  }
+
+  // The files of an earlier run's level judged looser than kCheckTolerance (the ladder judged at
+  // 1e-14 before it judged at 1e-16), judged again there and solved again where they miss
+  // (shooting::JudgedAgain), written again and their rows updated; whether any was.
+  bool JudgeAgain(LadderLevel* level) const {
+    const cr3bp::Case at = cr3bp::CaseAtThrust(c, level->thrust_n, "thrust");
+    cr3bp::Case free = at;
+    free.approx.min_altitude_km.reset();
+    bool changed = false;
+    for (LadderRow& row : level->rows) {
+      if (row.file.empty()) continue;
+      for (const bool unconstrained : {false, true}) {
+        if (unconstrained && row.unconstrained_file == row.file) break;
+        const cr3bp::Case& problem_case = unconstrained ? free : at;
+        const std::string path =
+            (std::filesystem::path(o.dir) / (unconstrained ? row.unconstrained_file : row.file))
+                .string();
+        const std::optional<shooting::RecordedExtremal> again =
+            shooting::JudgedAgain(ShootingProblem::FromCase(problem_case),
+                                  shooting::IndirectSolutionFromJson(
+                                      json_io::Parse(ReadFile(path), path), problem_case, path),
+                                  kCheckTolerance,
+                                  [this](const std::string& line) { Say(o, "    " + line); });
+        if (!again) continue;
+        const IndirectSolution& s = again->solution;
+        Say(o,
+            Format("  %g N N_rev %d%s judged again at %g: %s",
+                   level->thrust_n,
+                   row.n_rev,
+                   unconstrained ? " without the bound" : "",
+                   kCheckTolerance,
+                   again->IsConverged() ? "converged" : "not converged"));
+        WriteFileAtomically(path, json_io::Dump(shooting::ToJson(s, again->record, problem_case)));
+        changed = true;
+        if (unconstrained || row.unconstrained_file == row.file) row.unconstrained_tf = s.tf;
+        if (unconstrained) continue;
+        row.converged = again->IsConverged() && s.converged;
+        row.tf = s.tf;
+        row.m_p = s.m_p;
+        row.min_altitude_km = s.reintegration.min_altitude.earth_km;
+        row.touches = static_cast<int>(s.touches.size());
+      }
+    }
+    if (changed) Sort(level);
+    return changed;
   }
 
   // Family r of level from_thrust_n followed to case at's level: the row reached, or where its
@@ -606,6 +654,9 @@ LadderResult RunLadder(const cr3bp::Case& c, const LadderOptions& o) {
                            RowOf(done[t].rows, *l.fastest)->tf)
                   : Format("level %g N done: no converged family", t));
   };
+  for (auto& [thrust, level] : done) {
+    if (walk.JudgeAgain(&level)) write();
+  }
   if (done.count(levels[start]) == 0) finish_level(walk.Start());
   // Down in thrust, then up, each from its neighbour.
   const auto reached = [](const LadderLevel& level) {

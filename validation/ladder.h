@@ -20,8 +20,10 @@
 // Each level's files are written whole, then the ladder's file, before the next level starts;
 // a rerun with the same settings reads the ladder's file and the families' files of its last
 // levels and goes on from there; a level that no family reached is computed again. Every solve
-// is judged at RKF78 1e-16 and tightened down to 1e-16 (ladder.cc says why). The walk starts at the
-// case's thrust; a range that does not hold it is widened to it.
+// is judged at RKF78 1e-16 and tightened down to 1e-16 (ladder.cc says why); a rerun first judges
+// the files of earlier runs judged looser again at 1e-16, solves those that miss again
+// (shooting::JudgedAgain) and rewrites them and their rows. The walk starts at the case's thrust;
+// a range that does not hold it is widened to it.
 
 #include <array>
 #include <functional>
