@@ -19,6 +19,7 @@ lt3b_add_stage(cr3bp
   events.cc
   file_io.cc
   halo.cc
+  halo_run.cc
   integrator.cc
   json_io.cc
   lagrange.cc

@@ -85,6 +85,12 @@ void BallisticStmSystem::operator()(const BallisticStmState& y,
 
 std::string_view ToString(HaloHold hold) { return hold == HaloHold::kZ0 ? "z0" : "x0"; }
 
+HaloHold ParseHaloHold(std::string_view text, const std::string& field) {
+  if (text == "z0") return HaloHold::kZ0;
+  if (text == "x0") return HaloHold::kX0;
+  throw InputError(field + " must be z0 or x0, got '" + std::string(text) + "'");
+}
+
 double LagrangeX(double mu, LagrangePoint point) {
   return point == LagrangePoint::kL1 ? LagrangeL1(mu) : LagrangeL2(mu);
 }

@@ -95,6 +95,8 @@ enum class HaloHold {
   kX0,  // x0 fixed, z0 and vy0 corrected
 };
 std::string_view ToString(HaloHold hold);  // "z0", "x0"
+// "z0" or "x0"; otherwise an InputError "<field> must be z0 or x0, got '<text>'".
+HaloHold ParseHaloHold(std::string_view text, const std::string& field);
 
 struct HaloCorrectorOptions {
   HaloHold hold = HaloHold::kZ0;

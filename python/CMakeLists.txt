@@ -28,7 +28,7 @@ find_package(pybind11 2.10 CONFIG REQUIRED)
 set(LT3B_PYTHON_DIR ${PROJECT_BINARY_DIR}/python CACHE INTERNAL "")
 # NO_EXTRAS: no LTO, which the static stage libraries do not have and which doubles the link.
 pybind11_add_module(lt3b_python MODULE NO_EXTRAS
-                    src/module.cc src/common.cc src/cr3bp.cc src/approx.cc src/indirect.cc
+                    src/module.cc src/common.cc src/cr3bp.cc src/halo.cc src/approx.cc src/indirect.cc
                     src/shooting.cc src/validation.cc src/export.cc src/ladder.cc)
 set_target_properties(lt3b_python PROPERTIES
   OUTPUT_NAME _lt3b

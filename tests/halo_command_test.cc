@@ -65,7 +65,7 @@ TEST(HaloCommandTest, PublishedMuMakesTheTargetPeriodic) {
   ASSERT_EQ(run.exit_code, 0) << run.stderr_text;
   const nlohmann::json j = nlohmann::json::parse(ReadText(out));
   EXPECT_EQ(j["mu"].get<double>(), kPublishedMu);
-  EXPECT_EQ(j["mu_source"], "--mu");
+  EXPECT_EQ(j["mu_source"], "given");
   EXPECT_LT(j["target_offset"]["pos"].get<double>(), kPeriodic);
   EXPECT_LT(j["target_offset"]["vel"].get<double>(), kPeriodic);
   EXPECT_EQ(j["correction"]["iterations"].get<int>(), 0);

@@ -148,6 +148,7 @@ shooting::ShootSettings ShootSettingsOf(int max_iterations,
 // ---- registration, in module.cc's order ----
 
 void RegisterCr3bp(py::module_& m);       // Case and its parts, Trajectory, Cr3bpSystem, propagate
+void RegisterHalo(py::module_& m);        // HaloResult, halo
 void RegisterApprox(py::module_& m);      // ApproxResult, approx
 void RegisterIndirect(py::module_& m);    // CostateGuess, guess, MinTimeSystem, propagate
 void RegisterShooting(py::module_& m);    // IndirectResult, shoot

@@ -18,7 +18,8 @@ namespace {
 constexpr char kModuleDoc[] = R"doc(
 lt3b: low-thrust minimum-time transfers in the Earth-Moon CR3BP (GTO to L1 halo).
 
-The C++ stages of the command line, exposed as they are: approx (Fourier/DPSO approximate
+The C++ stages of the command line, exposed as they are: halo (a periodic halo orbit, the
+target's or Richardson's, corrected), approx (Fourier/DPSO approximate
 solution), guess (costate estimate), shoot (Ceres shooting of the minimum-time extremal), verify
 (both, beside the published values), scan (one extremal per revolution count), fuel (minimum
 fuel at a fixed tf), ladder (the families over a range of thrust levels), ephemeris (an
@@ -56,6 +57,7 @@ PYBIND11_MODULE(_lt3b, m) {
       "is allowed, as the command line's one-line error does.";
 
   RegisterCr3bp(m);
+  RegisterHalo(m);
   RegisterApprox(m);
   RegisterIndirect(m);
   RegisterShooting(m);
