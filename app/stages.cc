@@ -144,12 +144,13 @@ void AddShootOptions(CLI::App* cmd, ShootOptions* options) {
   AddArrivalOption(cmd, &options->arrival);
 }
 
-void AddArrivalOption(CLI::App* cmd, std::string* arrival) {
+void AddArrivalOption(CLI::App* cmd, cr3bp::Arrival* arrival) {
   // A validator, so that a bad value is refused before any stage runs.
-  cmd->add_option("--arrival",
-                  *arrival,
-                  "point (the fixed target, default) or halo (anywhere on the target's halo, the "
-                  "insertion phase free)")
+  cmd->add_option_function<std::string>(
+         "--arrival",
+         [arrival](const std::string& text) { *arrival = cr3bp::ParseArrival(text, "--arrival"); },
+         "point (the fixed target, default) or halo (anywhere on the target's halo, the "
+         "insertion phase free)")
       ->check(CLI::Validator([](const std::string& text) { return cr3bp::ArrivalError(text); },
                              "point|halo"));
 }
@@ -236,9 +237,9 @@ FollowStart ReadFollowFrom(const cr3bp::Case& c,
                            const std::string& path,
                            const ShootOptions& flags,
                            const std::string& flag) {
-  if (flags.arrival != "point") {
+  if (flags.arrival != cr3bp::Arrival::kPoint) {
     throw InputError(flag + ": the continuation in thrust is of the fixed target; --arrival " +
-                     flags.arrival + " is not available with it");
+                     std::string(cr3bp::ToString(flags.arrival)) + " is not available with it");
   }
   // The file's thrust from its engine: the same mass and exhaust velocity (the header check
   // below holds them to c's), so tmax scales with thrust. Twelve digits: the file's 17 carry the

@@ -23,7 +23,7 @@ struct ApproxOptions {
 };
 // --arrival point|halo, refused before any stage runs when it is neither. `approx` binds it to
 // its settings; the stages after the approximate one (shoot, verify, scan) to ShootOptions.
-void AddArrivalOption(CLI::App* cmd, std::string* arrival);
+void AddArrivalOption(CLI::App* cmd, cr3bp::Arrival* arrival);
 // --optimizer and --threads: what every command that runs the swarm takes (scan offers no more).
 void AddSwarmOptions(CLI::App* cmd, ApproxOptions* options);
 // AddSwarmOptions, --from, --no-polish and --quiet.

@@ -275,14 +275,15 @@ struct ApproxSettings {
   bool polish = true;
   int threads = 0;  // the swarm's and the screening's (0: all cores)
   Optimizer optimizer = Optimizer::kDpso;
-  std::string arrival = "point";  // "point" or "halo" (cr3bp::ResolveArrival)
+  cr3bp::Arrival arrival = cr3bp::Arrival::kPoint;  // the halo's from cr3bp::ResolveArrival
   // The names InputError gives them (the command line's "--optimizer", "--arrival").
   std::string optimizer_field = "optimizer";
   std::string arrival_field = "arrival";
 
   // Options::FromCase(c) with these. Throws InputError naming optimizer_field when the case's
-  // swarm is smaller than the optimiser's population, or arrival_field (cr3bp::ResolveArrival), and
-  // RunFailure when the case's target corrects onto no halo.
+  // swarm is smaller than the optimiser's population, or arrival_field for a halo arrival on a
+  // target that is no perpendicular crossing (cr3bp::ResolveArrival), and RunFailure when the
+  // case's target corrects onto no halo.
   ApproxSolver::Options ToOptions(const cr3bp::Case& c) const;
 };
 

@@ -515,18 +515,24 @@ CaseHalo CorrectCaseTarget(const Case& c, HaloCorrectorOptions options, double m
   return out;
 }
 
-std::string ArrivalError(const std::string& arrival) {
-  if (arrival == "point" || arrival == "halo") return "";
-  return "must be point or halo, got '" + arrival + "'";
+std::string_view ToString(Arrival arrival) { return arrival == Arrival::kPoint ? "point" : "halo"; }
+
+std::string ArrivalError(std::string_view text) {
+  if (text == "point" || text == "halo") return "";
+  return "must be point or halo, got '" + std::string(text) + "'";
+}
+
+Arrival ParseArrival(std::string_view text, const std::string& field) {
+  if (const std::string error = ArrivalError(text); !error.empty()) {
+    throw InputError(field + " " + error);
+  }
+  return text == "point" ? Arrival::kPoint : Arrival::kHalo;
 }
 
 std::optional<HaloArrival> ResolveArrival(const Case& c,
-                                          const std::string& arrival,
+                                          Arrival arrival,
                                           const std::string& field) {
-  if (const std::string error = ArrivalError(arrival); !error.empty()) {
-    throw InputError(field + " " + error);
-  }
-  if (arrival == "point") return std::nullopt;
+  if (arrival == Arrival::kPoint) return std::nullopt;
   const CaseHalo halo = CorrectCaseTarget(c, HaloCorrectorOptions{}, c.mu);
   if (halo.correction.summary.status == HaloStatus::kNotAPerpendicularCrossing) {
     throw InputError(field + " halo: case " + c.name +

@@ -230,17 +230,21 @@ struct HaloArrival {
   HaloOrbit orbit;
   double target_tau = 0.0;  // TU from orbit.initial() along the ballistic flow
 };
-// "" when arrival is "point" or "halo", else what is wrong with it ("must be point or halo, got
-// 'x'"): the one check of the setting, which the command line runs at parsing and the Python
-// module before a stage, and ResolveArrival itself.
-std::string ArrivalError(const std::string& arrival);
-// The arrival that arrival names for case c: none for "point" (the paper's fixed target), the
-// case's halo (CorrectCaseTarget, as `lt3b halo --case` reports it) for "halo". Throws InputError
-// naming field (the caller's name for the setting) for any other value or a target that is not a
-// perpendicular y = 0 crossing, and RunFailure (cr3bp/input_error.h) when the correction does not
-// converge.
+// Where a transfer must end: the paper's fixed target, or anywhere on the target's halo (the
+// insertion phase free).
+enum class Arrival { kPoint, kHalo };
+std::string_view ToString(Arrival arrival);  // "point", "halo"
+// "" when text is "point" or "halo", else what is wrong with it ("must be point or halo, got
+// 'x'"): the one check of the setting's text, which the command line runs at parsing.
+std::string ArrivalError(std::string_view text);
+// The arrival text names; otherwise an InputError "<field> must be point or halo, got '<text>'".
+Arrival ParseArrival(std::string_view text, const std::string& field);
+// The halo a problem of case c arrives on: none for kPoint, the case's halo (CorrectCaseTarget,
+// as `lt3b halo --case` reports it) for kHalo. Throws InputError naming field (the caller's name
+// for the setting) for a target that is not a perpendicular y = 0 crossing, and RunFailure
+// (cr3bp/input_error.h) when the correction does not converge.
 std::optional<HaloArrival> ResolveArrival(const Case& c,
-                                          const std::string& arrival,
+                                          Arrival arrival,
                                           const std::string& field = "arrival");
 
 }  // namespace lt3b::cr3bp

@@ -36,8 +36,8 @@ std::optional<Vector6> OnePeriodReturn(const Vector6& start,
   BallisticState y0;
   for (int i = 0; i < 6; ++i) y0[i] = start[i];
   const Model model{Frame::kSynodic, orbit.mu(), options.lu_km, 0.0};
-  const auto run = Propagate(
-      BallisticSystem{orbit.mu()}, model, y0, 0.0, orbit.period(), options.integrator);
+  const auto run =
+      Propagate(BallisticSystem{orbit.mu()}, model, y0, 0.0, orbit.period(), options.integrator);
   if (!run.ok()) return std::nullopt;
   return Vector6(Eigen::Map<const Vector6>(run.y.data()) - start);
 }
@@ -78,8 +78,8 @@ HaloRun RunHalo(const Case& c, const HaloRunOptions& o) {
                  std::string(ToString(o.lagrange)).c_str(),
                  *o.az_km));
     }
-    run.richardson = HaloRun::Richardson{RichardsonGuess(run.mu, o.lagrange, o.branch, az),
-                                         *o.az_km, o.branch};
+    run.richardson =
+        HaloRun::Richardson{RichardsonGuess(run.mu, o.lagrange, o.branch, az), *o.az_km, o.branch};
     run.start = run.richardson->guess.initial;
     run.lagrange = o.lagrange;
     run.correction = CorrectHalo(run.start, run.mu, run.corrector);
@@ -91,7 +91,8 @@ HaloRun RunHalo(const Case& c, const HaloRunOptions& o) {
     run.correction = from_case.correction;
   }
   if (run.correction.summary.status == HaloStatus::kNotAPerpendicularCrossing) {
-    throw InputError("case " + c.name + ": boundary.target is not a perpendicular y = 0 crossing: " +
+    throw InputError("case " + c.name +
+                     ": boundary.target is not a perpendicular y = 0 crossing: " +
                      run.correction.summary.message);
   }
   if (!run.correction.summary.IsSolutionUsable()) {

@@ -70,16 +70,16 @@ struct ShootSettings {
   double check_tolerance = ShootingSolver::Options{}.reintegration.rel_tolerance;
   bool keep_family = false;   // PipelineOptions::keep_family; set by scan, not a flag
   std::optional<int> family;  // PipelineOptions::family: the commands' --nrev
-  // "point" (the paper's fixed target) or "halo" (the insertion phase on the target's halo
-  // free: FreeTheArrivalPhase); the problem carries the halo (WithArrival).
-  std::string arrival = "point";
+  // The paper's fixed target, or the insertion phase on the target's halo free
+  // (FreeTheArrivalPhase); the problem carries the halo (WithArrival).
+  cr3bp::Arrival arrival = cr3bp::Arrival::kPoint;
   // The name InputError gives the arrival (the command line's "--arrival").
   std::string arrival_field = "arrival";
 
   PipelineOptions ToPipelineOptions() const;
-  // The problem of case c with this arrival: for "halo" the target corrected onto its halo
+  // The problem of case c with this arrival: for kHalo the target corrected onto its halo
   // (cr3bp::CorrectCaseTarget, as `lt3b halo --case` does). Throws InputError naming
-  // arrival_field for any other value or a target that is not a perpendicular y = 0 crossing, and
+  // arrival_field for a target that is not a perpendicular y = 0 crossing, and
   // RunFailure (cr3bp/input_error.h) when the halo's correction does not converge.
   ShootingProblem WithArrival(const cr3bp::Case& c) const;
 };

@@ -28,7 +28,7 @@ struct FreePhaseCase {
 
   FreePhaseCase() {
     options = ApproxSolver::Options::FromCase(c);
-    options.arrival = cr3bp::ResolveArrival(c, "halo");
+    options.arrival = cr3bp::ResolveArrival(c, cr3bp::Arrival::kHalo);
   }
 };
 

@@ -22,7 +22,8 @@ TEST(HaloRunTest, TheFileReadBackIsTheSameOrbit) {
   EXPECT_EQ(orbit.initial(), run.correction.orbit.initial());
   EXPECT_EQ(orbit.period(), run.correction.orbit.period());
   // Characterised again by the same propagation from the same numbers: the same monodromy.
-  EXPECT_NEAR(orbit.stability_index(), run.correction.orbit.stability_index(),
+  EXPECT_NEAR(orbit.stability_index(),
+              run.correction.orbit.stability_index(),
               1e-9 * run.correction.orbit.stability_index());
   EXPECT_LT(orbit.return_error().lpNorm<Eigen::Infinity>(), 1e-10);
   // The Jacobi constant from the state alone.

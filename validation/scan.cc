@@ -196,7 +196,7 @@ json_io::Json RowSettings(const cr3bp::Case& judged, const ScanOptions& options)
         {"segments", s.segments},
         {"solve_tolerance", s.solve_tolerance},
         {"check_tolerance", s.check_tolerance},
-        {"arrival", s.arrival}}}};
+        {"arrival", std::string(cr3bp::ToString(s.arrival))}}}};
 }
 
 // The ledger of a row whose files are written: what ShootGuide found, the rest in the files.
@@ -617,7 +617,7 @@ ScanResult Scan(const cr3bp::Case& judged, const ScanOptions& options) {
     scan.families.push_back(std::move(row));
   }
 
-  if (options.shoot.arrival != "point") {
+  if (options.shoot.arrival == cr3bp::Arrival::kHalo) {
     const shooting::ShootingProblem free = options.shoot.WithArrival(judged);
     scan.arrival = free.arrival;
     for (ScanFamily& row : scan.families) {

@@ -117,12 +117,12 @@ cr3bp::Case Overridden(cr3bp::Case c,
                        const std::optional<cr3bp::MinAltitude>& min_altitude_km,
                        const std::optional<cr3bp::FourierOrders>& order_cap = std::nullopt);
 
-// The arrival keyword's value checked (cr3bp::ArrivalError) with the keyword's name, before a stage
+// The arrival keyword's value parsed (cr3bp::ParseArrival) with the keyword's name, before a stage
 // runs.
-const std::string& CheckedArrival(const std::string& arrival);
+cr3bp::Arrival CheckedArrival(const std::string& arrival);
 
 // The swarm and polish of `lt3b approx` for c with seed (the case's when unset) and settings
-// (settings.arrival checked by CheckedArrival first, so that a bad value names the keyword).
+// (settings.arrival parsed by CheckedArrival first, so that a bad value names the keyword).
 ApproxResult RunApprox(cr3bp::Case c,
                        std::optional<std::uint64_t> seed,
                        const approx::ApproxSettings& settings,

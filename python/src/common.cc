@@ -57,11 +57,8 @@ cr3bp::Case Overridden(cr3bp::Case c,
   return c;
 }
 
-const std::string& CheckedArrival(const std::string& arrival) {
-  if (const std::string error = cr3bp::ArrivalError(arrival); !error.empty()) {
-    throw InputError("arrival " + error);
-  }
-  return arrival;
+cr3bp::Arrival CheckedArrival(const std::string& arrival) {
+  return cr3bp::ParseArrival(arrival, "arrival");
 }
 
 }  // namespace lt3b::python

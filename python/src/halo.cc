@@ -1,8 +1,6 @@
 // `lt3b halo`: a periodic halo orbit corrected from a case's target or from Richardson's guess
 // (cr3bp/halo_run.h), with its file.
 
-#include "cr3bp/halo_run.h"
-
 #include <pybind11/eigen.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -11,6 +9,7 @@
 #include <string>
 
 #include "cr3bp/case_toml.h"
+#include "cr3bp/halo_run.h"
 #include "cr3bp/input_error.h"
 #include "cr3bp/lagrange.h"
 #include "python/src/bindings.h"
@@ -38,9 +37,10 @@ void RegisterHalo(py::module_& m) {
           "the correction converged and the orbit was characterised")
       .def_readonly("failure", &HaloResult::failure, "why not, when not usable")
       .def_readonly("correction", &HaloResult::correction, "the corrector's report, one line")
-      .def_property_readonly(
-          "document",
-          [](const HaloResult& r) { return r.document.is_null() ? py::none() : FromJson(r.document); })
+      .def_property_readonly("document",
+                             [](const HaloResult& r) {
+                               return r.document.is_null() ? py::none() : FromJson(r.document);
+                             })
       .def(
           "to_json",
           [](const HaloResult& r) {
