@@ -13,8 +13,8 @@ namespace {
 
 using json_io::Json;
 
-// The largest component of the one-period return of start under DOPRI5 at 1e-14 (the corrector
-// ran RKF78); NaN if the propagation failed.
+// The largest component of the orbit's one-period return from its initial state under DOPRI5 at
+// 1e-14 (the corrector ran RKF78); NaN if the propagation failed.
 double Dopri5ReturnError(const HaloOrbit& orbit, double lu_km) {
   IntegratorOptions o = IntegratorOptions::WithTolerance(1e-14);
   o.stepper = StepperKind::kDopri5;

@@ -315,7 +315,15 @@ struct Walk {
                    again->IsConverged() ? "converged" : "not converged"));
         WriteFileAtomically(path, json_io::Dump(shooting::ToJson(s, again->record, problem_case)));
         changed = true;
-        if (unconstrained || row.unconstrained_file == row.file) row.unconstrained_tf = s.tf;
+        if (unconstrained || row.unconstrained_file == row.file) {
+          row.unconstrained_tf = s.tf;
+          // The next level starts from the family as judged now (the start level holds it).
+          if (row.unconstrained) {
+            row.unconstrained = again->IsConverged() && s.converged
+                                    ? std::optional<IndirectSolution>(s)
+                                    : std::nullopt;
+          }
+        }
         if (unconstrained) continue;
         row.converged = again->IsConverged() && s.converged;
         row.tf = s.tf;
