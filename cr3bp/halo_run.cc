@@ -13,31 +13,17 @@ namespace {
 
 using json_io::Json;
 
-// The largest component of the orbit's one-period return from its initial state under DOPRI5 at
-// 1e-14 (the corrector ran RKF78); NaN if the propagation failed.
-double Dopri5ReturnError(const HaloOrbit& orbit, double lu_km) {
-  IntegratorOptions o = IntegratorOptions::WithTolerance(1e-14);
-  o.stepper = StepperKind::kDopri5;
-  BallisticState y0;
-  for (int i = 0; i < 6; ++i) y0[i] = orbit.initial()[i];
-  const Model model{Frame::kSynodic, orbit.mu(), lu_km, 0.0};
-  const auto run = Propagate(BallisticSystem{orbit.mu()}, model, y0, 0.0, orbit.period(), o);
-  if (!run.ok()) return std::nan("");
-  double worst = 0.0;
-  for (int i = 0; i < 6; ++i) worst = std::max(worst, std::abs(run.y[i] - y0[i]));
-  return worst;
-}
-
-// The state one period of the orbit after start, minus start (RKF78 at the corrector's
-// tolerance); none if the propagation failed.
+// The state one period of orbit after start, minus start, under integrator; none if the
+// propagation failed.
 std::optional<Vector6> OnePeriodReturn(const Vector6& start,
                                        const HaloOrbit& orbit,
-                                       const HaloCorrectorOptions& options) {
+                                       double lu_km,
+                                       const IntegratorOptions& integrator) {
   BallisticState y0;
   for (int i = 0; i < 6; ++i) y0[i] = start[i];
-  const Model model{Frame::kSynodic, orbit.mu(), options.lu_km, 0.0};
+  const Model model{Frame::kSynodic, orbit.mu(), lu_km, 0.0};
   const auto run =
-      Propagate(BallisticSystem{orbit.mu()}, model, y0, 0.0, orbit.period(), options.integrator);
+      Propagate(BallisticSystem{orbit.mu()}, model, y0, 0.0, orbit.period(), integrator);
   if (!run.ok()) return std::nullopt;
   return Vector6(Eigen::Map<const Vector6>(run.y.data()) - start);
 }
@@ -109,7 +95,12 @@ HaloRun RunHalo(const Case& c, const HaloRunOptions& o) {
   const double z_big =
       std::abs(orbit.initial()[2]) >= std::abs((*half)[2]) ? orbit.initial()[2] : (*half)[2];
   run.branch = z_big < 0.0 ? HaloBranch::kSouthern : HaloBranch::kNorthern;
-  run.dopri5_return_error = Dopri5ReturnError(orbit, c.units.lu_km);
+  // The independent check: DOPRI5 at 1e-14, where the corrector ran RKF78.
+  IntegratorOptions dopri5 = IntegratorOptions::WithTolerance(1e-14);
+  dopri5.stepper = StepperKind::kDopri5;
+  const std::optional<Vector6> back =
+      OnePeriodReturn(orbit.initial(), orbit, c.units.lu_km, dopri5);
+  run.dopri5_return_error = back ? back->lpNorm<Eigen::Infinity>() : std::nan("");
   if (!o.az_km) {
     const std::optional<Vector6> on_orbit = orbit.StateAt(from_case.target_tau, &error);
     if (!on_orbit) {
@@ -119,7 +110,8 @@ HaloRun RunHalo(const Case& c, const HaloRunOptions& o) {
     run.target = c.target;
     run.target_tau = from_case.target_tau;
     run.target_offset = c.target - *on_orbit;
-    run.target_return = OnePeriodReturn(c.target, orbit, run.corrector);
+    run.target_return =
+        OnePeriodReturn(c.target, orbit, run.corrector.lu_km, run.corrector.integrator);
   }
   return run;
 }

@@ -102,6 +102,19 @@ void ReadRecordRest(const json_io::Reader& file, SolveRecord* record) {
   }
 }
 
+// s re-integrated from its lambda0, tf, touches and phase with options' re-integration, and judged
+// by CheckConvergence: what a reader trusts of a solution, and what it recomputes.
+ConvergenceCheck Rejudge(const ShootingProblem& problem,
+                         const ShootingSolver::Options& options,
+                         IndirectSolution* s) {
+  s->reintegration = ShootingSolver(problem, options)
+                         .Reintegrate(s->lambda0, s->tf, &s->trajectory, s->touches, s->tau);
+  const ConvergenceCheck check = CheckConvergence(
+      problem, options, s->reintegration, static_cast<int>(s->touches.size()), s->tau);
+  s->converged = check.converged;
+  return check;
+}
+
 }  // namespace
 
 Json ToJson(const IndirectSolution& s,
@@ -288,11 +301,7 @@ RecordedExtremal IndirectSolutionFromJson(const Json& j,
 
   s.unit = ToUnitForm(s.lambda0);
   s.m_p = c.engine().MassFlow() * s.tf;
-  s.reintegration = ShootingSolver(problem, options)
-                        .Reintegrate(s.lambda0, s.tf, &s.trajectory, s.touches, s.tau);
-  s.converged =
-      CheckConvergence(problem, options, s.reintegration, static_cast<int>(s.touches.size()), s.tau)
-          .converged;
+  Rejudge(problem, options, &s);
   if (s.reintegration.n_rev != n_rev) {
     file.Fail("n_rev",
               "must be the re-integration's count, " + std::to_string(s.reintegration.n_rev) +
@@ -316,11 +325,7 @@ std::optional<RecordedExtremal> JudgedAgain(const ShootingProblem& problem,
   options.reintegration = cr3bp::IntegratorOptions::WithTolerance(check_tolerance);
   IndirectSolution& s = extremal.solution;
   const auto started = std::chrono::steady_clock::now();
-  s.reintegration = ShootingSolver(problem, options)
-                        .Reintegrate(s.lambda0, s.tf, &s.trajectory, s.touches, s.tau);
-  const ConvergenceCheck check = CheckConvergence(
-      problem, options, s.reintegration, static_cast<int>(s.touches.size()), s.tau);
-  s.converged = check.converged;
+  const ConvergenceCheck check = Rejudge(problem, options, &s);
   ShootingSolver::Summary summary;
   summary.status = s.converged ? ShootingStatus::kConverged : ShootingStatus::kNotConverged;
   summary.message = Format("judged again at %s (the file's check: %s): ",
